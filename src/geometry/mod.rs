@@ -1,0 +1,29 @@
+//! Muscle paths (joint geometry): musculotendon length and moment arms at a pose.
+//!
+//! A path is part of the immutable model; it reads the pose from the skeleton's
+//! [`crate::skeleton::SkeletonData`] (filled by [`crate::skeleton::Skeleton::kinematics`]).
+//! The paper's path is [`ConstantMomentArms`]; via points and wrapping come with the many-DOF work.
+
+mod constant;
+
+pub use constant::ConstantMomentArms;
+
+use std::fmt;
+
+use crate::skeleton::SkeletonData;
+
+/// Length and moment arms of one musculotendon path.
+///
+/// Sign convention: the moment arm about DOF k is `r_k = -dl/dq_k` (m, or dimensionless for a
+/// translational DOF), so a muscle that shortens when q_k grows has a positive moment arm and
+/// its force F adds `r_k F` to the generalised force of DOF k.
+pub trait MusclePath: Send + Sync + fmt::Debug {
+    /// The DOFs (indices into the skeleton's DOFs) whose moment arm may be non-zero; this sets
+    /// the sparsity of the moment-arm matrix and must not change with the pose.
+    fn spanned_dofs(&self) -> &[usize];
+
+    /// The musculotendon length l_m (m) at pose `q`, and the moment arms about every DOF of the
+    /// skeleton written into `moment_arms` (dim n; zero where the path does not span the DOF).
+    /// `data` holds the body poses of `q`, already computed by the skeleton.
+    fn evaluate(&self, q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64;
+}

@@ -1,0 +1,15 @@
+//! # myoinverse
+//!
+//! Muscle forces, muscle states and neural inputs from a measured movement, by inverse dynamics
+//! plus per-sample load sharing under *dynamic* muscle constraints (Happee 1994, "Inverse
+//! dynamic optimization including muscular dynamics").
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod geometry;
+pub mod integrate;
+pub mod muscle;
+pub mod skeleton;
+
+pub use error::{Error, Location, Result};

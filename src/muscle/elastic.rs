@@ -1,0 +1,140 @@
+//! Passive elastic elements: the series elastic element (SE) and the parallel elastic element (PE).
+
+use std::fmt;
+
+/// Force-length relation of the series elastic element (tendon and aponeurosis).
+pub trait SeriesElastic: Send + Sync + fmt::Debug {
+    /// Force (N) at SE length `stretch` beyond its slack length (m).
+    fn force(&self, stretch: f64) -> f64;
+    /// dF/d stretch (N/m).
+    fn stiffness(&self, stretch: f64) -> f64;
+    /// Stretch (m) at force `force` (N): the inverse of [`SeriesElastic::force`].
+    fn stretch(&self, force: f64) -> f64;
+}
+
+/// Force-length relation of the parallel elastic element, a function of the CE length.
+pub trait ParallelElastic: Send + Sync + fmt::Debug {
+    /// Passive force (N) at CE length `contractile_length` (m).
+    fn force(&self, contractile_length: f64) -> f64;
+}
+
+/// Winters and Stark's exponential SE: F = Fmax (exp(sh l / l_max) - 1) / (exp(sh) - 1).
+///
+/// Zero force at zero stretch, Fmax at a stretch of `stretch_at_fmax`. For negative stretch
+/// (a slack tendon) the curve continues along its tangent at zero, so force and stiffness stay
+/// continuous for the solvers; the force there is negative and small.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExponentialSeriesElastic {
+    /// Force at `stretch_at_fmax` (N).
+    pub fmax: f64,
+    /// SE stretch at Fmax, SE_max (m).
+    pub stretch_at_fmax: f64,
+    /// Shape SE_sh (-).
+    pub shape: f64,
+}
+
+impl ExponentialSeriesElastic {
+    fn scale(&self) -> f64 {
+        self.fmax / self.shape.exp_m1()
+    }
+}
+
+impl SeriesElastic for ExponentialSeriesElastic {
+    fn force(&self, stretch: f64) -> f64 {
+        let k = self.shape / self.stretch_at_fmax;
+        if stretch >= 0.0 {
+            self.scale() * (k * stretch).exp_m1()
+        } else {
+            self.scale() * k * stretch
+        }
+    }
+
+    fn stiffness(&self, stretch: f64) -> f64 {
+        let k = self.shape / self.stretch_at_fmax;
+        self.scale() * k * (k * stretch.max(0.0)).exp()
+    }
+
+    fn stretch(&self, force: f64) -> f64 {
+        let k = self.shape / self.stretch_at_fmax;
+        let x = force / self.scale();
+        if x >= 0.0 {
+            x.ln_1p() / k
+        } else {
+            x / k
+        }
+    }
+}
+
+/// An exponential PE that is slack below `slack_length` and gives `fmax` at
+/// `slack_length + stretch_at_fmax` (not used by the paper's arm, where F_pe = 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExponentialParallelElastic {
+    /// Force at `slack_length + stretch_at_fmax` (N).
+    pub fmax: f64,
+    /// CE length at which the PE starts to carry force (m).
+    pub slack_length: f64,
+    /// Stretch beyond slack at which the PE carries `fmax` (m).
+    pub stretch_at_fmax: f64,
+    /// Shape (-).
+    pub shape: f64,
+}
+
+impl ParallelElastic for ExponentialParallelElastic {
+    fn force(&self, contractile_length: f64) -> f64 {
+        let stretch = contractile_length - self.slack_length;
+        if stretch <= 0.0 {
+            0.0
+        } else {
+            // C1 at the slack length: the exponential minus its tangent at zero
+            let k = self.shape / self.stretch_at_fmax;
+            let norm = self.shape.exp_m1() - self.shape;
+            self.fmax * ((k * stretch).exp_m1() - k * stretch) / norm
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper_se() -> ExponentialSeriesElastic {
+        ExponentialSeriesElastic {
+            fmax: 2500.0,
+            stretch_at_fmax: 0.0201,
+            shape: 3.0,
+        }
+    }
+
+    #[test]
+    fn fmax_at_se_max_and_the_rest_stretch_of_the_reference_movement() {
+        let se = paper_se();
+        assert!((se.force(0.0201) - 2500.0).abs() < 1e-9);
+        assert_eq!(se.force(0.0), 0.0);
+        // reference_movement.csv: 12.5 N at rest with lse = 0.000610670606019 m
+        assert!((se.stretch(12.5) - 0.000610670606019).abs() < 1e-14);
+    }
+
+    #[test]
+    fn inverse_and_stiffness_are_consistent() {
+        let se = paper_se();
+        for i in -50..300 {
+            let l = i as f64 * 1e-4;
+            assert!((se.stretch(se.force(l)) - l).abs() < 1e-14, "l {l}");
+            let h = 1e-8;
+            let numeric = (se.force(l + h) - se.force(l - h)) / (2.0 * h);
+            assert!((numeric - se.stiffness(l)).abs() < 1e-4 * numeric, "l {l}");
+        }
+    }
+
+    #[test]
+    fn parallel_elastic_is_slack_then_reaches_fmax() {
+        let pe = ExponentialParallelElastic {
+            fmax: 100.0,
+            slack_length: 0.1,
+            stretch_at_fmax: 0.05,
+            shape: 4.0,
+        };
+        assert_eq!(pe.force(0.09), 0.0);
+        assert!((pe.force(0.15) - 100.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,125 @@
+//! Force-velocity relations of the contractile element (CE).
+
+use std::fmt;
+
+/// The CE force-velocity relation, in both directions.
+///
+/// `relative_force` F_r is the CE force over the isometric force of the current active state
+/// (A_r Fmax); `velocity` is dl_ce/dt (m/s), lengthening positive. Both functions must be
+/// strictly increasing, defined for every real argument and continuously differentiable
+/// (a kink "gave major problems" in the paper).
+pub trait ForceVelocity: Send + Sync + fmt::Debug {
+    /// CE velocity (m/s) at relative force `relative_force`.
+    fn velocity(&self, relative_force: f64) -> f64;
+    /// d velocity / d relative force (m/s).
+    fn velocity_slope(&self, relative_force: f64) -> f64;
+    /// Relative force at CE velocity `velocity` (m/s): the inverse of [`ForceVelocity::velocity`].
+    fn relative_force(&self, velocity: f64) -> f64;
+}
+
+/// The paper's smooth curve `v = P4 (tan(F_r / P2 - P1) - P3)` (Table 1 as reconstructed).
+///
+/// P3 = tan(1/P2 - P1) puts F_r = 1 at v = 0; P4 = MV_max / (P3 + tan P1) puts F_r = 0 at
+/// v = -MV_max. Outside F_r in [0, F_hi] (F_hi is where the tangent's argument reaches 1.3 rad,
+/// F_r ~ 2.54, a lengthening speed of ~4.7 MV_max) the curve is continued by its tangent line,
+/// so it is defined and C1 for every force: a slack series elastic element (F < 0) or a trial
+/// step of an integrator can never wrap the tangent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentForceVelocity {
+    /// Shape parameter P1 (rad).
+    pub p1: f64,
+    /// Shape parameter P2 (-).
+    pub p2: f64,
+    /// Derived P3 = tan(1/P2 - P1).
+    pub p3: f64,
+    /// Derived P4 = MV_max / (P3 + tan P1) (m/s).
+    pub p4: f64,
+}
+
+/// Largest argument of the tangent before the linear continuation (rad).
+const TANGENT_ARGUMENT_MAX: f64 = 1.3;
+
+impl TangentForceVelocity {
+    /// The paper's P1 = 0.54, P2 = 1.38 with maximal shortening velocity `mv_max` (m/s).
+    pub fn happee1994(mv_max: f64) -> Self {
+        Self::new(0.54, 1.38, mv_max)
+    }
+
+    /// The curve with shape parameters P1, P2 and maximal shortening velocity `mv_max` (m/s).
+    pub fn new(p1: f64, p2: f64, mv_max: f64) -> Self {
+        let p3 = (1.0 / p2 - p1).tan();
+        let p4 = mv_max / (p3 + p1.tan());
+        Self { p1, p2, p3, p4 }
+    }
+
+    fn force_high(&self) -> f64 {
+        self.p2 * (TANGENT_ARGUMENT_MAX + self.p1)
+    }
+
+    fn v_inner(&self, fr: f64) -> f64 {
+        self.p4 * ((fr / self.p2 - self.p1).tan() - self.p3)
+    }
+
+    fn slope_inner(&self, fr: f64) -> f64 {
+        let c = (fr / self.p2 - self.p1).cos();
+        self.p4 / (self.p2 * c * c)
+    }
+}
+
+impl ForceVelocity for TangentForceVelocity {
+    fn velocity(&self, fr: f64) -> f64 {
+        let hi = self.force_high();
+        if fr < 0.0 {
+            self.v_inner(0.0) + self.slope_inner(0.0) * fr
+        } else if fr > hi {
+            self.v_inner(hi) + self.slope_inner(hi) * (fr - hi)
+        } else {
+            self.v_inner(fr)
+        }
+    }
+
+    fn velocity_slope(&self, fr: f64) -> f64 {
+        self.slope_inner(fr.clamp(0.0, self.force_high()))
+    }
+
+    fn relative_force(&self, v: f64) -> f64 {
+        let (v0, vhi) = (self.v_inner(0.0), self.v_inner(self.force_high()));
+        if v < v0 {
+            (v - v0) / self.slope_inner(0.0)
+        } else if v > vhi {
+            self.force_high() + (v - vhi) / self.slope_inner(self.force_high())
+        } else {
+            self.p2 * ((v / self.p4 + self.p3).atan() + self.p1)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isometric_at_unit_force_and_maximal_shortening_at_zero_force() {
+        let fv = TangentForceVelocity::happee1994(1.0);
+        assert!(fv.velocity(1.0).abs() < 1e-14);
+        assert!((fv.velocity(0.0) + 1.0).abs() < 1e-14);
+        assert!((fv.relative_force(0.0) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn inverse_round_trips_and_the_curve_is_c1_everywhere() {
+        let fv = TangentForceVelocity::happee1994(1.0);
+        for i in -200..400 {
+            let fr = i as f64 * 0.01;
+            let v = fv.velocity(fr);
+            assert!((fv.relative_force(v) - fr).abs() < 1e-12, "fr {fr}");
+            let h = 1e-6;
+            let numeric = (fv.velocity(fr + h) - fv.velocity(fr - h)) / (2.0 * h);
+            assert!(
+                (numeric - fv.velocity_slope(fr)).abs() < 1e-5 * numeric.abs().max(1.0),
+                "fr {fr}"
+            );
+            assert!(fv.velocity_slope(fr) > 0.0);
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! Per-solve work memory of a skeleton.
+
+use nalgebra::Isometry3;
+
+use super::Skeleton;
+use crate::{Error, Result};
+
+/// What changes from pose to pose: body poses and scratch space, sized once per skeleton.
+#[derive(Debug, Clone)]
+pub struct SkeletonData {
+    /// World pose of every body, in the order of [`Skeleton::body_names`].
+    pub body_poses: Vec<Isometry3<f64>>,
+    /// Joint-space mass matrix, row-major, n x n (kg m^2 or kg).
+    pub mass_matrix: Vec<f64>,
+    /// Bias forces h(q, qd) (N m or N), dim n.
+    pub bias: Vec<f64>,
+    /// Scratch vectors of dim n for the default forward dynamics.
+    scratch_a: Vec<f64>,
+    scratch_b: Vec<f64>,
+    scratch_c: Vec<f64>,
+    scratch_d: Vec<f64>,
+}
+
+impl SkeletonData {
+    /// Work memory for `dofs` degrees of freedom and `bodies` bodies.
+    pub fn new(dofs: usize, bodies: usize) -> Self {
+        Self {
+            body_poses: vec![Isometry3::identity(); bodies],
+            mass_matrix: vec![0.0; dofs * dofs],
+            bias: vec![0.0; dofs],
+            scratch_a: vec![0.0; dofs],
+            scratch_b: vec![0.0; dofs],
+            scratch_c: vec![0.0; dofs],
+            scratch_d: vec![0.0; dofs],
+        }
+    }
+
+    /// Forward dynamics from inverse dynamics alone: M column k is ID(q, 0, e_k) - ID(q, 0, 0).
+    pub(crate) fn forward_dynamics_by_columns<S: Skeleton + ?Sized>(
+        &mut self,
+        skeleton: &S,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        tau_ext: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<()> {
+        let n = q.len();
+        let mut zero = std::mem::take(&mut self.scratch_a);
+        let mut unit = std::mem::take(&mut self.scratch_b);
+        let mut column = std::mem::take(&mut self.scratch_c);
+        zero.iter_mut().for_each(|x| *x = 0.0);
+        // bias h = ID(q, qd, 0, ext): what the skeleton needs to hold still in acceleration
+        let mut bias = std::mem::take(&mut self.bias);
+        skeleton.inverse_dynamics(q, qd, &zero, tau_ext, self, &mut bias);
+        let mut gravity_only = std::mem::take(&mut self.scratch_d);
+        skeleton.inverse_dynamics(q, &zero, &zero, &zero, self, &mut gravity_only);
+        let mut mass = std::mem::take(&mut self.mass_matrix);
+        for k in 0..n {
+            unit.iter_mut().for_each(|x| *x = 0.0);
+            unit[k] = 1.0;
+            skeleton.inverse_dynamics(q, &zero, &unit, &zero, self, &mut column);
+            for r in 0..n {
+                mass[r * n + k] = column[r] - gravity_only[r];
+            }
+        }
+        for r in 0..n {
+            qdd[r] = tau[r] - bias[r];
+        }
+        let solved = solve_dense_in_place(&mut mass, qdd, n);
+        self.bias = bias;
+        self.mass_matrix = mass;
+        self.scratch_a = zero;
+        self.scratch_b = unit;
+        self.scratch_c = column;
+        self.scratch_d = gravity_only;
+        solved
+    }
+}
+
+/// Solves `a x = b` in place (a: n x n row-major, destroyed; b becomes x) by Gaussian
+/// elimination with partial pivoting. Skeletons have few DOFs, so this beats a general library.
+pub(crate) fn solve_dense_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
+    for col in 0..n {
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .unwrap_or(col);
+        let p = a[pivot * n + col];
+        if !(p.abs() > 1e-300) || !p.is_finite() {
+            return Err(Error::invalid(format!(
+                "the mass matrix is singular at DOF {col}: a body without mass or inertia moves freely"
+            )));
+        }
+        if pivot != col {
+            for k in 0..n {
+                a.swap(pivot * n + k, col * n + k);
+            }
+            b.swap(pivot, col);
+        }
+        for r in col + 1..n {
+            let f = a[r * n + col] / p;
+            if f != 0.0 {
+                for k in col..n {
+                    a[r * n + k] -= f * a[col * n + k];
+                }
+                b[r] -= f * b[col];
+            }
+        }
+    }
+    for col in (0..n).rev() {
+        let mut s = b[col];
+        for k in col + 1..n {
+            s -= a[col * n + k] * b[k];
+        }
+        b[col] = s / a[col * n + col];
+    }
+    Ok(())
+}
