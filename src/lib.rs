@@ -9,6 +9,8 @@
 pub mod error;
 pub mod geometry;
 pub mod integrate;
+pub mod io;
+pub mod plot;
 pub mod muscle;
 pub mod skeleton;
 

@@ -1,0 +1,258 @@
+//! A CSV table of numbers with one header line: the format of every data file of myoinverse.
+//!
+//! Values are SI; an empty cell is a missing value (read as NaN, written as empty). Text columns
+//! (such as a solution's `status`) are kept as text alongside.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::{Error, Location, Result};
+
+/// A table of named columns, read from or written to CSV.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// Where the table was read from (for messages), or a label.
+    pub source: PathBuf,
+    /// Column names, in file order.
+    pub names: Vec<String>,
+    /// Columns of numbers (NaN where a cell is empty or text).
+    pub columns: Vec<Vec<f64>>,
+    /// The raw text of columns that hold text (`None` for numeric columns).
+    pub text: Vec<Option<Vec<String>>>,
+}
+
+impl Table {
+    /// An empty table with these column names.
+    pub fn with_names<S: AsRef<str>>(names: &[S]) -> Self {
+        Self {
+            source: PathBuf::new(),
+            names: names.iter().map(|s| s.as_ref().to_string()).collect(),
+            columns: vec![Vec::new(); names.len()],
+            text: vec![None; names.len()],
+        }
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, Vec::len)
+    }
+
+    /// The index of the column `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The numbers of column `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.index(name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// The numbers of column `name`, or an error naming the file and the missing column.
+    pub fn require(&self, name: &str, why: &str) -> Result<&[f64]> {
+        self.column(name).ok_or_else(|| Error::Data {
+            location: Location::new(&self.source, 1, 0),
+            message: format!("no column `{name}` {why} (the header has: {})", self.names.join(", ")),
+        })
+    }
+
+    /// The text of column `name` (for text columns such as `status`).
+    pub fn text_column(&self, name: &str) -> Option<&[String]> {
+        self.index(name).and_then(|i| self.text[i].as_deref())
+    }
+
+    /// Appends a row of numbers (NaN is written as an empty cell).
+    pub fn push_row(&mut self, row: &[f64]) {
+        for (c, &v) in self.columns.iter_mut().zip(row) {
+            c.push(v);
+        }
+    }
+
+    /// Adds a text column.
+    pub fn push_text_column(&mut self, name: &str, values: Vec<String>) {
+        self.names.push(name.to_string());
+        self.columns.push(vec![f64::NAN; values.len()]);
+        self.text.push(Some(values));
+    }
+
+    /// Reads a CSV file.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses CSV text; `source` names it in messages. A column is text when any of its
+    /// cells is not a number; `time` and every other column must then be checked by the user.
+    pub fn parse(text: &str, source: &Path) -> Result<Self> {
+        let at = |line: usize, column: usize, message: String| Error::Data {
+            location: Location::new(source, line, column),
+            message,
+        };
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| at(1, 0, "the file is empty: expected a header line".into()))?;
+        let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        for (i, n) in names.iter().enumerate() {
+            if n.is_empty() {
+                return Err(at(1, i + 1, "an empty column name in the header".into()));
+            }
+            if names[..i].contains(n) {
+                return Err(at(1, i + 1, format!("the column `{n}` appears twice in the header")));
+            }
+        }
+        let mut table = Table { source: source.to_path_buf(), ..Table::with_names(&names) };
+        let mut raw: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+        for (number, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            if cells.len() != names.len() {
+                return Err(at(
+                    number + 1,
+                    0,
+                    format!("{} cells where the header has {} columns", cells.len(), names.len()),
+                ));
+            }
+            for (c, cell) in cells.iter().enumerate() {
+                raw[c].push(cell.to_string());
+            }
+        }
+        for (c, cells) in raw.into_iter().enumerate() {
+            let parsed: Vec<Option<f64>> =
+                cells.iter().map(|s| if s.is_empty() { Some(f64::NAN) } else { s.parse::<f64>().ok() }).collect();
+            if parsed.iter().all(Option::is_some) {
+                table.columns[c] = parsed.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+            } else {
+                table.columns[c] = parsed.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+                table.text[c] = Some(cells);
+            }
+        }
+        Ok(table)
+    }
+
+    /// The CSV line and column of cell (`row`, `column`) as a location (the header is line 1).
+    pub fn location(&self, row: usize, column: usize) -> Location {
+        Location::new(&self.source, row + 2, column + 1)
+    }
+
+    /// Checks that column `name` holds only numbers (no text, no empty cell, no NaN or infinity).
+    pub fn require_numbers(&self, name: &str, why: &str) -> Result<&[f64]> {
+        let c = self.index(name);
+        let values = self.require(name, why)?;
+        let c = c.unwrap_or(0);
+        if let Some(text) = &self.text[c] {
+            let row = values.iter().position(|v| v.is_nan()).unwrap_or(0);
+            return Err(Error::Data {
+                location: self.location(row, c),
+                message: format!("`{}` in column `{name}` is not a number", text[row]),
+            });
+        }
+        if let Some(row) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Data {
+                location: self.location(row, c),
+                message: format!("column `{name}` has a missing or non-finite value ({})", values[row]),
+            });
+        }
+        Ok(values)
+    }
+
+    /// Checks that `time` exists, is numeric and strictly increasing; returns it.
+    pub fn require_time(&self) -> Result<&[f64]> {
+        let t = self.require_numbers("time", "(s): every data file starts with a time column")?;
+        let c = self.index("time").unwrap_or(0);
+        if t.is_empty() {
+            return Err(Error::Data { location: Location::new(&self.source, 2, 0), message: "no data rows".into() });
+        }
+        for k in 1..t.len() {
+            if t[k] <= t[k - 1] {
+                let what = if t[k] == t[k - 1] { "repeated" } else { "not increasing" };
+                return Err(Error::Data {
+                    location: self.location(k, c),
+                    message: format!("time {what}: {} s after {} s (times must be strictly increasing)", t[k], t[k - 1]),
+                });
+            }
+        }
+        Ok(t)
+    }
+
+    /// The table as CSV text (numbers with 12 significant digits, NaN as an empty cell).
+    pub fn to_csv(&self) -> String {
+        let mut s = self.names.join(",");
+        s.push('\n');
+        for r in 0..self.rows() {
+            for c in 0..self.names.len() {
+                if c > 0 {
+                    s.push(',');
+                }
+                match &self.text[c] {
+                    Some(text) => s.push_str(&text[r]),
+                    None => {
+                        let v = self.columns[c][r];
+                        if v.is_finite() {
+                            let _ = write!(s, "{}", format_number(v));
+                        }
+                    }
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Writes the table as CSV.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        std::fs::write(path, self.to_csv()).map_err(|e| Error::io(path, e))
+    }
+}
+
+/// A number with 12 significant digits, as short as that allows.
+fn format_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{v:.11e}");
+    // round-trip through parse to drop trailing zeros of the mantissa
+    let parsed: f64 = s.parse().unwrap_or(v);
+    if (1e-5..1e15).contains(&parsed.abs()) {
+        format!("{parsed}")
+    } else {
+        format!("{parsed:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_numbers_text_and_missing_cells_and_writes_them_back() {
+        let t = Table::parse("time,status,x\n0,ok,1.5\n0.01,infeasible(shoulder),\n", Path::new("a.csv")).unwrap();
+        assert_eq!(t.rows(), 2);
+        assert_eq!(t.column("x").unwrap()[0], 1.5);
+        assert!(t.column("x").unwrap()[1].is_nan());
+        assert_eq!(t.text_column("status").unwrap()[1], "infeasible(shoulder)");
+        let back = Table::parse(&t.to_csv(), Path::new("b.csv")).unwrap();
+        assert_eq!(back.text_column("status"), t.text_column("status"));
+        assert_eq!(back.column("time"), t.column("time"));
+    }
+
+    #[test]
+    fn repeated_and_unsorted_times_and_nan_are_errors_with_places() {
+        let t = Table::parse("time,x\n0,1\n0.01,2\n0.01,3\n", Path::new("m.csv")).unwrap();
+        let e = t.require_time().unwrap_err().to_string();
+        assert!(e.starts_with("m.csv:4:1:") && e.contains("repeated"), "{e}");
+        let t = Table::parse("time,x\n0,1\n-0.01,2\n", Path::new("m.csv")).unwrap();
+        assert!(t.require_time().unwrap_err().to_string().contains("not increasing"));
+        let t = Table::parse("time,x\n0,1\n0.01,NaN\n", Path::new("m.csv")).unwrap();
+        let e = t.require_numbers("x", "").unwrap_err().to_string();
+        assert!(e.starts_with("m.csv:3:2:"), "{e}");
+        let t = Table::parse("time,x\n0,1\n0.01,1.2.3\n", Path::new("m.csv")).unwrap();
+        let e = t.require_numbers("x", "").unwrap_err().to_string();
+        assert!(e.starts_with("m.csv:3:2:") && e.contains("1.2.3"), "{e}");
+    }
+
+    #[test]
+    fn numbers_keep_twelve_significant_digits() {
+        assert_eq!(format_number(0.000610670606019), "0.000610670606019");
+        assert_eq!(format_number(12.5), "12.5");
+        let v = std::f64::consts::PI;
+        let back: f64 = format_number(v).parse().unwrap();
+        assert!((back - v).abs() < 1e-11);
+    }
+}
