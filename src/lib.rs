@@ -6,12 +6,17 @@
 
 #![warn(missing_docs)]
 
+pub mod criterion;
 pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod io;
+pub mod linalg;
+pub mod load_sharing;
+pub mod model;
 pub mod plot;
 pub mod muscle;
 pub mod skeleton;
 
 pub use error::{Error, Location, Result};
+pub use model::Model;

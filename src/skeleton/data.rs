@@ -3,6 +3,7 @@
 use nalgebra::Isometry3;
 
 use super::Skeleton;
+use crate::linalg::solve_dense_in_place;
 use crate::{Error, Result};
 
 /// What changes from pose to pose: body poses and scratch space, sized once per skeleton.
@@ -67,7 +68,9 @@ impl SkeletonData {
         for r in 0..n {
             qdd[r] = tau[r] - bias[r];
         }
-        let solved = solve_dense_in_place(&mut mass, qdd, n);
+        let solved = solve_dense_in_place(&mut mass, qdd, n).map_err(|_| {
+            Error::invalid("the mass matrix is singular: a body without mass or inertia moves freely")
+        });
         self.bias = bias;
         self.mass_matrix = mass;
         self.scratch_a = zero;
@@ -76,43 +79,4 @@ impl SkeletonData {
         self.scratch_d = gravity_only;
         solved
     }
-}
-
-/// Solves `a x = b` in place (a: n x n row-major, destroyed; b becomes x) by Gaussian
-/// elimination with partial pivoting. Skeletons have few DOFs, so this beats a general library.
-pub(crate) fn solve_dense_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> Result<()> {
-    for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .unwrap_or(col);
-        let p = a[pivot * n + col];
-        if !(p.abs() > 1e-300) || !p.is_finite() {
-            return Err(Error::invalid(format!(
-                "the mass matrix is singular at DOF {col}: a body without mass or inertia moves freely"
-            )));
-        }
-        if pivot != col {
-            for k in 0..n {
-                a.swap(pivot * n + k, col * n + k);
-            }
-            b.swap(pivot, col);
-        }
-        for r in col + 1..n {
-            let f = a[r * n + col] / p;
-            if f != 0.0 {
-                for k in col..n {
-                    a[r * n + k] -= f * a[col * n + k];
-                }
-                b[r] -= f * b[col];
-            }
-        }
-    }
-    for col in (0..n).rev() {
-        let mut s = b[col];
-        for k in col + 1..n {
-            s -= a[col * n + k] * b[k];
-        }
-        b[col] = s / a[col * n + col];
-    }
-    Ok(())
 }

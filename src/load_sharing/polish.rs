@@ -1,0 +1,119 @@
+//! Exact polishing of an interior-point solution: with the active bounds read off clarabel's
+//! answer, the remaining equality-constrained quadratic programme has a closed-form solution.
+//! It is used only when it satisfies every KKT condition, so it never changes the optimum,
+//! only its last digits: forces on a bound are exactly that bound and the torque is met to
+//! rounding error.
+
+use super::MomentArms;
+use crate::linalg::solve_dense_in_place;
+
+/// Work memory for the polish (sized for one problem).
+#[derive(Debug, Clone)]
+pub(crate) struct Polish {
+    active: Vec<i8>,
+    reduced: Vec<f64>,
+    rhs: Vec<f64>,
+    multipliers: Vec<f64>,
+    lifted: Vec<f64>,
+    candidate: Vec<f64>,
+}
+
+impl Polish {
+    pub(crate) fn new(muscles: usize, dofs: usize) -> Self {
+        Self {
+            active: vec![0; muscles],
+            reduced: vec![0.0; dofs * dofs],
+            rhs: vec![0.0; dofs],
+            multipliers: vec![0.0; dofs],
+            lifted: vec![0.0; muscles],
+            candidate: vec![0.0; muscles],
+        }
+    }
+
+    /// Polishes `forces` in place for `min sum 1/2 h F^2 + g F, R F = T, lb <= F <= ub`.
+    /// Returns false (and leaves `forces` alone) when the polished point fails a KKT check.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run(
+        &mut self,
+        arms: &MomentArms,
+        torque: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        hessian: &[f64],
+        gradient: &[f64],
+        forces: &mut [f64],
+    ) -> bool {
+        let n = forces.len();
+        let m = arms.dofs();
+        for i in 0..n {
+            let tol = 1e-6 * (upper[i] - lower[i]).max(1.0);
+            self.active[i] = if forces[i] - lower[i] <= tol {
+                -1
+            } else if upper[i] - forces[i] <= tol {
+                1
+            } else {
+                0
+            };
+        }
+        // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T
+        self.reduced.iter_mut().for_each(|v| *v = 0.0);
+        self.rhs.copy_from_slice(torque);
+        for i in 0..n {
+            match self.active[i] {
+                0 => {
+                    for (k, rk) in arms.column(i) {
+                        self.rhs[k] += rk * gradient[i] / hessian[i];
+                        for (l, rl) in arms.column(i) {
+                            self.reduced[k * m + l] += rk * rl / hessian[i];
+                        }
+                    }
+                }
+                side => {
+                    let f = if side < 0 { lower[i] } else { upper[i] };
+                    for (k, r) in arms.column(i) {
+                        self.rhs[k] -= r * f;
+                    }
+                }
+            }
+        }
+        // DOFs without a free muscle: their torque must already be met by the bounds
+        for k in 0..m {
+            if self.reduced[k * m + k] == 0.0 {
+                if self.rhs[k].abs() > 1e-9 * (1.0 + torque[k].abs()) {
+                    return false;
+                }
+                self.reduced[k * m + k] = 1.0;
+                self.rhs[k] = 0.0;
+            }
+        }
+        self.multipliers.copy_from_slice(&self.rhs);
+        if solve_dense_in_place(&mut self.reduced, &mut self.multipliers, m).is_err() {
+            return false;
+        }
+        arms.transpose_times(&self.multipliers, &mut self.lifted);
+        let mut scale = 0.0f64;
+        for i in 0..n {
+            scale = scale.max((hessian[i] * forces[i] + gradient[i]).abs());
+        }
+        let dual_tol = 1e-7 * scale.max(1e-12);
+        for i in 0..n {
+            let value = match self.active[i] {
+                0 => (self.lifted[i] - gradient[i]) / hessian[i],
+                s if s < 0 => lower[i],
+                _ => upper[i],
+            };
+            let slope = hessian[i] * value + gradient[i] - self.lifted[i];
+            let ok = match self.active[i] {
+                0 => value >= lower[i] - 1e-9 && value <= upper[i] + 1e-9,
+                s if s < 0 => slope >= -dual_tol,
+                _ => slope <= dual_tol,
+            };
+            if !ok || !value.is_finite() {
+                return false;
+            }
+            self.candidate[i] = value.clamp(lower[i], upper[i]);
+        }
+        forces.copy_from_slice(&self.candidate);
+        true
+    }
+}

@@ -1,0 +1,150 @@
+//! From a parsed [`ModelSpec`] to a validated [`Model`]: names resolved, derived constants
+//! computed, cross-field checks done once, with errors that point into the file.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use super::locate::{locate, location_at};
+use super::spec::*;
+use super::{Model, Muscle};
+use crate::criterion::{CriterionSpec, Normalise};
+use crate::geometry::{ConstantMomentArms, MusclePath};
+use crate::muscle::{
+    ActivationDynamics, ExponentialParallelElastic, ExponentialSeriesElastic, MuscleDynamics, TangentForceVelocity,
+    WintersStarkMuscle,
+};
+use crate::skeleton::{SingleJoint, Skeleton};
+use crate::{Error, Result};
+
+pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Model> {
+    let at = |anchor: &str, needle: &str, message: String| Error::ModelSyntax {
+        location: locate(text, source, anchor, needle),
+        message,
+    };
+    let skeleton: Box<dyn Skeleton> = match &spec.skeleton {
+        SkeletonSpec::SingleJoint { dof, inertia, damping } => {
+            if dof.trim().is_empty() {
+                return Err(at("SingleJoint", "dof", "the DOF needs a name".into()));
+            }
+            Box::new(SingleJoint::new(dof.clone(), inertia.0, damping.0))
+        }
+    };
+    let dofs = skeleton.dof_names().to_vec();
+    if spec.muscles.is_empty() {
+        return Err(at("muscles", "muscles", "a model needs at least one muscle".into()));
+    }
+    let mut muscles = Vec::with_capacity(spec.muscles.len());
+    for (i, m) in spec.muscles.iter().enumerate() {
+        let anchor = format!("\"{}\"", m.name);
+        if m.name.trim().is_empty() || m.name.contains(',') || m.name.contains('.') {
+            return Err(at(
+                "muscles",
+                "name",
+                format!("muscle {i}: a name must be non-empty without `,` or `.` (it names CSV columns)"),
+            ));
+        }
+        if spec.muscles[..i].iter().any(|o| o.name == m.name) {
+            let second = text.match_indices(&anchor).nth(1).map_or(0, |(p, _)| p);
+            return Err(Error::ModelSyntax {
+                location: location_at(text, source, second),
+                message: format!("the muscle name `{}` is used twice", m.name),
+            });
+        }
+        let path: Box<dyn MusclePath> = match &m.path {
+            PathSpec::ConstantMomentArms { length_at_zero, moment_arms } => {
+                let mut arms = Vec::new();
+                for (dof, r) in moment_arms {
+                    let k = dofs.iter().position(|d| d == dof).ok_or_else(|| {
+                        at(
+                            &anchor,
+                            &format!("\"{dof}\""),
+                            format!(
+                                "muscle `{}` has a moment arm about `{dof}`, which is not a DOF of the skeleton \
+                                 (DOFs: {})",
+                                m.name,
+                                dofs.join(", ")
+                            ),
+                        )
+                    })?;
+                    arms.push((k, r.0));
+                }
+                if arms.iter().all(|a| a.1 == 0.0) {
+                    return Err(at(&anchor, "moment_arms", format!("muscle `{}` spans no DOF", m.name)));
+                }
+                Box::new(ConstantMomentArms::new(length_at_zero.0, &arms))
+            }
+        };
+        let dynamics: Box<dyn MuscleDynamics> = match &m.dynamics {
+            DynamicsSpec::WintersStark(ws) => Box::new(winters_stark(ws)),
+        };
+        muscles.push(Muscle {
+            name: m.name.clone(),
+            path,
+            dynamics,
+            pcsa: m.pcsa.map(|v| v.0),
+            volume: m.volume.map(|v| v.0),
+        });
+    }
+    check_criterion(&spec.criterion, &muscles).map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let names: Vec<String> = muscles.iter().map(|m| m.name.clone()).collect();
+    let criterion = spec.criterion.build(&names).map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    Ok(Model {
+        name: spec.name,
+        description: spec.description,
+        source: source.to_path_buf(),
+        skeleton,
+        muscles,
+        criterion,
+        criterion_spec: spec.criterion,
+    })
+}
+
+/// Checks what a criterion needs from the muscles (a PCSA for stress, ...).
+pub(crate) fn check_criterion(spec: &CriterionSpec, muscles: &[Muscle]) -> Result<()> {
+    let CriterionSpec::Power { normalise, .. } = spec;
+    if *normalise == Normalise::Stress {
+        if let Some(m) = muscles.iter().find(|m| m.pcsa.is_none()) {
+            return Err(Error::invalid(format!(
+                "criterion normalise: stress needs a `pcsa` (m^2) for every muscle; `{}` has none",
+                m.name
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn winters_stark(ws: &WintersStarkSpec) -> WintersStarkMuscle {
+    let fmax = ws.fmax.0;
+    let force_velocity = match ws.force_velocity {
+        ForceVelocitySpec::Tangent { max_shortening_velocity, p1, p2 } => {
+            Arc::new(TangentForceVelocity::new(p1.0, p2.0, max_shortening_velocity.0))
+        }
+    };
+    let series_elastic = match ws.series_elastic {
+        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => {
+            Arc::new(ExponentialSeriesElastic { fmax, stretch_at_fmax: stretch_at_fmax.0, shape: shape.0 })
+        }
+    };
+    let parallel_elastic = ws.parallel_elastic.as_ref().map(|pe| match *pe {
+        ParallelElasticSpec::Exponential { slack_length, stretch_at_fmax, shape } => {
+            Arc::new(ExponentialParallelElastic {
+                fmax,
+                slack_length: slack_length.0,
+                stretch_at_fmax: stretch_at_fmax.0,
+                shape: shape.0,
+            }) as Arc<dyn crate::muscle::ParallelElastic>
+        }
+    });
+    WintersStarkMuscle {
+        fmax,
+        activation: ActivationDynamics {
+            excitation_time: ws.excitation_time.0,
+            activation_time: ws.activation_time.0,
+            deactivation_time: ws.deactivation_time.0,
+            minimal_active_state: ws.minimal_active_state.0,
+        },
+        force_velocity,
+        series_elastic,
+        parallel_elastic,
+    }
+}

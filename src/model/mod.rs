@@ -1,0 +1,154 @@
+//! The model: skeleton, muscles and criterion, loaded from a RON file and validated once.
+//!
+//! A [`Model`] is immutable and `Send + Sync`: share it by reference between solves and
+//! threads; every solve carries its own state (MuJoCo's mjModel / mjData split).
+
+mod checked;
+mod compile;
+mod locate;
+pub mod spec;
+
+use std::path::{Path, PathBuf};
+
+use crate::criterion::{Criterion, MuscleTerms};
+use crate::geometry::MusclePath;
+use crate::muscle::MuscleDynamics;
+use crate::skeleton::Skeleton;
+use crate::{Error, Location, Result};
+
+pub use checked::{Finite, Fraction, NonNegative, Positive};
+pub use spec::ModelSpec;
+
+/// The paper's two-muscle arm (Happee 1994, Table 2), embedded in the crate.
+pub const HAPPEE1994_ARM: &str = include_str!("../../models/happee1994_arm.ron");
+
+/// One muscle of a model: its name, path and dynamics.
+#[derive(Debug)]
+pub struct Muscle {
+    /// Name, unique in the model.
+    pub name: String,
+    /// The musculotendon path.
+    pub path: Box<dyn MusclePath>,
+    /// The dynamics.
+    pub dynamics: Box<dyn MuscleDynamics>,
+    /// Physiological cross-sectional area (m^2), if given.
+    pub pcsa: Option<f64>,
+    /// Volume (m^3), if given.
+    pub volume: Option<f64>,
+}
+
+/// A validated musculoskeletal model.
+#[derive(Debug)]
+pub struct Model {
+    /// Name of the model.
+    pub name: String,
+    /// Description from the file.
+    pub description: String,
+    /// Where it was read from (or a label for an embedded model).
+    pub source: PathBuf,
+    /// The skeleton.
+    pub skeleton: Box<dyn Skeleton>,
+    /// The muscles.
+    pub muscles: Vec<Muscle>,
+    /// The load-sharing criterion.
+    pub criterion: Box<dyn Criterion>,
+    /// The criterion as written (to rebuild it, e.g. with other weights).
+    pub criterion_spec: crate::criterion::CriterionSpec,
+}
+
+impl Model {
+    /// Reads and validates a RON model file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_ron(&text, path)
+    }
+
+    /// Parses and validates RON text; `source` names it in messages.
+    pub fn from_ron(text: &str, source: impl AsRef<Path>) -> Result<Self> {
+        let source = source.as_ref();
+        let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+        let spec: ModelSpec = options.from_str(text).map_err(|e| Error::ModelSyntax {
+            location: Location::new(source, e.span.start.line, e.span.start.col),
+            message: syntax_message(&e.code),
+        })?;
+        compile::compile(spec, text, source)
+    }
+
+    /// The bundled two-muscle arm of the paper.
+    pub fn happee1994_arm() -> Self {
+        Self::from_ron(HAPPEE1994_ARM, "<bundled happee1994_arm.ron>").expect("the bundled model is valid")
+    }
+
+    /// A bundled model by name (`happee1994_arm`), or a model file.
+    pub fn load(name_or_path: &str) -> Result<Self> {
+        match name_or_path {
+            "happee1994_arm" | "bundled" => Ok(Self::happee1994_arm()),
+            path => Self::from_file(path),
+        }
+    }
+
+    /// Names of the DOFs.
+    pub fn dof_names(&self) -> &[String] {
+        self.skeleton.dof_names()
+    }
+
+    /// Names of the muscles.
+    pub fn muscle_names(&self) -> Vec<String> {
+        self.muscles.iter().map(|m| m.name.clone()).collect()
+    }
+
+    /// Index of the muscle `name`.
+    pub fn muscle_index(&self, name: &str) -> Option<usize> {
+        self.muscles.iter().position(|m| m.name == name)
+    }
+
+    /// Replaces the criterion (e.g. from the command line's `--criterion`).
+    pub fn with_criterion(mut self, spec: crate::criterion::CriterionSpec) -> Result<Self> {
+        compile::check_criterion(&spec, &self.muscles)?;
+        self.criterion = spec.build(&self.muscle_names())?;
+        self.criterion_spec = spec;
+        Ok(self)
+    }
+
+    /// What the criterion may know of muscle i with bounds `lower`, `upper` (N).
+    pub fn criterion_terms(&self, i: usize, lower: f64, upper: f64) -> MuscleTerms {
+        let m = &self.muscles[i];
+        MuscleTerms { fmax: m.dynamics.max_isometric_force(), pcsa: m.pcsa, volume: m.volume, lower, upper }
+    }
+}
+
+/// ron's message, phrased for a biomechanist where it is terse.
+fn syntax_message(code: &ron::Error) -> String {
+    match code {
+        ron::Error::NoSuchStructField { expected, found, outer } => format!(
+            "unknown field `{found}`{}; expected one of: {}",
+            outer.as_ref().map(|o| format!(" in `{o}`")).unwrap_or_default(),
+            expected.join(", ")
+        ),
+        ron::Error::MissingStructField { field, outer } => format!(
+            "missing field `{field}`{}",
+            outer.as_ref().map(|o| format!(" in `{o}`")).unwrap_or_default()
+        ),
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_arm_has_the_papers_parameters() {
+        let m = Model::happee1994_arm();
+        assert_eq!(m.dof_names(), ["shoulder"]);
+        assert_eq!(m.muscle_names(), ["anteflexor", "retroflexor"]);
+        let data = m.skeleton.new_data();
+        let mut r = [0.0];
+        m.muscles[0].path.evaluate(&[0.0], &data, &mut r);
+        assert_eq!(r[0], 0.04);
+        m.muscles[1].path.evaluate(&[0.0], &data, &mut r);
+        assert_eq!(r[0], -0.04);
+        assert_eq!(m.muscles[0].dynamics.max_isometric_force(), 2500.0);
+    }
+}

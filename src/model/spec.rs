@@ -1,0 +1,186 @@
+//! The RON model format, as serde types: what a model file may say.
+//!
+//! Every struct rejects unknown fields, so a misspelled field is an error at its own line and
+//! column. Field meanings, units and defaults are documented in docs/model-format.md.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::checked::{Finite, Fraction, NonNegative, Positive};
+use crate::criterion::CriterionSpec;
+
+/// A whole model file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    /// Name of the model.
+    pub name: String,
+    /// One line on what the model is and where its numbers come from.
+    #[serde(default)]
+    pub description: String,
+    /// The skeleton.
+    pub skeleton: SkeletonSpec,
+    /// The muscles.
+    pub muscles: Vec<MuscleSpec>,
+    /// The load-sharing criterion (default: `power(p: 2.0)`, the paper's sum of squared forces).
+    #[serde(default)]
+    pub criterion: CriterionSpec,
+}
+
+/// The skeleton of a model.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum SkeletonSpec {
+    /// One rotational DOF with `J theta'' = -B theta' + T` (the paper's arm).
+    SingleJoint {
+        /// Name of the DOF.
+        dof: String,
+        /// Inertia J about the joint (kg m^2).
+        inertia: Positive,
+        /// Viscous damping B (N m s/rad).
+        #[serde(default = "zero")]
+        damping: NonNegative,
+    },
+}
+
+/// One muscle: its path and its dynamics.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleSpec {
+    /// Name, unique in the model (columns of the data files are named after it).
+    pub name: String,
+    /// The musculotendon path.
+    pub path: PathSpec,
+    /// The muscle's dynamics.
+    pub dynamics: DynamicsSpec,
+    /// Physiological cross-sectional area (m^2), for stress-based criteria and weights.
+    #[serde(default)]
+    pub pcsa: Option<Positive>,
+    /// Muscle volume (m^3), for volume-based weights.
+    #[serde(default)]
+    pub volume: Option<Positive>,
+}
+
+/// The path of a muscle.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum PathSpec {
+    /// Constant moment arms: `l_m = length_at_zero - sum_k r_k q_k`.
+    ConstantMomentArms {
+        /// Musculotendon length at q = 0 (m).
+        length_at_zero: Positive,
+        /// Moment arm r_k (m) per DOF name; positive when the muscle shortens as q_k grows.
+        moment_arms: BTreeMap<String, Finite>,
+    },
+}
+
+/// The dynamics of a muscle.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum DynamicsSpec {
+    /// The Winters-Stark muscle of Happee (1994): excitation, active state, CE + SE (+ PE).
+    WintersStark(WintersStarkSpec),
+}
+
+/// Parameters of the Winters-Stark muscle (defaults: Happee 1994, Table 2).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WintersStarkSpec {
+    /// Maximal isometric force Fmax (N).
+    pub fmax: Positive,
+    /// Minimal (resting) active state A_min (-), default 0.005.
+    #[serde(default = "default_minimal_active_state")]
+    pub minimal_active_state: Fraction,
+    /// Neural-excitation time constant T_ne (s), default 0.040.
+    #[serde(default = "default_excitation_time")]
+    pub excitation_time: Positive,
+    /// Active-state rise time constant T_act (s), default 0.010.
+    #[serde(default = "default_activation_time")]
+    pub activation_time: Positive,
+    /// Active-state decay time constant T_deact (s), default 0.050.
+    #[serde(default = "default_deactivation_time")]
+    pub deactivation_time: Positive,
+    /// CE force-velocity relation.
+    pub force_velocity: ForceVelocitySpec,
+    /// Series elastic element.
+    pub series_elastic: SeriesElasticSpec,
+    /// Parallel elastic element, default none (F_pe = 0).
+    #[serde(default)]
+    pub parallel_elastic: Option<ParallelElasticSpec>,
+}
+
+/// A CE force-velocity relation.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum ForceVelocitySpec {
+    /// `v = P4 (tan(F_r / P2 - P1) - P3)`, the paper's smooth curve.
+    Tangent {
+        /// Maximal shortening velocity MV_max (m/s).
+        max_shortening_velocity: Positive,
+        /// Shape P1 (rad), default 0.54.
+        #[serde(default = "default_p1")]
+        p1: Positive,
+        /// Shape P2 (-), default 1.38.
+        #[serde(default = "default_p2")]
+        p2: Positive,
+    },
+}
+
+/// A series elastic element.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum SeriesElasticSpec {
+    /// `F = Fmax (exp(sh l / l_max) - 1) / (exp(sh) - 1)`.
+    Exponential {
+        /// Stretch at Fmax, SE_max (m).
+        stretch_at_fmax: Positive,
+        /// Shape SE_sh (-), default 3.
+        #[serde(default = "default_se_shape")]
+        shape: Positive,
+    },
+}
+
+/// A parallel elastic element.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum ParallelElasticSpec {
+    /// Slack below `slack_length`, Fmax of the muscle at `slack_length + stretch_at_fmax`.
+    Exponential {
+        /// CE length where the PE starts to carry force (m).
+        slack_length: Positive,
+        /// Stretch beyond slack at which it carries Fmax (m).
+        stretch_at_fmax: Positive,
+        /// Shape (-), default 4.
+        #[serde(default = "default_pe_shape")]
+        shape: Positive,
+    },
+}
+
+fn zero() -> NonNegative {
+    NonNegative(0.0)
+}
+fn default_minimal_active_state() -> Fraction {
+    Fraction(0.005)
+}
+fn default_excitation_time() -> Positive {
+    Positive(0.040)
+}
+fn default_activation_time() -> Positive {
+    Positive(0.010)
+}
+fn default_deactivation_time() -> Positive {
+    Positive(0.050)
+}
+fn default_p1() -> Positive {
+    Positive(0.54)
+}
+fn default_p2() -> Positive {
+    Positive(1.38)
+}
+fn default_se_shape() -> Positive {
+    Positive(3.0)
+}
+fn default_pe_shape() -> Positive {
+    Positive(4.0)
+}
