@@ -8,15 +8,19 @@
 
 pub mod criterion;
 pub mod error;
+pub mod forward;
 pub mod geometry;
 pub mod integrate;
+pub mod inverse;
 pub mod io;
 pub mod linalg;
 pub mod load_sharing;
 pub mod model;
+pub mod motion;
 pub mod plot;
 pub mod muscle;
 pub mod skeleton;
 
 pub use error::{Error, Location, Result};
 pub use model::Model;
+pub use motion::Motion;

@@ -1,6 +1,7 @@
 //! The CE/SE stage of the discrete analogue: contraction over one sample interval with the
 //! active state held constant, and its inverse (the active-state search).
 
+use super::root::increasing_root;
 use super::{MuscleWork, WintersStarkMuscle};
 use crate::{Error, Result};
 
@@ -54,8 +55,7 @@ impl ContractionStep {
 
     /// The active state whose simulation ends at `force` (N), given the bracket
     /// `(a_lo, f_lo)`, `(a_hi, f_hi)` with f_lo < force < f_hi (the dynamic bounds).
-    /// Returns (A, l_ce,i, iterations). Secant steps from the two latest points, kept inside the
-    /// shrinking bracket (false position with the Illinois halving when a secant leaves it).
+    /// Returns (A, l_ce,i, CE/SE simulations used).
     pub fn search_active_state(
         &self,
         muscle: &WintersStarkMuscle,
@@ -64,58 +64,18 @@ impl ContractionStep {
         upper: (f64, f64),
         work: &mut MuscleWork,
     ) -> Result<(f64, f64, usize)> {
-        let (mut a_lo, mut f_lo) = lower;
-        let (mut a_hi, mut f_hi) = upper;
-        let mut a = a_lo + (force - f_lo) * (a_hi - a_lo) / (f_hi - f_lo);
-        let (mut a_prev, mut r_prev) = if force - f_lo < f_hi - force {
-            (a_lo, f_lo - force)
-        } else {
-            (a_hi, f_hi - force)
-        };
-        let mut side = 0i8;
-        for iteration in 1..=MAX_SEARCH_ITERATIONS {
-            let (lce, f) = self.simulate(muscle, a, work)?;
-            let r = f - force;
-            // secant correction from the two latest points: the estimate of the remaining error
-            let slope = (r - r_prev) / (a - a_prev);
-            let step = if slope.is_finite() && slope > 0.0 {
-                -r / slope
-            } else {
-                f64::INFINITY
-            };
-            if r == 0.0 || step.abs() < ACTIVE_STATE_TOLERANCE {
-                work.search_iterations += iteration as u64;
-                work.searches += 1;
-                work.max_search_iterations = work.max_search_iterations.max(iteration);
-                return Ok((a, lce, iteration));
-            }
-            if r < 0.0 {
-                a_lo = a;
-                f_lo = f;
-                if side == -1 {
-                    f_hi = force + (f_hi - force) / 2.0;
-                }
-                side = -1;
-            } else {
-                a_hi = a;
-                f_hi = f;
-                if side == 1 {
-                    f_lo = force + (f_lo - force) / 2.0;
-                }
-                side = 1;
-            }
-            let secant = a + step;
-            let next = if secant > a_lo && secant < a_hi {
-                secant
-            } else {
-                a_lo + (force - f_lo) * (a_hi - a_lo) / (f_hi - f_lo)
-            };
-            a_prev = a;
-            r_prev = r;
-            a = next;
-        }
-        Err(Error::invalid(format!(
-            "the active-state search for F = {force:.6} N did not converge in {MAX_SEARCH_ITERATIONS} CE/SE simulations"
-        )))
+        let found = increasing_root(
+            |a| self.simulate(muscle, a, work).map(|(lce, f)| (f, lce)),
+            force,
+            lower,
+            upper,
+            ACTIVE_STATE_TOLERANCE,
+            MAX_SEARCH_ITERATIONS,
+        )
+        .map_err(|e| Error::invalid(format!("the active-state search for F = {force:.6} N failed: {e}")))?;
+        work.search_iterations += found.2 as u64;
+        work.searches += 1;
+        work.max_search_iterations = work.max_search_iterations.max(found.2);
+        Ok(found)
     }
 }

@@ -10,6 +10,7 @@
 mod contraction;
 mod elastic;
 mod force_velocity;
+mod root;
 mod winters_stark;
 
 pub use contraction::ContractionStep;
@@ -154,6 +155,18 @@ pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     /// Inverts a chosen force F_i within `bounds` (the result of [`MuscleDynamics::dynamic_bounds`]
     /// for the same arguments) into the states and the input.
     fn invert(
+        &self,
+        history: &MuscleState,
+        bounds: &ForceBounds,
+        force: f64,
+        lengths: [f64; 2],
+        dt: f64,
+        work: &mut MuscleWork,
+    ) -> Result<InverseStep>;
+
+    /// Inverts a chosen force in one stage: the input u_{i-3} is iterated through all three
+    /// systems at once (the alternative the paper rejects below DT = 10 ms).
+    fn invert_one_stage(
         &self,
         history: &MuscleState,
         bounds: &ForceBounds,

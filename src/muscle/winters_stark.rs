@@ -2,7 +2,8 @@
 
 use std::sync::Arc;
 
-use super::contraction::ContractionStep;
+use super::contraction::{ContractionStep, ACTIVE_STATE_TOLERANCE};
+use super::root::increasing_root;
 use super::{
     BoundState, ForceBounds, ForceVelocity, InverseStep, MuscleDynamics, MuscleState, MuscleWork,
     ParallelElastic, SeriesElastic,
@@ -281,6 +282,41 @@ impl MuscleDynamics for WintersStarkMuscle {
             excitation,
             active_state,
             contractile_length,
+            iterations,
+        })
+    }
+
+    fn invert_one_stage(
+        &self,
+        history: &MuscleState,
+        bounds: &ForceBounds,
+        force: f64,
+        lengths: [f64; 2],
+        dt: f64,
+        work: &mut MuscleWork,
+    ) -> Result<InverseStep> {
+        if force <= bounds.lower + BOUND_SNAP {
+            return self.invert(history, bounds, bounds.lower, lengths, dt, work);
+        }
+        if force >= bounds.upper - BOUND_SNAP {
+            return self.invert(history, bounds, bounds.upper, lengths, dt, work);
+        }
+        let (input, next, iterations) = increasing_root(
+            |u| self.discrete_step(history, u, lengths, dt, work).map(|(next, f)| (f, next)),
+            force,
+            (0.0, bounds.lower),
+            (1.0, bounds.upper),
+            ACTIVE_STATE_TOLERANCE,
+            60,
+        )?;
+        work.search_iterations += iterations as u64;
+        work.searches += 1;
+        work.max_search_iterations = work.max_search_iterations.max(iterations);
+        Ok(InverseStep {
+            input,
+            excitation: next.excitation,
+            active_state: next.active_state,
+            contractile_length: next.contractile_length,
             iterations,
         })
     }

@@ -1,0 +1,215 @@
+//! The simulation loop: state x = [q, q', (E, A, l_ce) per muscle].
+
+use crate::integrate::{KuttaMerson, Tolerances};
+use crate::io::Table;
+use crate::muscle::MuscleState;
+use crate::skeleton::SkeletonData;
+use crate::{Error, Model, Motion, Result};
+
+use super::Inputs;
+
+/// Options of a forward simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOptions {
+    /// Output sample interval (s).
+    pub dt: f64,
+    /// Start time (s).
+    pub start: f64,
+    /// Duration (s).
+    pub duration: f64,
+    /// Initial q (dim DOFs); the muscles start in the stationary state of their first input.
+    pub initial_position: Vec<f64>,
+    /// Integrator tolerances.
+    pub tolerances: Tolerances,
+}
+
+impl SimulationOptions {
+    /// Output every `dt` s over `duration` s from t = 0, at rest at q = 0 for `dofs` DOFs.
+    pub fn new(dofs: usize, dt: f64, duration: f64) -> Self {
+        Self {
+            dt,
+            start: 0.0,
+            duration,
+            initial_position: vec![0.0; dofs],
+            tolerances: Tolerances { abs_tol: 1e-10, rel_tol: 1e-10, min_step: 1e-12, max_steps: 10_000_000 },
+        }
+    }
+}
+
+/// A simulated movement with the muscles' states.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The movement (q, q', q'' with no external load).
+    pub motion: Motion,
+    /// Muscle names.
+    pub muscle_names: Vec<String>,
+    /// Input per sample and muscle (-).
+    pub input: Vec<f64>,
+    /// Force per sample and muscle (N).
+    pub force: Vec<f64>,
+    /// States per sample and muscle.
+    pub states: Vec<MuscleState>,
+    /// Muscles' net generalised force per sample and DOF (N m).
+    pub torque: Vec<f64>,
+    /// Right-hand-side evaluations of the whole model (each is one limb and N muscle evaluations).
+    pub evaluations: u64,
+}
+
+impl Simulation {
+    /// The MOTION.csv table: the motion's columns, then per DOF `<dof>.torque`, per muscle
+    /// `<muscle>.input`, `.force`, `.excitation`, `.active_state`, `.lce`.
+    pub fn to_table(&self) -> Table {
+        let mut t = self.motion.to_table();
+        let (s, n, m) = (self.motion.samples(), self.muscle_names.len(), self.motion.dofs());
+        let mut add = |name: String, values: Vec<f64>| {
+            t.names.push(name);
+            t.columns.push(values);
+            t.text.push(None);
+        };
+        for (k, d) in self.motion.dof_names.iter().enumerate() {
+            add(format!("{d}.torque"), (0..s).map(|j| self.torque[j * m + k]).collect());
+        }
+        for (i, mu) in self.muscle_names.iter().enumerate() {
+            add(format!("{mu}.input"), (0..s).map(|j| self.input[j * n + i]).collect());
+            add(format!("{mu}.force"), (0..s).map(|j| self.force[j * n + i]).collect());
+            add(format!("{mu}.excitation"), (0..s).map(|j| self.states[j * n + i].excitation).collect());
+            add(format!("{mu}.active_state"), (0..s).map(|j| self.states[j * n + i].active_state).collect());
+            add(format!("{mu}.lce"), (0..s).map(|j| self.states[j * n + i].contractile_length).collect());
+        }
+        t
+    }
+}
+
+struct Scratch {
+    data: SkeletonData,
+    u: Vec<f64>,
+    arms: Vec<f64>,
+    tau: Vec<f64>,
+    zero: Vec<f64>,
+    forces: Vec<f64>,
+    evaluations: u64,
+    failure: Option<Error>,
+}
+
+/// The right-hand side of the whole model; also returns q'' through `dx[m..2m]`.
+fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mut Scratch) {
+    let m = model.dof_names().len();
+    let (q, qd) = (&x[..m], &x[m..2 * m]);
+    inputs.at(t, &mut s.u);
+    model.skeleton.kinematics(q, &mut s.data);
+    s.tau.iter_mut().for_each(|v| *v = 0.0);
+    for (i, muscle) in model.muscles.iter().enumerate() {
+        let l = muscle.path.evaluate(q, &s.data, &mut s.arms);
+        let o = 2 * m + 3 * i;
+        let state = MuscleState { excitation: x[o], active_state: x[o + 1], contractile_length: x[o + 2] };
+        let f = muscle.dynamics.force(l, &state);
+        s.forces[i] = f;
+        for k in 0..m {
+            s.tau[k] += s.arms[k] * f;
+        }
+        let d = muscle.dynamics.derivatives(s.u[i], l, &state);
+        dx[o] = d.excitation;
+        dx[o + 1] = d.active_state;
+        dx[o + 2] = d.contractile_length;
+    }
+    dx[..m].copy_from_slice(qd);
+    let (_, rest) = dx.split_at_mut(m);
+    if let Err(e) = model.skeleton.forward_dynamics(q, qd, &s.tau, &s.zero, &mut s.data, &mut rest[..m]) {
+        s.failure.get_or_insert(e);
+        rest[..m].iter_mut().for_each(|v| *v = 0.0);
+    }
+    s.evaluations += 1;
+}
+
+/// Simulates `model` driven by `inputs`, sampled every `options.dt`.
+pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> Result<Simulation> {
+    let m = model.dof_names().len();
+    let n = model.muscles.len();
+    if inputs.muscle_names != model.muscle_names() {
+        return Err(Error::invalid("the inputs' muscles are not the model's"));
+    }
+    if !(options.dt > 0.0 && options.duration > 0.0 && options.dt.is_finite() && options.duration.is_finite()) {
+        return Err(Error::invalid(format!(
+            "time step ({} s) and duration ({} s) must be positive",
+            options.dt, options.duration
+        )));
+    }
+    if options.initial_position.len() != m {
+        return Err(Error::invalid(format!("the initial position needs {m} values")));
+    }
+    let samples = (options.duration / options.dt + 1e-9).floor() as usize + 1;
+    let mut s = Scratch {
+        data: model.skeleton.new_data(),
+        u: vec![0.0; n],
+        arms: vec![0.0; m],
+        tau: vec![0.0; m],
+        zero: vec![0.0; m],
+        forces: vec![0.0; n],
+        evaluations: 0,
+        failure: None,
+    };
+    // initial state: at q0 at rest, each muscle stationary at its first input
+    let mut x = vec![0.0; 2 * m + 3 * n];
+    x[..m].copy_from_slice(&options.initial_position);
+    inputs.at(options.start, &mut s.u);
+    model.skeleton.kinematics(&options.initial_position, &mut s.data);
+    for (i, muscle) in model.muscles.iter().enumerate() {
+        let l = muscle.path.evaluate(&options.initial_position, &s.data, &mut s.arms);
+        let st = muscle.dynamics.stationary_state(s.u[i], l);
+        x[2 * m + 3 * i..2 * m + 3 * i + 3].copy_from_slice(&[st.excitation, st.active_state, st.contractile_length]);
+    }
+    let mut sim = Simulation {
+        motion: Motion {
+            dof_names: model.dof_names().to_vec(),
+            time: Vec::with_capacity(samples),
+            position: Vec::with_capacity(samples * m),
+            velocity: Vec::with_capacity(samples * m),
+            acceleration: Vec::with_capacity(samples * m),
+            external: vec![0.0; samples * m],
+        },
+        muscle_names: model.muscle_names(),
+        input: Vec::with_capacity(samples * n),
+        force: Vec::with_capacity(samples * n),
+        states: Vec::with_capacity(samples * n),
+        torque: Vec::with_capacity(samples * m),
+        evaluations: 0,
+    };
+    let mut dx = vec![0.0; x.len()];
+    let mut km = KuttaMerson::new(x.len(), options.tolerances);
+    let mut h = options.dt / 4.0;
+    for j in 0..samples {
+        let t = options.start + j as f64 * options.dt;
+        if j > 0 {
+            // integrate from the previous sample, stopping at input breakpoints (kinks of u)
+            let t_prev = options.start + (j - 1) as f64 * options.dt;
+            let mut a = t_prev;
+            let breaks = inputs.time.iter().copied().filter(|&b| b > t_prev && b < t);
+            for b in breaks.chain(std::iter::once(t)) {
+                km.integrate(|tt, y, d| rhs(model, inputs, tt, y, d, &mut s), a, b, &mut x, h)
+                    .map_err(|e| Error::invalid(format!("forward simulation: {e}")))?;
+                h = km.last_step;
+                a = b;
+            }
+            if let Some(e) = s.failure.take() {
+                return Err(e);
+            }
+        }
+        rhs(model, inputs, t, &x, &mut dx, &mut s);
+        sim.motion.time.push(t);
+        sim.motion.position.extend_from_slice(&x[..m]);
+        sim.motion.velocity.extend_from_slice(&x[m..2 * m]);
+        sim.motion.acceleration.extend_from_slice(&dx[m..2 * m]);
+        sim.torque.extend_from_slice(&s.tau);
+        sim.input.extend_from_slice(&s.u);
+        sim.force.extend_from_slice(&s.forces);
+        for i in 0..n {
+            let o = 2 * m + 3 * i;
+            sim.states.push(MuscleState { excitation: x[o], active_state: x[o + 1], contractile_length: x[o + 2] });
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(format!("forward simulation: a state is not finite at t = {t} s")));
+        }
+    }
+    sim.evaluations = s.evaluations;
+    Ok(sim)
+}

@@ -1,0 +1,321 @@
+//! The result of an inverse solve: per sample and muscle, forces with their bounds, states and
+//! inputs; per sample and DOF, torques and residuals; and the diagnostics of the solve.
+
+use std::fmt;
+
+use super::GeometryPass;
+use crate::io::Table;
+use crate::load_sharing::MomentArms;
+use crate::muscle::{InverseStep, MuscleState, MuscleWork};
+use crate::{Model, Motion};
+
+/// How one sample's load sharing ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SampleStatus {
+    /// The muscles deliver the net torque within their dynamic bounds.
+    Ok,
+    /// The bounds cannot deliver the torque: a reserve torque was added at these DOFs.
+    Infeasible {
+        /// DOF indices.
+        dofs: Vec<usize>,
+    },
+    /// The solver did not reach its tolerances.
+    Inaccurate(String),
+}
+
+/// Counters and figures of a solve (paper eq. 5: limb + muscle simulations + load-sharing solves).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Diagnostics {
+    /// Inverse-dynamics evaluations of the skeleton (one pass over the samples).
+    pub limb_evaluations: u64,
+    /// CE/SE simulations over one sample interval, all muscles (bounds and searches).
+    pub muscle_simulations: u64,
+    /// Load-sharing programmes solved.
+    pub load_sharing_solves: u64,
+    /// Active-state searches (forces strictly inside their bounds).
+    pub searches: u64,
+    /// CE/SE simulations of all searches.
+    pub search_iterations: u64,
+    /// Most CE/SE simulations one search needed.
+    pub max_search_iterations: usize,
+    /// Interior-point iterations of clarabel, all samples.
+    pub solver_iterations: u64,
+    /// Samples whose torque needed reserves: (sample, time in s, DOF names).
+    pub infeasible: Vec<(usize, f64, Vec<String>)>,
+    /// Samples where the solver did not reach its tolerances.
+    pub inaccurate: usize,
+    /// Largest |torque residual| (N m) over the feasible samples.
+    pub max_residual: f64,
+}
+
+impl Diagnostics {
+    /// Mean CE/SE simulations per active-state search.
+    pub fn mean_search_iterations(&self) -> f64 {
+        if self.searches == 0 {
+            0.0
+        } else {
+            self.search_iterations as f64 / self.searches as f64
+        }
+    }
+}
+
+/// Everything an inverse solve found. Arrays are row-major by sample; NaN marks a value the
+/// method cannot determine (the inputs of the last three samples, and so on).
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// DOF names.
+    pub dof_names: Vec<String>,
+    /// Muscle names.
+    pub muscle_names: Vec<String>,
+    /// Sample times (s).
+    pub time: Vec<f64>,
+    /// Time at which `input` of each row estimates the continuous input: t_k + 1.5 DT (s).
+    pub input_time: Vec<f64>,
+    /// Status per sample.
+    pub status: Vec<SampleStatus>,
+    /// Net torque per sample and DOF, from inverse dynamics (N m).
+    pub torque: Vec<f64>,
+    /// Net torque minus the muscles' torque, per sample and DOF (N m): the reserve where infeasible.
+    pub residual: Vec<f64>,
+    /// Chosen force per sample and muscle (N).
+    pub force: Vec<f64>,
+    /// Dynamic lower bound (N).
+    pub force_lb: Vec<f64>,
+    /// Dynamic upper bound (N).
+    pub force_ub: Vec<f64>,
+    /// Discrete neural input u_k, held over [t_k, t_k+1] (-).
+    pub input: Vec<f64>,
+    /// Neural excitation E_k (-).
+    pub excitation: Vec<f64>,
+    /// Active state A_k (-).
+    pub active_state: Vec<f64>,
+    /// Contractile element length l_ce,k (m).
+    pub contractile_length: Vec<f64>,
+    /// CE/SE simulations of the active-state search per sample and muscle.
+    pub search_iterations: Vec<u32>,
+    /// Diagnostics of the solve.
+    pub diagnostics: Diagnostics,
+}
+
+impl Solution {
+    pub(crate) fn new(model: &Model, motion: &Motion, geometry: &GeometryPass) -> Self {
+        let (s, n, m) = (motion.samples(), model.muscles.len(), model.dof_names().len());
+        let input_time = (0..s)
+            .map(|k| {
+                let dt = if k + 1 < s { motion.time[k + 1] - motion.time[k] } else { motion.time[k] - motion.time[k - 1] };
+                motion.time[k] + 1.5 * dt
+            })
+            .collect();
+        let nan = vec![f64::NAN; s * n];
+        Self {
+            dof_names: model.dof_names().to_vec(),
+            muscle_names: model.muscle_names(),
+            time: motion.time.clone(),
+            input_time,
+            status: vec![SampleStatus::Ok; s],
+            torque: geometry.torques.clone(),
+            residual: vec![0.0; s * m],
+            force: nan.clone(),
+            force_lb: nan.clone(),
+            force_ub: nan.clone(),
+            input: nan.clone(),
+            excitation: nan.clone(),
+            active_state: nan.clone(),
+            contractile_length: nan,
+            search_iterations: vec![0; s * n],
+            diagnostics: Diagnostics { limb_evaluations: geometry.limb_evaluations, ..Default::default() },
+        }
+    }
+
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        self.time.len()
+    }
+
+    fn muscles(&self) -> usize {
+        self.muscle_names.len()
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn record_sharing(
+        &mut self,
+        j: usize,
+        status: SampleStatus,
+        forces: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        arms: &MomentArms,
+        iterations: u32,
+    ) {
+        let (n, m) = (self.muscles(), self.dof_names.len());
+        self.force[j * n..(j + 1) * n].copy_from_slice(forces);
+        self.force_lb[j * n..(j + 1) * n].copy_from_slice(lower);
+        self.force_ub[j * n..(j + 1) * n].copy_from_slice(upper);
+        let mut delivered = vec![0.0; m];
+        arms.torque(forces, &mut delivered);
+        for k in 0..m {
+            self.residual[j * m + k] = self.torque[j * m + k] - delivered[k];
+        }
+        self.diagnostics.solver_iterations += iterations as u64;
+        match &status {
+            SampleStatus::Ok => {
+                let worst = self.residual[j * m..(j + 1) * m].iter().fold(0.0f64, |a, r| a.max(r.abs()));
+                self.diagnostics.max_residual = self.diagnostics.max_residual.max(worst);
+            }
+            SampleStatus::Infeasible { dofs } => {
+                let names = dofs.iter().map(|&k| self.dof_names[k].clone()).collect();
+                self.diagnostics.infeasible.push((j, self.time[j], names));
+            }
+            SampleStatus::Inaccurate(_) => self.diagnostics.inaccurate += 1,
+        }
+        self.status[j] = status;
+    }
+
+    pub(crate) fn record_start(&mut self, i: usize, state: &MuscleState) {
+        self.contractile_length[i] = state.contractile_length;
+    }
+
+    pub(crate) fn record_inverse(&mut self, j: usize, i: usize, step: &InverseStep) {
+        let n = self.muscles();
+        self.contractile_length[j * n + i] = step.contractile_length;
+        self.active_state[(j - 1) * n + i] = step.active_state;
+        if j >= 2 {
+            self.excitation[(j - 2) * n + i] = step.excitation;
+        }
+        if j >= 3 {
+            self.input[(j - 3) * n + i] = step.input;
+        }
+        self.search_iterations[j * n + i] = step.iterations as u32;
+    }
+
+    pub(crate) fn finish(&mut self, works: &[MuscleWork], solves: u64) {
+        let d = &mut self.diagnostics;
+        d.load_sharing_solves = solves;
+        for w in works {
+            d.muscle_simulations += w.simulations;
+            d.searches += w.searches;
+            d.search_iterations += w.search_iterations;
+            d.max_search_iterations = d.max_search_iterations.max(w.max_search_iterations);
+        }
+    }
+
+    /// The sample's status as written in the `status` column: `ok`, `infeasible(dof+dof)`,
+    /// `inaccurate(reason)`.
+    pub fn status_text(&self, j: usize) -> String {
+        match &self.status[j] {
+            SampleStatus::Ok => "ok".into(),
+            SampleStatus::Infeasible { dofs } => {
+                let names: Vec<&str> = dofs.iter().map(|&k| self.dof_names[k].as_str()).collect();
+                format!("infeasible({})", names.join("+"))
+            }
+            SampleStatus::Inaccurate(why) => format!("inaccurate({why})"),
+        }
+    }
+
+    /// Value of per-muscle array `values` at sample j for muscle i.
+    pub fn at(&self, values: &[f64], j: usize, i: usize) -> f64 {
+        values[j * self.muscles() + i]
+    }
+
+    /// The estimated inputs as an inputs table (`time` = input_time, one column per muscle),
+    /// over the rows where every input is determined: what a forward simulation takes.
+    pub fn inputs_table(&self) -> Table {
+        let mut names = vec!["time".to_string()];
+        names.extend(self.muscle_names.iter().cloned());
+        let mut t = Table::with_names(&names);
+        let n = self.muscles();
+        for k in 0..self.samples() {
+            let row = &self.input[k * n..(k + 1) * n];
+            if row.iter().all(|v| v.is_finite()) {
+                let mut r = vec![self.input_time[k]];
+                r.extend_from_slice(row);
+                t.push_row(&r);
+            }
+        }
+        t
+    }
+
+    /// The solution as the SOLUTION.csv table (format in docs/file-formats.md).
+    pub fn to_table(&self) -> Table {
+        let mut names = vec!["time".to_string(), "input_time".to_string()];
+        for d in &self.dof_names {
+            names.extend([format!("{d}.torque"), format!("{d}.residual")]);
+        }
+        let fields = ["force", "force_lb", "force_ub", "input", "excitation", "active_state", "lce"];
+        for mu in &self.muscle_names {
+            names.extend(fields.iter().map(|f| format!("{mu}.{f}")));
+        }
+        let mut t = Table::with_names(&names);
+        let (n, m) = (self.muscles(), self.dof_names.len());
+        for j in 0..self.samples() {
+            let mut row = vec![self.time[j], self.input_time[j]];
+            for k in 0..m {
+                row.extend([self.torque[j * m + k], self.residual[j * m + k]]);
+            }
+            for i in 0..n {
+                let ix = j * n + i;
+                row.extend([
+                    self.force[ix],
+                    self.force_lb[ix],
+                    self.force_ub[ix],
+                    self.input[ix],
+                    self.excitation[ix],
+                    self.active_state[ix],
+                    self.contractile_length[ix],
+                ]);
+            }
+            t.push_row(&row);
+        }
+        // `status` goes second, after `time`
+        let status: Vec<String> = (0..self.samples()).map(|j| self.status_text(j)).collect();
+        t.push_text_column("status", status);
+        let last = t.names.len() - 1;
+        move_to(&mut t.names, last, 1);
+        move_to(&mut t.columns, last, 1);
+        move_to(&mut t.text, last, 1);
+        t
+    }
+}
+
+fn move_to<T>(v: &mut Vec<T>, from: usize, to: usize) {
+    let item = v.remove(from);
+    v.insert(to, item);
+}
+
+impl fmt::Display for Solution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let d = &self.diagnostics;
+        let s = self.samples();
+        let dt = if s > 1 { (self.time[s - 1] - self.time[0]) / (s - 1) as f64 } else { 0.0 };
+        writeln!(f, "samples            {s} at DT = {:.4} s ({:.3} .. {:.3} s)", dt, self.time[0], self.time[s - 1])?;
+        writeln!(f, "max |residual|     {:.2e} N m on feasible samples", d.max_residual)?;
+        if d.infeasible.is_empty() {
+            writeln!(f, "infeasible         none")?;
+        } else {
+            let first: Vec<String> =
+                d.infeasible.iter().take(5).map(|(j, t, dofs)| format!("#{j} t={t:.3}s ({})", dofs.join("+"))).collect();
+            writeln!(
+                f,
+                "INFEASIBLE         {} sample(s) needed reserve torques: {}{}",
+                d.infeasible.len(),
+                first.join(", "),
+                if d.infeasible.len() > 5 { ", ..." } else { "" }
+            )?;
+        }
+        if d.inaccurate > 0 {
+            writeln!(f, "INACCURATE         {} sample(s): the QP solver did not reach its tolerances", d.inaccurate)?;
+        }
+        writeln!(
+            f,
+            "active-state search {:.2} CE/SE simulations per search on average, {} at most ({} searches)",
+            d.mean_search_iterations(),
+            d.max_search_iterations,
+            d.searches
+        )?;
+        write!(
+            f,
+            "cost               {} limb evaluations, {} CE/SE simulations, {} load-sharing solves",
+            d.limb_evaluations, d.muscle_simulations, d.load_sharing_solves
+        )
+    }
+}

@@ -1,0 +1,182 @@
+//! A movement: time, joint positions, velocities, accelerations and external torques per DOF.
+
+use crate::io::Table;
+use crate::{Error, Location, Result};
+
+/// A sampled movement of a model's DOFs (rad, rad/s, rad/s^2 or m, m/s, m/s^2; N m or N).
+///
+/// Arrays are row-major by sample: the value of DOF k at sample j is `position[j * dofs + k]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    /// DOF names, in the model's order.
+    pub dof_names: Vec<String>,
+    /// Sample times (s), strictly increasing.
+    pub time: Vec<f64>,
+    /// q per sample and DOF.
+    pub position: Vec<f64>,
+    /// q' per sample and DOF.
+    pub velocity: Vec<f64>,
+    /// q'' per sample and DOF.
+    pub acceleration: Vec<f64>,
+    /// External generalised forces per sample and DOF (zero where not given).
+    pub external: Vec<f64>,
+}
+
+impl Motion {
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        self.time.len()
+    }
+
+    /// Number of DOFs.
+    pub fn dofs(&self) -> usize {
+        self.dof_names.len()
+    }
+
+    /// q at sample j (dim dofs).
+    pub fn q(&self, j: usize) -> &[f64] {
+        let n = self.dofs();
+        &self.position[j * n..(j + 1) * n]
+    }
+
+    /// q' at sample j.
+    pub fn qd(&self, j: usize) -> &[f64] {
+        let n = self.dofs();
+        &self.velocity[j * n..(j + 1) * n]
+    }
+
+    /// q'' at sample j.
+    pub fn qdd(&self, j: usize) -> &[f64] {
+        let n = self.dofs();
+        &self.acceleration[j * n..(j + 1) * n]
+    }
+
+    /// External generalised forces at sample j.
+    pub fn tau_ext(&self, j: usize) -> &[f64] {
+        let n = self.dofs();
+        &self.external[j * n..(j + 1) * n]
+    }
+
+    /// Reads a motion for DOFs `dofs` from a table with `time`, `<dof>`, `<dof>.vel`,
+    /// `<dof>.acc` and optional `<dof>.torque_ext` columns. Other columns are ignored.
+    pub fn from_table(table: &Table, dofs: &[String]) -> Result<Self> {
+        let time = table.require_time()?.to_vec();
+        let n = dofs.len();
+        let rows = time.len();
+        let present: Vec<&String> = dofs.iter().filter(|d| table.index(d).is_some()).collect();
+        if present.len() != n {
+            let missing: Vec<&str> = dofs.iter().filter(|d| table.index(d).is_none()).map(String::as_str).collect();
+            return Err(Error::Data {
+                location: Location::new(&table.source, 1, 0),
+                message: format!(
+                    "the motion has no column for the model's DOF(s) {} (model DOFs: {}; the header has: {})",
+                    missing.join(", "),
+                    dofs.join(", "),
+                    table.names.join(", ")
+                ),
+            });
+        }
+        let mut motion = Motion {
+            dof_names: dofs.to_vec(),
+            time,
+            position: vec![0.0; rows * n],
+            velocity: vec![0.0; rows * n],
+            acceleration: vec![0.0; rows * n],
+            external: vec![0.0; rows * n],
+        };
+        for (k, dof) in dofs.iter().enumerate() {
+            let q = table.require_numbers(dof, "")?;
+            let derivative = |suffix: &str, what: &str| -> Result<&[f64]> {
+                let name = format!("{dof}.{suffix}");
+                if table.index(&name).is_none() {
+                    return Err(Error::Data {
+                        location: Location::new(&table.source, 1, 0),
+                        message: format!(
+                            "the motion has positions `{dof}` but no {what} `{name}`: inverse dynamics needs \
+                             q, q' and q''. myoinverse does not differentiate positions silently (noise would be \
+                             amplified); give smooth derivatives, e.g. from a spline fit or from `myoinverse simulate`"
+                        ),
+                    });
+                }
+                table.require_numbers(&name, "")
+            };
+            let qd = derivative("vel", "velocities")?;
+            let qdd = derivative("acc", "accelerations")?;
+            let ext_name = format!("{dof}.torque_ext");
+            let ext = if table.index(&ext_name).is_some() { Some(table.require_numbers(&ext_name, "")?) } else { None };
+            for j in 0..rows {
+                motion.position[j * n + k] = q[j];
+                motion.velocity[j * n + k] = qd[j];
+                motion.acceleration[j * n + k] = qdd[j];
+                motion.external[j * n + k] = ext.map_or(0.0, |e| e[j]);
+            }
+        }
+        Ok(motion)
+    }
+
+    /// The motion at sample interval `dt` (s) from its first to its last time: exact
+    /// subsampling where `dt` is a multiple of the sample interval, else linear interpolation.
+    pub fn resampled(&self, dt: f64) -> Result<Self> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::invalid(format!("the time step must be > 0 s, got {dt}")));
+        }
+        let (t0, t1) = (self.time[0], self.time[self.samples() - 1]);
+        let count = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
+        if count < 2 {
+            return Err(Error::invalid(format!("a time step of {dt} s leaves fewer than 2 samples of the motion")));
+        }
+        let n = self.dofs();
+        let mut out = Motion {
+            dof_names: self.dof_names.clone(),
+            time: Vec::with_capacity(count),
+            position: Vec::with_capacity(count * n),
+            velocity: Vec::with_capacity(count * n),
+            acceleration: Vec::with_capacity(count * n),
+            external: Vec::with_capacity(count * n),
+        };
+        let mut j = 0;
+        for s in 0..count {
+            let t = t0 + s as f64 * dt;
+            while j + 2 < self.samples() && self.time[j + 1] <= t {
+                j += 1;
+            }
+            let (ta, tb) = (self.time[j], self.time[j + 1]);
+            let mut w = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
+            if w < 1e-9 {
+                w = 0.0;
+            } else if w > 1.0 - 1e-9 {
+                w = 1.0;
+            }
+            out.time.push(if w == 0.0 { ta } else if w == 1.0 { tb } else { t });
+            for (src, dst) in [
+                (&self.position, &mut out.position),
+                (&self.velocity, &mut out.velocity),
+                (&self.acceleration, &mut out.acceleration),
+                (&self.external, &mut out.external),
+            ] {
+                for k in 0..n {
+                    dst.push((1.0 - w) * src[j * n + k] + w * src[(j + 1) * n + k]);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The motion as a table with `time`, `<dof>`, `<dof>.vel`, `<dof>.acc`, `<dof>.torque_ext`.
+    pub fn to_table(&self) -> Table {
+        let mut names = vec!["time".to_string()];
+        for d in &self.dof_names {
+            names.extend([d.clone(), format!("{d}.vel"), format!("{d}.acc"), format!("{d}.torque_ext")]);
+        }
+        let mut table = Table::with_names(&names);
+        let n = self.dofs();
+        for j in 0..self.samples() {
+            let mut row = vec![self.time[j]];
+            for k in 0..n {
+                row.extend([self.q(j)[k], self.qd(j)[k], self.qdd(j)[k], self.tau_ext(j)[k]]);
+            }
+            table.push_row(&row);
+        }
+        table
+    }
+}
