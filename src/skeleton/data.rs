@@ -2,6 +2,9 @@
 
 use nalgebra::Isometry3;
 
+use super::rnea::TreeScratch;
+use super::spatial::SpatialMotion;
+
 use super::Skeleton;
 use crate::linalg::solve_dense_in_place;
 use crate::{Error, Result};
@@ -15,6 +18,13 @@ pub struct SkeletonData {
     pub mass_matrix: Vec<f64>,
     /// Bias forces h(q, qd) (N m or N), dim n.
     pub bias: Vec<f64>,
+    /// World-frame unit twist of every DOF at the current pose (dim n; filled by a kinematic
+    /// tree): a point p fixed in a body that DOF k moves has dp/dq_k = w_k x p + v_k
+    /// (`angular` = w_k, the world joint axis of a revolute joint; `linear` = v_k, the world
+    /// axis of a prismatic joint, or p0 x w_k for a revolute axis through the world point p0).
+    pub dof_motions: Vec<SpatialMotion>,
+    /// Scratch of the kinematic tree's recursive algorithms (empty for other skeletons).
+    pub(crate) tree: TreeScratch,
     /// Scratch vectors of dim n for the default forward dynamics.
     scratch_a: Vec<f64>,
     scratch_b: Vec<f64>,
@@ -29,10 +39,25 @@ impl SkeletonData {
             body_poses: vec![Isometry3::identity(); bodies],
             mass_matrix: vec![0.0; dofs * dofs],
             bias: vec![0.0; dofs],
+            dof_motions: vec![SpatialMotion::zero(); dofs],
+            tree: TreeScratch::default(),
             scratch_a: vec![0.0; dofs],
             scratch_b: vec![0.0; dofs],
             scratch_c: vec![0.0; dofs],
             scratch_d: vec![0.0; dofs],
+        }
+    }
+
+    /// Sizes the kinematic tree's scratch for `bodies` bodies and `dofs` DOFs (no-op when sized).
+    pub(crate) fn ensure_tree(&mut self, bodies: usize, dofs: usize) {
+        if self.tree.local_poses.len() != bodies {
+            self.tree = TreeScratch::new(bodies);
+        }
+        if self.body_poses.len() != bodies {
+            self.body_poses = vec![Isometry3::identity(); bodies];
+        }
+        if self.dof_motions.len() != dofs {
+            self.dof_motions = vec![SpatialMotion::zero(); dofs];
         }
     }
 

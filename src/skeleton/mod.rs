@@ -4,11 +4,23 @@
 //! pose lives in a [`SkeletonData`] owned by the caller (MuJoCo's mjModel / mjData split).
 //! The paper's one-joint limb is [`SingleJoint`]; kinematic trees come with the many-DOF work.
 
+mod body;
 mod data;
+mod joint;
+mod rnea;
 mod single_joint;
+mod spatial;
+mod tree;
+mod tree_spec;
+mod urdf;
 
 pub use data::SkeletonData;
 pub use single_joint::SingleJoint;
+pub use body::Body;
+pub use joint::{prismatic, revolute, Joint, JointKind};
+pub use spatial::{SpatialForce, SpatialInertia, SpatialMotion};
+pub use tree::{KinematicTree, GRAVITY_Z_UP};
+pub use tree_spec::{BodySpec, JointSpec, JointTypeSpec, TreeSpec};
 
 use std::fmt;
 
