@@ -6,6 +6,7 @@
 
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod criterion;
 pub mod error;
 pub mod forward;

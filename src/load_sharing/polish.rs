@@ -44,9 +44,8 @@ impl Polish {
         forces: &mut [f64],
     ) -> bool {
         let n = forces.len();
-        let m = arms.dofs();
         for i in 0..n {
-            let tol = 1e-6 * (upper[i] - lower[i]).max(1.0);
+            let tol = 1e-9 * (upper[i] - lower[i]).max(1.0);
             self.active[i] = if forces[i] - lower[i] <= tol {
                 -1
             } else if upper[i] - forces[i] <= tol {
@@ -55,6 +54,35 @@ impl Polish {
                 0
             };
         }
+        // active-set refinement: fix a free force that leaves its bounds, free a bound force
+        // whose multiplier has the wrong sign, until every KKT condition holds
+        for _ in 0..(2 * n + 4) {
+            match self.try_active_set(arms, torque, lower, upper, hessian, gradient, forces) {
+                Verdict::Optimal => {
+                    forces.copy_from_slice(&self.candidate);
+                    return true;
+                }
+                Verdict::Change(i, side) => self.active[i] = side,
+                Verdict::Fail => return false,
+            }
+        }
+        false
+    }
+
+    /// Solves the equality-constrained problem of the current active set and checks it.
+    #[allow(clippy::too_many_arguments)]
+    fn try_active_set(
+        &mut self,
+        arms: &MomentArms,
+        torque: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        hessian: &[f64],
+        gradient: &[f64],
+        forces: &[f64],
+    ) -> Verdict {
+        let n = forces.len();
+        let m = arms.dofs();
         // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T
         self.reduced.iter_mut().for_each(|v| *v = 0.0);
         self.rhs.copy_from_slice(torque);
@@ -79,8 +107,15 @@ impl Polish {
         // DOFs without a free muscle: their torque must already be met by the bounds
         for k in 0..m {
             if self.reduced[k * m + k] == 0.0 {
-                if self.rhs[k].abs() > 1e-9 * (1.0 + torque[k].abs()) {
-                    return false;
+                if self.rhs[k].abs() > 1e-12 * (1.0 + torque[k].abs()) {
+                    // free the bound muscle about this DOF that clarabel put farthest from its bound
+                    let far = (0..n)
+                        .filter(|&i| self.active[i] != 0 && arms.column(i).any(|(d, r)| d == k && r != 0.0))
+                        .max_by(|&a, &b| {
+                            let gap = |i: usize| (forces[i] - lower[i]).min(upper[i] - forces[i]);
+                            gap(a).total_cmp(&gap(b))
+                        });
+                    return far.map_or(Verdict::Fail, |i| Verdict::Change(i, 0));
                 }
                 self.reduced[k * m + k] = 1.0;
                 self.rhs[k] = 0.0;
@@ -88,7 +123,7 @@ impl Polish {
         }
         self.multipliers.copy_from_slice(&self.rhs);
         if solve_dense_in_place(&mut self.reduced, &mut self.multipliers, m).is_err() {
-            return false;
+            return Verdict::Fail;
         }
         arms.transpose_times(&self.multipliers, &mut self.lifted);
         let mut scale = 0.0f64;
@@ -103,17 +138,24 @@ impl Polish {
                 _ => upper[i],
             };
             let slope = hessian[i] * value + gradient[i] - self.lifted[i];
-            let ok = match self.active[i] {
-                0 => value >= lower[i] - 1e-9 && value <= upper[i] + 1e-9,
-                s if s < 0 => slope >= -dual_tol,
-                _ => slope <= dual_tol,
-            };
-            if !ok || !value.is_finite() {
-                return false;
+            if !value.is_finite() {
+                return Verdict::Fail;
+            }
+            match self.active[i] {
+                0 if value < lower[i] - 1e-9 => return Verdict::Change(i, -1),
+                0 if value > upper[i] + 1e-9 => return Verdict::Change(i, 1),
+                s if s < 0 && slope < -dual_tol => return Verdict::Change(i, 0),
+                s if s > 0 && slope > dual_tol => return Verdict::Change(i, 0),
+                _ => {}
             }
             self.candidate[i] = value.clamp(lower[i], upper[i]);
         }
-        forces.copy_from_slice(&self.candidate);
-        true
+        Verdict::Optimal
     }
+}
+
+enum Verdict {
+    Optimal,
+    Change(usize, i8),
+    Fail,
 }

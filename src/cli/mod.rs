@@ -1,0 +1,135 @@
+//! Command-line parsing and the subcommands. No method logic here: each command reads files,
+//! calls the library and writes files.
+
+mod demo;
+
+use std::path::{Path, PathBuf};
+
+use clap::{Parser, Subcommand};
+use myoinverse::criterion::CriterionSpec;
+use myoinverse::forward::{simulate, Inputs, SimulationOptions};
+use myoinverse::inverse::{solve, InverseOptions, Inversion};
+use myoinverse::io::Table;
+use myoinverse::{Error, Model, Motion, Result};
+
+/// Muscle forces, states and neural inputs from movement (Happee 1994).
+#[derive(Debug, Parser)]
+#[command(name = "myoinverse", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Forward-simulate a model from neural inputs (INPUTS.csv: time + one column per muscle).
+    Simulate {
+        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        model: String,
+        /// Neural inputs, linear between rows.
+        #[arg(long)]
+        inputs: PathBuf,
+        /// Output motion CSV.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Output sample interval (s).
+        #[arg(long, default_value_t = 0.01)]
+        dt: f64,
+        /// Duration (s); default: up to the last input time.
+        #[arg(long)]
+        duration: Option<f64>,
+    },
+    /// Solve the inverse problem: forces, states and neural inputs from a motion.
+    Solve {
+        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        model: String,
+        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext].
+        motion: PathBuf,
+        /// Output solution CSV.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Resample the motion at this interval (s) first.
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Criterion in RON syntax, overriding the model's, e.g. 'power(p: 2.0, normalise: fmax)'.
+        #[arg(long)]
+        criterion: Option<String>,
+        /// Invert the muscle in one stage instead of three (for comparison).
+        #[arg(long)]
+        one_stage: bool,
+    },
+    /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Sample interval of the inverse (s).
+        #[arg(long, default_value_t = 0.01)]
+        dt: f64,
+    },
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn run() -> i32 {
+    let cli = Cli::parse();
+    match execute(cli.command) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+fn execute(command: Command) -> Result<()> {
+    match command {
+        Command::Simulate { model, inputs, output, dt, duration } => {
+            let model = Model::load(&model)?;
+            let table = Table::read(&inputs)?;
+            let inputs = Inputs::from_table(&table, &model.muscle_names())?;
+            let end = inputs.time[inputs.time.len() - 1];
+            let duration = duration.unwrap_or(end - inputs.time[0].min(0.0));
+            let options = SimulationOptions::new(model.dof_names().len(), dt, duration);
+            let sim = simulate(&model, &inputs, &options)?;
+            sim.to_table().write(&output)?;
+            println!("wrote {} ({} samples, {} model evaluations)", output.display(), sim.motion.samples(), sim.evaluations);
+            Ok(())
+        }
+        Command::Solve { model, motion, output, dt, criterion, one_stage } => {
+            let mut model = Model::load(&model)?;
+            if let Some(text) = criterion {
+                model = model.with_criterion(CriterionSpec::parse(&text)?)?;
+            }
+            let motion = read_motion(&motion, &model)?;
+            let options = InverseOptions {
+                dt,
+                inversion: if one_stage { Inversion::OneStage } else { Inversion::ThreeStage },
+                ..Default::default()
+            };
+            let solution = solve(&model, &motion, &options)?;
+            solution.to_table().write(&output)?;
+            println!("{solution}");
+            println!("wrote {}", output.display());
+            if !solution.diagnostics.infeasible.is_empty() {
+                eprintln!(
+                    "warning: {} sample(s) are infeasible: the muscles' dynamic bounds cannot deliver the torque; \
+                     see the `status` column",
+                    solution.diagnostics.infeasible.len()
+                );
+            }
+            Ok(())
+        }
+        Command::Demo { out, dt } => demo::run(&out, dt),
+    }
+}
+
+/// Reads a motion CSV for the model's DOFs.
+pub(crate) fn read_motion(path: &Path, model: &Model) -> Result<Motion> {
+    let table = Table::read(path)?;
+    Motion::from_table(&table, model.dof_names())
+}
+
+/// Creates a folder, with the path in the error.
+pub(crate) fn create_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))
+}
