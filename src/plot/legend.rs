@@ -3,7 +3,7 @@
 
 use plotters::coord::Shift;
 use plotters::drawing::DrawingAreaErrorKind;
-use plotters::element::{Cross, DashedPathElement, PathElement, Rectangle, Text};
+use plotters::element::{Cross, DashedPathElement, PathElement, Rectangle, Text, TriangleMarker};
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, TextStyle, BLACK, WHITE};
@@ -11,6 +11,24 @@ use plotters::style::{Color, IntoFont, TextStyle, BLACK, WHITE};
 use super::data::{Entry, Key};
 use super::font::FAMILY;
 use super::style::{self, Stroke};
+
+/// The height of a legend row, in units of the text size.
+const ROW: f64 = 1.35;
+
+/// `label`, shortened with an ellipsis until it is at most `room` pixels wide in `style`.
+fn fit<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, label: &str, style: &TextStyle, room: f64) -> String {
+    let wide = |text: &str| {
+        area.estimate_text_size(text, style)
+            .map_or(true, |(w, _)| f64::from(w) > room)
+    };
+    let mut chars = label.chars().count();
+    let mut text = label.to_string();
+    while chars > 1 && wide(&text) {
+        chars -= 1;
+        text = style::shorten(label, chars);
+    }
+    text
+}
 
 /// Draws `entries` in `area`, starting `top` pixels down, with text of `font` pixels.
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -23,30 +41,35 @@ pub(crate) fn draw<DB: DrawingBackend>(
         return Ok(());
     }
     let (width, height) = area.dim_in_pixel();
-    let (width, height) = (width as f64, height as f64);
+    let (width, height) = (f64::from(width), f64::from(height));
     let pad = (0.5 * font).round();
-    let usable = (height - f64::from(top) - 3.0 * pad).max(font);
-    // shrink the text down to 10 px before adding columns
+    let usable = (height - f64::from(top) - 2.0 * pad).max(font);
+    // shrink the text (down to 60 %, at least 9 px) before adding columns
+    let smallest = (0.6 * font).max(9.0).min(font);
     let n = entries.len() as f64;
-    let font = font.min(usable / (1.45 * n)).max(10.0_f64.min(font));
-    let row = 1.45 * font;
+    let font = (usable / (ROW * n)).clamp(smallest, font).floor();
+    let row = ROW * font;
     let rows_fit = ((usable / row).floor() as usize).max(1);
     let columns = entries.len().div_ceil(rows_fit);
     let rows = entries.len().div_ceil(columns);
     let box_width = width - 2.0 * pad;
-    let column_width = (box_width - pad) / columns as f64;
+    let column_width = (box_width - 0.5 * pad) / columns as f64;
     let swatch = (2.2 * font).min(0.3 * column_width);
-    let chars = ((column_width - swatch - 1.5 * pad) / (0.56 * font)).floor().max(3.0) as usize;
-
+    let room = column_width - swatch - pad;
     let (x0, y0) = (pad, f64::from(top));
     let box_height = rows as f64 * row + pad;
     let corner = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
-    area.draw(&Rectangle::new([corner(x0, y0), corner(x0 + box_width, y0 + box_height)], WHITE.filled()))?;
+    area.draw(&Rectangle::new(
+        [corner(x0, y0), corner(x0 + box_width, y0 + box_height)],
+        WHITE.filled(),
+    ))?;
     area.draw(&Rectangle::new(
         [corner(x0, y0), corner(x0 + box_width, y0 + box_height)],
         BLACK.mix(0.25).stroke_width(1),
     ))?;
-    let text_style = TextStyle::from((FAMILY, font).into_font()).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+    let text_style = TextStyle::from((FAMILY, font).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
     let line = (font / 8.0).max(1.5).round() as u32;
     for (i, entry) in entries.iter().enumerate() {
         let (column, r) = (i / rows, i % rows);
@@ -59,7 +82,12 @@ pub(crate) fn draw<DB: DrawingBackend>(
             Key::Line(Stroke::Dashed) => {
                 let dash = (0.55 * font).round() as i32;
                 let gap = (0.35 * font).round() as i32;
-                area.draw(&DashedPathElement::new(vec![a, b], dash, gap, colour.stroke_width(line)))?
+                area.draw(&DashedPathElement::new(
+                    vec![a, b],
+                    dash,
+                    gap,
+                    colour.stroke_width(line),
+                ))?
             }
             Key::Line(Stroke::Wide) => {
                 area.draw(&PathElement::new(vec![a, b], colour.mix(0.35).stroke_width(3 * line)))?
@@ -68,16 +96,25 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 [corner(x, y - 0.35 * font), corner(x + swatch, y + 0.35 * font)],
                 colour.mix(0.2).filled(),
             ))?,
+            Key::Flag => {
+                let size = (0.4 * font).round() as i32;
+                let at = corner(x + 0.5 * swatch, y);
+                area.draw(&TriangleMarker::new(at, size, colour.stroke_width(line)))?
+            }
             Key::Marker => {
                 let size = (0.35 * font).round() as i32;
                 area.draw(&Rectangle::new(
                     [corner(x, y - 0.5 * font), corner(x + swatch, y + 0.5 * font)],
                     colour.mix(0.12).filled(),
                 ))?;
-                area.draw(&Cross::new(corner(x + 0.5 * swatch, y), size, colour.stroke_width(line)))?
+                area.draw(&Cross::new(
+                    corner(x + 0.5 * swatch, y),
+                    size,
+                    colour.stroke_width(line),
+                ))?
             }
         }
-        let label = style::shorten(&entry.label, chars);
+        let label = fit(area, &entry.label, &text_style, room);
         area.draw(&Text::new(label, corner(x + swatch + 0.5 * pad, y), text_style.clone()))?;
     }
     Ok(())

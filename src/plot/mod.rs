@@ -1,1 +1,135 @@
 //! Figures: the paper's Fig. 4 as a stacked SVG or PNG.
+//!
+//! [`plot_solution`] draws, over one time axis (s): the joint angle (rad) of each degree of
+//! freedom, the net torque with the torque the muscles deliver (N m) and the infeasible samples,
+//! the force of each muscle (N) inside its dynamic bounds [F_lb, F_ub], and the neural inputs
+//! (dimensionless, at `input_time`), each with the reference data dashed when given. A muscle
+//! has the same colour in every panel. Text uses an embedded DejaVu Sans, so that rendering
+//! needs no system font library. See `docs/plots.md`.
+
+mod data;
+mod figure;
+mod font;
+mod legend;
+mod read;
+mod style;
+
+use std::path::Path;
+
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+
+use crate::io::Table;
+use crate::{Error, Result};
+
+/// How a figure is drawn: its size in pixels and its title.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlotOptions {
+    /// Width of the image (pixels; SVG user units).
+    pub width: u32,
+    /// Height of the image (pixels; SVG user units).
+    pub height: u32,
+    /// The title at the top; empty for none.
+    pub title: String,
+}
+
+impl Default for PlotOptions {
+    /// 1200 x 1400 pixels, titled "Muscle forces and neural inputs from movement".
+    fn default() -> Self {
+        Self {
+            width: 1200,
+            height: 1400,
+            title: "Muscle forces and neural inputs from movement".into(),
+        }
+    }
+}
+
+impl PlotOptions {
+    /// These options with another size (pixels).
+    pub fn with_size(mut self, width: u32, height: u32) -> Self {
+        self.width = width;
+        self.height = height;
+        self
+    }
+
+    /// These options with another title (empty for none).
+    pub fn with_title(mut self, title: impl Into<String>) -> Self {
+        self.title = title.into();
+        self
+    }
+
+    /// Checks the size: at least 400 x 400 pixels (smaller leaves no room for the panels), at
+    /// most 16384 x 16384.
+    fn check(&self) -> Result<()> {
+        let fits = |v: u32| (400..=16384).contains(&v);
+        if fits(self.width) && fits(self.height) {
+            Ok(())
+        } else {
+            Err(Error::invalid(format!(
+                "a figure of {} x {} pixels: width and height must be between 400 and 16384",
+                self.width, self.height
+            )))
+        }
+    }
+}
+
+/// The image formats [`plot_solution`] writes, chosen by the output file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// Scalable vector graphics (`.svg`); text stays text.
+    Svg,
+    /// Portable network graphics (`.png`).
+    Png,
+}
+
+impl ImageFormat {
+    /// The format of `path` from its extension (`.svg` or `.png`, any case).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match extension.as_deref() {
+            Some("svg") => Ok(Self::Svg),
+            Some("png") => Ok(Self::Png),
+            _ => Err(Error::invalid(format!(
+                "{}: the figure's file name must end in .svg or .png",
+                path.display()
+            ))),
+        }
+    }
+}
+
+/// Draws the Fig. 4-style figure of a `solution` (with the `reference` motion or inputs dashed
+/// when given) to `out`, as SVG or PNG by its extension.
+///
+/// The solution needs `time`, `input_time`, and per DOF `<dof>.torque` and `<dof>.residual`,
+/// per muscle `<muscle>.force`, `.force_lb`, `.force_ub` and `.input`; a missing one is an
+/// [`Error::Data`] naming it. A `status` column marks the samples whose text is not `ok`. The
+/// reference may hold `<dof>` (angle, rad), `<muscle>.force` (N) and `<muscle>` or
+/// `<muscle>.input` (neural input); what it lacks is not drawn.
+pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, options: &PlotOptions) -> Result<()> {
+    let format = ImageFormat::from_path(out)?;
+    options.check()?;
+    font::ensure_registered()?;
+    let figure = read::describe(solution, reference, &options.title)?;
+    let size = (options.width, options.height);
+    let scale = (f64::from(options.width) / 1200.0)
+        .min(f64::from(options.height) / 1400.0)
+        .clamp(0.5, 8.0);
+    let drawing = |e: &dyn std::fmt::Display| Error::invalid(format!("{}: drawing the figure: {e}", out.display()));
+    match format {
+        ImageFormat::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                figure::draw(&root, &figure, scale).map_err(|e| drawing(&e))?;
+                root.present().map_err(|e| drawing(&e))?;
+            }
+            std::fs::write(out, text).map_err(|e| Error::io(out, e))
+        }
+        ImageFormat::Png => {
+            // open the file first, so that a bad path is an I/O error with the system's reason
+            std::fs::File::create(out).map_err(|e| Error::io(out, e))?;
+            let root = BitMapBackend::new(out, size).into_drawing_area();
+            figure::draw(&root, &figure, scale).map_err(|e| drawing(&e))?;
+            root.present().map_err(|e| drawing(&e))
+        }
+    }
+}

@@ -39,6 +39,9 @@ const DOF_COLOURS: [RGBColor; 6] = [
 /// The colour of infeasible samples.
 pub(crate) const INFEASIBLE: RGBColor = RGBColor(220, 0, 0);
 
+/// The colour of samples with another status than `ok` or `infeasible` (such as `inaccurate`).
+pub(crate) const FLAGGED: RGBColor = RGBColor(230, 120, 0);
+
 /// The grey of legend keys that stand for every muscle (reference, bounds).
 pub(crate) const KEY_GREY: RGBColor = RGBColor(90, 90, 90);
 
