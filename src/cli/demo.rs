@@ -6,6 +6,7 @@ use myoinverse::compare::{force_ratios, input_rms, round_trip};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
+use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Model, Result};
 
 use super::create_dir;
@@ -36,6 +37,11 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
         println!("force      {name}: summed inverse / reference {sum:.3}, peak {peak:.3}");
     }
     println!("round trip {:.4} rad largest angle error, simulating the inputs found", trip.max_position_error);
-    println!("wrote      {}/{{inputs,motion,solution,roundtrip}}.csv", out.display());
+    let options = PlotOptions::default().with_title(format!("{}: inverse solution at DT = {dt} s", model.name));
+    let (solution_table, reference) = (solution.to_table(), sim.to_table());
+    for figure in ["figure4.png", "figure4.svg"] {
+        plot_solution(&solution_table, Some(&reference), &file(figure), &options)?;
+    }
+    println!("wrote      {}/{{inputs,motion,solution,roundtrip}}.csv and figure4.{{png,svg}}", out.display());
     Ok(())
 }

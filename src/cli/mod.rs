@@ -10,6 +10,7 @@ use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::io::Table;
+use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
 
 /// Muscle forces, states and neural inputs from movement (Happee 1994).
@@ -57,6 +58,20 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+    },
+    /// Draw a solution as the paper's Fig. 4 (SVG or PNG by the output's extension).
+    Plot {
+        /// Solution CSV from `solve`.
+        solution: PathBuf,
+        /// Reference motion or simulation CSV (angle, reference forces and inputs).
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Output figure, .svg or .png.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Figure title.
+        #[arg(long)]
+        title: Option<String>,
     },
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
     Demo {
@@ -117,6 +132,17 @@ fn execute(command: Command) -> Result<()> {
                     solution.diagnostics.infeasible.len()
                 );
             }
+            Ok(())
+        }
+        Command::Plot { solution, reference, output, title } => {
+            let solution = Table::read(&solution)?;
+            let reference = reference.map(|r| Table::read(&r)).transpose()?;
+            let mut options = PlotOptions::default();
+            if let Some(title) = title {
+                options = options.with_title(title);
+            }
+            plot_solution(&solution, reference.as_ref(), &output, &options)?;
+            println!("wrote {}", output.display());
             Ok(())
         }
         Command::Demo { out, dt } => demo::run(&out, dt),

@@ -1,0 +1,51 @@
+//! The per-sample cost of the inverse method on the paper's arm (DT = 10 ms, 71 samples), next to
+//! its parts and to one forward simulation of the same movement, all in one process.
+//!
+//! `cargo bench --bench inverse`; per-sample figures = reported time / 71.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use myoinverse::forward::{simulate, Inputs, SimulationOptions};
+use myoinverse::inverse::{solve, InverseOptions};
+use myoinverse::io::Table;
+use myoinverse::muscle::{MuscleDynamics, MuscleWork};
+use myoinverse::Model;
+
+fn demo_inputs(model: &Model) -> Inputs {
+    let table = Table::read(Path::new("models/happee1994_arm.triphasic_inputs.csv")).unwrap();
+    Inputs::from_table(&table, &model.muscle_names()).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let model = Model::happee1994_arm();
+    let inputs = demo_inputs(&model);
+    let options = SimulationOptions::new(1, 0.01, 0.7);
+    let sim = simulate(&model, &inputs, &options).unwrap();
+    let mut group = c.benchmark_group("arm_demo_movement_71_samples");
+    group.bench_function("inverse_solve", |b| {
+        b.iter(|| solve(black_box(&model), black_box(&sim.motion), &InverseOptions::default()).unwrap())
+    });
+    group.bench_function("forward_simulation", |b| b.iter(|| simulate(&model, black_box(&inputs), &options).unwrap()));
+    group.finish();
+
+    // the muscle's share: bounds (2 CE/SE simulations) and one inversion strictly inside them
+    let muscle = &model.muscles[0].dynamics;
+    let history = muscle.stationary_state(0.3, 0.3);
+    let lengths = [0.3, 0.298];
+    let mut work = MuscleWork::new();
+    let bounds = muscle.dynamic_bounds(&history, lengths, 0.01, &mut work).unwrap();
+    let inside = 0.5 * (bounds.lower + bounds.upper);
+    let mut group = c.benchmark_group("one_muscle_one_sample");
+    group.bench_function("dynamic_bounds", |b| {
+        b.iter(|| muscle.dynamic_bounds(black_box(&history), lengths, 0.01, &mut work).unwrap())
+    });
+    group.bench_function("invert_inside_bounds", |b| {
+        b.iter(|| muscle.invert(black_box(&history), &bounds, black_box(inside), lengths, 0.01, &mut work).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
