@@ -20,6 +20,7 @@ pub mod model;
 pub mod motion;
 pub mod plot;
 pub mod muscle;
+pub mod optimise;
 pub mod skeleton;
 
 pub use error::{Error, Location, Result};

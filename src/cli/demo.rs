@@ -11,16 +11,20 @@ use myoinverse::{Model, Result};
 
 use super::create_dir;
 
-/// The bundled neural inputs of the demo movement.
-const DEMO_INPUTS: &str = include_str!("../../models/happee1994_arm.triphasic_inputs.csv");
+/// The bundled neural inputs of the demo movement: the reference inputs found by dynamic
+/// optimisation (`myoinverse optimise`, see models/README.md), as in the paper.
+const DEMO_INPUTS: &str = include_str!("../../models/happee1994_arm.reference_inputs.csv");
 
 pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
     create_dir(out)?;
     let model = Model::happee1994_arm();
-    let table = Table::parse(DEMO_INPUTS, Path::new("<bundled happee1994_arm.triphasic_inputs.csv>"))?;
+    let table = Table::parse(DEMO_INPUTS, Path::new("<bundled happee1994_arm.reference_inputs.csv>"))?;
     let inputs = Inputs::from_table(&table, &model.muscle_names())?;
     println!("model      {} ({} DOF, {} muscles)", model.name, model.dof_names().len(), model.muscles.len());
-    println!("movement   forward simulation of the bundled triphasic inputs, 0 .. 0.7 s at DT = {dt} s");
+    println!(
+        "movement   forward simulation of the bundled reference inputs (dynamic optimisation towards 1 rad), \
+         0 .. 0.7 s at DT = {dt} s"
+    );
     let sim = simulate(&model, &inputs, &SimulationOptions::new(1, dt, 0.7))?;
     let file = |name: &str| -> PathBuf { out.join(name) };
     inputs.to_table().write(&file("inputs.csv"))?;

@@ -2,6 +2,7 @@
 //! calls the library and writes files.
 
 mod demo;
+mod optimise;
 
 use std::path::{Path, PathBuf};
 
@@ -73,6 +74,8 @@ enum Command {
         #[arg(long)]
         title: Option<String>,
     },
+    /// Dynamic optimisation of neural inputs towards target positions (the paper's test data).
+    Optimise(optimise::Args),
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
     Demo {
         /// Output folder.
@@ -145,6 +148,7 @@ fn execute(command: Command) -> Result<()> {
             println!("wrote {}", output.display());
             Ok(())
         }
+        Command::Optimise(args) => optimise::run(args),
         Command::Demo { out, dt } => demo::run(&out, dt),
     }
 }
