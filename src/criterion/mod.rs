@@ -1,85 +1,61 @@
 //! What load sharing minimises.
 //!
-//! A [`Criterion`] adds its terms to the per-sample programme of [`crate::load_sharing`].
-//! The paper's criterion, `sum_i w_i F_i^2`, is [`Power`] with p = 2.
+//! A [`Criterion`] declares the structure of its terms once ([`Criterion::declare`]) and writes
+//! their numbers at every sample ([`Criterion::fill`]) into a [`ConicForm`]: quadratic and linear
+//! terms, power terms (power cones) and maximum terms (epigraphs), which
+//! [`crate::load_sharing`] turns into one conic programme per sample without reallocating.
+//! The paper's criterion, `sum_i F_i^2`, is [`Power`] with p = 2. Every criterion, its conic form
+//! and its cost per sample are in docs/criteria.md.
 
+mod energy;
+mod form;
+mod min_max;
 mod power;
+mod spec;
+mod sum;
+mod terms;
+mod weights;
 
-pub use power::{Normalise, Power, Weights};
+pub use energy::{Element, MechanicalPower};
+pub use form::{ConicForm, MaxTerm, Piece, PowerTerm};
+pub use min_max::MinMax;
+pub use power::Power;
+pub use spec::CriterionSpec;
+pub use sum::{Reserves, Sum};
+pub use terms::MuscleTerms;
+pub use weights::{Normalise, Weights};
 
 use std::fmt;
 
-use serde::{Deserialize, Serialize};
-
-use crate::{Error, Result};
-
-/// What a criterion may know of one muscle at one sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MuscleTerms {
-    /// Maximal isometric force Fmax (N).
-    pub fmax: f64,
-    /// Physiological cross-sectional area (m^2), if the model gives it.
-    pub pcsa: Option<f64>,
-    /// Muscle volume (m^3), if the model gives it.
-    pub volume: Option<f64>,
-    /// Dynamic lower bound of the force at this sample (N).
-    pub lower: f64,
-    /// Dynamic upper bound of the force at this sample (N).
-    pub upper: f64,
-}
-
-/// A load-sharing criterion `J(F)` whose terms are quadratic and separable:
-/// `J = sum_i (1/2 h_i F_i^2 + g_i F_i)` with h_i > 0.
+/// A load-sharing criterion `J(F)`, written as terms of a conic programme.
+///
+/// The structure ([`Criterion::declare`]) is fixed for a solve; the numbers
+/// ([`Criterion::fill`]) may change at every sample with the muscles' bounds and states.
 pub trait Criterion: Send + Sync + fmt::Debug {
-    /// A short description, e.g. `power(p: 2, normalise: force, weights: uniform)`.
+    /// A short description in the criterion syntax, e.g. `power(p: 2.0, normalise: force, ...)`.
     fn describe(&self) -> String;
 
-    /// Writes h_i (1/N^2) and g_i (1/N) of every muscle for one sample.
-    fn quadratic_terms(&self, muscles: &[MuscleTerms], hessian: &mut [f64], gradient: &mut [f64]);
+    /// Declares the power and maximum terms (and reserves) in `form`, once per solve.
+    fn declare(&self, form: &mut ConicForm);
+
+    /// Adds this sample's numbers, multiplied by `scale`, to `form`: the quadratic and linear
+    /// terms by `ConicForm::add_*`, then the declared power and maximum terms, in the order of
+    /// `declare`, through `ConicForm::next_power` / `next_max`. `muscles` has one entry per
+    /// muscle.
+    fn fill(&self, muscles: &[MuscleTerms], scale: f64, form: &mut ConicForm);
 }
 
-/// A criterion as written in a model file or on the command line (RON syntax).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum CriterionSpec {
-    /// `sum_i w_i (F_i / s_i)^p`.
-    Power {
-        /// The power p (p = 2 here; other powers come with the criteria part).
-        #[serde(default = "two")]
-        p: f64,
-        /// What each force is divided by.
-        #[serde(default)]
-        normalise: Normalise,
-        /// The weights w_i.
-        #[serde(default)]
-        weights: Weights,
-    },
-}
-
-fn two() -> f64 {
-    2.0
-}
-
-impl Default for CriterionSpec {
-    fn default() -> Self {
-        CriterionSpec::Power { p: 2.0, normalise: Normalise::Force, weights: Weights::Uniform }
-    }
-}
-
-impl CriterionSpec {
-    /// Parses a criterion in RON syntax, e.g. `power(p: 2.0, normalise: fmax)`.
-    pub fn parse(text: &str) -> Result<Self> {
-        ron::from_str(text).map_err(|e| {
-            Error::invalid(format!("criterion `{text}`: {} at column {}", e.code, e.span.start.col))
-        })
+impl dyn Criterion + '_ {
+    /// A conic form for `muscles` muscles with this criterion's structure declared.
+    pub fn conic_form(&self, muscles: usize) -> ConicForm {
+        let mut form = ConicForm::new(muscles);
+        self.declare(&mut form);
+        form
     }
 
-    /// Builds the criterion for muscles named `names`.
-    pub fn build(&self, names: &[String]) -> Result<Box<dyn Criterion>> {
-        match self {
-            CriterionSpec::Power { p, normalise, weights } => {
-                Ok(Box::new(Power::new(*p, *normalise, weights.clone(), names)?))
-            }
-        }
+    /// Overwrites `form`'s numbers with this sample's (a form from [`Self::conic_form`]).
+    pub fn fill_sample(&self, muscles: &[MuscleTerms], form: &mut ConicForm) {
+        form.begin_sample();
+        self.fill(muscles, 1.0, form);
     }
 }

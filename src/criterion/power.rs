@@ -1,78 +1,68 @@
-//! The power criterion `sum_i w_i (F_i / s_i)^p`.
+//! The power criterion `sum_i w_i u_i^p`, with `u_i` the normalised force, for any real p >= 1.
 
-use std::collections::BTreeMap;
-
-use serde::{Deserialize, Serialize};
-
-use super::{Criterion, MuscleTerms};
+use super::weights::MuscleWeights;
+use super::{ConicForm, Criterion, MuscleTerms, Normalise, Weights};
 use crate::{Error, Result};
 
-/// What a force is divided by before it enters the criterion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Normalise {
-    /// The force itself (N).
-    #[default]
-    Force,
-    /// Fmax: the variable is the force relative to the muscle's strength.
-    Fmax,
-    /// The PCSA: the variable is the muscle stress (N/m^2).
-    Stress,
-}
-
-/// The weights w_i of a criterion.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Weights {
-    /// w_i = 1.
-    #[default]
-    Uniform,
-    /// w_i per muscle name; muscles not named get 1.
-    Explicit(BTreeMap<String, f64>),
-}
-
-/// `sum_i w_i (F_i / s_i)^p` with p = 2 (the paper's criterion when s = 1, w = 1).
+/// `sum_i w_i (F_i / s_i)^p` (p >= 1): p = 1 is a linear programme, p = 2 a quadratic one, any
+/// other p one power cone per muscle. With `normalise: force, weights: uniform, p: 2` it is the
+/// paper's sum of squared forces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Power {
     p: f64,
     normalise: Normalise,
-    weights: Vec<f64>,
+    weights: MuscleWeights,
     description: String,
 }
 
 impl Power {
-    /// The criterion for muscles `names`; unknown names in explicit weights are errors.
+    /// The criterion for muscles `names`; p must be finite and >= 1, explicit weights must name
+    /// muscles of the model.
     pub fn new(p: f64, normalise: Normalise, weights: Weights, names: &[String]) -> Result<Self> {
-        if p != 2.0 {
+        if !(p.is_finite() && p >= 1.0) {
             return Err(Error::invalid(format!(
-                "criterion power(p: {p}): only p = 2 (the paper's quadratic programme) is built so far"
+                "criterion power(p: {p}): p must be a number >= 1 (p < 1 is not convex)"
             )));
         }
-        let w = match &weights {
-            Weights::Uniform => vec![1.0; names.len()],
-            Weights::Explicit(map) => {
-                for (name, &w) in map {
-                    if !names.contains(name) {
-                        return Err(Error::invalid(format!(
-                            "criterion weights name `{name}`, which is not a muscle of the model (muscles: {})",
-                            names.join(", ")
-                        )));
-                    }
-                    if !(w.is_finite() && w > 0.0) {
-                        return Err(Error::invalid(format!("criterion weight of `{name}` must be > 0, got {w}")));
-                    }
-                }
-                names.iter().map(|n| map.get(n).copied().unwrap_or(1.0)).collect()
-            }
-        };
-        let description = format!("power(p: {p}, normalise: {normalise:?}, weights: {weights:?})").to_lowercase();
-        Ok(Self { p, normalise, weights: w, description })
+        let description = format!(
+            "power(p: {p:?}, normalise: {}, weights: {})",
+            normalise.name(),
+            weights.name()
+        );
+        Ok(Self {
+            p,
+            normalise,
+            weights: MuscleWeights::new(&weights, names)?,
+            description,
+        })
     }
 
     /// The power p.
     pub fn p(&self) -> f64 {
         self.p
     }
+
+    /// The normaliser.
+    pub fn normalise(&self) -> Normalise {
+        self.normalise
+    }
+
+    /// The conic form this p takes.
+    fn kind(&self) -> Kind {
+        if self.p == 1.0 {
+            Kind::Linear
+        } else if self.p == 2.0 {
+            Kind::Quadratic
+        } else {
+            Kind::Cone
+        }
+    }
+}
+
+enum Kind {
+    Linear,
+    Quadratic,
+    Cone,
 }
 
 impl Criterion for Power {
@@ -80,15 +70,28 @@ impl Criterion for Power {
         self.description.clone()
     }
 
-    fn quadratic_terms(&self, muscles: &[MuscleTerms], hessian: &mut [f64], gradient: &mut [f64]) {
+    fn declare(&self, form: &mut ConicForm) {
+        if let Kind::Cone = self.kind() {
+            for i in 0..form.muscles() {
+                form.declare_power(i, self.p);
+            }
+        }
+    }
+
+    fn fill(&self, muscles: &[MuscleTerms], scale: f64, form: &mut ConicForm) {
+        let mean = self.weights.mean(muscles);
         for (i, m) in muscles.iter().enumerate() {
-            let s = match self.normalise {
-                Normalise::Force => 1.0,
-                Normalise::Fmax => m.fmax,
-                Normalise::Stress => m.pcsa.unwrap_or(m.fmax),
-            };
-            hessian[i] = 2.0 * self.weights[i] / (s * s);
-            gradient[i] = 0.0;
+            let w = scale * self.weights.weight(i, m, mean);
+            let (a, b) = self.normalise.map(m);
+            match self.kind() {
+                // u >= 0 on the bounds (forces and active states are not negative): |u| = u
+                Kind::Linear => form.add_quadratic(i, 0.0, w * b),
+                Kind::Quadratic => form.add_square(i, w, a, b),
+                Kind::Cone => {
+                    let term = form.next_power();
+                    (term.offset, term.slope, term.cost) = (a, b, w);
+                }
+            }
         }
     }
 }

@@ -56,13 +56,12 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
     }
     let geometry = GeometryPass::run(model, motion);
     let mut solution = Solution::new(model, motion, &geometry);
-    let mut sharing = LoadSharing::new(&geometry.arms_pattern(), options.load_sharing);
+    let mut sharing = LoadSharing::new(&geometry.arms_pattern(), model.criterion.as_ref(), options.load_sharing)?;
     let mut arms = geometry.arms_pattern();
     let mut works: Vec<MuscleWork> = (0..n).map(|_| MuscleWork::new()).collect();
     let mut history = vec![MuscleState::default(); n];
     let mut bounds = vec![ForceBounds::default(); n];
     let (mut lower, mut upper) = (vec![0.0; n], vec![0.0; n]);
-    let (mut hessian, mut gradient) = (vec![0.0; n], vec![0.0; n]);
     let mut terms = Vec::with_capacity(n);
     let (mut forces, mut reserves) = (vec![0.0; n], vec![0.0; m]);
     for j in 0..samples {
@@ -84,18 +83,17 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             }
         }
         terms.clear();
-        terms.extend((0..n).map(|i| model.criterion_terms(i, lower[i], upper[i])));
-        model.criterion.quadratic_terms(&terms, &mut hessian, &mut gradient);
-        let outcome = sharing.solve(
-            &arms,
-            geometry.torque(j),
-            &lower,
-            &upper,
-            &hessian,
-            &gradient,
-            &mut forces,
-            &mut reserves,
-        )?;
+        // what the criterion may know: bounds, the states that reach them, the previous sample
+        terms.extend((0..n).map(|i| {
+            let stationary = model.criterion_terms(i, lower[i], upper[i]);
+            if j == 0 {
+                return stationary;
+            }
+            let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
+            stationary.with_dynamics(&bounds[i], &history[i], forces[i], lengths, motion.time[j] - motion.time[j - 1])
+        }));
+        let outcome =
+            sharing.solve(&arms, geometry.torque(j), &terms, model.criterion.as_ref(), &mut forces, &mut reserves)?;
         let status = match outcome.status {
             SharingStatus::Solved => SampleStatus::Ok,
             SharingStatus::Infeasible { dofs } => SampleStatus::Infeasible { dofs },

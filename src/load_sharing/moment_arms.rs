@@ -26,7 +26,12 @@ impl MomentArms {
             column_start.push(rows.len());
         }
         let values = vec![0.0; rows.len()];
-        Self { dofs, column_start, rows, values }
+        Self {
+            dofs,
+            column_start,
+            rows,
+            values,
+        }
     }
 
     /// Number of DOFs (rows of R).
@@ -42,7 +47,10 @@ impl MomentArms {
     /// Muscle i's entries: (DOF index, moment arm in m).
     pub fn column(&self, muscle: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.column_start[muscle]..self.column_start[muscle + 1];
-        self.rows[range.clone()].iter().copied().zip(self.values[range].iter().copied())
+        self.rows[range.clone()]
+            .iter()
+            .copied()
+            .zip(self.values[range].iter().copied())
     }
 
     /// Overwrites muscle i's moment arms from a dense vector over all DOFs (dim dofs).

@@ -1,25 +1,47 @@
-//! The per-sample quadratic programme in clarabel's form, built once and updated per sample.
+//! The per-sample conic programme in clarabel's form, built once and updated per sample.
 //!
-//! Variables x = [F (n muscles); reserves (m DOFs, relaxed form only)].
-//! clarabel solves `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K` with the rows
-//! `[R  I] x = T` (zero cone, m rows), `-F + s = -F_lb` and `F + s = F_ub` (nonnegative cone).
+//! Variables x = [F (n muscles); reserves (m DOFs, relaxed form only); t_c (one per power term);
+//! t_e (one per maximum term)]. clarabel solves `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K`
+//! with the rows, in this order:
+//! - `[R I] x = T` (zero cone, m rows);
+//! - `-F + s = -F_lb` and `F + s = F_ub` (nonnegative cone, 2n rows);
+//! - per piece of a maximum term, `s = t_e - (a + b F)/z_e >= 0` (nonnegative cone);
+//! - per power term, `s = (t_c, 1, (a + b F)/z_c)` in the power cone of alpha = 1/p, i.e.
+//!   `t_c >= |a + b F|^p / z_c^p`.
+//!
+//! z_c and z_e are per-sample scales (the largest |a + b F| over the bounds) that keep every
+//! epigraph variable of order one; the costs are multiplied by z^p and z to compensate, and the
+//! whole objective is divided by its largest term so that clarabel sees numbers of order one.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 
 use super::MomentArms;
+use crate::criterion::ConicForm;
 use crate::{Error, Result};
 
 pub(crate) struct Programme {
     muscles: usize,
     dofs: usize,
     with_reserves: bool,
+    /// Per muscle: the rows of A below its bound rows that hold its force (pieces, cones), in
+    /// storage order: `Entry::Piece(term, piece)` or `Entry::Power(term)`.
+    entries: Vec<Vec<Entry>>,
+    pieces: usize,
     p: CscMatrix<f64>,
     a: CscMatrix<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
     cones: Vec<SupportedConeT<f64>>,
     solver: Option<DefaultSolver<f64>>,
+}
+
+#[derive(Clone, Copy)]
+enum Entry {
+    Piece(usize, usize),
+    Power(usize),
 }
 
 pub(crate) struct Outcome {
@@ -33,45 +55,118 @@ fn settings() -> DefaultSettings<f64> {
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
+        .input_sparse_dropzeros(false)
         .tol_gap_abs(1e-10)
         .tol_gap_rel(1e-10)
         .tol_feas(1e-10)
         .tol_ktratio(1e-8)
-        .max_iter(100)
+        .max_iter(200)
         .build()
         .expect("clarabel settings are valid")
 }
 
 impl Programme {
-    pub(crate) fn new(arms: &MomentArms, with_reserves: bool) -> Self {
+    pub(crate) fn new(arms: &MomentArms, form: &ConicForm, with_reserves: bool) -> Result<Self> {
         let (n, m) = (arms.muscles(), arms.dofs());
-        let vars = n + if with_reserves { m } else { 0 };
-        let rows = m + 2 * n;
+        if form.muscles() != n {
+            return Err(Error::invalid(format!(
+                "load sharing: the criterion's form has {} muscles, the moment arms {n}",
+                form.muscles()
+            )));
+        }
+        if let Some(t) = form
+            .powers
+            .iter()
+            .find(|t| !(t.exponent > 1.0 && t.exponent.is_finite()) || t.muscle >= n)
+        {
+            return Err(Error::invalid(format!(
+                "load sharing: a power term needs an exponent > 1 and a muscle < {n}, got {} and {}",
+                t.exponent, t.muscle
+            )));
+        }
+        let reserves = if with_reserves { m } else { 0 };
+        let (np, ne) = (form.powers.len(), form.maxima.len());
+        let pieces: usize = form.maxima.iter().map(|e| e.pieces.len()).sum();
+        let vars = n + reserves + np + ne;
+        let piece_row0 = m + 2 * n;
+        let power_row0 = piece_row0 + pieces;
+        let rows = power_row0 + 3 * np;
+        let mut entries = vec![Vec::new(); n];
+        for (e, term) in form.maxima.iter().enumerate() {
+            for (k, piece) in term.pieces.iter().enumerate() {
+                if piece.muscle >= n {
+                    return Err(Error::invalid(format!(
+                        "load sharing: a maximum term names muscle {}",
+                        piece.muscle
+                    )));
+                }
+                entries[piece.muscle].push(Entry::Piece(e, k));
+            }
+        }
+        for (c, term) in form.powers.iter().enumerate() {
+            entries[term.muscle].push(Entry::Power(c));
+        }
         // P: diagonal (upper triangle), one entry per variable
-        let p = CscMatrix::new(vars, vars, (0..=vars).collect(), (0..vars).collect(), vec![1.0; vars]);
-        // A, column by column: muscle i has its moment arms, then -1 and +1 in its bound rows
+        let p = CscMatrix::new(vars, vars, (0..=vars).collect(), (0..vars).collect(), vec![0.0; vars]);
         let mut colptr = vec![0];
         let mut rowval = Vec::new();
-        for i in 0..n {
-            for (k, _) in arms.column(i) {
-                rowval.push(k);
-            }
+        let mut piece_rows = Vec::with_capacity(ne);
+        let mut next = piece_row0;
+        for term in &form.maxima {
+            piece_rows.push(next);
+            next += term.pieces.len();
+        }
+        for (i, muscle_entries) in entries.iter().enumerate() {
+            rowval.extend(arms.column(i).map(|(k, _)| k));
             rowval.push(m + i);
             rowval.push(m + n + i);
+            for entry in muscle_entries {
+                rowval.push(match *entry {
+                    Entry::Piece(e, k) => piece_rows[e] + k,
+                    Entry::Power(c) => power_row0 + 3 * c + 2,
+                });
+            }
             colptr.push(rowval.len());
         }
-        if with_reserves {
-            for k in 0..m {
-                rowval.push(k);
-                colptr.push(rowval.len());
-            }
+        for k in 0..reserves {
+            rowval.push(k);
+            colptr.push(rowval.len());
+        }
+        for c in 0..np {
+            rowval.push(power_row0 + 3 * c);
+            colptr.push(rowval.len());
+        }
+        for (e, term) in form.maxima.iter().enumerate() {
+            rowval.extend(piece_rows[e]..piece_rows[e] + term.pieces.len());
+            colptr.push(rowval.len());
         }
         let nnz = rowval.len();
         let a = CscMatrix::new(rows, vars, colptr, rowval, vec![0.0; nnz]);
-        let cones = vec![SupportedConeT::ZeroConeT(m), SupportedConeT::NonnegativeConeT(2 * n)];
-        Self { muscles: n, dofs: m, with_reserves, p, a, q: vec![0.0; vars], b: vec![0.0; rows], cones, solver: None }
+        let mut cones = vec![
+            SupportedConeT::ZeroConeT(m),
+            SupportedConeT::NonnegativeConeT(2 * n + pieces),
+        ];
+        cones.extend(form.powers.iter().map(|t| SupportedConeT::PowerConeT(1.0 / t.exponent)));
+        let mut b = vec![0.0; rows];
+        for c in 0..np {
+            b[power_row0 + 3 * c + 1] = 1.0;
+        }
+        Ok(Self {
+            muscles: n,
+            dofs: m,
+            with_reserves,
+            entries,
+            pieces,
+            p,
+            a,
+            q: vec![0.0; vars],
+            b,
+            cones,
+            solver: None,
+        })
     }
 
+    /// Writes this sample's numbers and solves.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve(
         &mut self,
@@ -79,22 +174,73 @@ impl Programme {
         torque: &[f64],
         lower: &[f64],
         upper: &[f64],
-        hessian: &[f64],
-        gradient: &[f64],
-        reserve_weight: Option<f64>,
+        form: &ConicForm,
+        reserve_weight: f64,
     ) -> Result<Outcome> {
         let (n, m) = (self.muscles, self.dofs);
-        // scale the criterion so that its largest curvature is 1: keeps clarabel well conditioned
-        let scale = hessian.iter().fold(0.0f64, |s, h| s.max(*h)).max(1e-300);
+        let reserves = if self.with_reserves { m } else { 0 };
+        let (np, ne) = (form.powers.len(), form.maxima.len());
+        let piece_row0 = m + 2 * n;
+        let power_row0 = piece_row0 + self.pieces;
+        let range = |i: usize, a: f64, b: f64| (a + b * lower[i]).abs().max((a + b * upper[i]).abs());
+        let positive_or_one = |z: f64| if z > 0.0 && z.is_finite() { z } else { 1.0 };
+        // scales of the epigraph variables and the costs they carry
+        let power_scale = |c: usize| {
+            let t = &form.powers[c];
+            positive_or_one(range(t.muscle, t.offset, t.slope))
+        };
+        let max_scale = |e: usize| {
+            let t = &form.maxima[e];
+            positive_or_one(
+                t.pieces
+                    .iter()
+                    .map(|q| range(q.muscle, q.offset, q.slope))
+                    .fold(0.0, f64::max),
+            )
+        };
+        let mut sigma = 0.0f64;
         for i in 0..n {
-            self.p.nzval[i] = hessian[i] / scale;
-            self.q[i] = gradient[i] / scale;
+            let f = lower[i].abs().max(upper[i].abs()).max(1e-3);
+            sigma = sigma.max(form.hessian[i] * f * f).max(form.gradient[i].abs() * f);
         }
-        if self.with_reserves {
-            let w = reserve_weight.unwrap_or(1e6);
-            for k in 0..m {
-                self.p.nzval[n + k] = 2.0 * w * hessian.iter().fold(0.0f64, |s, h| s.max(*h)) / scale;
-                self.q[n + k] = 0.0;
+        for c in 0..np {
+            sigma = sigma.max(form.powers[c].cost * power_scale(c).powf(form.powers[c].exponent));
+        }
+        for e in 0..ne {
+            sigma = sigma.max(form.maxima[e].cost * max_scale(e));
+        }
+        let sigma = positive_or_one(sigma);
+        for i in 0..n {
+            self.p.nzval[i] = form.hessian[i] / sigma;
+            self.q[i] = form.gradient[i] / sigma;
+        }
+        for k in 0..reserves {
+            self.p.nzval[n + k] = match &form.reserve_weights {
+                Some(w) => 2.0 * w[k] / sigma,
+                None => 2.0 * reserve_weight,
+            };
+            self.q[n + k] = 0.0;
+        }
+        for c in 0..np {
+            let t = &form.powers[c];
+            self.q[n + reserves + c] = t.cost * power_scale(c).powf(t.exponent) / sigma;
+            self.b[power_row0 + 3 * c + 2] = t.offset / power_scale(c);
+        }
+        for e in 0..ne {
+            let z = max_scale(e);
+            self.q[n + reserves + np + e] = form.maxima[e].cost * z / sigma;
+        }
+        let mut row = piece_row0;
+        for term in &form.maxima {
+            let z = positive_or_one(
+                term.pieces
+                    .iter()
+                    .map(|q| range(q.muscle, q.offset, q.slope))
+                    .fold(0.0, f64::max),
+            );
+            for piece in &term.pieces {
+                self.b[row] = -piece.offset / z;
+                row += 1;
             }
         }
         let mut j = 0;
@@ -106,13 +252,20 @@ impl Programme {
             self.a.nzval[j] = -1.0;
             self.a.nzval[j + 1] = 1.0;
             j += 2;
-        }
-        if self.with_reserves {
-            for _ in 0..m {
-                self.a.nzval[j] = 1.0;
+            for entry in &self.entries[i] {
+                self.a.nzval[j] = match *entry {
+                    Entry::Piece(e, k) => form.maxima[e].pieces[k].slope / max_scale(e),
+                    Entry::Power(c) => -form.powers[c].slope / power_scale(c),
+                };
                 j += 1;
             }
         }
+        for _ in 0..reserves {
+            self.a.nzval[j] = 1.0;
+            j += 1;
+        }
+        // epigraph columns: -1 in each of their rows
+        self.a.nzval[j..].iter_mut().for_each(|v| *v = -1.0);
         self.b[..m].copy_from_slice(torque);
         for i in 0..n {
             self.b[m + i] = -lower[i];

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use super::locate::{locate, location_at};
 use super::spec::*;
 use super::{Model, Muscle};
-use crate::criterion::{CriterionSpec, Normalise};
+use crate::criterion::CriterionSpec;
 use crate::geometry::{ConstantMomentArms, MusclePath};
 use crate::muscle::{
     ActivationDynamics, ExponentialParallelElastic, ExponentialSeriesElastic, MuscleDynamics, TangentForceVelocity,
@@ -87,7 +87,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
     }
     check_criterion(&spec.criterion, &muscles).map_err(|e| at("criterion", "criterion", e.to_string()))?;
     let names: Vec<String> = muscles.iter().map(|m| m.name.clone()).collect();
-    let criterion = spec.criterion.build(&names).map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let criterion = spec.criterion.build(&names, &dofs).map_err(|e| at("criterion", "criterion", e.to_string()))?;
     Ok(Model {
         name: spec.name,
         description: spec.description,
@@ -101,11 +101,15 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
 
 /// Checks what a criterion needs from the muscles (a PCSA for stress, ...).
 pub(crate) fn check_criterion(spec: &CriterionSpec, muscles: &[Muscle]) -> Result<()> {
-    let CriterionSpec::Power { normalise, .. } = spec;
-    if *normalise == Normalise::Stress {
-        if let Some(m) = muscles.iter().find(|m| m.pcsa.is_none()) {
+    for (field, part) in spec.needs() {
+        let missing = muscles.iter().find(|m| match field {
+            "pcsa" => m.pcsa.is_none(),
+            _ => m.volume.is_none(),
+        });
+        if let Some(m) = missing {
+            let unit = if field == "pcsa" { "m^2" } else { "m^3" };
             return Err(Error::invalid(format!(
-                "criterion normalise: stress needs a `pcsa` (m^2) for every muscle; `{}` has none",
+                "criterion {part} needs a `{field}` ({unit}) for every muscle; `{}` has none",
                 m.name
             )));
         }

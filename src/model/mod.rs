@@ -106,7 +106,7 @@ impl Model {
     /// Replaces the criterion (e.g. from the command line's `--criterion`).
     pub fn with_criterion(mut self, spec: crate::criterion::CriterionSpec) -> Result<Self> {
         compile::check_criterion(&spec, &self.muscles)?;
-        self.criterion = spec.build(&self.muscle_names())?;
+        self.criterion = spec.build(&self.muscle_names(), self.dof_names())?;
         self.criterion_spec = spec;
         Ok(self)
     }
@@ -114,7 +114,7 @@ impl Model {
     /// What the criterion may know of muscle i with bounds `lower`, `upper` (N).
     pub fn criterion_terms(&self, i: usize, lower: f64, upper: f64) -> MuscleTerms {
         let m = &self.muscles[i];
-        MuscleTerms { fmax: m.dynamics.max_isometric_force(), pcsa: m.pcsa, volume: m.volume, lower, upper }
+        MuscleTerms::stationary(m.dynamics.max_isometric_force(), m.pcsa, m.volume, lower, upper)
     }
 }
 
