@@ -4,9 +4,18 @@
 //! [`crate::skeleton::SkeletonData`] (filled by [`crate::skeleton::Skeleton::kinematics`]).
 //! The paper's path is [`ConstantMomentArms`]; via points and wrapping come with the many-DOF work.
 
+mod attachment;
 mod constant;
+mod path_spec;
+mod via_points;
+pub mod wrap;
+mod wrapped_path;
 
 pub use constant::ConstantMomentArms;
+pub use attachment::PathPoint;
+pub use path_spec::{ObstacleSpec, PathSpec, PathWrapSpec, PointSpec, ShapeSpec};
+pub use via_points::ViaPointPath;
+pub use wrapped_path::{PathWrap, WrappedPath};
 
 use std::fmt;
 

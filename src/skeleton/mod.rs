@@ -13,6 +13,7 @@ mod spatial;
 mod tree;
 mod tree_spec;
 mod urdf;
+pub use urdf::pose_from_xyz_rpy;
 
 pub use data::SkeletonData;
 pub use single_joint::SingleJoint;
