@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
-use myoinverse::muscle::{MuscleDynamics, MuscleWork};
+use myoinverse::muscle::MuscleWork;
 use myoinverse::Model;
 
 fn demo_inputs(model: &Model) -> Inputs {
@@ -27,7 +27,9 @@ fn bench(c: &mut Criterion) {
     group.bench_function("inverse_solve", |b| {
         b.iter(|| solve(black_box(&model), black_box(&sim.motion), &InverseOptions::default()).unwrap())
     });
-    group.bench_function("forward_simulation", |b| b.iter(|| simulate(&model, black_box(&inputs), &options).unwrap()));
+    group.bench_function("forward_simulation", |b| {
+        b.iter(|| simulate(&model, black_box(&inputs), &options).unwrap())
+    });
     group.finish();
 
     // the muscle's share: bounds (2 CE/SE simulations) and one inversion strictly inside them
@@ -39,10 +41,25 @@ fn bench(c: &mut Criterion) {
     let inside = 0.5 * (bounds.lower + bounds.upper);
     let mut group = c.benchmark_group("one_muscle_one_sample");
     group.bench_function("dynamic_bounds", |b| {
-        b.iter(|| muscle.dynamic_bounds(black_box(&history), lengths, 0.01, &mut work).unwrap())
+        b.iter(|| {
+            muscle
+                .dynamic_bounds(black_box(&history), lengths, 0.01, &mut work)
+                .unwrap()
+        })
     });
     group.bench_function("invert_inside_bounds", |b| {
-        b.iter(|| muscle.invert(black_box(&history), &bounds, black_box(inside), lengths, 0.01, &mut work).unwrap())
+        b.iter(|| {
+            muscle
+                .invert(
+                    black_box(&history),
+                    &bounds,
+                    black_box(inside),
+                    lengths,
+                    0.01,
+                    &mut work,
+                )
+                .unwrap()
+        })
     });
     group.finish();
 }

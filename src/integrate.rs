@@ -74,18 +74,107 @@ impl KuttaMerson {
 
     /// Integrates `dy/dt = f(t, y)` from `t0` to `t1` in place, starting with step `h0`
     /// (0: a guess from the interval). `f(t, y, dy)` writes the derivative into `dy`.
-    pub fn integrate<F>(
+    pub fn integrate<F>(&mut self, f: F, t0: f64, t1: f64, y: &mut [f64], h0: f64) -> Result<Steps>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        self.adaptive(f, t0, t1, y, h0, None)
+    }
+
+    /// As [`KuttaMerson::integrate`], and appends the end time of every accepted step to
+    /// `points` (the last is `t1`): a grid that [`KuttaMerson::integrate_on_grid`] can replay.
+    pub fn integrate_recording<F>(
+        &mut self,
+        f: F,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        h0: f64,
+        points: &mut Vec<f64>,
+    ) -> Result<Steps>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        self.adaptive(f, t0, t1, y, h0, Some(points))
+    }
+
+    /// Integrates with fixed steps from `t0` through the increasing times `points` (the last is
+    /// the end): no error control, so the result is a smooth function of the initial state and
+    /// of any parameter of `f` — what a root finder on top of the integration needs.
+    pub fn integrate_on_grid<F>(&mut self, mut f: F, t0: f64, points: &[f64], y: &mut [f64]) -> Result<Steps>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        let mut t = t0;
+        for &p in points {
+            f(t, y, &mut self.k[0]);
+            self.step(&mut f, t, p - t, y);
+            y.copy_from_slice(&self.next);
+            t = p;
+        }
+        if y.iter().all(|v| v.is_finite()) {
+            Ok(Steps {
+                accepted: points.len(),
+                rejected: 0,
+            })
+        } else {
+            Err(Error::invalid(format!(
+                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+            )))
+        }
+    }
+
+    /// One Kutta-Merson step of size `h` from (t, y) with k1 = f(t, y) already in `self.k[0]`;
+    /// the result is left in `self.next`. Returns the error estimate over the tolerance.
+    fn step<F>(&mut self, f: &mut F, t: f64, h: f64, y: &[f64]) -> f64
+    where
+        F: FnMut(f64, &[f64], &mut [f64]),
+    {
+        let n = y.len();
+        let [k1, k2, k3, k4, k5] = &mut self.k;
+        let stage = &mut self.stage;
+        for i in 0..n {
+            stage[i] = y[i] + h * k1[i] / 3.0;
+        }
+        f(t + h / 3.0, stage, k2);
+        for i in 0..n {
+            stage[i] = y[i] + h * (k1[i] + k2[i]) / 6.0;
+        }
+        f(t + h / 3.0, stage, k3);
+        for i in 0..n {
+            stage[i] = y[i] + h * (k1[i] + 3.0 * k3[i]) / 8.0;
+        }
+        f(t + h / 2.0, stage, k4);
+        for i in 0..n {
+            stage[i] = y[i] + h * (k1[i] - 3.0 * k3[i] + 4.0 * k4[i]) / 2.0;
+        }
+        f(t + h, stage, k5);
+        let mut ratio: f64 = 0.0;
+        for i in 0..n {
+            self.next[i] = y[i] + h * (k1[i] + 4.0 * k4[i] + k5[i]) / 6.0;
+            let err = h * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]) / 30.0;
+            let scale = self.tol.abs_tol + self.tol.rel_tol * y[i].abs().max(self.next[i].abs());
+            ratio = ratio.max(err.abs() / scale);
+        }
+        if ratio.is_finite() {
+            ratio
+        } else {
+            1e10
+        }
+    }
+
+    fn adaptive<F>(
         &mut self,
         mut f: F,
         t0: f64,
         t1: f64,
         y: &mut [f64],
         h0: f64,
+        mut points: Option<&mut Vec<f64>>,
     ) -> Result<Steps>
     where
         F: FnMut(f64, &[f64], &mut [f64]),
     {
-        let n = y.len();
         let span = t1 - t0;
         let mut steps = Steps::default();
         if span <= 0.0 {
@@ -93,46 +182,21 @@ impl KuttaMerson {
         }
         let mut t = t0;
         let mut h = if h0 > 0.0 { h0.min(span) } else { span / 8.0 };
-        let [k1, k2, k3, k4, k5] = &mut self.k;
-        let stage = &mut self.stage;
-        let next = &mut self.next;
-        f(t, y, k1);
+        f(t, y, &mut self.k[0]);
         loop {
             let remaining = t1 - t;
             let last = h >= remaining * (1.0 - 1e-12);
             if last {
                 h = remaining;
             }
-            for i in 0..n {
-                stage[i] = y[i] + h * k1[i] / 3.0;
-            }
-            f(t + h / 3.0, stage, k2);
-            for i in 0..n {
-                stage[i] = y[i] + h * (k1[i] + k2[i]) / 6.0;
-            }
-            f(t + h / 3.0, stage, k3);
-            for i in 0..n {
-                stage[i] = y[i] + h * (k1[i] + 3.0 * k3[i]) / 8.0;
-            }
-            f(t + h / 2.0, stage, k4);
-            for i in 0..n {
-                stage[i] = y[i] + h * (k1[i] - 3.0 * k3[i] + 4.0 * k4[i]) / 2.0;
-            }
-            f(t + h, stage, k5);
-            let mut ratio: f64 = 0.0;
-            for i in 0..n {
-                next[i] = y[i] + h * (k1[i] + 4.0 * k4[i] + k5[i]) / 6.0;
-                let err = h * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]) / 30.0;
-                let scale = self.tol.abs_tol + self.tol.rel_tol * y[i].abs().max(next[i].abs());
-                ratio = ratio.max(err.abs() / scale);
-            }
-            if !ratio.is_finite() {
-                ratio = 1e10;
-            }
+            let ratio = self.step(&mut f, t, h, y);
             if ratio <= 1.0 {
                 t = if last { t1 } else { t + h };
-                y.copy_from_slice(next);
+                y.copy_from_slice(&self.next);
                 steps.accepted += 1;
+                if let Some(p) = points.as_deref_mut() {
+                    p.push(t);
+                }
                 let grow = if ratio == 0.0 {
                     4.0
                 } else {
@@ -144,7 +208,7 @@ impl KuttaMerson {
                     return Ok(steps);
                 }
                 h = proposed;
-                f(t, y, k1);
+                f(t, y, &mut self.k[0]);
             } else {
                 steps.rejected += 1;
                 h *= (0.9 * ratio.powf(-0.25)).max(0.1);
@@ -181,8 +245,7 @@ mod tests {
             },
         );
         let mut y = [1.0];
-        km.integrate(|_, y, d| d[0] = -y[0], 0.0, 2.0, &mut y, 0.0)
-            .unwrap();
+        km.integrate(|_, y, d| d[0] = -y[0], 0.0, 2.0, &mut y, 0.0).unwrap();
         assert!((y[0] - (-2.0f64).exp()).abs() < 1e-10, "{}", y[0]);
     }
 
@@ -252,5 +315,17 @@ mod tests {
         let (fine, _) = solve(1e-12);
         assert!((coarse - fine).abs() < 1e-5, "{coarse} vs {fine}");
         assert!(s1.accepted + s1.rejected < 5000, "{s1:?}");
+    }
+
+    #[test]
+    fn a_recorded_grid_replays_the_adaptive_result_exactly() {
+        let mut km = KuttaMerson::new(1, Tolerances::default());
+        let f = |_: f64, y: &[f64], d: &mut [f64]| d[0] = -50.0 * (y[0] - 1.0).powi(3) - y[0];
+        let (mut a, mut b) = ([2.0], [2.0]);
+        let mut grid = Vec::new();
+        km.integrate_recording(f, 0.0, 0.3, &mut a, 0.0, &mut grid).unwrap();
+        assert_eq!(*grid.last().unwrap(), 0.3);
+        km.integrate_on_grid(f, 0.0, &grid, &mut b).unwrap();
+        assert_eq!(a[0], b[0]);
     }
 }

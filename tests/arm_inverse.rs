@@ -40,7 +40,10 @@ fn load_sharing_satisfies_the_kkt_conditions() {
         let lb = [s.at(&s.force_lb, j, 0), s.at(&s.force_lb, j, 1)];
         let ub = [s.at(&s.force_ub, j, 0), s.at(&s.force_ub, j, 1)];
         let free: Vec<usize> = (0..2).filter(|&i| f[i] > lb[i] && f[i] < ub[i]).collect();
-        assert!(free.len() <= 1, "sample {j}: both muscles strictly inside their bounds cannot be optimal here");
+        assert!(
+            free.len() <= 1,
+            "sample {j}: both muscles strictly inside their bounds cannot be optimal here"
+        );
         let lambda = free.first().map_or(0.0, |&i| 2.0 * f[i] / r[i]);
         for i in 0..2 {
             let slope = 2.0 * f[i] - lambda * r[i];
@@ -49,12 +52,18 @@ fn load_sharing_satisfies_the_kkt_conditions() {
                 if free.is_empty() {
                     continue; // both on bounds: a vertex; any lambda between the two ratios works
                 }
-                assert!(slope >= -scale, "sample {j} muscle {i}: pushed below its lower bound ({slope})");
+                assert!(
+                    slope >= -scale,
+                    "sample {j} muscle {i}: pushed below its lower bound ({slope})"
+                );
             } else if f[i] == ub[i] && !free.contains(&i) {
                 if free.is_empty() {
                     continue;
                 }
-                assert!(slope <= scale, "sample {j} muscle {i}: wants above its upper bound ({slope})");
+                assert!(
+                    slope <= scale,
+                    "sample {j} muscle {i}: wants above its upper bound ({slope})"
+                );
             } else {
                 assert!(slope.abs() <= scale, "sample {j} muscle {i}: stationarity {slope}");
             }
@@ -78,8 +87,12 @@ fn the_active_state_search_takes_at_most_seven_simulations_and_is_counted() {
     assert!(d.searches > 10, "{d:?}");
     assert!(d.max_search_iterations <= 7, "{d:?}");
     assert!(s.search_iterations.iter().all(|&k| k <= 7));
-    // two bound simulations per muscle per sample after the first, plus the searches
-    assert_eq!(d.muscle_simulations, 2 * 2 * (s.samples() as u64 - 1) + d.search_iterations);
+    // per muscle and sample after the first: two adaptive simulations that make the interval's
+    // grid, the two bounds on that grid, then the search
+    assert_eq!(
+        d.muscle_simulations,
+        2 * 4 * (s.samples() as u64 - 1) + d.search_iterations
+    );
     assert_eq!(d.load_sharing_solves, s.samples() as u64);
     assert_eq!(d.limb_evaluations, s.samples() as u64);
 }
@@ -93,7 +106,11 @@ fn the_last_inputs_are_missing_not_invented_and_shifted_by_one_and_a_half_steps(
             let determined = s.at(&s.input, k, i).is_finite();
             assert_eq!(determined, k + 3 < n, "input row {k}");
             assert_eq!(s.at(&s.excitation, k, i).is_finite(), k + 2 < n, "excitation row {k}");
-            assert_eq!(s.at(&s.active_state, k, i).is_finite(), k + 1 < n, "active state row {k}");
+            assert_eq!(
+                s.at(&s.active_state, k, i).is_finite(),
+                k + 1 < n,
+                "active state row {k}"
+            );
             if determined {
                 let u = s.at(&s.input, k, i);
                 assert!((-1e-9..=1.0 + 1e-9).contains(&u), "row {k}: u = {u}");
@@ -108,7 +125,11 @@ fn the_round_trip_reproduces_the_angle_at_10_ms_and_1_ms() {
     for (dt, tolerance) in [(0.01, 0.03), (0.001, 1e-3)] {
         let (model, motion, s) = solve_demo(dt);
         let trip = round_trip(&model, &s, &motion).unwrap();
-        assert!(trip.max_position_error < tolerance, "DT {dt}: {} rad", trip.max_position_error);
+        assert!(
+            trip.max_position_error < tolerance,
+            "DT {dt}: {} rad",
+            trip.max_position_error
+        );
         let inputs = common::triphasic_inputs(&model);
         let rms = input_rms(&s, &inputs);
         assert!(rms < 0.05, "DT {dt}: input RMS {rms}");
@@ -120,7 +141,15 @@ fn the_solve_works_from_half_a_millisecond_to_twenty_without_nan() {
     let model = Model::happee1994_arm();
     let fine = common::demo_movement(&model, 0.0005).motion;
     for dt in [0.0005, 0.001, 0.002, 0.005, 0.01, 0.02] {
-        let s = solve(&model, &fine, &InverseOptions { dt: Some(dt), ..Default::default() }).unwrap();
+        let s = solve(
+            &model,
+            &fine,
+            &InverseOptions {
+                dt: Some(dt),
+                ..Default::default()
+            },
+        )
+        .unwrap();
         assert!(s.force.iter().all(|f| f.is_finite()), "DT {dt}");
         assert!(s.contractile_length.iter().all(|f| f.is_finite()), "DT {dt}");
         let inputs_ok = s.input.iter().filter(|u| !u.is_nan()).all(|u| u.is_finite());
@@ -130,7 +159,11 @@ fn the_solve_works_from_half_a_millisecond_to_twenty_without_nan() {
             assert_eq!(dofs, &["shoulder"]);
             assert!(s.status_text(*j).starts_with("infeasible"));
         }
-        assert!(s.diagnostics.max_residual < 1e-9, "DT {dt}: {}", s.diagnostics.max_residual);
+        assert!(
+            s.diagnostics.max_residual < 1e-9,
+            "DT {dt}: {}",
+            s.diagnostics.max_residual
+        );
     }
 }
 
@@ -142,7 +175,11 @@ fn a_torque_the_muscles_cannot_deliver_is_marked_infeasible_and_the_solve_goes_o
     let j = 15;
     motion.acceleration[j] = 2000.0;
     let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
-    assert!(matches!(s.status[j], SampleStatus::Infeasible { .. }), "{:?}", s.status[j]);
+    assert!(
+        matches!(s.status[j], SampleStatus::Infeasible { .. }),
+        "{:?}",
+        s.status[j]
+    );
     assert_eq!(s.status_text(j), "infeasible(shoulder)");
     assert_eq!(s.diagnostics.infeasible[0].0, j);
     // the anteflexor is at its upper bound and the reserve is what is left over
@@ -167,7 +204,11 @@ fn the_inverse_matches_an_independent_implementation_on_its_reference_movement()
     let (f1, f2) = (table.column("F1").unwrap(), table.column("F2").unwrap());
     let reference: f64 = f1.iter().chain(f2).sum();
     let ours: f64 = s.force.iter().sum();
-    assert!((ours / reference - 0.89).abs() < 0.01, "force ratio {}", ours / reference);
+    assert!(
+        (ours / reference - 0.89).abs() < 0.01,
+        "force ratio {}",
+        ours / reference
+    );
     assert!(s.diagnostics.max_residual < 1e-9);
     let trip = round_trip(&model, &s, &motion).unwrap();
     assert!(trip.max_position_error < 0.03, "round trip {}", trip.max_position_error);

@@ -22,7 +22,45 @@ pub const ACTIVE_STATE_TOLERANCE: f64 = 1e-10;
 const MAX_SEARCH_ITERATIONS: usize = 60;
 
 impl ContractionStep {
-    /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval.
+    /// Builds the integration grid of this interval into `work.grid`: the union of the steps that
+    /// the adaptive Kutta-Merson method accepts for the active states `a_lo` and `a_hi` (the
+    /// bounds). Every simulation of the interval then runs on this one grid, so the force at the
+    /// end is a smooth function of the active state (the secant search converges cleanly) and the
+    /// bounds are bit-equal to the forces of u = 0 and u = 1. Two adaptive simulations.
+    pub fn build_grid(&self, muscle: &WintersStarkMuscle, a_lo: f64, a_hi: f64, work: &mut MuscleWork) -> Result<()> {
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let MuscleWork {
+            integrator,
+            grid,
+            grid_other,
+            simulations,
+            ..
+        } = work;
+        grid.clear();
+        grid_other.clear();
+        for (a, points) in [(a_lo, &mut *grid), (a_hi, &mut *grid_other)] {
+            let mut y = [self.start_length];
+            integrator
+                .integrate_recording(
+                    |t, y, d| d[0] = muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y[0]),
+                    0.0,
+                    dt,
+                    &mut y,
+                    dt / 8.0,
+                    points,
+                )
+                .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
+            *simulations += 1;
+        }
+        grid.extend_from_slice(grid_other);
+        grid.sort_by(f64::total_cmp);
+        grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * dt);
+        Ok(())
+    }
+
+    /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval, on
+    /// the grid of the last [`ContractionStep::build_grid`] of `work`.
     pub fn simulate(
         &self,
         muscle: &WintersStarkMuscle,
@@ -32,24 +70,21 @@ impl ContractionStep {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let mut y = [self.start_length];
-        // the same first step every time, so that the same arguments give the same bits: the
-        // bounds are then exactly the forces of u = 0 and u = 1, and the search sees a smooth map
-        let h0 = dt / 8.0;
-        work.integrator
-            .integrate(
-                |t, y, d| {
-                    let lm = l0 + (l1 - l0) * (t / dt);
-                    d[0] = muscle.contractile_velocity(active_state, lm, y[0]);
-                },
+        let MuscleWork {
+            integrator,
+            grid,
+            simulations,
+            ..
+        } = work;
+        integrator
+            .integrate_on_grid(
+                |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
                 0.0,
-                dt,
+                grid,
                 &mut y,
-                h0,
             )
-            .map_err(|e| {
-                Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"))
-            })?;
-        work.simulations += 1;
+            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}")))?;
+        *simulations += 1;
         Ok((y[0], muscle.force_at(l1, y[0])))
     }
 

@@ -14,9 +14,7 @@ mod root;
 mod winters_stark;
 
 pub use contraction::ContractionStep;
-pub use elastic::{
-    ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic,
-};
+pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
 pub use force_velocity::{ForceVelocity, TangentForceVelocity};
 pub use winters_stark::{ActivationDynamics, WintersStarkMuscle};
 
@@ -82,6 +80,9 @@ pub struct InverseStep {
 pub struct MuscleWork {
     /// The CE/SE integrator.
     pub integrator: KuttaMerson,
+    /// The integration grid of the current interval (s from its start; the last is DT).
+    pub grid: Vec<f64>,
+    grid_other: Vec<f64>,
     /// CE/SE simulations run so far (bounds and search).
     pub simulations: u64,
     /// Active-state search iterations so far.
@@ -99,12 +100,14 @@ impl MuscleWork {
             integrator: KuttaMerson::new(
                 1,
                 Tolerances {
-                    abs_tol: 1e-14,
-                    rel_tol: 1e-13,
+                    abs_tol: 1e-9,
+                    rel_tol: 1e-9,
                     min_step: 1e-12,
                     max_steps: 200_000,
                 },
             ),
+            grid: Vec::with_capacity(64),
+            grid_other: Vec::with_capacity(64),
             simulations: 0,
             search_iterations: 0,
             searches: 0,

@@ -24,14 +24,21 @@ where
     let (mut x_lo, mut f_lo) = lower;
     let (mut x_hi, mut f_hi) = upper;
     let mut x = x_lo + (target - f_lo) * (x_hi - x_lo) / (f_hi - f_lo);
-    let (mut x_prev, mut r_prev) =
-        if target - f_lo < f_hi - target { (x_lo, f_lo - target) } else { (x_hi, f_hi - target) };
+    let (mut x_prev, mut r_prev) = if target - f_lo < f_hi - target {
+        (x_lo, f_lo - target)
+    } else {
+        (x_hi, f_hi - target)
+    };
     let mut side = 0i8;
     for evaluation in 1..=max_evaluations {
         let (value, by_product) = f(x)?;
         let r = value - target;
         let slope = (r - r_prev) / (x - x_prev);
-        let step = if slope.is_finite() && slope > 0.0 { -r / slope } else { f64::INFINITY };
+        let step = if slope.is_finite() && slope > 0.0 {
+            -r / slope
+        } else {
+            f64::INFINITY
+        };
         if r == 0.0 || step.abs() < tol {
             return Ok((x, by_product, evaluation));
         }
@@ -53,9 +60,15 @@ where
         let secant = x + step;
         x_prev = x;
         r_prev = r;
-        x = if secant > x_lo && secant < x_hi { secant } else { x_lo + (target - f_lo) * (x_hi - x_lo) / (f_hi - f_lo) };
+        x = if secant > x_lo && secant < x_hi {
+            secant
+        } else {
+            x_lo + (target - f_lo) * (x_hi - x_lo) / (f_hi - f_lo)
+        };
     }
-    Err(Error::invalid(format!("no root to {tol:.0e} in {max_evaluations} evaluations (target {target})")))
+    Err(Error::invalid(format!(
+        "no root to {tol:.0e} in {max_evaluations} evaluations (target {target})"
+    )))
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@ use std::sync::Arc;
 use super::contraction::{ContractionStep, ACTIVE_STATE_TOLERANCE};
 use super::root::increasing_root;
 use super::{
-    BoundState, ForceBounds, ForceVelocity, InverseStep, MuscleDynamics, MuscleState, MuscleWork,
-    ParallelElastic, SeriesElastic,
+    BoundState, ForceBounds, ForceVelocity, InverseStep, MuscleDynamics, MuscleState, MuscleWork, ParallelElastic,
+    SeriesElastic,
 };
 use crate::Result;
 
@@ -71,16 +71,13 @@ impl ActivationDynamics {
 
     /// Discrete active state: A_i = A_{i-1} + (E_{i-1} - A_{i-1}) c_a(E_{i-1}, A_{i-1}).
     pub fn next_active_state(&self, active_state: f64, excitation: f64, dt: f64) -> f64 {
-        active_state
-            + (excitation - active_state)
-                * self.active_state_coefficient(dt, excitation >= active_state)
+        active_state + (excitation - active_state) * self.active_state_coefficient(dt, excitation >= active_state)
     }
 
     /// Inverse of the active-state stage: E_{i-2} from A_{i-2} and A_{i-1}.
     pub fn excitation_for(&self, active_state: f64, next_active_state: f64, dt: f64) -> f64 {
         let rising = next_active_state >= active_state;
-        active_state
-            + (next_active_state - active_state) / self.active_state_coefficient(dt, rising)
+        active_state + (next_active_state - active_state) / self.active_state_coefficient(dt, rising)
     }
 
     /// Inverse of the excitation stage: u_{i-3} from E_{i-3} and E_{i-2}.
@@ -115,12 +112,7 @@ impl WintersStarkMuscle {
     }
 
     /// dl_ce/dt (m/s) with active state `active_state` held, at l_m = `length`.
-    pub fn contractile_velocity(
-        &self,
-        active_state: f64,
-        length: f64,
-        contractile_length: f64,
-    ) -> f64 {
+    pub fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
         let mut force = self.force_at(length, contractile_length);
         if let Some(pe) = &self.parallel_elastic {
             force -= pe.force(contractile_length);
@@ -144,14 +136,8 @@ impl MuscleDynamics for WintersStarkMuscle {
     fn derivatives(&self, input: f64, length: f64, state: &MuscleState) -> MuscleState {
         MuscleState {
             excitation: self.activation.excitation_rate(input, state.excitation),
-            active_state: self
-                .activation
-                .active_state_rate(state.excitation, state.active_state),
-            contractile_length: self.contractile_velocity(
-                state.active_state,
-                length,
-                state.contractile_length,
-            ),
+            active_state: self.activation.active_state_rate(state.excitation, state.active_state),
+            contractile_length: self.contractile_velocity(state.active_state, length, state.contractile_length),
         }
     }
 
@@ -191,8 +177,7 @@ impl MuscleDynamics for WintersStarkMuscle {
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
         let lce = length - self.series_elastic.stretch(force);
-        self.activation
-            .unscaled((force - self.passive(lce)) / self.fmax)
+        self.activation.unscaled((force - self.passive(lce)) / self.fmax)
     }
 
     fn dynamic_bounds(
@@ -207,26 +192,29 @@ impl MuscleDynamics for WintersStarkMuscle {
             lengths,
             dt,
         };
-        let bound = |input: f64, work: &mut MuscleWork| -> Result<(BoundState, f64)> {
-            let excitation = self
-                .activation
-                .next_excitation(history.excitation, input, dt);
-            let active_state =
-                self.activation
-                    .next_active_state(history.active_state, excitation, dt);
-            let (contractile_length, force) = step.simulate(self, active_state, work)?;
-            Ok((
-                BoundState {
-                    input,
-                    excitation,
-                    active_state,
-                    contractile_length,
-                },
-                force,
-            ))
+        let states = |input: f64| {
+            let excitation = self.activation.next_excitation(history.excitation, input, dt);
+            (
+                excitation,
+                self.activation.next_active_state(history.active_state, excitation, dt),
+            )
         };
-        let (lower_state, lower) = bound(0.0, work)?;
-        let (upper_state, upper) = bound(1.0, work)?;
+        let ((e_lo, a_lo), (e_hi, a_hi)) = (states(0.0), states(1.0));
+        step.build_grid(self, a_lo, a_hi, work)?;
+        let (lce_lo, lower) = step.simulate(self, a_lo, work)?;
+        let (lce_hi, upper) = step.simulate(self, a_hi, work)?;
+        let lower_state = BoundState {
+            input: 0.0,
+            excitation: e_lo,
+            active_state: a_lo,
+            contractile_length: lce_lo,
+        };
+        let upper_state = BoundState {
+            input: 1.0,
+            excitation: e_hi,
+            active_state: a_hi,
+            contractile_length: lce_hi,
+        };
         Ok(ForceBounds {
             lower,
             upper,
@@ -271,12 +259,8 @@ impl MuscleDynamics for WintersStarkMuscle {
             work,
         )?;
         // stages 2 and 3: active state and excitation, analytically
-        let excitation = self
-            .activation
-            .excitation_for(history.active_state, active_state, dt);
-        let input = self
-            .activation
-            .input_for(history.excitation, excitation, dt);
+        let excitation = self.activation.excitation_for(history.active_state, active_state, dt);
+        let input = self.activation.input_for(history.excitation, excitation, dt);
         Ok(InverseStep {
             input,
             excitation,
@@ -302,7 +286,10 @@ impl MuscleDynamics for WintersStarkMuscle {
             return self.invert(history, bounds, bounds.upper, lengths, dt, work);
         }
         let (input, next, iterations) = increasing_root(
-            |u| self.discrete_step(history, u, lengths, dt, work).map(|(next, f)| (f, next)),
+            |u| {
+                self.step_on_grid(history, u, lengths, dt, work)
+                    .map(|(next, f)| (f, next))
+            },
             force,
             (0.0, bounds.lower),
             (1.0, bounds.upper),
@@ -329,12 +316,33 @@ impl MuscleDynamics for WintersStarkMuscle {
         dt: f64,
         work: &mut MuscleWork,
     ) -> Result<(MuscleState, f64)> {
-        let excitation = self
-            .activation
-            .next_excitation(history.excitation, input, dt);
-        let active_state = self
-            .activation
-            .next_active_state(history.active_state, excitation, dt);
+        // the grid of the interval comes from the bounds, as in the inverse
+        let bound = |u: f64| {
+            let e = self.activation.next_excitation(history.excitation, u, dt);
+            self.activation.next_active_state(history.active_state, e, dt)
+        };
+        let step = ContractionStep {
+            start_length: history.contractile_length,
+            lengths,
+            dt,
+        };
+        step.build_grid(self, bound(0.0), bound(1.0), work)?;
+        self.step_on_grid(history, input, lengths, dt, work)
+    }
+}
+
+impl WintersStarkMuscle {
+    /// The discrete step on the grid already in `work` (built for the same interval).
+    fn step_on_grid(
+        &self,
+        history: &MuscleState,
+        input: f64,
+        lengths: [f64; 2],
+        dt: f64,
+        work: &mut MuscleWork,
+    ) -> Result<(MuscleState, f64)> {
+        let excitation = self.activation.next_excitation(history.excitation, input, dt);
+        let active_state = self.activation.next_active_state(history.active_state, excitation, dt);
         let step = ContractionStep {
             start_length: history.contractile_length,
             lengths,
@@ -393,16 +401,10 @@ pub(crate) mod tests {
         for dt in [0.0005, 0.001, 0.01, 0.02] {
             for &(e, u) in &[(0.0, 1.0), (0.3, 0.1), (0.9, 0.0), (0.5, 0.5)] {
                 let next = act.next_excitation(e, u, dt);
-                assert!(
-                    (act.input_for(e, next, dt) - u).abs() < 1e-12,
-                    "dt {dt} e {e} u {u}"
-                );
+                assert!((act.input_for(e, next, dt) - u).abs() < 1e-12, "dt {dt} e {e} u {u}");
                 let a = 0.4;
                 let na = act.next_active_state(a, e, dt);
-                assert!(
-                    (act.excitation_for(a, na, dt) - e).abs() < 1e-12,
-                    "dt {dt} a {a} e {e}"
-                );
+                assert!((act.excitation_for(a, na, dt) - e).abs() < 1e-12, "dt {dt} a {a} e {e}");
             }
         }
     }
@@ -420,12 +422,8 @@ pub(crate) mod tests {
         let lengths = [0.3, 0.298];
         let bounds = m.dynamic_bounds(&history, lengths, dt, &mut work).unwrap();
         for u in [0.1, 0.37, 0.5, 0.83] {
-            let (next, force) = m
-                .discrete_step(&history, u, lengths, dt, &mut work)
-                .unwrap();
-            let inv = m
-                .invert(&history, &bounds, force, lengths, dt, &mut work)
-                .unwrap();
+            let (next, force) = m.discrete_step(&history, u, lengths, dt, &mut work).unwrap();
+            let inv = m.invert(&history, &bounds, force, lengths, dt, &mut work).unwrap();
             assert!(
                 (inv.active_state - next.active_state).abs() < 1e-10,
                 "u {u}: {inv:?} vs {next:?}"
@@ -453,13 +451,12 @@ pub(crate) mod tests {
             };
             let lengths = [0.3, 0.3 + dl];
             let b = m.dynamic_bounds(&history, lengths, dt, &mut work).unwrap();
-            let (_, f0) = m
-                .discrete_step(&history, 0.0, lengths, dt, &mut work)
-                .unwrap();
-            let (_, f1) = m
-                .discrete_step(&history, 1.0, lengths, dt, &mut work)
-                .unwrap();
-            assert!((f0 - b.lower).abs() < 1e-12 && (f1 - b.upper).abs() < 1e-12);
+            let (_, f0) = m.discrete_step(&history, 0.0, lengths, dt, &mut work).unwrap();
+            let (_, f1) = m.discrete_step(&history, 1.0, lengths, dt, &mut work).unwrap();
+            assert!(
+                (f0 - b.lower).abs() < 1e-12 && (f1 - b.upper).abs() < 1e-12,
+                "{f0} {f1} {b:?}"
+            );
             for k in 0..=20 {
                 let (_, f) = m
                     .discrete_step(&history, k as f64 / 20.0, lengths, dt, &mut work)
