@@ -26,7 +26,7 @@ const PLANAR_ARM_PATHS: [&str; 6] = [
     r#"Wrapped(points: [(body: "humerus", position: (-0.02, 0.0, -0.12)),
         (body: "humerus", position: (-0.025, 0.0, -0.26)),
         (body: "forearm", position: (-0.025, 0.0, 0.02))],
-        wraps: [(obstacle: "elbow", range: Some((1, 2)))])"#,
+        wraps: [(obstacle: "elbow", range: (1, 2))])"#,
     r#"ViaPoints(points: [(body: "thorax", position: (0.02, 0.0, 0.02)),
         (body: "humerus", position: (0.03, 0.0, -0.05)),
         (body: "humerus", position: (0.03, 0.0, -0.25)),
@@ -35,7 +35,7 @@ const PLANAR_ARM_PATHS: [&str; 6] = [
         (body: "humerus", position: (-0.03, 0.0, -0.15)),
         (body: "humerus", position: (-0.025, 0.0, -0.26)),
         (body: "forearm", position: (-0.025, 0.0, 0.02))],
-        wraps: [(obstacle: "elbow", range: Some((2, 3)))])"#,
+        wraps: [(obstacle: "elbow", range: (2, 3))])"#,
 ];
 
 fn planar_arm() -> (KinematicTree, Vec<Box<dyn MusclePath>>) {

@@ -57,6 +57,45 @@ impl Motion {
         &self.external[j * n..(j + 1) * n]
     }
 
+    /// A minimum-jerk movement (Flash and Hogan 1985) of every DOF from `from` to `to`
+    /// (rad or m), starting at `start` and lasting `duration` (s), held still before and after,
+    /// sampled every `dt` over [0, `end`] (s). Its velocities and accelerations are exact, so it
+    /// is a clean test motion for the inverse.
+    pub fn minimum_jerk(dofs: &[String], from: &[f64], to: &[f64], start: f64, duration: f64, dt: f64, end: f64) -> Result<Self> {
+        let n = dofs.len();
+        if from.len() != n || to.len() != n {
+            return Err(Error::invalid(format!("minimum_jerk: `from` and `to` need {n} values, one per DOF")));
+        }
+        if !(duration > 0.0 && dt > 0.0 && end > 0.0 && start >= 0.0) {
+            return Err(Error::invalid("minimum_jerk: duration, dt and end must be > 0 s, start >= 0 s"));
+        }
+        let samples = (end / dt + 1e-9).floor() as usize + 1;
+        let mut motion = Motion {
+            dof_names: dofs.to_vec(),
+            time: Vec::with_capacity(samples),
+            position: Vec::with_capacity(samples * n),
+            velocity: Vec::with_capacity(samples * n),
+            acceleration: Vec::with_capacity(samples * n),
+            external: vec![0.0; samples * n],
+        };
+        for j in 0..samples {
+            let t = j as f64 * dt;
+            let s = ((t - start) / duration).clamp(0.0, 1.0);
+            let moving = t > start && t < start + duration;
+            let shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+            let rate = if moving { 30.0 * s * s * (1.0 - s) * (1.0 - s) / duration } else { 0.0 };
+            let curvature = if moving { 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration) } else { 0.0 };
+            motion.time.push(t);
+            for k in 0..n {
+                let span = to[k] - from[k];
+                motion.position.push(from[k] + span * shape);
+                motion.velocity.push(span * rate);
+                motion.acceleration.push(span * curvature);
+            }
+        }
+        Ok(motion)
+    }
+
     /// Reads a motion for DOFs `dofs` from a table with `time`, `<dof>`, `<dof>.vel`,
     /// `<dof>.acc` and optional `<dof>.torque_ext` columns. Other columns are ignored.
     pub fn from_table(table: &Table, dofs: &[String]) -> Result<Self> {
@@ -178,5 +217,23 @@ impl Motion {
             table.push_row(&row);
         }
         table
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn minimum_jerk_derivatives_match_differences_of_its_positions() {
+        let m = Motion::minimum_jerk(&["q".into()], &[0.2], &[1.2], 0.1, 0.5, 0.001, 0.8).unwrap();
+        assert!((m.position[0] - 0.2).abs() < 1e-15 && (m.position[m.samples() - 1] - 1.2).abs() < 1e-12);
+        for j in 1..m.samples() - 1 {
+            let v = (m.position[j + 1] - m.position[j - 1]) / 0.002;
+            // (the jerk jumps at the start and end, so the second difference is off by ~jerk h / 3)
+            let a = (m.position[j + 1] - 2.0 * m.position[j] + m.position[j - 1]) / 1e-6;
+            assert!((v - m.velocity[j]).abs() < 1e-4, "sample {j}");
+            assert!((a - m.acceleration[j]).abs() < 0.2, "sample {j}: {a} vs {}", m.acceleration[j]);
+        }
     }
 }

@@ -430,7 +430,7 @@ fn path_specs_build_and_name_what_is_missing() {
     let tree = arm();
     let ron_text = r#"Wrapped(
         points: [(body: "humerus", position: (-0.028, 0.0, -0.15)), (body: "ulna", position: (-0.022, 0.0, -0.03))],
-        wraps: [(obstacle: "elbow", range: Some((0, 1)))],
+        wraps: [(obstacle: "elbow", range: (0, 1))],
     )"#;
     let spec: PathSpec = ron::from_str(ron_text).unwrap();
     let obstacle_spec = ObstacleSpec {

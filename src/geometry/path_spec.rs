@@ -71,8 +71,13 @@ pub struct PathWrapSpec {
     /// Name of the obstacle.
     pub obstacle: String,
     /// First and last point (0-based, inclusive) of the segments it may wrap; default all.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "some_range", skip_serializing_if = "Option::is_none")]
     pub range: Option<(usize, usize)>,
+}
+
+/// `range: (first, last)` in the file, without `Some(...)`.
+fn some_range<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<(usize, usize)>, D::Error> {
+    <(usize, usize)>::deserialize(d).map(Some)
 }
 
 /// A muscle path.

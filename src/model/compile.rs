@@ -8,12 +8,13 @@ use super::locate::{locate, location_at};
 use super::spec::*;
 use super::{Model, Muscle};
 use crate::criterion::CriterionSpec;
-use crate::geometry::{ConstantMomentArms, MusclePath};
+use crate::geometry::{ConstantMomentArms, MusclePath, PathSpec as GeometricPath};
 use crate::muscle::{
     ActivationDynamics, ExponentialParallelElastic, ExponentialSeriesElastic, MuscleDynamics, TangentForceVelocity,
     WintersStarkMuscle,
 };
-use crate::skeleton::{SingleJoint, Skeleton};
+use crate::skeleton::{KinematicTree, SingleJoint, Skeleton};
+use nalgebra::Vector3;
 use crate::{Error, Result};
 
 pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Model> {
@@ -21,15 +22,50 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
         location: locate(text, source, anchor, needle),
         message,
     };
-    let skeleton: Box<dyn Skeleton> = match &spec.skeleton {
+    // a tree is kept concrete until the paths are built on it
+    let mut tree: Option<KinematicTree> = None;
+    let mut single: Option<SingleJoint> = None;
+    match &spec.skeleton {
         SkeletonSpec::SingleJoint { dof, inertia, damping } => {
             if dof.trim().is_empty() {
                 return Err(at("SingleJoint", "dof", "the DOF needs a name".into()));
             }
-            Box::new(SingleJoint::new(dof.clone(), inertia.0, damping.0))
+            single = Some(SingleJoint::new(dof.clone(), inertia.0, damping.0));
         }
+        SkeletonSpec::Tree(t) => {
+            tree = Some(t.build().map_err(|e| at("Tree", "Tree", format!("skeleton: {e}")))?);
+        }
+        SkeletonSpec::Urdf { file, gravity } => {
+            let base = source.parent().unwrap_or(Path::new("."));
+            let urdf = base.join(file);
+            let mut t = KinematicTree::from_urdf_file(&urdf).map_err(|e| at("Urdf", file, format!("skeleton: {e}")))?;
+            if let Some(g) = gravity {
+                if !g.iter().all(|v| v.is_finite()) {
+                    return Err(at("Urdf", "gravity", "gravity must be finite (m/s^2)".into()));
+                }
+                t = t.with_gravity(Vector3::new(g[0], g[1], g[2]));
+            }
+            tree = Some(t);
+        }
+    }
+    let dofs: Vec<String> = match (&tree, &single) {
+        (Some(t), _) => t.dof_names().to_vec(),
+        (_, Some(j)) => j.dof_names().to_vec(),
+        _ => unreachable!("one skeleton is always built"),
     };
-    let dofs = skeleton.dof_names().to_vec();
+    if dofs.is_empty() {
+        return Err(at("skeleton", "skeleton", "the skeleton has no degree of freedom".into()));
+    }
+    let mut obstacles = Vec::with_capacity(spec.obstacles.len());
+    for (i, o) in spec.obstacles.iter().enumerate() {
+        let t = tree.as_ref().ok_or_else(|| {
+            at("obstacles", "obstacles", "wrapping obstacles need a kinematic tree skeleton (Tree or Urdf)".into())
+        })?;
+        if spec.obstacles[..i].iter().any(|p| p.name == o.name) {
+            return Err(at("obstacles", &format!("\"{}\"", o.name), format!("the obstacle name `{}` is used twice", o.name)));
+        }
+        obstacles.push(o.build(t).map_err(|e| at("obstacles", &format!("\"{}\"", o.name), e.to_string()))?);
+    }
     if spec.muscles.is_empty() {
         return Err(at("muscles", "muscles", "a model needs at least one muscle".into()));
     }
@@ -73,6 +109,25 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
                 }
                 Box::new(ConstantMomentArms::new(length_at_zero.0, &arms))
             }
+            PathSpec::ViaPoints { .. } | PathSpec::Wrapped { .. } => {
+                let t = tree.as_ref().ok_or_else(|| {
+                    at(
+                        &anchor,
+                        "path",
+                        format!("muscle `{}`: a path through points in bodies needs a Tree or Urdf skeleton", m.name),
+                    )
+                })?;
+                let geometric = match &m.path {
+                    PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
+                    PathSpec::Wrapped { points, wraps } => {
+                        GeometricPath::Wrapped { points: points.clone(), wraps: wraps.clone() }
+                    }
+                    PathSpec::ConstantMomentArms { .. } => unreachable!("matched above"),
+                };
+                geometric
+                    .build(t, &obstacles)
+                    .map_err(|e| at(&anchor, "path", format!("muscle `{}`: {e}", m.name)))?
+            }
         };
         let dynamics: Box<dyn MuscleDynamics> = match &m.dynamics {
             DynamicsSpec::WintersStark(ws) => Box::new(winters_stark(ws)),
@@ -88,6 +143,11 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
     check_criterion(&spec.criterion, &muscles).map_err(|e| at("criterion", "criterion", e.to_string()))?;
     let names: Vec<String> = muscles.iter().map(|m| m.name.clone()).collect();
     let criterion = spec.criterion.build(&names, &dofs).map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let skeleton: Box<dyn Skeleton> = match (tree, single) {
+        (Some(t), _) => Box::new(t),
+        (_, Some(j)) => Box::new(j),
+        _ => unreachable!("one skeleton is always built"),
+    };
     Ok(Model {
         name: spec.name,
         description: spec.description,

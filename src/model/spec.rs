@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::checked::{Finite, Fraction, NonNegative, Positive};
 use crate::criterion::CriterionSpec;
+use crate::geometry::{ObstacleSpec, PathWrapSpec, PointSpec};
+use crate::skeleton::TreeSpec;
 
 /// A whole model file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -21,6 +23,9 @@ pub struct ModelSpec {
     pub description: String,
     /// The skeleton.
     pub skeleton: SkeletonSpec,
+    /// Wrapping obstacles fixed in the skeleton's bodies, named by the muscle paths.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
     /// The muscles.
     pub muscles: Vec<MuscleSpec>,
     /// The load-sharing criterion (default: `power(p: 2.0)`, the paper's sum of squared forces).
@@ -41,6 +46,16 @@ pub enum SkeletonSpec {
         /// Viscous damping B (N m s/rad).
         #[serde(default = "zero")]
         damping: NonNegative,
+    },
+    /// A kinematic tree written in the model file.
+    Tree(TreeSpec),
+    /// A kinematic tree read from a URDF file (links are the bodies, joints the DOFs).
+    Urdf {
+        /// The URDF file, relative to the model file.
+        file: String,
+        /// Gravity in the world frame (m/s^2); default (0, 0, -9.80665), URDF's z up.
+        #[serde(default)]
+        gravity: Option<[f64; 3]>,
     },
 }
 
@@ -72,6 +87,18 @@ pub enum PathSpec {
         length_at_zero: Positive,
         /// Moment arm r_k (m) per DOF name; positive when the muscle shortens as q_k grows.
         moment_arms: BTreeMap<String, Finite>,
+    },
+    /// Straight segments through points fixed in bodies (origin, via points, insertion).
+    ViaPoints {
+        /// The points, origin first.
+        points: Vec<PointSpec>,
+    },
+    /// Via points with wrapping obstacles over ranges of segments.
+    Wrapped {
+        /// The points, origin first.
+        points: Vec<PointSpec>,
+        /// The obstacles (by name, from the model's `obstacles`), in order of priority.
+        wraps: Vec<PathWrapSpec>,
     },
 }
 

@@ -1,0 +1,95 @@
+//! The bundled planar arm (URDF skeleton, via-point and wrapping paths, six muscles): the inverse
+//! with muscle dynamics on a two-joint reach, and the errors of a model that names what is not
+//! there.
+
+use myoinverse::compare::round_trip;
+use myoinverse::inverse::{solve, InverseOptions, SampleStatus};
+use myoinverse::{Model, Motion};
+
+const MODEL: &str = "models/planar_arm/planar_arm.ron";
+
+fn reach(model: &Model, dt: f64) -> Motion {
+    Motion::minimum_jerk(model.dof_names(), &[0.2, 0.5], &[0.9, 1.4], 0.2, 0.5, dt, 0.9).unwrap()
+}
+
+#[test]
+fn the_planar_arm_loads_from_ron_and_urdf() {
+    let model = Model::from_file(MODEL).unwrap();
+    assert_eq!(model.dof_names(), ["shoulder_flexion", "elbow_flexion"]);
+    assert_eq!(model.muscles.len(), 6);
+    let biceps = model.muscle_index("biceps").unwrap();
+    assert_eq!(model.muscles[biceps].path.spanned_dofs().len(), 2, "the biceps is biarticular");
+}
+
+#[test]
+fn the_inverse_delivers_the_torques_with_synergists_strictly_inside_their_bounds() {
+    let model = Model::from_file(MODEL).unwrap();
+    let motion = reach(&model, 0.01);
+    let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    assert!(s.status.iter().all(|st| *st == SampleStatus::Ok), "{s}");
+    assert!(s.diagnostics.max_residual < 1e-9, "{}", s.diagnostics.max_residual);
+    // gravity: holding the flexed arm still needs a flexor torque at both joints
+    assert!(s.torque[0] > 0.5 && s.torque[1] > 0.5, "{:?}", &s.torque[..2]);
+    // a true interior QP solution: several muscles strictly between their bounds
+    let interior = |j: usize| {
+        (0..6)
+            .filter(|&i| {
+                let f = s.at(&s.force, j, i);
+                f > s.at(&s.force_lb, j, i) + 1e-6 && f < s.at(&s.force_ub, j, i) - 1e-6
+            })
+            .count()
+    };
+    assert!((1..s.samples()).filter(|&j| interior(j) >= 2).count() > 10);
+}
+
+#[test]
+fn the_round_trip_reproduces_the_reach_and_improves_with_a_smaller_step() {
+    let model = Model::from_file(MODEL).unwrap();
+    let mut errors = Vec::new();
+    for dt in [0.01, 0.002] {
+        let motion = reach(&model, dt);
+        let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
+        errors.push(round_trip(&model, &s, &motion).unwrap().max_position_error);
+    }
+    assert!(errors[0] < 0.05, "{errors:?}");
+    assert!(errors[1] < 0.01 && errors[1] < errors[0] / 3.0, "{errors:?}");
+}
+
+fn edited(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(MODEL).unwrap();
+    assert!(text.contains(from), "{from}");
+    text.replacen(from, to, 1)
+}
+
+fn error_of(text: &str) -> String {
+    // the URDF is found relative to the model file, so keep the file's folder
+    Model::from_ron(text, MODEL).unwrap_err().to_string()
+}
+
+#[test]
+fn a_body_that_the_urdf_does_not_have_is_named() {
+    let e = error_of(&edited("(body: \"forearm\", position: (0.015, 0.0, -0.04))", "(body: \"radius\", position: (0.015, 0.0, -0.04))"));
+    assert!(e.contains("radius") && e.contains("brachialis") && e.contains("forearm"), "{e}");
+    assert!(e.starts_with("models/planar_arm/planar_arm.ron:"), "{e}");
+}
+
+#[test]
+fn a_negative_obstacle_radius_an_unknown_obstacle_and_a_missing_urdf_are_errors() {
+    let e = error_of(&edited("radius: 0.018", "radius: -0.018"));
+    assert!(e.contains("elbow") && e.contains("-0.018"), "{e}");
+    let e = error_of(&edited("(obstacle: \"elbow\", range: (1, 2))", "(obstacle: \"olecranon\", range: (1, 2))"));
+    assert!(e.contains("olecranon") && e.contains("triceps_lateral"), "{e}");
+    let e = error_of(&edited("Urdf(file: \"planar_arm.urdf\")", "Urdf(file: \"no_such_arm.urdf\")"));
+    assert!(e.contains("no_such_arm.urdf"), "{e}");
+}
+
+#[test]
+fn a_via_point_path_on_a_single_joint_is_an_error() {
+    let arm = include_str!("../models/happee1994_arm.ron").replacen(
+        "ConstantMomentArms(length_at_zero: 0.30, moment_arms: {\"shoulder\": 0.04})",
+        "ViaPoints(points: [(body: \"thorax\", position: (0.0, 0.0, 0.0))])",
+        1,
+    );
+    let e = Model::from_ron(&arm, "arm.ron").unwrap_err().to_string();
+    assert!(e.contains("anteflexor") && e.contains("Tree or Urdf"), "{e}");
+}
