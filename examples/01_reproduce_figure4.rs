@@ -19,7 +19,8 @@
 //! 4. **The figure**: joint angle, torque, forces with their [F_lb, F_ub] bands, inputs.
 //!
 //! Run: `cargo run --release --example 01_reproduce_figure4 -- [INPUTS.csv] [OUT_DIR]`
-//! (default: the bundled inputs, out/tutorial1). Next: tutorial 2 makes the inputs by dynamic
+//! (default: models/happee1994_arm.reference_inputs.csv, found by dynamic optimisation as in
+//! the paper, and out/tutorial1). Next: tutorial 2 makes the inputs by dynamic
 //! optimisation, as the paper did.
 
 use std::path::PathBuf;
@@ -33,7 +34,7 @@ use myoinverse::Model;
 
 fn main() -> myoinverse::Result<()> {
     let mut args = std::env::args().skip(1);
-    let inputs_file = PathBuf::from(args.next().unwrap_or_else(|| "models/happee1994_arm.triphasic_inputs.csv".into()));
+    let inputs_file = PathBuf::from(args.next().unwrap_or_else(|| "models/happee1994_arm.reference_inputs.csv".into()));
     let out = PathBuf::from(args.next().unwrap_or_else(|| "out/tutorial1".into()));
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
 

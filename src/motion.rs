@@ -96,6 +96,29 @@ impl Motion {
         Ok(motion)
     }
 
+    /// Reads only the coordinates of DOFs `dofs` (velocities and accelerations set to zero):
+    /// for geometry, which needs no derivatives.
+    pub fn coordinates_from_table(table: &Table, dofs: &[String]) -> Result<Self> {
+        let time = table.require_time()?.to_vec();
+        let n = dofs.len();
+        let rows = time.len();
+        let mut position = vec![0.0; rows * n];
+        for (k, dof) in dofs.iter().enumerate() {
+            let q = table.require_numbers(dof, &format!("(the coordinate of the model's DOF `{dof}`)"))?;
+            for j in 0..rows {
+                position[j * n + k] = q[j];
+            }
+        }
+        Ok(Motion {
+            dof_names: dofs.to_vec(),
+            time,
+            position,
+            velocity: vec![0.0; rows * n],
+            acceleration: vec![0.0; rows * n],
+            external: vec![0.0; rows * n],
+        })
+    }
+
     /// Reads a motion for DOFs `dofs` from a table with `time`, `<dof>`, `<dof>.vel`,
     /// `<dof>.acc` and optional `<dof>.torque_ext` columns. Other columns are ignored.
     pub fn from_table(table: &Table, dofs: &[String]) -> Result<Self> {

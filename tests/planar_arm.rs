@@ -93,3 +93,32 @@ fn a_via_point_path_on_a_single_joint_is_an_error() {
     let e = Model::from_ron(&arm, "arm.ron").unwrap_err().to_string();
     assert!(e.contains("anteflexor") && e.contains("Tree or Urdf"), "{e}");
 }
+
+#[test]
+fn the_geometry_command_writes_lengths_and_moment_arms_that_agree_with_differences() {
+    let dir = std::env::temp_dir().join(format!("myoinverse-geometry-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (motion, out) = (dir.join("q.csv"), dir.join("g.csv"));
+    // three poses: a base pose and the elbow moved by -h and +h
+    let h = 1e-6;
+    std::fs::write(&motion, format!("time,shoulder_flexion,elbow_flexion\n0,0.4,{}\n1,0.4,1.8\n2,0.4,{}\n", 1.8 - h, 1.8 + h))
+        .unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_myoinverse"))
+        .args(["geometry", MODEL])
+        .arg(&motion)
+        .arg("-o")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let table = myoinverse::io::Table::read(&out).unwrap();
+    assert_eq!(table.names.len(), 1 + 6 * 3);
+    for muscle in ["brachialis", "triceps_lateral", "biceps", "deltoid_anterior"] {
+        let l = table.column(&format!("{muscle}.length")).unwrap();
+        let r = table.column(&format!("{muscle}.moment_arm.elbow_flexion")).unwrap()[1];
+        let numeric = -(l[2] - l[0]) / (2.0 * h);
+        assert!((numeric - r).abs() < 1e-6, "{muscle}: {r} vs {numeric}");
+    }
+    // the deltoid does not span the elbow
+    assert_eq!(table.column("deltoid_anterior.moment_arm.elbow_flexion").unwrap()[1], 0.0);
+}

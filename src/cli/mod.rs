@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions, Inversion};
+use myoinverse::geometry::geometry_table;
 use myoinverse::io::Table;
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
@@ -59,6 +60,16 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+    },
+    /// Musculotendon lengths and moment arms of every muscle over a motion (coordinates only).
+    Geometry {
+        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        model: String,
+        /// Motion CSV: time and one column per DOF (rad or m); other columns are ignored.
+        motion: PathBuf,
+        /// Output CSV: time, <muscle>.length, <muscle>.moment_arm.<dof>.
+        #[arg(short, long)]
+        output: PathBuf,
     },
     /// Draw a solution as the paper's Fig. 4 (SVG or PNG by the output's extension).
     Plot {
@@ -135,6 +146,13 @@ fn execute(command: Command) -> Result<()> {
                     solution.diagnostics.infeasible.len()
                 );
             }
+            Ok(())
+        }
+        Command::Geometry { model, motion, output } => {
+            let model = Model::load(&model)?;
+            let motion = Motion::coordinates_from_table(&Table::read(&motion)?, model.dof_names())?;
+            geometry_table(&model, &motion).write(&output)?;
+            println!("wrote {} ({} frames, {} muscles)", output.display(), motion.samples(), model.muscles.len());
             Ok(())
         }
         Command::Plot { solution, reference, output, title } => {

@@ -7,11 +7,13 @@
 mod attachment;
 mod constant;
 mod path_spec;
+mod report;
 mod via_points;
 pub mod wrap;
 mod wrapped_path;
 
 pub use constant::ConstantMomentArms;
+pub use report::geometry_table;
 pub use attachment::PathPoint;
 pub use path_spec::{ObstacleSpec, PathSpec, PathWrapSpec, PointSpec, ShapeSpec};
 pub use via_points::ViaPointPath;
