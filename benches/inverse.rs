@@ -27,6 +27,13 @@ fn bench(c: &mut Criterion) {
     group.bench_function("inverse_solve", |b| {
         b.iter(|| solve(black_box(&model), black_box(&sim.motion), &InverseOptions::default()).unwrap())
     });
+    let clarabel_only = InverseOptions {
+        load_sharing: myoinverse::load_sharing::LoadSharingSettings { fast_path: false, ..Default::default() },
+        ..Default::default()
+    };
+    group.bench_function("inverse_solve_clarabel_only", |b| {
+        b.iter(|| solve(black_box(&model), black_box(&sim.motion), &clarabel_only).unwrap())
+    });
     group.bench_function("forward_simulation", |b| {
         b.iter(|| simulate(&model, black_box(&inputs), &options).unwrap())
     });

@@ -213,3 +213,21 @@ fn the_inverse_matches_an_independent_implementation_on_its_reference_movement()
     let trip = round_trip(&model, &s, &motion).unwrap();
     assert!(trip.max_position_error < 0.03, "round trip {}", trip.max_position_error);
 }
+
+#[test]
+fn the_fast_active_set_path_gives_clarabels_optimum() {
+    use myoinverse::load_sharing::LoadSharingSettings;
+    let model = Model::happee1994_arm();
+    let motion = common::demo_movement(&model, 0.005).motion;
+    let run = |fast_path: bool| {
+        let load_sharing = LoadSharingSettings { fast_path, ..Default::default() };
+        solve(&model, &motion, &InverseOptions { load_sharing, ..Default::default() }).unwrap()
+    };
+    let (fast, slow) = (run(true), run(false));
+    assert!(fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2, "{:?}", fast.diagnostics);
+    assert_eq!(slow.diagnostics.fast_path_solves, 0);
+    for (a, b) in fast.force.iter().zip(&slow.force) {
+        assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    assert!(fast.diagnostics.max_residual < 1e-9);
+}

@@ -122,3 +122,19 @@ fn the_geometry_command_writes_lengths_and_moment_arms_that_agree_with_differenc
     // the deltoid does not span the elbow
     assert_eq!(table.column("deltoid_anterior.moment_arm.elbow_flexion").unwrap()[1], 0.0);
 }
+
+#[test]
+fn the_fast_active_set_path_agrees_with_clarabel_on_six_muscles() {
+    use myoinverse::load_sharing::LoadSharingSettings;
+    let model = Model::from_file(MODEL).unwrap();
+    let motion = reach(&model, 0.01);
+    let run = |fast_path: bool| {
+        let load_sharing = LoadSharingSettings { fast_path, ..Default::default() };
+        solve(&model, &motion, &InverseOptions { load_sharing, ..Default::default() }).unwrap()
+    };
+    let (fast, slow) = (run(true), run(false));
+    assert!(fast.diagnostics.fast_path_solves > 0);
+    for (a, b) in fast.force.iter().zip(&slow.force) {
+        assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+}

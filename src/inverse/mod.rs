@@ -100,6 +100,7 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             SharingStatus::Inaccurate(why) => SampleStatus::Inaccurate(why),
         };
         solution.record_sharing(j, status, &forces, &lower, &upper, &arms, outcome.iterations);
+        solution.diagnostics.fast_path_solves += u64::from(outcome.fast);
         if j == 0 {
             for (i, muscle) in model.muscles.iter().enumerate() {
                 let l = geometry.length(0, i);

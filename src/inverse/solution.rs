@@ -40,6 +40,8 @@ pub struct Diagnostics {
     pub max_search_iterations: usize,
     /// Interior-point iterations of clarabel, all samples.
     pub solver_iterations: u64,
+    /// Load-sharing solves answered by the exact active-set fast path (no clarabel call).
+    pub fast_path_solves: u64,
     /// Samples whose torque needed reserves: (sample, time in s, DOF names).
     pub infeasible: Vec<(usize, f64, Vec<String>)>,
     /// Samples where the solver did not reach its tolerances.
@@ -314,8 +316,13 @@ impl fmt::Display for Solution {
         )?;
         write!(
             f,
-            "cost               {} limb evaluations, {} CE/SE simulations, {} load-sharing solves",
-            d.limb_evaluations, d.muscle_simulations, d.load_sharing_solves
+            "cost               {} limb evaluations, {} CE/SE simulations, {} load-sharing solves ({} by the \
+             exact active-set path, {} by clarabel)",
+            d.limb_evaluations,
+            d.muscle_simulations,
+            d.load_sharing_solves,
+            d.fast_path_solves,
+            d.load_sharing_solves - d.fast_path_solves
         )
     }
 }

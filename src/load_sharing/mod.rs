@@ -38,6 +38,9 @@ pub struct LoadSharingSettings {
     /// Polish clarabel's answer: the exact active-set solution where it passes the KKT checks
     /// (quadratic criteria), else a projection onto the torque equality within the bounds.
     pub polish: bool,
+    /// Quadratic criteria: try the exact active-set solution from the previous sample's active
+    /// set first and call clarabel only where it fails its KKT checks (the same optimum).
+    pub fast_path: bool,
 }
 
 impl Default for LoadSharingSettings {
@@ -46,6 +49,7 @@ impl Default for LoadSharingSettings {
             reserve_weight: 1e6,
             reserve_threshold: 1e-6,
             polish: true,
+            fast_path: true,
         }
     }
 }
@@ -73,6 +77,8 @@ pub struct Sharing {
     pub iterations: u32,
     /// True when the answer was polished (exact active set or projection).
     pub polished: bool,
+    /// True when the fast path answered (no clarabel solve).
+    pub fast: bool,
 }
 
 /// The per-sample programme with its solvers and buffers, sized for one model and criterion.
@@ -154,11 +160,18 @@ impl LoadSharing {
         let (lower, upper) = (&self.lower, &self.upper);
         reserves.iter_mut().for_each(|r| *r = 0.0);
         let weight = self.settings.reserve_weight;
+        let quadratic = self.form.is_quadratic() && self.form.hessian.iter().all(|&h| h > 0.0);
+        if self.settings.fast_path
+            && quadratic
+            && self.polish.run_warm(arms, torque, lower, upper, &self.form.hessian, &self.form.gradient, forces)
+        {
+            snap_to_bounds(forces, lower, upper);
+            return Ok(Sharing { status: SharingStatus::Solved, iterations: 0, polished: true, fast: true });
+        }
         let strict = self.strict.solve(arms, torque, lower, upper, &self.form, weight)?;
         let mut iterations = strict.iterations;
         if strict.feasible {
             forces.copy_from_slice(&self.strict.solution()[..forces.len()]);
-            let quadratic = self.form.is_quadratic() && self.form.hessian.iter().all(|&h| h > 0.0);
             let exact = self.settings.polish
                 && if quadratic {
                     self.polish.run(
@@ -187,6 +200,7 @@ impl LoadSharing {
                 status,
                 iterations,
                 polished: exact || projected,
+                fast: false,
             });
         }
         let relaxed = self.relaxed.solve(arms, torque, lower, upper, &self.form, weight)?;
@@ -214,6 +228,7 @@ impl LoadSharing {
             status,
             iterations,
             polished: false,
+            fast: false,
         })
     }
 }

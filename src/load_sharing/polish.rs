@@ -16,6 +16,8 @@ pub(crate) struct Polish {
     multipliers: Vec<f64>,
     lifted: Vec<f64>,
     candidate: Vec<f64>,
+    /// True when `active` holds the optimal active set of the last problem solved.
+    warm: bool,
 }
 
 impl Polish {
@@ -27,6 +29,7 @@ impl Polish {
             multipliers: vec![0.0; dofs],
             lifted: vec![0.0; muscles],
             candidate: vec![0.0; muscles],
+            warm: false,
         }
     }
 
@@ -44,6 +47,7 @@ impl Polish {
         forces: &mut [f64],
     ) -> bool {
         let n = forces.len();
+        self.warm = false;
         for i in 0..n {
             let tol = 1e-9 * (upper[i] - lower[i]).max(1.0);
             self.active[i] = if forces[i] - lower[i] <= tol {
@@ -54,12 +58,49 @@ impl Polish {
                 0
             };
         }
-        // active-set refinement: fix a free force that leaves its bounds, free a bound force
-        // whose multiplier has the wrong sign, until every KKT condition holds
+        self.refine(arms, torque, lower, upper, hessian, gradient, forces)
+    }
+
+    /// The fast path: solves the problem from the active set of the last problem solved, without
+    /// an interior-point answer. Consecutive samples mostly share their active set, so this
+    /// usually takes one reduced solve. Returns false when there is no such set or the
+    /// refinement does not reach a point that passes every KKT check; then nothing is written.
+    /// When it returns true the result is the optimum: the programme is strictly convex, and
+    /// the KKT conditions are sufficient for it.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run_warm(
+        &mut self,
+        arms: &MomentArms,
+        torque: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        hessian: &[f64],
+        gradient: &[f64],
+        forces: &mut [f64],
+    ) -> bool {
+        self.warm && self.refine(arms, torque, lower, upper, hessian, gradient, forces)
+    }
+
+    /// Active-set refinement from `self.active`: fix a free force that leaves its bounds, free a
+    /// bound force whose multiplier has the wrong sign, until every KKT condition holds.
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &mut self,
+        arms: &MomentArms,
+        torque: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        hessian: &[f64],
+        gradient: &[f64],
+        forces: &mut [f64],
+    ) -> bool {
+        let n = forces.len();
+        self.warm = false;
         for _ in 0..(2 * n + 4) {
             match self.try_active_set(arms, torque, lower, upper, hessian, gradient, forces) {
                 Verdict::Optimal => {
                     forces.copy_from_slice(&self.candidate);
+                    self.warm = true;
                     return true;
                 }
                 Verdict::Change(i, side) => self.active[i] = side,
