@@ -19,7 +19,7 @@ mod smooth;
 
 pub use moment_arms::MomentArms;
 
-use polish::Polish;
+use polish::{Polish, Quadratic};
 use programme::Programme;
 use project::Projection;
 use smooth::Smooth;
@@ -161,9 +161,8 @@ impl LoadSharing {
         reserves.iter_mut().for_each(|r| *r = 0.0);
         let weight = self.settings.reserve_weight;
         let quadratic = self.form.is_quadratic() && self.form.hessian.iter().all(|&h| h > 0.0);
-        if self.settings.fast_path
-            && quadratic
-            && self.polish.run_warm(arms, torque, lower, upper, &self.form.hessian, &self.form.gradient, forces)
+        let problem = Quadratic { arms, torque, lower, upper, hessian: &self.form.hessian, gradient: &self.form.gradient };
+        if self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces)
         {
             snap_to_bounds(forces, lower, upper);
             return Ok(Sharing { status: SharingStatus::Solved, iterations: 0, polished: true, fast: true });
@@ -174,15 +173,7 @@ impl LoadSharing {
             forces.copy_from_slice(&self.strict.solution()[..forces.len()]);
             let exact = self.settings.polish
                 && if quadratic {
-                    self.polish.run(
-                        arms,
-                        torque,
-                        lower,
-                        upper,
-                        &self.form.hessian,
-                        &self.form.gradient,
-                        forces,
-                    )
+                    self.polish.run(&problem, forces)
                 } else {
                     Smooth::applies(&self.form)
                         && self

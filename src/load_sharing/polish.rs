@@ -7,6 +7,24 @@
 use super::MomentArms;
 use crate::linalg::solve_dense_in_place;
 
+/// `min sum 1/2 h F^2 + g F  s.t.  R F = T, lb <= F <= ub`: the separable quadratic programme the
+/// polish and the fast path solve exactly.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Quadratic<'a> {
+    /// R (DOFs x muscles).
+    pub arms: &'a MomentArms,
+    /// T (N m), dim DOFs.
+    pub torque: &'a [f64],
+    /// F_lb (N), dim muscles.
+    pub lower: &'a [f64],
+    /// F_ub (N), dim muscles.
+    pub upper: &'a [f64],
+    /// h (1/N^2), all > 0.
+    pub hessian: &'a [f64],
+    /// g (1/N).
+    pub gradient: &'a [f64],
+}
+
 /// Work memory for the polish (sized for one problem).
 #[derive(Debug, Clone)]
 pub(crate) struct Polish {
@@ -35,17 +53,12 @@ impl Polish {
 
     /// Polishes `forces` in place for `min sum 1/2 h F^2 + g F, R F = T, lb <= F <= ub`.
     /// Returns false (and leaves `forces` alone) when the polished point fails a KKT check.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         &mut self,
-        arms: &MomentArms,
-        torque: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        hessian: &[f64],
-        gradient: &[f64],
+        p: &Quadratic,
         forces: &mut [f64],
     ) -> bool {
+        let (lower, upper) = (p.lower, p.upper);
         let n = forces.len();
         self.warm = false;
         for i in 0..n {
@@ -58,7 +71,7 @@ impl Polish {
                 0
             };
         }
-        self.refine(arms, torque, lower, upper, hessian, gradient, forces)
+        self.refine(p, forces)
     }
 
     /// The fast path: solves the problem from the active set of the last problem solved, without
@@ -67,37 +80,25 @@ impl Polish {
     /// refinement does not reach a point that passes every KKT check; then nothing is written.
     /// When it returns true the result is the optimum: the programme is strictly convex, and
     /// the KKT conditions are sufficient for it.
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn run_warm(
         &mut self,
-        arms: &MomentArms,
-        torque: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        hessian: &[f64],
-        gradient: &[f64],
+        p: &Quadratic,
         forces: &mut [f64],
     ) -> bool {
-        self.warm && self.refine(arms, torque, lower, upper, hessian, gradient, forces)
+        self.warm && self.refine(p, forces)
     }
 
     /// Active-set refinement from `self.active`: fix a free force that leaves its bounds, free a
     /// bound force whose multiplier has the wrong sign, until every KKT condition holds.
-    #[allow(clippy::too_many_arguments)]
     fn refine(
         &mut self,
-        arms: &MomentArms,
-        torque: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        hessian: &[f64],
-        gradient: &[f64],
+        p: &Quadratic,
         forces: &mut [f64],
     ) -> bool {
         let n = forces.len();
         self.warm = false;
         for _ in 0..(2 * n + 4) {
-            match self.try_active_set(arms, torque, lower, upper, hessian, gradient, forces) {
+            match self.try_active_set(p, forces) {
                 Verdict::Optimal => {
                     forces.copy_from_slice(&self.candidate);
                     self.warm = true;
@@ -111,17 +112,12 @@ impl Polish {
     }
 
     /// Solves the equality-constrained problem of the current active set and checks it.
-    #[allow(clippy::too_many_arguments)]
     fn try_active_set(
         &mut self,
-        arms: &MomentArms,
-        torque: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        hessian: &[f64],
-        gradient: &[f64],
+        p: &Quadratic,
         forces: &[f64],
     ) -> Verdict {
+        let Quadratic { arms, torque, lower, upper, hessian, gradient } = *p;
         let n = forces.len();
         let m = arms.dofs();
         // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T

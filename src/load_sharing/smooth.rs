@@ -4,7 +4,7 @@
 //! with the exact active-set [`Polish`], which checks every KKT condition of the model; at the
 //! fixed point they are the conditions of the criterion itself.
 
-use super::polish::Polish;
+use super::polish::{Polish, Quadratic};
 use super::MomentArms;
 use crate::criterion::ConicForm;
 
@@ -52,7 +52,8 @@ impl Smooth {
                 break;
             }
             self.previous.copy_from_slice(forces);
-            if !polish.run(arms, torque, lower, upper, &self.hessian, &self.gradient, forces) {
+            let local = Quadratic { arms, torque, lower, upper, hessian: &self.hessian, gradient: &self.gradient };
+            if !polish.run(&local, forces) {
                 break;
             }
             let moved = forces

@@ -47,6 +47,26 @@ pub struct ForceBounds {
     pub upper_state: BoundState,
 }
 
+impl ForceBounds {
+    /// The inverse step of a force within `snap` (N) of a bound: that bound's states, no search.
+    pub fn step_on_bound(&self, force: f64, snap: f64) -> Option<InverseStep> {
+        let state = if force <= self.lower + snap {
+            &self.lower_state
+        } else if force >= self.upper - snap {
+            &self.upper_state
+        } else {
+            return None;
+        };
+        Some(InverseStep {
+            input: state.input,
+            excitation: state.excitation,
+            active_state: state.active_state,
+            contractile_length: state.contractile_length,
+            iterations: 0,
+        })
+    }
+}
+
 /// The states that put a muscle on one of its bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BoundState {

@@ -232,18 +232,8 @@ impl MuscleDynamics for WintersStarkMuscle {
         dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep> {
-        let at_bound = |s: &BoundState| InverseStep {
-            input: s.input,
-            excitation: s.excitation,
-            active_state: s.active_state,
-            contractile_length: s.contractile_length,
-            iterations: 0,
-        };
-        if force <= bounds.lower + BOUND_SNAP {
-            return Ok(at_bound(&bounds.lower_state));
-        }
-        if force >= bounds.upper - BOUND_SNAP {
-            return Ok(at_bound(&bounds.upper_state));
+        if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
+            return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
         let step = ContractionStep {
@@ -279,11 +269,8 @@ impl MuscleDynamics for WintersStarkMuscle {
         dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep> {
-        if force <= bounds.lower + BOUND_SNAP {
-            return self.invert(history, bounds, bounds.lower, lengths, dt, work);
-        }
-        if force >= bounds.upper - BOUND_SNAP {
-            return self.invert(history, bounds, bounds.upper, lengths, dt, work);
+        if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
+            return Ok(step);
         }
         let (input, next, iterations) = increasing_root(
             |u| {
