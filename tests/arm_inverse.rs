@@ -231,3 +231,19 @@ fn the_fast_active_set_path_gives_clarabels_optimum() {
     }
     assert!(fast.diagnostics.max_residual < 1e-9);
 }
+
+#[test]
+fn one_model_is_shared_by_solves_on_two_threads() {
+    fn shareable<T: Send + Sync>(_: &T) {}
+    let model = Model::happee1994_arm();
+    shareable(&model);
+    let motion = common::demo_movement(&model, 0.01).motion;
+    let serial = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let (a, b) = std::thread::scope(|scope| {
+        let a = scope.spawn(|| solve(&model, &motion, &InverseOptions::default()).unwrap());
+        let b = scope.spawn(|| solve(&model, &motion, &InverseOptions::default()).unwrap());
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_eq!(a.force, serial.force);
+    assert_eq!(b.force, serial.force);
+}
