@@ -11,9 +11,8 @@
 //!   process (skip it with `MYOINVERSE_BENCH_QUICK=1`);
 //! * **derived**: `wall(short) / simulations(short) * simulations(full)`, with simulations(full)
 //!   = 3170 (the reference run, models/README.md) or 2040 (the paper's eq. 6: 40 iterations x
-//!   (N NT + 1) = 40 x 51). This is a lower bound of the optimiser's cost: the first
-//!   iterations simulate weak inputs, which integrate in fewer steps than the bursts of the
-//!   later ones.
+//!   (N NT + 1) = 40 x 51). An estimate: the cost of a simulation varies with the inputs
+//!   (stronger bursts need more integration steps) and with the machine's load.
 //!
 //! `cargo bench --bench inverse_vs_dynamic_optimisation`; `RAYON_NUM_THREADS=1` for the ratio of
 //! CPU times (both methods on one core).
@@ -111,7 +110,7 @@ fn main() {
     ] {
         let t_full = per_simulation * sims;
         println!(
-            "{label}: {sims} limb + {} muscle simulations, {:.2} s wall (derived, a lower bound) => wall ratio {:.0}, \
+            "{label}: {sims} limb + {} muscle simulations, {:.2} s wall (derived) => wall ratio {:.0}, \
              limb-simulation ratio {sims}, muscle-simulation ratio {:.0}",
             sims * n,
             t_full,
