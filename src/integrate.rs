@@ -100,23 +100,24 @@ impl KuttaMerson {
 
     /// Integrates with fixed steps from `t0` through the increasing times `points` (the last is
     /// the end): no error control, so the result is a smooth function of the initial state and
-    /// of any parameter of `f` — what a root finder on top of the integration needs.
-    pub fn integrate_on_grid<F>(&mut self, mut f: F, t0: f64, points: &[f64], y: &mut [f64]) -> Result<Steps>
+    /// of any parameter of `f` — what a root finder on top of the integration needs. Replaying
+    /// the grid that [`KuttaMerson::integrate_recording`] recorded for the same `f` gives the same
+    /// bits. Returns the largest error estimate over the tolerance (<= 1: the grid was fine
+    /// enough for this `f` too).
+    pub fn integrate_on_grid<F>(&mut self, mut f: F, t0: f64, points: &[f64], y: &mut [f64]) -> Result<f64>
     where
         F: FnMut(f64, &[f64], &mut [f64]),
     {
         let mut t = t0;
+        let mut worst: f64 = 0.0;
         for &p in points {
             f(t, y, &mut self.k[0]);
-            self.step(&mut f, t, p - t, y);
+            worst = worst.max(self.step(&mut f, t, p - t, y));
             y.copy_from_slice(&self.next);
             t = p;
         }
         if y.iter().all(|v| v.is_finite()) {
-            Ok(Steps {
-                accepted: points.len(),
-                rejected: 0,
-            })
+            Ok(worst)
         } else {
             Err(Error::invalid(format!(
                 "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
@@ -186,12 +187,13 @@ impl KuttaMerson {
         loop {
             let remaining = t1 - t;
             let last = h >= remaining * (1.0 - 1e-12);
-            if last {
-                h = remaining;
-            }
+            // the step is the difference of two representable times, so that a replay of the
+            // recorded times takes bit-identical steps
+            let t_next = if last { t1 } else { t + h };
+            h = t_next - t;
             let ratio = self.step(&mut f, t, h, y);
             if ratio <= 1.0 {
-                t = if last { t1 } else { t + h };
+                t = t_next;
                 y.copy_from_slice(&self.next);
                 steps.accepted += 1;
                 if let Some(p) = points.as_deref_mut() {
@@ -325,7 +327,8 @@ mod tests {
         let mut grid = Vec::new();
         km.integrate_recording(f, 0.0, 0.3, &mut a, 0.0, &mut grid).unwrap();
         assert_eq!(*grid.last().unwrap(), 0.3);
-        km.integrate_on_grid(f, 0.0, &grid, &mut b).unwrap();
+        let worst = km.integrate_on_grid(f, 0.0, &grid, &mut b).unwrap();
         assert_eq!(a[0], b[0]);
+        assert!(worst <= 1.0);
     }
 }

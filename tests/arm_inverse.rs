@@ -87,12 +87,12 @@ fn the_active_state_search_takes_at_most_seven_simulations_and_is_counted() {
     assert!(d.searches > 10, "{d:?}");
     assert!(d.max_search_iterations <= 7, "{d:?}");
     assert!(s.search_iterations.iter().all(|&k| k <= 7));
-    // per muscle and sample after the first: two adaptive simulations that make the interval's
-    // grid, the two bounds on that grid, then the search
-    assert_eq!(
-        d.muscle_simulations,
-        2 * 4 * (s.samples() as u64 - 1) + d.search_iterations
-    );
+    // per muscle and sample after the first, the bounds take 2 CE/SE simulations (one adaptive,
+    // one replayed on its grid) or 5 (where the grid is refined); then the search
+    let intervals = 2 * (s.samples() as u64 - 1);
+    let bounds = d.muscle_simulations - d.search_iterations;
+    assert!(bounds >= 2 * intervals && bounds <= 5 * intervals, "{d:?}");
+    assert_eq!((bounds - 2 * intervals) % 3, 0, "{d:?}");
     assert_eq!(d.load_sharing_solves, s.samples() as u64);
     assert_eq!(d.limb_evaluations, s.samples() as u64);
 }

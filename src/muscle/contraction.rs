@@ -22,61 +22,75 @@ pub const ACTIVE_STATE_TOLERANCE: f64 = 1e-10;
 const MAX_SEARCH_ITERATIONS: usize = 60;
 
 impl ContractionStep {
-    /// Builds the integration grid of this interval into `work.grid`: the union of the steps that
-    /// the adaptive Kutta-Merson method accepts for the active states `a_lo` and `a_hi` (the
-    /// bounds). Every simulation of the interval then runs on this one grid, so the force at the
-    /// end is a smooth function of the active state (the secant search converges cleanly) and the
-    /// bounds are bit-equal to the forces of u = 0 and u = 1. Two adaptive simulations.
-    pub fn build_grid(&self, muscle: &WintersStarkMuscle, a_lo: f64, a_hi: f64, work: &mut MuscleWork) -> Result<()> {
-        let [l0, l1] = self.lengths;
-        let dt = self.dt;
-        let MuscleWork {
-            integrator,
-            grid,
-            grid_other,
-            simulations,
-            ..
-        } = work;
-        grid.clear();
-        grid_other.clear();
-        for (a, points) in [(a_lo, &mut *grid), (a_hi, &mut *grid_other)] {
-            let mut y = [self.start_length];
-            integrator
-                .integrate_recording(
-                    |t, y, d| d[0] = muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y[0]),
-                    0.0,
-                    dt,
-                    &mut y,
-                    dt / 8.0,
-                    points,
-                )
-                .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
-            *simulations += 1;
+    /// The bounds' simulations, and the integration grid of this interval in `work.grid`.
+    ///
+    /// The adaptive Kutta-Merson method simulates the upper bound's active state `a_hi` (the
+    /// fastest change of force) and records its steps: that grid, replayed, gives the same bits.
+    /// The lower bound's `a_lo` is replayed on it, and its error estimate checked; where the grid
+    /// is too coarse for `a_lo`, `a_lo` is simulated adaptively as well and both are replayed on
+    /// the union of the two grids. Every later simulation of the interval (the search) runs on the same grid, so the
+    /// force at the end is a smooth function of the active state (the secant search converges
+    /// cleanly) and the bounds are exactly the forces of u = 0 and u = 1.
+    /// The replay is accepted where its error estimate stays within ten times the tolerance
+    /// (1e-8 with the inverse's 1e-9; the demo's figures are the same to every printed digit for
+    /// tolerances from 1e-11 to 1e-8). Returns ((l_ce, F) at `a_lo`, (l_ce, F) at `a_hi`): 2 CE/SE
+    /// simulations, or 5.
+    pub fn bounds(
+        &self,
+        muscle: &WintersStarkMuscle,
+        a_lo: f64,
+        a_hi: f64,
+        work: &mut MuscleWork,
+    ) -> Result<((f64, f64), (f64, f64))> {
+        work.grid.clear();
+        let upper = self.adaptive(muscle, a_hi, work, false)?;
+        let (lower, worst) = self.replay(muscle, a_lo, work)?;
+        if worst <= 10.0 {
+            return Ok((lower, upper));
         }
+        work.grid_other.clear();
+        self.adaptive(muscle, a_lo, work, true)?;
+        let MuscleWork { grid, grid_other, .. } = work;
         grid.extend_from_slice(grid_other);
         grid.sort_by(f64::total_cmp);
-        grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * dt);
-        Ok(())
+        grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * self.dt);
+        Ok((self.simulate(muscle, a_lo, work)?, self.simulate(muscle, a_hi, work)?))
+    }
+
+    /// An adaptive simulation that records its steps into `work.grid` (or `work.grid_other`).
+    fn adaptive(&self, muscle: &WintersStarkMuscle, a: f64, work: &mut MuscleWork, other: bool) -> Result<(f64, f64)> {
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let MuscleWork { integrator, grid, grid_other, simulations, .. } = work;
+        let points = if other { grid_other } else { grid };
+        let mut y = [self.start_length];
+        integrator
+            .integrate_recording(
+                |t, y, d| d[0] = muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y[0]),
+                0.0,
+                dt,
+                &mut y,
+                dt / 8.0,
+                points,
+            )
+            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
+        *simulations += 1;
+        Ok((y[0], muscle.force_at(l1, y[0])))
     }
 
     /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval, on
-    /// the grid of the last [`ContractionStep::build_grid`] of `work`.
-    pub fn simulate(
-        &self,
-        muscle: &WintersStarkMuscle,
-        active_state: f64,
-        work: &mut MuscleWork,
-    ) -> Result<(f64, f64)> {
+    /// the grid of the last [`ContractionStep::bounds`] of `work`.
+    pub fn simulate(&self, muscle: &WintersStarkMuscle, active_state: f64, work: &mut MuscleWork) -> Result<(f64, f64)> {
+        self.replay(muscle, active_state, work).map(|(end, _)| end)
+    }
+
+    /// A simulation on `work.grid`, with the largest error estimate over the tolerance.
+    fn replay(&self, muscle: &WintersStarkMuscle, active_state: f64, work: &mut MuscleWork) -> Result<((f64, f64), f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let mut y = [self.start_length];
-        let MuscleWork {
-            integrator,
-            grid,
-            simulations,
-            ..
-        } = work;
-        integrator
+        let MuscleWork { integrator, grid, simulations, .. } = work;
+        let worst = integrator
             .integrate_on_grid(
                 |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
                 0.0,
@@ -85,7 +99,7 @@ impl ContractionStep {
             )
             .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}")))?;
         *simulations += 1;
-        Ok((y[0], muscle.force_at(l1, y[0])))
+        Ok(((y[0], muscle.force_at(l1, y[0])), worst))
     }
 
     /// The active state whose simulation ends at `force` (N), given the bracket

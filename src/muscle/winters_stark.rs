@@ -200,9 +200,7 @@ impl MuscleDynamics for WintersStarkMuscle {
             )
         };
         let ((e_lo, a_lo), (e_hi, a_hi)) = (states(0.0), states(1.0));
-        step.build_grid(self, a_lo, a_hi, work)?;
-        let (lce_lo, lower) = step.simulate(self, a_lo, work)?;
-        let (lce_hi, upper) = step.simulate(self, a_hi, work)?;
+        let ((lce_lo, lower), (lce_hi, upper)) = step.bounds(self, a_lo, a_hi, work)?;
         let lower_state = BoundState {
             input: 0.0,
             excitation: e_lo,
@@ -313,7 +311,7 @@ impl MuscleDynamics for WintersStarkMuscle {
             lengths,
             dt,
         };
-        step.build_grid(self, bound(0.0), bound(1.0), work)?;
+        step.bounds(self, bound(0.0), bound(1.0), work)?;
         self.step_on_grid(history, input, lengths, dt, work)
     }
 }
