@@ -19,7 +19,9 @@
 //! samples (which the method never determines); `infeas` samples whose bounds could not deliver
 //! the torque; `search` the most CE/SE simulations of one active-state search; `flips`
 //! consecutive inputs that jump between <= 0.05 and >= 0.95 (0/1 alternation); `spikes`
-//! inputs that stand out from both neighbours by more than 0.15 while the reference does not.
+//! inputs that stand out from both neighbours by more than 0.15 while the reference does not,
+//! listed with the nearest sample interval in which a muscle's excitation E crosses its active
+//! state A (where the continuous model switches between activation and deactivation).
 //!
 //! Run: `cargo run --release --example 03_time_step_study`
 
@@ -43,7 +45,8 @@ struct Row {
     infeasible: usize,
     search: usize,
     flips: usize,
-    spikes: Vec<(f64, usize)>,
+    /// (input time, muscle, nearest E = A crossing: (time, muscle)).
+    spikes: Vec<(f64, usize, Option<(f64, usize)>)>,
     millis: f64,
 }
 
@@ -59,6 +62,13 @@ fn measure(model: &Model, solution: &Solution, reference: &Inputs, fine: &myoinv
             reference.at(solution.input_time[k], &mut u_ref);
             u_ref.clone()
         })
+        .collect();
+    // where a muscle's excitation crosses its active state (between samples k and k + 1)
+    let gap = |k: usize, i: usize| solution.excitation[k * n + i] - solution.active_state[k * n + i];
+    let crossings: Vec<(f64, usize)> = (0..s.saturating_sub(1))
+        .flat_map(|k| (0..n).map(move |i| (k, i)))
+        .filter(|&(k, i)| gap(k, i) * gap(k + 1, i) < 0.0)
+        .map(|(k, i)| (0.5 * (solution.time[k] + solution.time[k + 1]), i))
         .collect();
     for k in 0..s {
         for i in 0..n {
@@ -86,7 +96,12 @@ fn measure(model: &Model, solution: &Solution, reference: &Inputs, fine: &myoinv
                     && stands_out(u, a, b)
                     && !stands_out(refs[k][i], refs[k - 1][i], refs[k + 1][i])
                 {
-                    spikes.push((solution.input_time[k], i));
+                    let t = solution.time[k];
+                    let nearest = crossings
+                        .iter()
+                        .copied()
+                        .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()));
+                    spikes.push((solution.input_time[k], i, nearest));
                 }
             }
         }
@@ -155,7 +170,13 @@ fn main() -> Result<()> {
                         .spikes
                         .iter()
                         .take(3)
-                        .map(|(t, i)| format!("{t:.4}/{}", &names[*i][..5]))
+                        .map(|(t, i, crossing)| {
+                            let short = |i: usize| names[i].chars().take(5).collect::<String>();
+                            match crossing {
+                                Some((tc, ic)) => format!("{t:.4}/{} (E=A of {} at {tc:.5})", short(*i), short(*ic)),
+                                None => format!("{t:.4}/{}", short(*i)),
+                            }
+                        })
                         .collect();
                     let diff = match &three_stage {
                         Some(u) => {
