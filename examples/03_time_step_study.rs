@@ -36,6 +36,9 @@ use myoinverse::{Model, Result};
 
 const REFERENCE: &str = include_str!("../models/happee1994_arm.reference_inputs.csv");
 
+/// A spike: input time (s), muscle, and the nearest E = A crossing (time in s, muscle).
+type Spike = (f64, usize, Option<(f64, usize)>);
+
 /// What one solve gave.
 struct Row {
     rms: f64,
@@ -46,7 +49,7 @@ struct Row {
     search: usize,
     flips: usize,
     /// (input time, muscle, nearest E = A crossing: (time, muscle)).
-    spikes: Vec<(f64, usize, Option<(f64, usize)>)>,
+    spikes: Vec<Spike>,
     millis: f64,
 }
 
