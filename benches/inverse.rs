@@ -28,7 +28,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| solve(black_box(&model), black_box(&sim.motion), &InverseOptions::default()).unwrap())
     });
     let clarabel_only = InverseOptions {
-        load_sharing: myoinverse::load_sharing::LoadSharingSettings { fast_path: false, ..Default::default() },
+        load_sharing: myoinverse::load_sharing::LoadSharingSettings {
+            fast_path: false,
+            ..Default::default()
+        },
         ..Default::default()
     };
     group.bench_function("inverse_solve_clarabel_only", |b| {

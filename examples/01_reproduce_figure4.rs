@@ -34,7 +34,10 @@ use myoinverse::Model;
 
 fn main() -> myoinverse::Result<()> {
     let mut args = std::env::args().skip(1);
-    let inputs_file = PathBuf::from(args.next().unwrap_or_else(|| "models/happee1994_arm.reference_inputs.csv".into()));
+    let inputs_file = PathBuf::from(
+        args.next()
+            .unwrap_or_else(|| "models/happee1994_arm.reference_inputs.csv".into()),
+    );
     let out = PathBuf::from(args.next().unwrap_or_else(|| "out/tutorial1".into()));
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
 
@@ -52,18 +55,33 @@ fn main() -> myoinverse::Result<()> {
 
     // 3. the paper's three claims, and the round trip
     println!("net torque delivered to {:.1e} N m", solution.diagnostics.max_residual);
-    for (name, (sum, peak)) in model.muscle_names().iter().zip(force_ratios(&solution, &reference.force)) {
+    for (name, (sum, peak)) in model
+        .muscle_names()
+        .iter()
+        .zip(force_ratios(&solution, &reference.force))
+    {
         println!("{name:12} inverse / true force: {sum:.3} summed over time, {peak:.3} at the peak");
     }
-    println!("inputs against the true inputs: RMS {:.4}", input_rms(&solution, &inputs));
+    println!(
+        "inputs against the true inputs: RMS {:.4}",
+        input_rms(&solution, &inputs)
+    );
     let trip = round_trip(&model, &solution, &reference.motion)?;
-    println!("round trip: the inputs found reproduce the angle to {:.4} rad", trip.max_position_error);
+    println!(
+        "round trip: the inputs found reproduce the angle to {:.4} rad",
+        trip.max_position_error
+    );
 
     // 4. files and the figure
     solution.to_table().write(&out.join("solution.csv"))?;
     reference.to_table().write(&out.join("motion.csv"))?;
     let figure = out.join("figure4.png");
-    plot_solution(&solution.to_table(), Some(&reference.to_table()), &figure, &PlotOptions::default())?;
+    plot_solution(
+        &solution.to_table(),
+        Some(&reference.to_table()),
+        &figure,
+        &PlotOptions::default(),
+    )?;
     println!("\nwrote {}/solution.csv, motion.csv and figure4.png", out.display());
     Ok(())
 }

@@ -32,7 +32,12 @@ fn main() -> myoinverse::Result<()> {
     let out = PathBuf::from("out/tutorial5");
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
     let model = Model::from_file("models/planar_arm/planar_arm.ron")?;
-    println!("{}: DOFs {:?}, {} muscles", model.name, model.dof_names(), model.muscles.len());
+    println!(
+        "{}: DOFs {:?}, {} muscles",
+        model.name,
+        model.dof_names(),
+        model.muscles.len()
+    );
 
     // (2) a reach: shoulder 0.2 -> 0.9 rad, elbow 0.5 -> 1.4 rad in 0.5 s, still before and after
     let dt = 0.01;
@@ -44,8 +49,16 @@ fn main() -> myoinverse::Result<()> {
     let j = motion.samples() / 2;
     println!("\nmoment arms at t = {:.2} s (m; + flexes):", motion.time[j]);
     for muscle in model.muscle_names() {
-        let r = |dof: &str| geometry.column(&format!("{muscle}.moment_arm.{dof}")).map_or(f64::NAN, |c| c[j]);
-        println!("  {muscle:18} shoulder {:+.4}  elbow {:+.4}", r("shoulder_flexion"), r("elbow_flexion"));
+        let r = |dof: &str| {
+            geometry
+                .column(&format!("{muscle}.moment_arm.{dof}"))
+                .map_or(f64::NAN, |c| c[j])
+        };
+        println!(
+            "  {muscle:18} shoulder {:+.4}  elbow {:+.4}",
+            r("shoulder_flexion"),
+            r("elbow_flexion")
+        );
     }
 
     // the inverse with muscle dynamics
@@ -56,14 +69,27 @@ fn main() -> myoinverse::Result<()> {
     println!("\nforces at the peak of the reach (N): lb <= F <= ub");
     let k = (0.35 / dt) as usize;
     for (i, name) in model.muscle_names().iter().enumerate() {
-        let (f, lb, ub) = (solution.at(&solution.force, k, i), solution.at(&solution.force_lb, k, i), solution.at(&solution.force_ub, k, i));
-        let place = if f <= lb { "on its lower bound" } else if f >= ub { "on its upper bound" } else { "inside" };
+        let (f, lb, ub) = (
+            solution.at(&solution.force, k, i),
+            solution.at(&solution.force_lb, k, i),
+            solution.at(&solution.force_ub, k, i),
+        );
+        let place = if f <= lb {
+            "on its lower bound"
+        } else if f >= ub {
+            "on its upper bound"
+        } else {
+            "inside"
+        };
         println!("  {name:18} {lb:7.1} <= {f:7.1} <= {ub:7.1}   {place}");
     }
 
     // (4) the round trip and the figure
     let trip = round_trip(&model, &solution, &motion)?;
-    println!("\nround trip: the inputs found reproduce the reach to {:.4} rad", trip.max_position_error);
+    println!(
+        "\nround trip: the inputs found reproduce the reach to {:.4} rad",
+        trip.max_position_error
+    );
     solution.to_table().write(&out.join("solution.csv"))?;
     let figure = out.join("planar_arm.png");
     let options = PlotOptions::default().with_title("planar arm: a two-joint reach");

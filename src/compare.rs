@@ -77,5 +77,8 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
             worst = worst.max((a - b).abs());
         }
     }
-    Ok(RoundTrip { max_position_error: worst, simulation })
+    Ok(RoundTrip {
+        max_position_error: worst,
+        simulation,
+    })
 }

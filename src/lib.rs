@@ -18,9 +18,9 @@ pub mod linalg;
 pub mod load_sharing;
 pub mod model;
 pub mod motion;
-pub mod plot;
 pub mod muscle;
 pub mod optimise;
+pub mod plot;
 pub mod skeleton;
 
 pub use error::{Error, Location, Result};

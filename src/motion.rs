@@ -61,13 +61,25 @@ impl Motion {
     /// (rad or m), starting at `start` and lasting `duration` (s), held still before and after,
     /// sampled every `dt` over [0, `end`] (s). Its velocities and accelerations are exact, so it
     /// is a clean test motion for the inverse.
-    pub fn minimum_jerk(dofs: &[String], from: &[f64], to: &[f64], start: f64, duration: f64, dt: f64, end: f64) -> Result<Self> {
+    pub fn minimum_jerk(
+        dofs: &[String],
+        from: &[f64],
+        to: &[f64],
+        start: f64,
+        duration: f64,
+        dt: f64,
+        end: f64,
+    ) -> Result<Self> {
         let n = dofs.len();
         if from.len() != n || to.len() != n {
-            return Err(Error::invalid(format!("minimum_jerk: `from` and `to` need {n} values, one per DOF")));
+            return Err(Error::invalid(format!(
+                "minimum_jerk: `from` and `to` need {n} values, one per DOF"
+            )));
         }
         if !(duration > 0.0 && dt > 0.0 && end > 0.0 && start >= 0.0) {
-            return Err(Error::invalid("minimum_jerk: duration, dt and end must be > 0 s, start >= 0 s"));
+            return Err(Error::invalid(
+                "minimum_jerk: duration, dt and end must be > 0 s, start >= 0 s",
+            ));
         }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let mut motion = Motion {
@@ -83,8 +95,16 @@ impl Motion {
             let s = ((t - start) / duration).clamp(0.0, 1.0);
             let moving = t > start && t < start + duration;
             let shape = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-            let rate = if moving { 30.0 * s * s * (1.0 - s) * (1.0 - s) / duration } else { 0.0 };
-            let curvature = if moving { 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration) } else { 0.0 };
+            let rate = if moving {
+                30.0 * s * s * (1.0 - s) * (1.0 - s) / duration
+            } else {
+                0.0
+            };
+            let curvature = if moving {
+                60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (duration * duration)
+            } else {
+                0.0
+            };
             motion.time.push(t);
             for k in 0..n {
                 let span = to[k] - from[k];
@@ -127,7 +147,11 @@ impl Motion {
         let rows = time.len();
         let present: Vec<&String> = dofs.iter().filter(|d| table.index(d).is_some()).collect();
         if present.len() != n {
-            let missing: Vec<&str> = dofs.iter().filter(|d| table.index(d).is_none()).map(String::as_str).collect();
+            let missing: Vec<&str> = dofs
+                .iter()
+                .filter(|d| table.index(d).is_none())
+                .map(String::as_str)
+                .collect();
             return Err(Error::Data {
                 location: Location::new(&table.source, 1, 0),
                 message: format!(
@@ -165,7 +189,11 @@ impl Motion {
             let qd = derivative("vel", "velocities")?;
             let qdd = derivative("acc", "accelerations")?;
             let ext_name = format!("{dof}.torque_ext");
-            let ext = if table.index(&ext_name).is_some() { Some(table.require_numbers(&ext_name, "")?) } else { None };
+            let ext = if table.index(&ext_name).is_some() {
+                Some(table.require_numbers(&ext_name, "")?)
+            } else {
+                None
+            };
             for j in 0..rows {
                 motion.position[j * n + k] = q[j];
                 motion.velocity[j * n + k] = qd[j];
@@ -185,7 +213,9 @@ impl Motion {
         let (t0, t1) = (self.time[0], self.time[self.samples() - 1]);
         let count = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
         if count < 2 {
-            return Err(Error::invalid(format!("a time step of {dt} s leaves fewer than 2 samples of the motion")));
+            return Err(Error::invalid(format!(
+                "a time step of {dt} s leaves fewer than 2 samples of the motion"
+            )));
         }
         let n = self.dofs();
         let mut out = Motion {
@@ -209,7 +239,13 @@ impl Motion {
             } else if w > 1.0 - 1e-9 {
                 w = 1.0;
             }
-            out.time.push(if w == 0.0 { ta } else if w == 1.0 { tb } else { t });
+            out.time.push(if w == 0.0 {
+                ta
+            } else if w == 1.0 {
+                tb
+            } else {
+                t
+            });
             for (src, dst) in [
                 (&self.position, &mut out.position),
                 (&self.velocity, &mut out.velocity),
@@ -228,7 +264,12 @@ impl Motion {
     pub fn to_table(&self) -> Table {
         let mut names = vec!["time".to_string()];
         for d in &self.dof_names {
-            names.extend([d.clone(), format!("{d}.vel"), format!("{d}.acc"), format!("{d}.torque_ext")]);
+            names.extend([
+                d.clone(),
+                format!("{d}.vel"),
+                format!("{d}.acc"),
+                format!("{d}.torque_ext"),
+            ]);
         }
         let mut table = Table::with_names(&names);
         let n = self.dofs();
@@ -256,7 +297,11 @@ mod tests {
             // (the jerk jumps at the start and end, so the second difference is off by ~jerk h / 3)
             let a = (m.position[j + 1] - 2.0 * m.position[j] + m.position[j - 1]) / 1e-6;
             assert!((v - m.velocity[j]).abs() < 1e-4, "sample {j}");
-            assert!((a - m.acceleration[j]).abs() < 0.2, "sample {j}: {a} vs {}", m.acceleration[j]);
+            assert!(
+                (a - m.acceleration[j]).abs() < 0.2,
+                "sample {j}: {a} vs {}",
+                m.acceleration[j]
+            );
         }
     }
 }

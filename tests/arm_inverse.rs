@@ -220,11 +220,26 @@ fn the_fast_active_set_path_gives_clarabels_optimum() {
     let model = Model::happee1994_arm();
     let motion = common::demo_movement(&model, 0.005).motion;
     let run = |fast_path: bool| {
-        let load_sharing = LoadSharingSettings { fast_path, ..Default::default() };
-        solve(&model, &motion, &InverseOptions { load_sharing, ..Default::default() }).unwrap()
+        let load_sharing = LoadSharingSettings {
+            fast_path,
+            ..Default::default()
+        };
+        solve(
+            &model,
+            &motion,
+            &InverseOptions {
+                load_sharing,
+                ..Default::default()
+            },
+        )
+        .unwrap()
     };
     let (fast, slow) = (run(true), run(false));
-    assert!(fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2, "{:?}", fast.diagnostics);
+    assert!(
+        fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2,
+        "{:?}",
+        fast.diagnostics
+    );
     assert_eq!(slow.diagnostics.fast_path_solves, 0);
     for (a, b) in fast.force.iter().zip(&slow.force) {
         assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "{a} vs {b}");

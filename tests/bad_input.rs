@@ -37,7 +37,10 @@ fn a_malformed_number_is_reported_at_its_place() {
 
 #[test]
 fn a_negative_fmax_or_time_constant_is_rejected_at_its_value() {
-    for (from, to) in [("fmax: 2500.0", "fmax: -2500.0"), ("deactivation_time: 0.050", "deactivation_time: -0.05")] {
+    for (from, to) in [
+        ("fmax: 2500.0", "fmax: -2500.0"),
+        ("deactivation_time: 0.050", "deactivation_time: -0.05"),
+    ] {
         let text = ARM.replacen(from, to, 1);
         let e = model_error(&text);
         let line = line_of(&text, to);
@@ -50,8 +53,14 @@ fn a_negative_fmax_or_time_constant_is_rejected_at_its_value() {
 fn a_moment_arm_about_an_unknown_dof_names_both() {
     let text = ARM.replacen("{\"shoulder\": -0.04}", "{\"elbow\": -0.04}", 1);
     let e = model_error(&text);
-    assert!(e.contains("elbow") && e.contains("shoulder") && e.contains("retroflexor"), "{e}");
-    assert!(e.starts_with(&format!("arm.ron:{}:", line_of(&text, "\"elbow\""))), "{e}");
+    assert!(
+        e.contains("elbow") && e.contains("shoulder") && e.contains("retroflexor"),
+        "{e}"
+    );
+    assert!(
+        e.starts_with(&format!("arm.ron:{}:", line_of(&text, "\"elbow\""))),
+        "{e}"
+    );
 }
 
 #[test]
@@ -64,16 +73,26 @@ fn a_repeated_muscle_name_is_an_error() {
 #[test]
 fn motions_with_wrong_dofs_bad_times_nan_or_missing_derivatives_are_errors_with_places() {
     let model = Model::happee1994_arm();
-    let read = |text: &str| {
-        Table::parse(text, Path::new("m.csv")).and_then(|t| Motion::from_table(&t, model.dof_names()))
-    };
-    let e = read("time,elbow,elbow.vel,elbow.acc\n0,0,0,0\n").unwrap_err().to_string();
-    assert!(e.contains("shoulder") && e.contains("elbow") && e.starts_with("m.csv"), "{e}");
-    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n").unwrap_err().to_string();
+    let read =
+        |text: &str| Table::parse(text, Path::new("m.csv")).and_then(|t| Motion::from_table(&t, model.dof_names()));
+    let e = read("time,elbow,elbow.vel,elbow.acc\n0,0,0,0\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("shoulder") && e.contains("elbow") && e.starts_with("m.csv"),
+        "{e}"
+    );
+    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n")
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("m.csv:4:1:") && e.contains("not increasing"), "{e}");
-    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0,0,0,0\n").unwrap_err().to_string();
+    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0,0,0,0\n")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("repeated"), "{e}");
-    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.01,NaN,0,0\n").unwrap_err().to_string();
+    let e = read("time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.01,NaN,0,0\n")
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("m.csv:3:2:"), "{e}");
     let e = read("time,shoulder\n0,0\n0.01,0\n").unwrap_err().to_string();
     assert!(e.contains("shoulder.vel") && e.contains("differentiate"), "{e}");
@@ -94,19 +113,44 @@ fn temp(name: &str, text: &str) -> PathBuf {
 #[test]
 fn the_command_line_exits_non_zero_with_the_message() {
     let bad_model = temp("bad.ron", &ARM.replacen("fmax: 2500.0", "fmax: -1.0", 1));
-    let motion = temp("m.csv", "time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.01,0,0,0\n");
-    let out = binary().arg("solve").arg(&bad_model).arg(&motion).arg("-o").arg(temp("s.csv", "")).output().unwrap();
+    let motion = temp(
+        "m.csv",
+        "time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.01,0,0,0\n",
+    );
+    let out = binary()
+        .arg("solve")
+        .arg(&bad_model)
+        .arg(&motion)
+        .arg("-o")
+        .arg(temp("s.csv", ""))
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("bad.ron:") && stderr.contains("greater than zero"), "{stderr}");
+    assert!(
+        stderr.contains("bad.ron:") && stderr.contains("greater than zero"),
+        "{stderr}"
+    );
 
-    let unsorted = temp("u.csv", "time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n");
-    let out = binary().args(["solve", "happee1994_arm"]).arg(&unsorted).arg("-o").arg(temp("s.csv", "")).output().unwrap();
+    let unsorted = temp(
+        "u.csv",
+        "time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n",
+    );
+    let out = binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&unsorted)
+        .arg("-o")
+        .arg(temp("s.csv", ""))
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("u.csv:4:1:"), "{stderr}");
 
-    let missing = binary().args(["solve", "no/such/model.ron", "m.csv", "-o", "x.csv"]).output().unwrap();
+    let missing = binary()
+        .args(["solve", "no/such/model.ron", "m.csv", "-o", "x.csv"])
+        .output()
+        .unwrap();
     assert!(!missing.status.success());
     assert!(String::from_utf8_lossy(&missing.stderr).contains("no/such/model.ron"));
 }
@@ -118,13 +162,24 @@ fn simulate_then_solve_through_the_command_line() {
     let motion = dir.join("motion.csv");
     let solution = dir.join("solution.csv");
     let ok = binary()
-        .args(["simulate", "models/happee1994_arm.ron", "--inputs", "models/happee1994_arm.triphasic_inputs.csv"])
+        .args([
+            "simulate",
+            "models/happee1994_arm.ron",
+            "--inputs",
+            "models/happee1994_arm.triphasic_inputs.csv",
+        ])
         .args(["--duration", "0.7", "-o"])
         .arg(&motion)
         .status()
         .unwrap();
     assert!(ok.success());
-    let ok = binary().args(["solve", "models/happee1994_arm.ron"]).arg(&motion).arg("-o").arg(&solution).status().unwrap();
+    let ok = binary()
+        .args(["solve", "models/happee1994_arm.ron"])
+        .arg(&motion)
+        .arg("-o")
+        .arg(&solution)
+        .status()
+        .unwrap();
     assert!(ok.success());
     let table = Table::read(&solution).unwrap();
     assert_eq!(&table.names[..3], ["time", "status", "input_time"]);

@@ -18,7 +18,11 @@ fn the_planar_arm_loads_from_ron_and_urdf() {
     assert_eq!(model.dof_names(), ["shoulder_flexion", "elbow_flexion"]);
     assert_eq!(model.muscles.len(), 6);
     let biceps = model.muscle_index("biceps").unwrap();
-    assert_eq!(model.muscles[biceps].path.spanned_dofs().len(), 2, "the biceps is biarticular");
+    assert_eq!(
+        model.muscles[biceps].path.spanned_dofs().len(),
+        2,
+        "the biceps is biarticular"
+    );
 }
 
 #[test]
@@ -68,8 +72,14 @@ fn error_of(text: &str) -> String {
 
 #[test]
 fn a_body_that_the_urdf_does_not_have_is_named() {
-    let e = error_of(&edited("(body: \"forearm\", position: (0.015, 0.0, -0.04))", "(body: \"radius\", position: (0.015, 0.0, -0.04))"));
-    assert!(e.contains("radius") && e.contains("brachialis") && e.contains("forearm"), "{e}");
+    let e = error_of(&edited(
+        "(body: \"forearm\", position: (0.015, 0.0, -0.04))",
+        "(body: \"radius\", position: (0.015, 0.0, -0.04))",
+    ));
+    assert!(
+        e.contains("radius") && e.contains("brachialis") && e.contains("forearm"),
+        "{e}"
+    );
     assert!(e.starts_with("models/planar_arm/planar_arm.ron:"), "{e}");
 }
 
@@ -77,9 +87,15 @@ fn a_body_that_the_urdf_does_not_have_is_named() {
 fn a_negative_obstacle_radius_an_unknown_obstacle_and_a_missing_urdf_are_errors() {
     let e = error_of(&edited("radius: 0.018", "radius: -0.018"));
     assert!(e.contains("elbow") && e.contains("-0.018"), "{e}");
-    let e = error_of(&edited("(obstacle: \"elbow\", range: (1, 2))", "(obstacle: \"olecranon\", range: (1, 2))"));
+    let e = error_of(&edited(
+        "(obstacle: \"elbow\", range: (1, 2))",
+        "(obstacle: \"olecranon\", range: (1, 2))",
+    ));
     assert!(e.contains("olecranon") && e.contains("triceps_lateral"), "{e}");
-    let e = error_of(&edited("Urdf(file: \"planar_arm.urdf\")", "Urdf(file: \"no_such_arm.urdf\")"));
+    let e = error_of(&edited(
+        "Urdf(file: \"planar_arm.urdf\")",
+        "Urdf(file: \"no_such_arm.urdf\")",
+    ));
     assert!(e.contains("no_such_arm.urdf"), "{e}");
 }
 
@@ -101,8 +117,15 @@ fn the_geometry_command_writes_lengths_and_moment_arms_that_agree_with_differenc
     let (motion, out) = (dir.join("q.csv"), dir.join("g.csv"));
     // three poses: a base pose and the elbow moved by -h and +h
     let h = 1e-6;
-    std::fs::write(&motion, format!("time,shoulder_flexion,elbow_flexion\n0,0.4,{}\n1,0.4,1.8\n2,0.4,{}\n", 1.8 - h, 1.8 + h))
-        .unwrap();
+    std::fs::write(
+        &motion,
+        format!(
+            "time,shoulder_flexion,elbow_flexion\n0,0.4,{}\n1,0.4,1.8\n2,0.4,{}\n",
+            1.8 - h,
+            1.8 + h
+        ),
+    )
+    .unwrap();
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_myoinverse"))
         .args(["geometry", MODEL])
         .arg(&motion)
@@ -120,7 +143,10 @@ fn the_geometry_command_writes_lengths_and_moment_arms_that_agree_with_differenc
         assert!((numeric - r).abs() < 1e-6, "{muscle}: {r} vs {numeric}");
     }
     // the deltoid does not span the elbow
-    assert_eq!(table.column("deltoid_anterior.moment_arm.elbow_flexion").unwrap()[1], 0.0);
+    assert_eq!(
+        table.column("deltoid_anterior.moment_arm.elbow_flexion").unwrap()[1],
+        0.0
+    );
 }
 
 #[test]
@@ -129,8 +155,19 @@ fn the_fast_active_set_path_agrees_with_clarabel_on_six_muscles() {
     let model = Model::from_file(MODEL).unwrap();
     let motion = reach(&model, 0.01);
     let run = |fast_path: bool| {
-        let load_sharing = LoadSharingSettings { fast_path, ..Default::default() };
-        solve(&model, &motion, &InverseOptions { load_sharing, ..Default::default() }).unwrap()
+        let load_sharing = LoadSharingSettings {
+            fast_path,
+            ..Default::default()
+        };
+        solve(
+            &model,
+            &motion,
+            &InverseOptions {
+                load_sharing,
+                ..Default::default()
+            },
+        )
+        .unwrap()
     };
     let (fast, slow) = (run(true), run(false));
     assert!(fast.diagnostics.fast_path_solves > 0);

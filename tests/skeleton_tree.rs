@@ -2,9 +2,7 @@
 //! Lagrange equations of a double pendulum, the energy balance of a 3-D chain, the virtual
 //! work of an external force, and URDF import with its error messages.
 
-use myoinverse::skeleton::{
-    BodySpec, JointSpec, JointTypeSpec, KinematicTree, Skeleton, SpatialForce, TreeSpec,
-};
+use myoinverse::skeleton::{BodySpec, JointSpec, JointTypeSpec, KinematicTree, Skeleton, SpatialForce, TreeSpec};
 use nalgebra::{Point3, Vector3};
 
 fn body(name: &str, mass: f64, com: [f64; 3], inertia: [f64; 6]) -> BodySpec {
@@ -16,14 +14,7 @@ fn body(name: &str, mass: f64, com: [f64; 3], inertia: [f64; 6]) -> BodySpec {
     }
 }
 
-fn joint(
-    name: &str,
-    parent: &str,
-    child: &str,
-    xyz: [f64; 3],
-    rpy: [f64; 3],
-    kind: JointTypeSpec,
-) -> JointSpec {
+fn joint(name: &str, parent: &str, child: &str, xyz: [f64; 3], rpy: [f64; 3], kind: JointTypeSpec) -> JointSpec {
     JointSpec {
         name: name.into(),
         parent: parent.into(),
@@ -46,36 +37,12 @@ fn double_pendulum_matches_lagrange_equations() {
         gravity: [0.0, -g, 0.0],
         bodies: vec![
             body("ground", 0.0, [0.0; 3], [0.0; 6]),
-            body(
-                "upper",
-                m1,
-                [c1, 0.0, 0.0],
-                [0.003, 0.0, 0.0, 0.015, 0.0, i1],
-            ),
-            body(
-                "lower",
-                m2,
-                [c2, 0.0, 0.0],
-                [0.003, 0.0, 0.0, 0.009, 0.0, i2],
-            ),
+            body("upper", m1, [c1, 0.0, 0.0], [0.003, 0.0, 0.0, 0.015, 0.0, i1]),
+            body("lower", m2, [c2, 0.0, 0.0], [0.003, 0.0, 0.0, 0.009, 0.0, i2]),
         ],
         joints: vec![
-            joint(
-                "q1",
-                "ground",
-                "upper",
-                [0.0; 3],
-                [0.0; 3],
-                rev([0.0, 0.0, 1.0]),
-            ),
-            joint(
-                "q2",
-                "upper",
-                "lower",
-                [l1, 0.0, 0.0],
-                [0.0; 3],
-                rev([0.0, 0.0, 1.0]),
-            ),
+            joint("q1", "ground", "upper", [0.0; 3], [0.0; 3], rev([0.0, 0.0, 1.0])),
+            joint("q2", "upper", "lower", [l1, 0.0, 0.0], [0.0; 3], rev([0.0, 0.0, 1.0])),
         ],
     };
     let tree = spec.build().unwrap();
@@ -107,36 +74,11 @@ fn chain() -> KinematicTree {
         gravity: [0.3, -9.81, 0.5],
         bodies: vec![
             body("base", 5.0, [0.0; 3], [1.0, 0.0, 0.0, 1.0, 0.0, 1.0]),
-            body(
-                "a",
-                2.0,
-                [0.05, 0.1, -0.02],
-                [0.03, 0.002, -0.001, 0.02, 0.003, 0.025],
-            ),
-            body(
-                "b",
-                1.2,
-                [0.0, -0.15, 0.03],
-                [0.012, -0.001, 0.0, 0.004, 0.001, 0.011],
-            ),
-            body(
-                "c",
-                0.8,
-                [0.02, 0.01, 0.1],
-                [0.005, 0.0, 0.0005, 0.006, 0.0, 0.003],
-            ),
-            body(
-                "d",
-                0.5,
-                [0.0, 0.04, 0.0],
-                [0.001, 0.0, 0.0, 0.001, 0.0, 0.0015],
-            ),
-            body(
-                "e",
-                0.3,
-                [0.03, 0.0, -0.01],
-                [0.0004, 0.0, 0.0, 0.0005, 0.0, 0.0003],
-            ),
+            body("a", 2.0, [0.05, 0.1, -0.02], [0.03, 0.002, -0.001, 0.02, 0.003, 0.025]),
+            body("b", 1.2, [0.0, -0.15, 0.03], [0.012, -0.001, 0.0, 0.004, 0.001, 0.011]),
+            body("c", 0.8, [0.02, 0.01, 0.1], [0.005, 0.0, 0.0005, 0.006, 0.0, 0.003]),
+            body("d", 0.5, [0.0, 0.04, 0.0], [0.001, 0.0, 0.0, 0.001, 0.0, 0.0015]),
+            body("e", 0.3, [0.03, 0.0, -0.01], [0.0004, 0.0, 0.0, 0.0005, 0.0, 0.0003]),
         ],
         joints: vec![
             joint(
@@ -147,23 +89,14 @@ fn chain() -> KinematicTree {
                 [0.3, -0.2, 0.1],
                 rev([0.0, 0.0, 1.0]),
             ),
-            joint(
-                "j2",
-                "a",
-                "b",
-                [0.0, 0.3, 0.0],
-                [0.0, 0.5, 0.0],
-                rev([1.0, 1.0, 0.0]),
-            ),
+            joint("j2", "a", "b", [0.0, 0.3, 0.0], [0.0, 0.5, 0.0], rev([1.0, 1.0, 0.0])),
             joint(
                 "slide",
                 "b",
                 "c",
                 [0.0, -0.3, 0.05],
                 [0.2, 0.0, -0.4],
-                JointTypeSpec::Prismatic {
-                    axis: [0.2, 0.0, 1.0],
-                },
+                JointTypeSpec::Prismatic { axis: [0.2, 0.0, 1.0] },
             ),
             joint(
                 "weld",
@@ -173,14 +106,7 @@ fn chain() -> KinematicTree {
                 [0.0, 0.0, 1.0],
                 JointTypeSpec::Fixed,
             ),
-            joint(
-                "j3",
-                "a",
-                "e",
-                [0.1, 0.0, 0.0],
-                [-0.3, 0.0, 0.0],
-                rev([0.3, -1.0, 0.4]),
-            ),
+            joint("j3", "a", "e", [0.1, 0.0, 0.0], [-0.3, 0.0, 0.0], rev([0.3, -1.0, 0.4])),
         ],
     }
     .build()
@@ -231,10 +157,7 @@ fn energy(tree: &KinematicTree, q: &[f64], qd: &[f64]) -> f64 {
 #[test]
 fn three_d_chain_satisfies_the_energy_balance() {
     let tree = chain();
-    assert_eq!(
-        tree.dof_names(),
-        ["j1", "j2", "j3", "slide"].map(String::from)
-    );
+    assert_eq!(tree.dof_names(), ["j1", "j2", "j3", "slide"].map(String::from));
     let mut data = tree.new_data();
     let h = 2.5e-4;
     let e_at = |t: f64| {
@@ -243,16 +166,12 @@ fn three_d_chain_satisfies_the_energy_balance() {
     };
     for i in 0..20 {
         let t = 0.137 * i as f64;
-        let de = (-e_at(t + 2.0 * h) + 8.0 * e_at(t + h) - 8.0 * e_at(t - h) + e_at(t - 2.0 * h))
-            / (12.0 * h);
+        let de = (-e_at(t + 2.0 * h) + 8.0 * e_at(t + h) - 8.0 * e_at(t - h) + e_at(t - 2.0 * h)) / (12.0 * h);
         let (q, qd, qdd) = motion(t);
         let mut tau = [0.0; 4];
         tree.inverse_dynamics(&q, &qd, &qdd, &[0.0; 4], &mut data, &mut tau);
         let power: f64 = tau.iter().zip(&qd).map(|(a, b)| a * b).sum();
-        assert!(
-            (power - de).abs() < 1e-9,
-            "t = {t}: {power} W vs dE/dt {de} W"
-        );
+        assert!((power - de).abs() < 1e-9, "t = {t}: {power} W vs dE/dt {de} W");
     }
 }
 
@@ -314,10 +233,7 @@ fn the_planar_arm_urdf_hangs_and_holds_against_gravity() {
         tree.dof_names(),
         ["shoulder_flexion", "elbow_flexion"].map(String::from)
     );
-    assert_eq!(
-        tree.body_names(),
-        ["thorax", "humerus", "forearm"].map(String::from)
-    );
+    assert_eq!(tree.body_names(), ["thorax", "humerus", "forearm"].map(String::from));
     let mut data = tree.new_data();
     let mut tau = [0.0; 2];
     // arm horizontal forward (shoulder 90 deg, elbow straight): static torques by hand
@@ -340,7 +256,8 @@ fn urdf_error(text: &str) -> String {
     }
 }
 
-const INERTIAL: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
+const INERTIAL: &str =
+    r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>"#;
 
 #[test]
 fn urdf_errors_name_what_is_wrong() {
@@ -383,10 +300,7 @@ fn urdf_errors_name_what_is_wrong() {
         <joint name="weld" type="fixed"><parent link="strut"/><child link="tip"/></joint></robot>"#;
     let msg = urdf_error(massless);
     assert!(
-        msg.contains("hinge")
-            && msg.contains("strut")
-            && msg.contains("tip")
-            && msg.contains("massless"),
+        msg.contains("hinge") && msg.contains("strut") && msg.contains("tip") && msg.contains("massless"),
         "{msg}"
     );
 

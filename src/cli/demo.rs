@@ -20,7 +20,12 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
     let model = Model::happee1994_arm();
     let table = Table::parse(DEMO_INPUTS, Path::new("<bundled happee1994_arm.reference_inputs.csv>"))?;
     let inputs = Inputs::from_table(&table, &model.muscle_names())?;
-    println!("model      {} ({} DOF, {} muscles)", model.name, model.dof_names().len(), model.muscles.len());
+    println!(
+        "model      {} ({} DOF, {} muscles)",
+        model.name,
+        model.dof_names().len(),
+        model.muscles.len()
+    );
     println!(
         "movement   forward simulation of the bundled reference inputs (dynamic optimisation towards 1 rad), \
          0 .. 0.7 s at DT = {dt} s"
@@ -40,12 +45,18 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
     for (name, (sum, peak)) in model.muscle_names().iter().zip(&ratios) {
         println!("force      {name}: summed inverse / reference {sum:.3}, peak {peak:.3}");
     }
-    println!("round trip {:.4} rad largest angle error, simulating the inputs found", trip.max_position_error);
+    println!(
+        "round trip {:.4} rad largest angle error, simulating the inputs found",
+        trip.max_position_error
+    );
     let options = PlotOptions::default().with_title(format!("{}: inverse solution at DT = {dt} s", model.name));
     let (solution_table, reference) = (solution.to_table(), sim.to_table());
     for figure in ["figure4.png", "figure4.svg"] {
         plot_solution(&solution_table, Some(&reference), &file(figure), &options)?;
     }
-    println!("wrote      {}/{{inputs,motion,solution,roundtrip}}.csv and figure4.{{png,svg}}", out.display());
+    println!(
+        "wrote      {}/{{inputs,motion,solution,roundtrip}}.csv and figure4.{{png,svg}}",
+        out.display()
+    );
     Ok(())
 }

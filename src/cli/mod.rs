@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
-use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::geometry::geometry_table;
+use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::io::Table;
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
@@ -112,7 +112,13 @@ pub fn run() -> i32 {
 
 fn execute(command: Command) -> Result<()> {
     match command {
-        Command::Simulate { model, inputs, output, dt, duration } => {
+        Command::Simulate {
+            model,
+            inputs,
+            output,
+            dt,
+            duration,
+        } => {
             let model = Model::load(&model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
@@ -121,10 +127,22 @@ fn execute(command: Command) -> Result<()> {
             let options = SimulationOptions::new(model.dof_names().len(), dt, duration);
             let sim = simulate(&model, &inputs, &options)?;
             sim.to_table().write(&output)?;
-            println!("wrote {} ({} samples, {} model evaluations)", output.display(), sim.motion.samples(), sim.evaluations);
+            println!(
+                "wrote {} ({} samples, {} model evaluations)",
+                output.display(),
+                sim.motion.samples(),
+                sim.evaluations
+            );
             Ok(())
         }
-        Command::Solve { model, motion, output, dt, criterion, one_stage } => {
+        Command::Solve {
+            model,
+            motion,
+            output,
+            dt,
+            criterion,
+            one_stage,
+        } => {
             let mut model = Model::load(&model)?;
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
@@ -132,7 +150,11 @@ fn execute(command: Command) -> Result<()> {
             let motion = read_motion(&motion, &model)?;
             let options = InverseOptions {
                 dt,
-                inversion: if one_stage { Inversion::OneStage } else { Inversion::ThreeStage },
+                inversion: if one_stage {
+                    Inversion::OneStage
+                } else {
+                    Inversion::ThreeStage
+                },
                 ..Default::default()
             };
             let solution = solve(&model, &motion, &options)?;
@@ -152,10 +174,20 @@ fn execute(command: Command) -> Result<()> {
             let model = Model::load(&model)?;
             let motion = Motion::coordinates_from_table(&Table::read(&motion)?, model.dof_names())?;
             geometry_table(&model, &motion).write(&output)?;
-            println!("wrote {} ({} frames, {} muscles)", output.display(), motion.samples(), model.muscles.len());
+            println!(
+                "wrote {} ({} frames, {} muscles)",
+                output.display(),
+                motion.samples(),
+                model.muscles.len()
+            );
             Ok(())
         }
-        Command::Plot { solution, reference, output, title } => {
+        Command::Plot {
+            solution,
+            reference,
+            output,
+            title,
+        } => {
             let solution = Table::read(&solution)?;
             let reference = reference.map(|r| Table::read(&r)).transpose()?;
             let mut options = PlotOptions::default();

@@ -38,15 +38,26 @@ impl Inputs {
         if let Some(extra) = table.names.iter().find(|c| *c != "time" && !muscles.contains(c)) {
             return Err(Error::Data {
                 location: Location::new(&table.source, 1, table.index(extra).map_or(0, |c| c + 1)),
-                message: format!("column `{extra}` is not a muscle of the model (muscles: {})", muscles.join(", ")),
+                message: format!(
+                    "column `{extra}` is not a muscle of the model (muscles: {})",
+                    muscles.join(", ")
+                ),
             });
         }
-        Ok(Self { muscle_names: muscles.to_vec(), time, values })
+        Ok(Self {
+            muscle_names: muscles.to_vec(),
+            time,
+            values,
+        })
     }
 
     /// Zero inputs for `muscles` over [t0, t1].
     pub fn zero(muscles: &[String], t0: f64, t1: f64) -> Self {
-        Self { muscle_names: muscles.to_vec(), time: vec![t0, t1], values: vec![0.0; 2 * muscles.len()] }
+        Self {
+            muscle_names: muscles.to_vec(),
+            time: vec![t0, t1],
+            values: vec![0.0; 2 * muscles.len()],
+        }
     }
 
     /// u(t) of every muscle, written into `out` (dim muscles).

@@ -31,7 +31,12 @@ impl SimulationOptions {
             start: 0.0,
             duration,
             initial_position: vec![0.0; dofs],
-            tolerances: Tolerances { abs_tol: 1e-10, rel_tol: 1e-10, min_step: 1e-12, max_steps: 10_000_000 },
+            tolerances: Tolerances {
+                abs_tol: 1e-10,
+                rel_tol: 1e-10,
+                min_step: 1e-12,
+                max_steps: 10_000_000,
+            },
         }
     }
 }
@@ -72,9 +77,18 @@ impl Simulation {
         for (i, mu) in self.muscle_names.iter().enumerate() {
             add(format!("{mu}.input"), (0..s).map(|j| self.input[j * n + i]).collect());
             add(format!("{mu}.force"), (0..s).map(|j| self.force[j * n + i]).collect());
-            add(format!("{mu}.excitation"), (0..s).map(|j| self.states[j * n + i].excitation).collect());
-            add(format!("{mu}.active_state"), (0..s).map(|j| self.states[j * n + i].active_state).collect());
-            add(format!("{mu}.lce"), (0..s).map(|j| self.states[j * n + i].contractile_length).collect());
+            add(
+                format!("{mu}.excitation"),
+                (0..s).map(|j| self.states[j * n + i].excitation).collect(),
+            );
+            add(
+                format!("{mu}.active_state"),
+                (0..s).map(|j| self.states[j * n + i].active_state).collect(),
+            );
+            add(
+                format!("{mu}.lce"),
+                (0..s).map(|j| self.states[j * n + i].contractile_length).collect(),
+            );
         }
         t
     }
@@ -101,7 +115,11 @@ fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mu
     for (i, muscle) in model.muscles.iter().enumerate() {
         let l = muscle.path.evaluate(q, &s.data, &mut s.arms);
         let o = 2 * m + 3 * i;
-        let state = MuscleState { excitation: x[o], active_state: x[o + 1], contractile_length: x[o + 2] };
+        let state = MuscleState {
+            excitation: x[o],
+            active_state: x[o + 1],
+            contractile_length: x[o + 2],
+        };
         let f = muscle.dynamics.force(l, &state);
         s.forces[i] = f;
         for k in 0..m {
@@ -114,7 +132,10 @@ fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mu
     }
     dx[..m].copy_from_slice(qd);
     let (_, rest) = dx.split_at_mut(m);
-    if let Err(e) = model.skeleton.forward_dynamics(q, qd, &s.tau, &s.zero, &mut s.data, &mut rest[..m]) {
+    if let Err(e) = model
+        .skeleton
+        .forward_dynamics(q, qd, &s.tau, &s.zero, &mut s.data, &mut rest[..m])
+    {
         s.failure.get_or_insert(e);
         rest[..m].iter_mut().for_each(|v| *v = 0.0);
     }
@@ -204,10 +225,16 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         sim.force.extend_from_slice(&s.forces);
         for i in 0..n {
             let o = 2 * m + 3 * i;
-            sim.states.push(MuscleState { excitation: x[o], active_state: x[o + 1], contractile_length: x[o + 2] });
+            sim.states.push(MuscleState {
+                excitation: x[o],
+                active_state: x[o + 1],
+                contractile_length: x[o + 2],
+            });
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(format!("forward simulation: a state is not finite at t = {t} s")));
+            return Err(Error::invalid(format!(
+                "forward simulation: a state is not finite at t = {t} s"
+            )));
         }
     }
     sim.evaluations = s.evaluations;

@@ -12,10 +12,10 @@ mod via_points;
 pub mod wrap;
 mod wrapped_path;
 
-pub use constant::ConstantMomentArms;
-pub use report::geometry_table;
 pub use attachment::PathPoint;
+pub use constant::ConstantMomentArms;
 pub use path_spec::{ObstacleSpec, PathSpec, PathWrapSpec, PointSpec, ShapeSpec};
+pub use report::geometry_table;
 pub use via_points::ViaPointPath;
 pub use wrapped_path::{PathWrap, WrappedPath};
 

@@ -46,7 +46,15 @@ impl GeometryPass {
             }
         }
         let spans = model.muscles.iter().map(|mu| mu.path.spanned_dofs().to_vec()).collect();
-        Self { dofs: m, muscles: n, spans, torques, lengths, moment_arms, limb_evaluations: samples as u64 }
+        Self {
+            dofs: m,
+            muscles: n,
+            spans,
+            torques,
+            lengths,
+            moment_arms,
+            limb_evaluations: samples as u64,
+        }
     }
 
     /// An empty moment-arm matrix with the model's sparsity.

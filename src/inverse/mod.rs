@@ -77,7 +77,9 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             let dt = motion.time[j] - motion.time[j - 1];
             for (i, muscle) in model.muscles.iter().enumerate() {
                 let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-                bounds[i] = muscle.dynamics.dynamic_bounds(&history[i], lengths, dt, &mut works[i])?;
+                bounds[i] = muscle
+                    .dynamics
+                    .dynamic_bounds(&history[i], lengths, dt, &mut works[i])?;
                 lower[i] = bounds[i].lower;
                 upper[i] = bounds[i].upper;
             }
@@ -90,10 +92,22 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
                 return stationary;
             }
             let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-            stationary.with_dynamics(&bounds[i], &history[i], forces[i], lengths, motion.time[j] - motion.time[j - 1])
+            stationary.with_dynamics(
+                &bounds[i],
+                &history[i],
+                forces[i],
+                lengths,
+                motion.time[j] - motion.time[j - 1],
+            )
         }));
-        let outcome =
-            sharing.solve(&arms, geometry.torque(j), &terms, model.criterion.as_ref(), &mut forces, &mut reserves)?;
+        let outcome = sharing.solve(
+            &arms,
+            geometry.torque(j),
+            &terms,
+            model.criterion.as_ref(),
+            &mut forces,
+            &mut reserves,
+        )?;
         let status = match outcome.status {
             SharingStatus::Solved => SampleStatus::Ok,
             SharingStatus::Infeasible { dofs } => SampleStatus::Infeasible { dofs },
@@ -115,16 +129,28 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
             let step = match options.inversion {
                 Inversion::ThreeStage => {
-                    muscle.dynamics.invert(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
+                    muscle
+                        .dynamics
+                        .invert(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
                 }
                 Inversion::OneStage => {
-                    muscle.dynamics.invert_one_stage(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
+                    muscle
+                        .dynamics
+                        .invert_one_stage(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
                 }
             }
-            .map_err(|e| Error::invalid(format!("sample {j} (t = {} s), muscle `{}`: {e}", motion.time[j], muscle.name)))?;
+            .map_err(|e| {
+                Error::invalid(format!(
+                    "sample {j} (t = {} s), muscle `{}`: {e}",
+                    motion.time[j], muscle.name
+                ))
+            })?;
             solution.record_inverse(j, i, &step);
-            history[i] =
-                MuscleState { excitation: step.excitation, active_state: step.active_state, contractile_length: step.contractile_length };
+            history[i] = MuscleState {
+                excitation: step.excitation,
+                active_state: step.active_state,
+                contractile_length: step.contractile_length,
+            };
         }
     }
     solution.finish(&works, sharing.solves);
@@ -140,14 +166,26 @@ fn check_motion(model: &Model, motion: &Motion) -> Result<()> {
         )));
     }
     let n = motion.dofs() * motion.samples();
-    if motion.position.len() != n || motion.velocity.len() != n || motion.acceleration.len() != n || motion.external.len() != n {
+    if motion.position.len() != n
+        || motion.velocity.len() != n
+        || motion.acceleration.len() != n
+        || motion.external.len() != n
+    {
         return Err(Error::invalid("the motion's arrays do not have samples x DOFs values"));
     }
     if let Some(j) = motion.time.windows(2).position(|w| !(w[1] > w[0])) {
-        return Err(Error::invalid(format!("the motion's times are not strictly increasing at sample {}", j + 1)));
+        return Err(Error::invalid(format!(
+            "the motion's times are not strictly increasing at sample {}",
+            j + 1
+        )));
     }
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if !(finite(&motion.time) && finite(&motion.position) && finite(&motion.velocity) && finite(&motion.acceleration) && finite(&motion.external)) {
+    if !(finite(&motion.time)
+        && finite(&motion.position)
+        && finite(&motion.velocity)
+        && finite(&motion.acceleration)
+        && finite(&motion.external))
+    {
         return Err(Error::invalid("the motion has a NaN or infinite value"));
     }
     Ok(())

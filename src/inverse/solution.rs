@@ -104,7 +104,11 @@ impl Solution {
         let (s, n, m) = (motion.samples(), model.muscles.len(), model.dof_names().len());
         let input_time = (0..s)
             .map(|k| {
-                let dt = if k + 1 < s { motion.time[k + 1] - motion.time[k] } else { motion.time[k] - motion.time[k - 1] };
+                let dt = if k + 1 < s {
+                    motion.time[k + 1] - motion.time[k]
+                } else {
+                    motion.time[k] - motion.time[k - 1]
+                };
                 motion.time[k] + 1.5 * dt
             })
             .collect();
@@ -125,7 +129,10 @@ impl Solution {
             active_state: nan.clone(),
             contractile_length: nan,
             search_iterations: vec![0; s * n],
-            diagnostics: Diagnostics { limb_evaluations: geometry.limb_evaluations, ..Default::default() },
+            diagnostics: Diagnostics {
+                limb_evaluations: geometry.limb_evaluations,
+                ..Default::default()
+            },
         }
     }
 
@@ -161,7 +168,9 @@ impl Solution {
         self.diagnostics.solver_iterations += iterations as u64;
         match &status {
             SampleStatus::Ok => {
-                let worst = self.residual[j * m..(j + 1) * m].iter().fold(0.0f64, |a, r| a.max(r.abs()));
+                let worst = self.residual[j * m..(j + 1) * m]
+                    .iter()
+                    .fold(0.0f64, |a, r| a.max(r.abs()));
                 self.diagnostics.max_residual = self.diagnostics.max_residual.max(worst);
             }
             SampleStatus::Infeasible { dofs } => {
@@ -243,7 +252,15 @@ impl Solution {
         for d in &self.dof_names {
             names.extend([format!("{d}.torque"), format!("{d}.residual")]);
         }
-        let fields = ["force", "force_lb", "force_ub", "input", "excitation", "active_state", "lce"];
+        let fields = [
+            "force",
+            "force_lb",
+            "force_ub",
+            "input",
+            "excitation",
+            "active_state",
+            "lce",
+        ];
         for mu in &self.muscle_names {
             names.extend(fields.iter().map(|f| format!("{mu}.{f}")));
         }
@@ -288,14 +305,28 @@ impl fmt::Display for Solution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let d = &self.diagnostics;
         let s = self.samples();
-        let dt = if s > 1 { (self.time[s - 1] - self.time[0]) / (s - 1) as f64 } else { 0.0 };
-        writeln!(f, "samples            {s} at DT = {:.4} s ({:.3} .. {:.3} s)", dt, self.time[0], self.time[s - 1])?;
+        let dt = if s > 1 {
+            (self.time[s - 1] - self.time[0]) / (s - 1) as f64
+        } else {
+            0.0
+        };
+        writeln!(
+            f,
+            "samples            {s} at DT = {:.4} s ({:.3} .. {:.3} s)",
+            dt,
+            self.time[0],
+            self.time[s - 1]
+        )?;
         writeln!(f, "max |residual|     {:.2e} N m on feasible samples", d.max_residual)?;
         if d.infeasible.is_empty() {
             writeln!(f, "infeasible         none")?;
         } else {
-            let first: Vec<String> =
-                d.infeasible.iter().take(5).map(|(j, t, dofs)| format!("#{j} t={t:.3}s ({})", dofs.join("+"))).collect();
+            let first: Vec<String> = d
+                .infeasible
+                .iter()
+                .take(5)
+                .map(|(j, t, dofs)| format!("#{j} t={t:.3}s ({})", dofs.join("+")))
+                .collect();
             writeln!(
                 f,
                 "INFEASIBLE         {} sample(s) needed reserve torques: {}{}",
@@ -305,7 +336,11 @@ impl fmt::Display for Solution {
             )?;
         }
         if d.inaccurate > 0 {
-            writeln!(f, "INACCURATE         {} sample(s): the QP solver did not reach its tolerances", d.inaccurate)?;
+            writeln!(
+                f,
+                "INACCURATE         {} sample(s): the QP solver did not reach its tolerances",
+                d.inaccurate
+            )?;
         }
         writeln!(
             f,

@@ -88,7 +88,9 @@ impl Table {
             message,
         };
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or_else(|| at(1, 0, "the file is empty: expected a header line".into()))?;
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| at(1, 0, "the file is empty: expected a header line".into()))?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         for (i, n) in names.iter().enumerate() {
             if n.is_empty() {
@@ -98,7 +100,10 @@ impl Table {
                 return Err(at(1, i + 1, format!("the column `{n}` appears twice in the header")));
             }
         }
-        let mut table = Table { source: source.to_path_buf(), ..Table::with_names(&names) };
+        let mut table = Table {
+            source: source.to_path_buf(),
+            ..Table::with_names(&names)
+        };
         let mut raw: Vec<Vec<String>> = vec![Vec::new(); names.len()];
         for (number, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
@@ -114,8 +119,16 @@ impl Table {
             }
         }
         for (c, cells) in raw.into_iter().enumerate() {
-            let parsed: Vec<Option<f64>> =
-                cells.iter().map(|s| if s.is_empty() { Some(f64::NAN) } else { s.parse::<f64>().ok() }).collect();
+            let parsed: Vec<Option<f64>> = cells
+                .iter()
+                .map(|s| {
+                    if s.is_empty() {
+                        Some(f64::NAN)
+                    } else {
+                        s.parse::<f64>().ok()
+                    }
+                })
+                .collect();
             if parsed.iter().all(Option::is_some) {
                 table.columns[c] = parsed.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect();
             } else {
@@ -157,14 +170,21 @@ impl Table {
         let t = self.require_numbers("time", "(s): every data file starts with a time column")?;
         let c = self.index("time").unwrap_or(0);
         if t.is_empty() {
-            return Err(Error::Data { location: Location::new(&self.source, 2, 0), message: "no data rows".into() });
+            return Err(Error::Data {
+                location: Location::new(&self.source, 2, 0),
+                message: "no data rows".into(),
+            });
         }
         for k in 1..t.len() {
             if t[k] <= t[k - 1] {
                 let what = if t[k] == t[k - 1] { "repeated" } else { "not increasing" };
                 return Err(Error::Data {
                     location: self.location(k, c),
-                    message: format!("time {what}: {} s after {} s (times must be strictly increasing)", t[k], t[k - 1]),
+                    message: format!(
+                        "time {what}: {} s after {} s (times must be strictly increasing)",
+                        t[k],
+                        t[k - 1]
+                    ),
                 });
             }
         }
@@ -222,7 +242,11 @@ mod tests {
 
     #[test]
     fn reads_numbers_text_and_missing_cells_and_writes_them_back() {
-        let t = Table::parse("time,status,x\n0,ok,1.5\n0.01,infeasible(shoulder),\n", Path::new("a.csv")).unwrap();
+        let t = Table::parse(
+            "time,status,x\n0,ok,1.5\n0.01,infeasible(shoulder),\n",
+            Path::new("a.csv"),
+        )
+        .unwrap();
         assert_eq!(t.rows(), 2);
         assert_eq!(t.column("x").unwrap()[0], 1.5);
         assert!(t.column("x").unwrap()[1].is_nan());

@@ -161,11 +161,22 @@ impl LoadSharing {
         reserves.iter_mut().for_each(|r| *r = 0.0);
         let weight = self.settings.reserve_weight;
         let quadratic = self.form.is_quadratic() && self.form.hessian.iter().all(|&h| h > 0.0);
-        let problem = Quadratic { arms, torque, lower, upper, hessian: &self.form.hessian, gradient: &self.form.gradient };
-        if self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces)
-        {
+        let problem = Quadratic {
+            arms,
+            torque,
+            lower,
+            upper,
+            hessian: &self.form.hessian,
+            gradient: &self.form.gradient,
+        };
+        if self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces) {
             snap_to_bounds(forces, lower, upper);
-            return Ok(Sharing { status: SharingStatus::Solved, iterations: 0, polished: true, fast: true });
+            return Ok(Sharing {
+                status: SharingStatus::Solved,
+                iterations: 0,
+                polished: true,
+                fast: true,
+            });
         }
         let strict = self.strict.solve(arms, torque, lower, upper, &self.form, weight)?;
         let mut iterations = strict.iterations;

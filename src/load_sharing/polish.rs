@@ -53,11 +53,7 @@ impl Polish {
 
     /// Polishes `forces` in place for `min sum 1/2 h F^2 + g F, R F = T, lb <= F <= ub`.
     /// Returns false (and leaves `forces` alone) when the polished point fails a KKT check.
-    pub(crate) fn run(
-        &mut self,
-        p: &Quadratic,
-        forces: &mut [f64],
-    ) -> bool {
+    pub(crate) fn run(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
         let (lower, upper) = (p.lower, p.upper);
         let n = forces.len();
         self.warm = false;
@@ -80,21 +76,13 @@ impl Polish {
     /// refinement does not reach a point that passes every KKT check; then nothing is written.
     /// When it returns true the result is the optimum: the programme is strictly convex, and
     /// the KKT conditions are sufficient for it.
-    pub(crate) fn run_warm(
-        &mut self,
-        p: &Quadratic,
-        forces: &mut [f64],
-    ) -> bool {
+    pub(crate) fn run_warm(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
         self.warm && self.refine(p, forces)
     }
 
     /// Active-set refinement from `self.active`: fix a free force that leaves its bounds, free a
     /// bound force whose multiplier has the wrong sign, until every KKT condition holds.
-    fn refine(
-        &mut self,
-        p: &Quadratic,
-        forces: &mut [f64],
-    ) -> bool {
+    fn refine(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
         let n = forces.len();
         self.warm = false;
         for _ in 0..(2 * n + 4) {
@@ -112,12 +100,15 @@ impl Polish {
     }
 
     /// Solves the equality-constrained problem of the current active set and checks it.
-    fn try_active_set(
-        &mut self,
-        p: &Quadratic,
-        forces: &[f64],
-    ) -> Verdict {
-        let Quadratic { arms, torque, lower, upper, hessian, gradient } = *p;
+    fn try_active_set(&mut self, p: &Quadratic, forces: &[f64]) -> Verdict {
+        let Quadratic {
+            arms,
+            torque,
+            lower,
+            upper,
+            hessian,
+            gradient,
+        } = *p;
         let n = forces.len();
         let m = arms.dofs();
         // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T

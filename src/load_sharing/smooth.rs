@@ -52,7 +52,14 @@ impl Smooth {
                 break;
             }
             self.previous.copy_from_slice(forces);
-            let local = Quadratic { arms, torque, lower, upper, hessian: &self.hessian, gradient: &self.gradient };
+            let local = Quadratic {
+                arms,
+                torque,
+                lower,
+                upper,
+                hessian: &self.hessian,
+                gradient: &self.gradient,
+            };
             if !polish.run(&local, forces) {
                 break;
             }

@@ -14,8 +14,8 @@ use crate::muscle::{
     WintersStarkMuscle,
 };
 use crate::skeleton::{KinematicTree, SingleJoint, Skeleton};
-use nalgebra::Vector3;
 use crate::{Error, Result};
+use nalgebra::Vector3;
 
 pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Model> {
     let at = |anchor: &str, needle: &str, message: String| Error::ModelSyntax {
@@ -54,17 +54,32 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
         _ => unreachable!("one skeleton is always built"),
     };
     if dofs.is_empty() {
-        return Err(at("skeleton", "skeleton", "the skeleton has no degree of freedom".into()));
+        return Err(at(
+            "skeleton",
+            "skeleton",
+            "the skeleton has no degree of freedom".into(),
+        ));
     }
     let mut obstacles = Vec::with_capacity(spec.obstacles.len());
     for (i, o) in spec.obstacles.iter().enumerate() {
         let t = tree.as_ref().ok_or_else(|| {
-            at("obstacles", "obstacles", "wrapping obstacles need a kinematic tree skeleton (Tree or Urdf)".into())
+            at(
+                "obstacles",
+                "obstacles",
+                "wrapping obstacles need a kinematic tree skeleton (Tree or Urdf)".into(),
+            )
         })?;
         if spec.obstacles[..i].iter().any(|p| p.name == o.name) {
-            return Err(at("obstacles", &format!("\"{}\"", o.name), format!("the obstacle name `{}` is used twice", o.name)));
+            return Err(at(
+                "obstacles",
+                &format!("\"{}\"", o.name),
+                format!("the obstacle name `{}` is used twice", o.name),
+            ));
         }
-        obstacles.push(o.build(t).map_err(|e| at("obstacles", &format!("\"{}\"", o.name), e.to_string()))?);
+        obstacles.push(
+            o.build(t)
+                .map_err(|e| at("obstacles", &format!("\"{}\"", o.name), e.to_string()))?,
+        );
     }
     if spec.muscles.is_empty() {
         return Err(at("muscles", "muscles", "a model needs at least one muscle".into()));
@@ -87,7 +102,10 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
             });
         }
         let path: Box<dyn MusclePath> = match &m.path {
-            PathSpec::ConstantMomentArms { length_at_zero, moment_arms } => {
+            PathSpec::ConstantMomentArms {
+                length_at_zero,
+                moment_arms,
+            } => {
                 let mut arms = Vec::new();
                 for (dof, r) in moment_arms {
                     let k = dofs.iter().position(|d| d == dof).ok_or_else(|| {
@@ -114,14 +132,18 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
                     at(
                         &anchor,
                         "path",
-                        format!("muscle `{}`: a path through points in bodies needs a Tree or Urdf skeleton", m.name),
+                        format!(
+                            "muscle `{}`: a path through points in bodies needs a Tree or Urdf skeleton",
+                            m.name
+                        ),
                     )
                 })?;
                 let geometric = match &m.path {
                     PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
-                    PathSpec::Wrapped { points, wraps } => {
-                        GeometricPath::Wrapped { points: points.clone(), wraps: wraps.clone() }
-                    }
+                    PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
+                        points: points.clone(),
+                        wraps: wraps.clone(),
+                    },
                     PathSpec::ConstantMomentArms { .. } => unreachable!("matched above"),
                 };
                 geometric
@@ -142,7 +164,10 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
     }
     check_criterion(&spec.criterion, &muscles).map_err(|e| at("criterion", "criterion", e.to_string()))?;
     let names: Vec<String> = muscles.iter().map(|m| m.name.clone()).collect();
-    let criterion = spec.criterion.build(&names, &dofs).map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let criterion = spec
+        .criterion
+        .build(&names, &dofs)
+        .map_err(|e| at("criterion", "criterion", e.to_string()))?;
     let skeleton: Box<dyn Skeleton> = match (tree, single) {
         (Some(t), _) => Box::new(t),
         (_, Some(j)) => Box::new(j),
@@ -180,24 +205,30 @@ pub(crate) fn check_criterion(spec: &CriterionSpec, muscles: &[Muscle]) -> Resul
 fn winters_stark(ws: &WintersStarkSpec) -> WintersStarkMuscle {
     let fmax = ws.fmax.0;
     let force_velocity = match ws.force_velocity {
-        ForceVelocitySpec::Tangent { max_shortening_velocity, p1, p2 } => {
-            Arc::new(TangentForceVelocity::new(p1.0, p2.0, max_shortening_velocity.0))
-        }
+        ForceVelocitySpec::Tangent {
+            max_shortening_velocity,
+            p1,
+            p2,
+        } => Arc::new(TangentForceVelocity::new(p1.0, p2.0, max_shortening_velocity.0)),
     };
     let series_elastic = match ws.series_elastic {
-        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => {
-            Arc::new(ExponentialSeriesElastic { fmax, stretch_at_fmax: stretch_at_fmax.0, shape: shape.0 })
-        }
+        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => Arc::new(ExponentialSeriesElastic {
+            fmax,
+            stretch_at_fmax: stretch_at_fmax.0,
+            shape: shape.0,
+        }),
     };
     let parallel_elastic = ws.parallel_elastic.as_ref().map(|pe| match *pe {
-        ParallelElasticSpec::Exponential { slack_length, stretch_at_fmax, shape } => {
-            Arc::new(ExponentialParallelElastic {
-                fmax,
-                slack_length: slack_length.0,
-                stretch_at_fmax: stretch_at_fmax.0,
-                shape: shape.0,
-            }) as Arc<dyn crate::muscle::ParallelElastic>
-        }
+        ParallelElasticSpec::Exponential {
+            slack_length,
+            stretch_at_fmax,
+            shape,
+        } => Arc::new(ExponentialParallelElastic {
+            fmax,
+            slack_length: slack_length.0,
+            stretch_at_fmax: stretch_at_fmax.0,
+            shape: shape.0,
+        }) as Arc<dyn crate::muscle::ParallelElastic>,
     });
     WintersStarkMuscle {
         fmax,

@@ -6,7 +6,11 @@ use crate::Location;
 /// The location of the first `needle` after the first `anchor` (or from the start when the
 /// anchor is empty or absent); line 0 when the needle is not found.
 pub(crate) fn locate(text: &str, source: &std::path::Path, anchor: &str, needle: &str) -> Location {
-    let start = if anchor.is_empty() { 0 } else { text.find(anchor).unwrap_or(0) };
+    let start = if anchor.is_empty() {
+        0
+    } else {
+        text.find(anchor).unwrap_or(0)
+    };
     match text[start..].find(needle) {
         Some(offset) => location_at(text, source, start + offset),
         None => Location::new(source, 0, 0),

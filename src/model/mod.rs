@@ -67,7 +67,8 @@ impl Model {
     /// Parses and validates RON text; `source` names it in messages.
     pub fn from_ron(text: &str, source: impl AsRef<Path>) -> Result<Self> {
         let source = source.as_ref();
-        let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+        let options =
+            ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
         let spec: ModelSpec = options.from_str(text).map_err(|e| Error::ModelSyntax {
             location: Location::new(source, e.span.start.line, e.span.start.col),
             message: syntax_message(&e.code),

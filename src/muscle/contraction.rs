@@ -61,7 +61,13 @@ impl ContractionStep {
     fn adaptive(&self, muscle: &WintersStarkMuscle, a: f64, work: &mut MuscleWork, other: bool) -> Result<(f64, f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
-        let MuscleWork { integrator, grid, grid_other, simulations, .. } = work;
+        let MuscleWork {
+            integrator,
+            grid,
+            grid_other,
+            simulations,
+            ..
+        } = work;
         let points = if other { grid_other } else { grid };
         let mut y = [self.start_length];
         integrator
@@ -80,16 +86,31 @@ impl ContractionStep {
 
     /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval, on
     /// the grid of the last [`ContractionStep::bounds`] of `work`.
-    pub fn simulate(&self, muscle: &WintersStarkMuscle, active_state: f64, work: &mut MuscleWork) -> Result<(f64, f64)> {
+    pub fn simulate(
+        &self,
+        muscle: &WintersStarkMuscle,
+        active_state: f64,
+        work: &mut MuscleWork,
+    ) -> Result<(f64, f64)> {
         self.replay(muscle, active_state, work).map(|(end, _)| end)
     }
 
     /// A simulation on `work.grid`, with the largest error estimate over the tolerance.
-    fn replay(&self, muscle: &WintersStarkMuscle, active_state: f64, work: &mut MuscleWork) -> Result<((f64, f64), f64)> {
+    fn replay(
+        &self,
+        muscle: &WintersStarkMuscle,
+        active_state: f64,
+        work: &mut MuscleWork,
+    ) -> Result<((f64, f64), f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let mut y = [self.start_length];
-        let MuscleWork { integrator, grid, simulations, .. } = work;
+        let MuscleWork {
+            integrator,
+            grid,
+            simulations,
+            ..
+        } = work;
         let worst = integrator
             .integrate_on_grid(
                 |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),

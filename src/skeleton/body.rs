@@ -21,12 +21,7 @@ pub struct Body {
 
 impl Body {
     /// A body with mass (kg), centre of mass (m) and inertia about the centre of mass (kg m^2).
-    pub fn new(
-        name: impl Into<String>,
-        mass: f64,
-        com: Vector3<f64>,
-        inertia: Matrix3<f64>,
-    ) -> Self {
+    pub fn new(name: impl Into<String>, mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
         Self {
             name: name.into(),
             mass,
@@ -64,12 +59,7 @@ impl Body {
                 self.mass
             )));
         }
-        if !self
-            .com
-            .iter()
-            .chain(self.inertia.iter())
-            .all(|x| x.is_finite())
-        {
+        if !self.com.iter().chain(self.inertia.iter()).all(|x| x.is_finite()) {
             return Err(Error::invalid(format!(
                 "body '{name}': centre of mass and inertia must be finite"
             )));
@@ -84,8 +74,7 @@ impl Body {
         let eig = self.inertia.symmetric_eigenvalues();
         let tol = 1e-9 * scale;
         let (a, b, c) = (eig[0], eig[1], eig[2]);
-        if a < -tol || b < -tol || c < -tol || a + b < c - tol || b + c < a - tol || a + c < b - tol
-        {
+        if a < -tol || b < -tol || c < -tol || a + b < c - tol || b + c < a - tol || a + c < b - tol {
             return Err(Error::invalid(format!(
                 "body '{name}': inertia principal moments ({a:.3e}, {b:.3e}, {c:.3e}) kg m^2 are \
                  not physical (must be >= 0 and satisfy the triangle inequality)"

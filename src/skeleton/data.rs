@@ -93,9 +93,8 @@ impl SkeletonData {
         for r in 0..n {
             qdd[r] = tau[r] - bias[r];
         }
-        let solved = solve_dense_in_place(&mut mass, qdd, n).map_err(|_| {
-            Error::invalid("the mass matrix is singular: a body without mass or inertia moves freely")
-        });
+        let solved = solve_dense_in_place(&mut mass, qdd, n)
+            .map_err(|_| Error::invalid("the mass matrix is singular: a body without mass or inertia moves freely"));
         self.bias = bias;
         self.mass_matrix = mass;
         self.scratch_a = zero;

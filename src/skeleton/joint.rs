@@ -40,14 +40,12 @@ impl JointKind {
     /// (rad or m; ignored by a fixed joint).
     pub fn motion_pose(&self, q: f64) -> Isometry3<f64> {
         match self {
-            JointKind::Revolute { axis } => Isometry3::from_parts(
-                Translation3::identity(),
-                UnitQuaternion::from_axis_angle(axis, q),
-            ),
-            JointKind::Prismatic { axis } => Isometry3::from_parts(
-                Translation3::from(axis.into_inner() * q),
-                UnitQuaternion::identity(),
-            ),
+            JointKind::Revolute { axis } => {
+                Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(axis, q))
+            }
+            JointKind::Prismatic { axis } => {
+                Isometry3::from_parts(Translation3::from(axis.into_inner() * q), UnitQuaternion::identity())
+            }
             JointKind::Fixed => Isometry3::identity(),
         }
     }
@@ -57,9 +55,7 @@ impl JointKind {
     pub fn motion_subspace(&self, _q: f64) -> SpatialMotion {
         match self {
             JointKind::Revolute { axis } => SpatialMotion::new(axis.into_inner(), Vector3::zeros()),
-            JointKind::Prismatic { axis } => {
-                SpatialMotion::new(Vector3::zeros(), axis.into_inner())
-            }
+            JointKind::Prismatic { axis } => SpatialMotion::new(Vector3::zeros(), axis.into_inner()),
             JointKind::Fixed => SpatialMotion::zero(),
         }
     }

@@ -15,10 +15,10 @@ mod tree_spec;
 mod urdf;
 pub use urdf::pose_from_xyz_rpy;
 
-pub use data::SkeletonData;
-pub use single_joint::SingleJoint;
 pub use body::Body;
+pub use data::SkeletonData;
 pub use joint::{prismatic, revolute, Joint, JointKind};
+pub use single_joint::SingleJoint;
 pub use spatial::{SpatialForce, SpatialInertia, SpatialMotion};
 pub use tree::{KinematicTree, GRAVITY_Z_UP};
 pub use tree_spec::{BodySpec, JointSpec, JointTypeSpec, TreeSpec};

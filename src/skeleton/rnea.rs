@@ -66,15 +66,11 @@ pub(crate) fn rnea(
             let vj = sub.scale(qd[k]);
             v = v.add(&vj);
             let kind = &tree.joint_of_body(b).map(|j| &j.kind);
-            let cj = kind.map_or(SpatialMotion::zero(), |k2| {
-                k2.bias_acceleration(q[k], qd[k])
-            });
+            let cj = kind.map_or(SpatialMotion::zero(), |k2| k2.bias_acceleration(q[k], qd[k]));
             a = a.add(&sub.scale(qdd[k])).add(&cj).add(&v.cross_motion(&vj));
         }
         let inertia = tree.bodies()[b].spatial_inertia();
-        let mut f = inertia
-            .momentum(&a)
-            .add(&v.cross_force(&inertia.momentum(&v)));
+        let mut f = inertia.momentum(&a).add(&v.cross_force(&inertia.momentum(&v)));
         if let Some(w) = wrenches {
             f = f.sub(&w[b].to_child(&data.body_poses[b]));
         }

@@ -49,20 +49,14 @@ impl KinematicTree {
                 return Err(Error::invalid(format!("body {i} has an empty name")));
             }
             if bodies[..i].iter().any(|o| o.name == b.name) {
-                return Err(Error::invalid(format!(
-                    "body '{}' is defined twice",
-                    b.name
-                )));
+                return Err(Error::invalid(format!("body '{}' is defined twice", b.name)));
             }
             b.validate()?;
         }
         let mut parent_joint: Vec<Option<usize>> = vec![None; bodies.len()];
         for (j, joint) in joints.iter().enumerate() {
             if joints[..j].iter().any(|o| o.name == joint.name) {
-                return Err(Error::invalid(format!(
-                    "joint '{}' is defined twice",
-                    joint.name
-                )));
+                return Err(Error::invalid(format!("joint '{}' is defined twice", joint.name)));
             }
             for (role, link) in [("parent", &joint.parent), ("child", &joint.child)] {
                 if find(link).is_none() {
@@ -88,9 +82,7 @@ impl KinematicTree {
             }
             parent_joint[c] = Some(j);
         }
-        let roots: Vec<usize> = (0..bodies.len())
-            .filter(|&b| parent_joint[b].is_none())
-            .collect();
+        let roots: Vec<usize> = (0..bodies.len()).filter(|&b| parent_joint[b].is_none()).collect();
         let root = match roots.as_slice() {
             [r] => *r,
             [] => {

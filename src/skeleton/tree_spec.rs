@@ -105,15 +105,10 @@ impl TreeSpec {
             .collect();
         let mut joints = Vec::with_capacity(self.joints.len());
         for j in &self.joints {
-            let zero =
-                || Error::invalid(format!("joint '{}': the axis is the zero vector", j.name));
+            let zero = || Error::invalid(format!("joint '{}': the axis is the zero vector", j.name));
             let kind = match &j.kind {
-                JointTypeSpec::Revolute { axis } => {
-                    revolute(Vector3::from(*axis)).ok_or_else(zero)?
-                }
-                JointTypeSpec::Prismatic { axis } => {
-                    prismatic(Vector3::from(*axis)).ok_or_else(zero)?
-                }
+                JointTypeSpec::Revolute { axis } => revolute(Vector3::from(*axis)).ok_or_else(zero)?,
+                JointTypeSpec::Prismatic { axis } => prismatic(Vector3::from(*axis)).ok_or_else(zero)?,
                 JointTypeSpec::Fixed => JointKind::Fixed,
             };
             let mut joint = Joint::new(

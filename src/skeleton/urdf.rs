@@ -77,9 +77,7 @@ fn from_urdf(text: &str, file: PathBuf) -> Result<KinematicTree> {
         let axis = Vector3::from(*j.axis.xyz);
         let zero_axis = || invalid(where_.clone(), "the axis is the zero vector".into());
         let kind = match j.joint_type {
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                revolute(axis).ok_or_else(zero_axis)?
-            }
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => revolute(axis).ok_or_else(zero_axis)?,
             urdf_rs::JointType::Prismatic => prismatic(axis).ok_or_else(zero_axis)?,
             urdf_rs::JointType::Fixed => JointKind::Fixed,
             ref other => {
@@ -108,6 +106,5 @@ fn from_urdf(text: &str, file: PathBuf) -> Result<KinematicTree> {
         }
         joints.push(joint);
     }
-    KinematicTree::new(bodies, joints, Vector3::from(GRAVITY_Z_UP))
-        .map_err(|e| invalid("robot".into(), e.to_string()))
+    KinematicTree::new(bodies, joints, Vector3::from(GRAVITY_Z_UP)).map_err(|e| invalid("robot".into(), e.to_string()))
 }

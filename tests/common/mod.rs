@@ -36,7 +36,11 @@ pub fn reference_movement() -> (Table, Motion, Inputs) {
     let motion = Motion::from_table(&t, model.dof_names()).unwrap();
     let mut inputs = Table::with_names(&["time", "anteflexor", "retroflexor"]);
     for j in 0..t.rows() {
-        inputs.push_row(&[t.columns[0][j], t.column("anteflexor").unwrap()[j], t.column("retroflexor").unwrap()[j]]);
+        inputs.push_row(&[
+            t.columns[0][j],
+            t.column("anteflexor").unwrap()[j],
+            t.column("retroflexor").unwrap()[j],
+        ]);
     }
     let inputs = Inputs::from_table(&inputs, &model.muscle_names()).unwrap();
     (t, motion, inputs)
