@@ -160,10 +160,11 @@ impl Solution {
         self.force[j * n..(j + 1) * n].copy_from_slice(forces);
         self.force_lb[j * n..(j + 1) * n].copy_from_slice(lower);
         self.force_ub[j * n..(j + 1) * n].copy_from_slice(upper);
-        let mut delivered = vec![0.0; m];
-        arms.torque(forces, &mut delivered);
+        // the muscles' torque goes straight into the residual row: no buffer per sample
+        let residual = &mut self.residual[j * m..(j + 1) * m];
+        arms.torque(forces, residual);
         for k in 0..m {
-            self.residual[j * m + k] = self.torque[j * m + k] - delivered[k];
+            residual[k] = self.torque[j * m + k] - residual[k];
         }
         self.diagnostics.solver_iterations += iterations as u64;
         match &status {
