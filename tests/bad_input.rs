@@ -189,3 +189,54 @@ fn simulate_then_solve_through_the_command_line() {
     let u = table.column("anteflexor.input").unwrap();
     assert!(u[70].is_nan() && u[68].is_nan() && u[67].is_finite());
 }
+
+#[test]
+fn the_command_line_criterion_overrides_the_model_and_a_bad_one_is_explained() {
+    // four synergists of different moment arms and sizes: the criterion decides how they share
+    // (on the two-muscle arm every criterion gives the same forces: one muscle always sits on a
+    // bound and the torque fixes the other)
+    let dir = std::env::temp_dir().join(format!("myoinverse-criterion-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = Model::from_file("models/four_synergists.ron").unwrap();
+    let motion = dir.join("motion.csv");
+    Motion::minimum_jerk(model.dof_names(), &[0.2], &[1.0], 0.1, 0.4, 0.01, 0.6)
+        .unwrap()
+        .to_table()
+        .write(&motion)
+        .unwrap();
+    let solve = |criterion: &str, out: &str| {
+        binary()
+            .args(["solve", "models/four_synergists.ron"])
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join(out))
+            .args(["--criterion", criterion])
+            .output()
+            .unwrap()
+    };
+    let cubic = solve("power(p: 3.0, normalise: fmax)", "cubic.csv");
+    assert!(cubic.status.success(), "{}", String::from_utf8_lossy(&cubic.stderr));
+    let quadratic = solve("power(p: 2.0)", "quadratic.csv");
+    assert!(quadratic.status.success());
+    let (c, q) = (
+        Table::read(&dir.join("cubic.csv")).unwrap(),
+        Table::read(&dir.join("quadratic.csv")).unwrap(),
+    );
+    assert!(c.column("elbow.residual").unwrap().iter().all(|r| r.abs() < 1e-9));
+    let differ = |name: &str| {
+        let (a, b) = (c.column(name).unwrap(), q.column(name).unwrap());
+        a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1.0)
+    };
+    assert!(
+        differ("flexor_a.force") || differ("flexor_b.force"),
+        "the override changed nothing"
+    );
+    // a misspelled field and a non-convex power: the message says what was expected
+    let typo = solve("power(p: 3.0, normalize: fmax)", "typo.csv");
+    assert!(!typo.status.success());
+    let stderr = String::from_utf8_lossy(&typo.stderr);
+    assert!(stderr.contains("normalize") && stderr.contains("normalise"), "{stderr}");
+    let concave = solve("power(p: 0.5)", "concave.csv");
+    assert!(!concave.status.success());
+    assert!(String::from_utf8_lossy(&concave.stderr).contains(">= 1"));
+}
