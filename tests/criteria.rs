@@ -421,6 +421,58 @@ fn every_criterion_meets_the_torque_on_a_simulated_motion() {
 }
 
 #[test]
+fn the_fast_path_reaches_clarabels_optimum_for_quadratic_and_power_criteria() {
+    use myoinverse::load_sharing::LoadSharingSettings;
+    let m = model();
+    let names = m.muscle_names();
+    let time = vec![0.0, 0.05, 0.15, 0.3, 0.4];
+    let level = [0.02, 0.4, 0.25, 0.15, 0.15];
+    let mut values = Vec::new();
+    for l in level {
+        values.extend([l, l * 0.8, l * 0.6, l * 0.4, 0.03]);
+    }
+    let inputs = Inputs {
+        muscle_names: names,
+        time,
+        values,
+    };
+    let sim = simulate(&m, &inputs, &SimulationOptions::new(1, 0.005, 0.4)).unwrap();
+    for text in [
+        "power(p: 2.0, normalise: fmax)",
+        "power(p: 3.0, normalise: stress)",
+        "power(p: 1.5)",
+    ] {
+        let model = model().with_criterion(CriterionSpec::parse(text).unwrap()).unwrap();
+        let run = |fast_path: bool| {
+            let load_sharing = LoadSharingSettings {
+                fast_path,
+                ..Default::default()
+            };
+            solve(
+                &model,
+                &sim.motion,
+                &InverseOptions {
+                    load_sharing,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+        };
+        let (fast, slow) = (run(true), run(false));
+        assert!(
+            fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2,
+            "{text}: {:?}",
+            fast.diagnostics
+        );
+        assert_eq!(slow.diagnostics.fast_path_solves, 0);
+        assert!(fast.diagnostics.max_residual < 1e-9, "{text}");
+        for (a, b) in fast.force.iter().zip(&slow.force) {
+            assert!((a - b).abs() <= 1e-6 * (1.0 + b.abs()), "{text}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
 fn the_syntax_is_readable_and_mistakes_are_clear_errors() {
     let m = model();
     let build = |text: &str| CriterionSpec::parse(text).and_then(|c| c.build(&m.muscle_names(), m.dof_names()));

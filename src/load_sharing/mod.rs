@@ -38,8 +38,10 @@ pub struct LoadSharingSettings {
     /// Polish clarabel's answer: the exact active-set solution where it passes the KKT checks
     /// (quadratic criteria), else a projection onto the torque equality within the bounds.
     pub polish: bool,
-    /// Quadratic criteria: try the exact active-set solution from the previous sample's active
-    /// set first and call clarabel only where it fails its KKT checks (the same optimum).
+    /// Try an exact solution from the previous sample first and call clarabel only where it
+    /// fails its KKT checks (the same optimum): for quadratic criteria the active-set solution
+    /// from the previous sample's active set, for smooth ones (power terms, p > 1) Newton on
+    /// the KKT conditions from the previous sample's forces.
     pub fast_path: bool,
 }
 
@@ -93,6 +95,9 @@ pub struct LoadSharing {
     lower: Vec<f64>,
     upper: Vec<f64>,
     delivered: Vec<f64>,
+    /// The forces of the last feasible sample, the fast path's start for smooth criteria.
+    previous: Vec<f64>,
+    has_previous: bool,
     /// Solves run so far.
     pub solves: u64,
 }
@@ -130,6 +135,8 @@ impl LoadSharing {
             lower: vec![0.0; n],
             upper: vec![0.0; n],
             delivered: vec![0.0; m],
+            previous: vec![0.0; n],
+            has_previous: false,
             solves: 0,
         })
     }
@@ -169,8 +176,20 @@ impl LoadSharing {
             hessian: &self.form.hessian,
             gradient: &self.form.gradient,
         };
-        if self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces) {
+        let mut fast = self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces);
+        if self.settings.fast_path && !quadratic && self.has_previous && Smooth::applies(&self.form) {
+            // smooth criteria: Newton on the KKT conditions from the previous sample's forces
+            for i in 0..forces.len() {
+                forces[i] = self.previous[i].clamp(lower[i], upper[i]);
+            }
+            fast = self
+                .smooth
+                .run(&mut self.polish, arms, torque, lower, upper, &self.form, forces);
+        }
+        if fast {
             snap_to_bounds(forces, lower, upper);
+            self.previous.copy_from_slice(forces);
+            self.has_previous = true;
             return Ok(Sharing {
                 status: SharingStatus::Solved,
                 iterations: 0,
@@ -193,6 +212,8 @@ impl LoadSharing {
                 };
             let projected = self.settings.polish && !exact && self.projection.run(arms, torque, lower, upper, forces);
             snap_to_bounds(forces, lower, upper);
+            self.previous.copy_from_slice(forces);
+            self.has_previous = true;
             let status = if strict.accurate || exact {
                 SharingStatus::Solved
             } else {
