@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
-use myoinverse::muscle::MuscleWork;
+use myoinverse::muscle::{Interval, MuscleWork};
 use myoinverse::Model;
 
 fn demo_inputs(model: &Model) -> Inputs {
@@ -44,30 +44,23 @@ fn bench(c: &mut Criterion) {
 
     // the muscle's share: bounds (2 CE/SE simulations) and one inversion strictly inside them
     let muscle = &model.muscles[0].dynamics;
-    let history = muscle.stationary_state(0.3, 0.3);
-    let lengths = [0.3, 0.298];
+    let interval = Interval {
+        history: muscle.stationary_state(0.3, 0.3),
+        lengths: [0.3, 0.298],
+        dt: 0.01,
+    };
     let mut work = MuscleWork::new();
-    let bounds = muscle.dynamic_bounds(&history, lengths, 0.01, &mut work).unwrap();
+    let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
     let inside = 0.5 * (bounds.lower + bounds.upper);
     let mut group = c.benchmark_group("one_muscle_one_sample");
     group.bench_function("dynamic_bounds", |b| {
-        b.iter(|| {
-            muscle
-                .dynamic_bounds(black_box(&history), lengths, 0.01, &mut work)
-                .unwrap()
-        })
+        b.iter(|| muscle.dynamic_bounds(black_box(&interval), &mut work).unwrap())
     });
+    // (the work keeps the interval's grid from the bounds, as in the inverse)
     group.bench_function("invert_inside_bounds", |b| {
         b.iter(|| {
             muscle
-                .invert(
-                    black_box(&history),
-                    &bounds,
-                    black_box(inside),
-                    lengths,
-                    0.01,
-                    &mut work,
-                )
+                .invert(black_box(&interval), &bounds, black_box(inside), &mut work)
                 .unwrap()
         })
     });

@@ -8,7 +8,7 @@ pub use geometry_pass::GeometryPass;
 pub use solution::{Diagnostics, SampleStatus, Solution};
 
 use crate::load_sharing::{LoadSharing, LoadSharingSettings, SharingStatus};
-use crate::muscle::{ForceBounds, MuscleState, MuscleWork};
+use crate::muscle::{ForceBounds, Interval, MuscleState, MuscleWork};
 use crate::{Error, Model, Motion, Result};
 
 /// How the muscle model is inverted.
@@ -61,6 +61,14 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
     let mut works: Vec<MuscleWork> = (0..n).map(|_| MuscleWork::new()).collect();
     let mut history = vec![MuscleState::default(); n];
     let mut bounds = vec![ForceBounds::default(); n];
+    let mut intervals = vec![
+        Interval {
+            history: MuscleState::default(),
+            lengths: [0.0; 2],
+            dt: 0.0
+        };
+        n
+    ];
     let (mut lower, mut upper) = (vec![0.0; n], vec![0.0; n]);
     let mut terms = Vec::with_capacity(n);
     let (mut forces, mut reserves) = (vec![0.0; n], vec![0.0; m]);
@@ -77,9 +85,12 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             let dt = motion.time[j] - motion.time[j - 1];
             for (i, muscle) in model.muscles.iter().enumerate() {
                 let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-                bounds[i] = muscle
-                    .dynamics
-                    .dynamic_bounds(&history[i], lengths, dt, &mut works[i])?;
+                intervals[i] = Interval {
+                    history: history[i],
+                    lengths,
+                    dt,
+                };
+                bounds[i] = muscle.dynamics.dynamic_bounds(&intervals[i], &mut works[i])?;
                 lower[i] = bounds[i].lower;
                 upper[i] = bounds[i].upper;
             }
@@ -124,19 +135,15 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
             }
             continue;
         }
-        let dt = motion.time[j] - motion.time[j - 1];
         for (i, muscle) in model.muscles.iter().enumerate() {
-            let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
             let step = match options.inversion {
-                Inversion::ThreeStage => {
-                    muscle
-                        .dynamics
-                        .invert(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
-                }
+                Inversion::ThreeStage => muscle
+                    .dynamics
+                    .invert(&intervals[i], &bounds[i], forces[i], &mut works[i]),
                 Inversion::OneStage => {
                     muscle
                         .dynamics
-                        .invert_one_stage(&history[i], &bounds[i], forces[i], lengths, dt, &mut works[i])
+                        .invert_one_stage(&intervals[i], &bounds[i], forces[i], &mut works[i])
                 }
             }
             .map_err(|e| {

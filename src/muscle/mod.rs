@@ -34,6 +34,18 @@ pub struct MuscleState {
     pub contractile_length: f64,
 }
 
+/// One sample interval [t_{i-1}, t_i] of one muscle in the discrete analogue: what is known
+/// before the force F_i is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// The states known from earlier samples: E_{i-3}, A_{i-2} and l_ce,{i-1}.
+    pub history: MuscleState,
+    /// Musculotendon length l_m at t_{i-1} and at t_i (m), linear in between.
+    pub lengths: [f64; 2],
+    /// DT = t_i - t_{i-1} (s).
+    pub dt: f64,
+}
+
 /// The dynamic bounds of one muscle's force at one sample, with the states that reach them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ForceBounds {
@@ -165,25 +177,16 @@ pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     /// The activation a of the stationary isometric state that holds `force` (N) at `length`.
     fn stationary_activation(&self, force: f64, length: f64) -> f64;
 
-    /// Dynamic bounds of F_i from `history` for l_m going linearly from `lengths[0]` at t_{i-1}
-    /// to `lengths[1]` at t_i over `dt` (s).
-    fn dynamic_bounds(
-        &self,
-        history: &MuscleState,
-        lengths: [f64; 2],
-        dt: f64,
-        work: &mut MuscleWork,
-    ) -> Result<ForceBounds>;
+    /// Dynamic bounds of F_i over `interval`.
+    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds>;
 
     /// Inverts a chosen force F_i within `bounds` (the result of [`MuscleDynamics::dynamic_bounds`]
-    /// for the same arguments) into the states and the input.
+    /// for the same interval and work, just before) into the states and the input.
     fn invert(
         &self,
-        history: &MuscleState,
+        interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        lengths: [f64; 2],
-        dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep>;
 
@@ -191,22 +194,13 @@ pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     /// systems at once (the alternative the paper rejects below DT = 10 ms).
     fn invert_one_stage(
         &self,
-        history: &MuscleState,
+        interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        lengths: [f64; 2],
-        dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep>;
 
-    /// One step of the discrete analogue forward: from `history` (E_{i-3}, A_{i-2}, l_ce,{i-1})
-    /// and the input u_{i-3}, the next history (E_{i-2}, A_{i-1}, l_ce,i) and the force F_i (N).
-    fn discrete_step(
-        &self,
-        history: &MuscleState,
-        input: f64,
-        lengths: [f64; 2],
-        dt: f64,
-        work: &mut MuscleWork,
-    ) -> Result<(MuscleState, f64)>;
+    /// One step of the discrete analogue forward over `interval` with the input u_{i-3}: the next
+    /// history (E_{i-2}, A_{i-1}, l_ce,i) and the force F_i (N).
+    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork) -> Result<(MuscleState, f64)>;
 }

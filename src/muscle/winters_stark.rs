@@ -5,8 +5,8 @@ use std::sync::Arc;
 use super::contraction::{ContractionStep, ACTIVE_STATE_TOLERANCE};
 use super::root::increasing_root;
 use super::{
-    BoundState, ForceBounds, ForceVelocity, InverseStep, MuscleDynamics, MuscleState, MuscleWork, ParallelElastic,
-    SeriesElastic,
+    BoundState, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleDynamics, MuscleState, MuscleWork,
+    ParallelElastic, SeriesElastic,
 };
 use crate::Result;
 
@@ -180,13 +180,9 @@ impl MuscleDynamics for WintersStarkMuscle {
         self.activation.unscaled((force - self.passive(lce)) / self.fmax)
     }
 
-    fn dynamic_bounds(
-        &self,
-        history: &MuscleState,
-        lengths: [f64; 2],
-        dt: f64,
-        work: &mut MuscleWork,
-    ) -> Result<ForceBounds> {
+    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds> {
+        let Interval { history, lengths, dt } = *interval;
+        let history = &history;
         let step = ContractionStep {
             start_length: history.contractile_length,
             lengths,
@@ -223,13 +219,13 @@ impl MuscleDynamics for WintersStarkMuscle {
 
     fn invert(
         &self,
-        history: &MuscleState,
+        interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        lengths: [f64; 2],
-        dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep> {
+        let Interval { history, lengths, dt } = *interval;
+        let history = &history;
         if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
             return Ok(step);
         }
@@ -260,13 +256,13 @@ impl MuscleDynamics for WintersStarkMuscle {
 
     fn invert_one_stage(
         &self,
-        history: &MuscleState,
+        interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        lengths: [f64; 2],
-        dt: f64,
         work: &mut MuscleWork,
     ) -> Result<InverseStep> {
+        let Interval { history, lengths, dt } = *interval;
+        let history = &history;
         if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
             return Ok(step);
         }
@@ -293,14 +289,9 @@ impl MuscleDynamics for WintersStarkMuscle {
         })
     }
 
-    fn discrete_step(
-        &self,
-        history: &MuscleState,
-        input: f64,
-        lengths: [f64; 2],
-        dt: f64,
-        work: &mut MuscleWork,
-    ) -> Result<(MuscleState, f64)> {
+    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork) -> Result<(MuscleState, f64)> {
+        let Interval { history, lengths, dt } = *interval;
+        let history = &history;
         // the grid of the interval comes from the bounds, as in the inverse
         let bound = |u: f64| {
             let e = self.activation.next_excitation(history.excitation, u, dt);
@@ -405,10 +396,14 @@ pub(crate) mod tests {
             ..m.stationary_state(0.3, 0.3)
         };
         let lengths = [0.3, 0.298];
-        let bounds = m.dynamic_bounds(&history, lengths, dt, &mut work).unwrap();
+        let bounds = m.dynamic_bounds(&Interval { history, lengths, dt }, &mut work).unwrap();
         for u in [0.1, 0.37, 0.5, 0.83] {
-            let (next, force) = m.discrete_step(&history, u, lengths, dt, &mut work).unwrap();
-            let inv = m.invert(&history, &bounds, force, lengths, dt, &mut work).unwrap();
+            let (next, force) = m
+                .discrete_step(&Interval { history, lengths, dt }, u, &mut work)
+                .unwrap();
+            let inv = m
+                .invert(&Interval { history, lengths, dt }, &bounds, force, &mut work)
+                .unwrap();
             assert!(
                 (inv.active_state - next.active_state).abs() < 1e-10,
                 "u {u}: {inv:?} vs {next:?}"
@@ -435,16 +430,20 @@ pub(crate) mod tests {
                 ..m.stationary_state(a, 0.3)
             };
             let lengths = [0.3, 0.3 + dl];
-            let b = m.dynamic_bounds(&history, lengths, dt, &mut work).unwrap();
-            let (_, f0) = m.discrete_step(&history, 0.0, lengths, dt, &mut work).unwrap();
-            let (_, f1) = m.discrete_step(&history, 1.0, lengths, dt, &mut work).unwrap();
+            let b = m.dynamic_bounds(&Interval { history, lengths, dt }, &mut work).unwrap();
+            let (_, f0) = m
+                .discrete_step(&Interval { history, lengths, dt }, 0.0, &mut work)
+                .unwrap();
+            let (_, f1) = m
+                .discrete_step(&Interval { history, lengths, dt }, 1.0, &mut work)
+                .unwrap();
             assert!(
                 (f0 - b.lower).abs() < 1e-12 && (f1 - b.upper).abs() < 1e-12,
                 "{f0} {f1} {b:?}"
             );
             for k in 0..=20 {
                 let (_, f) = m
-                    .discrete_step(&history, k as f64 / 20.0, lengths, dt, &mut work)
+                    .discrete_step(&Interval { history, lengths, dt }, k as f64 / 20.0, &mut work)
                     .unwrap();
                 assert!(
                     f >= b.lower - 1e-9 && f <= b.upper + 1e-9,
