@@ -216,34 +216,15 @@ fn the_inverse_matches_an_independent_implementation_on_its_reference_movement()
 
 #[test]
 fn the_fast_active_set_path_gives_clarabels_optimum() {
-    use myoinverse::load_sharing::LoadSharingSettings;
     let model = Model::happee1994_arm();
     let motion = common::demo_movement(&model, 0.005).motion;
-    let run = |fast_path: bool| {
-        let load_sharing = LoadSharingSettings {
-            fast_path,
-            ..Default::default()
-        };
-        solve(
-            &model,
-            &motion,
-            &InverseOptions {
-                load_sharing,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
-    let (fast, slow) = (run(true), run(false));
+    let (fast, slow) = common::fast_and_clarabel(&model, &motion);
     assert!(
         fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2,
         "{:?}",
         fast.diagnostics
     );
-    assert_eq!(slow.diagnostics.fast_path_solves, 0);
-    for (a, b) in fast.force.iter().zip(&slow.force) {
-        assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "{a} vs {b}");
-    }
+    common::assert_same_forces(&fast, &slow, 1e-7, "arm");
     assert!(fast.diagnostics.max_residual < 1e-9);
 }
 

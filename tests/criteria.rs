@@ -1,6 +1,8 @@
 //! The criteria: each optimum checked against a closed form, a bisection on the multiplier or
 //! a pairwise-exchange search, independently of clarabel, and the torque met to 1e-9 N m.
 
+mod common;
+
 use myoinverse::criterion::{CriterionSpec, MuscleTerms};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions, SampleStatus};
@@ -382,21 +384,7 @@ fn reserves_in_the_criterion_take_what_the_muscles_cannot_deliver_at_their_weigh
 
 #[test]
 fn every_criterion_meets_the_torque_on_a_simulated_motion() {
-    let m = model();
-    // a flexion burst then a hold: flexors on, the extensor low
-    let names = m.muscle_names();
-    let time = vec![0.0, 0.05, 0.15, 0.3, 0.4];
-    let level = [0.02, 0.4, 0.25, 0.15, 0.15];
-    let mut values = Vec::new();
-    for (k, _) in time.iter().enumerate() {
-        values.extend([level[k], level[k] * 0.8, level[k] * 0.6, level[k] * 0.4, 0.03]);
-    }
-    let inputs = Inputs {
-        muscle_names: names,
-        time,
-        values,
-    };
-    let sim = simulate(&m, &inputs, &SimulationOptions::new(1, 0.005, 0.4)).unwrap();
+    let sim = flexion(&model());
     for text in [
         "power(p: 2.0)",
         "power(p: 1.0)",
@@ -422,54 +410,37 @@ fn every_criterion_meets_the_torque_on_a_simulated_motion() {
 
 #[test]
 fn the_fast_path_reaches_clarabels_optimum_for_quadratic_and_power_criteria() {
-    use myoinverse::load_sharing::LoadSharingSettings;
-    let m = model();
-    let names = m.muscle_names();
-    let time = vec![0.0, 0.05, 0.15, 0.3, 0.4];
-    let level = [0.02, 0.4, 0.25, 0.15, 0.15];
-    let mut values = Vec::new();
-    for l in level {
-        values.extend([l, l * 0.8, l * 0.6, l * 0.4, 0.03]);
-    }
-    let inputs = Inputs {
-        muscle_names: names,
-        time,
-        values,
-    };
-    let sim = simulate(&m, &inputs, &SimulationOptions::new(1, 0.005, 0.4)).unwrap();
+    let sim = flexion(&model());
     for text in [
         "power(p: 2.0, normalise: fmax)",
         "power(p: 3.0, normalise: stress)",
         "power(p: 1.5)",
     ] {
         let model = model().with_criterion(CriterionSpec::parse(text).unwrap()).unwrap();
-        let run = |fast_path: bool| {
-            let load_sharing = LoadSharingSettings {
-                fast_path,
-                ..Default::default()
-            };
-            solve(
-                &model,
-                &sim.motion,
-                &InverseOptions {
-                    load_sharing,
-                    ..Default::default()
-                },
-            )
-            .unwrap()
-        };
-        let (fast, slow) = (run(true), run(false));
+        let (fast, slow) = common::fast_and_clarabel(&model, &sim.motion);
         assert!(
             fast.diagnostics.fast_path_solves > fast.samples() as u64 / 2,
             "{text}: {:?}",
             fast.diagnostics
         );
-        assert_eq!(slow.diagnostics.fast_path_solves, 0);
         assert!(fast.diagnostics.max_residual < 1e-9, "{text}");
-        for (a, b) in fast.force.iter().zip(&slow.force) {
-            assert!((a - b).abs() <= 1e-6 * (1.0 + b.abs()), "{text}: {a} vs {b}");
-        }
+        common::assert_same_forces(&fast, &slow, 1e-6, text);
     }
+}
+
+/// A flexion burst then a hold on the four synergists: flexors on, the extensor low.
+fn flexion(m: &Model) -> myoinverse::forward::Simulation {
+    let time = vec![0.0, 0.05, 0.15, 0.3, 0.4];
+    let mut values = Vec::new();
+    for l in [0.02, 0.4, 0.25, 0.15, 0.15] {
+        values.extend([l, l * 0.8, l * 0.6, l * 0.4, 0.03]);
+    }
+    let inputs = Inputs {
+        muscle_names: m.muscle_names(),
+        time,
+        values,
+    };
+    simulate(m, &inputs, &SimulationOptions::new(1, 0.005, 0.4)).unwrap()
 }
 
 #[test]

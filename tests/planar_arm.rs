@@ -2,6 +2,8 @@
 //! with muscle dynamics on a two-joint reach, and the errors of a model that names what is not
 //! there.
 
+mod common;
+
 use myoinverse::compare::round_trip;
 use myoinverse::inverse::{solve, InverseOptions, SampleStatus};
 use myoinverse::{Model, Motion};
@@ -151,27 +153,9 @@ fn the_geometry_command_writes_lengths_and_moment_arms_that_agree_with_differenc
 
 #[test]
 fn the_fast_active_set_path_agrees_with_clarabel_on_six_muscles() {
-    use myoinverse::load_sharing::LoadSharingSettings;
     let model = Model::from_file(MODEL).unwrap();
     let motion = reach(&model, 0.01);
-    let run = |fast_path: bool| {
-        let load_sharing = LoadSharingSettings {
-            fast_path,
-            ..Default::default()
-        };
-        solve(
-            &model,
-            &motion,
-            &InverseOptions {
-                load_sharing,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
-    let (fast, slow) = (run(true), run(false));
+    let (fast, slow) = common::fast_and_clarabel(&model, &motion);
     assert!(fast.diagnostics.fast_path_solves > 0);
-    for (a, b) in fast.force.iter().zip(&slow.force) {
-        assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()), "{a} vs {b}");
-    }
+    common::assert_same_forces(&fast, &slow, 1e-7, "planar arm");
 }

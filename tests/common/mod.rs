@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use myoinverse::forward::{simulate, Inputs, Simulation, SimulationOptions};
+use myoinverse::inverse::{solve, InverseOptions, Solution};
 use myoinverse::io::Table;
+use myoinverse::load_sharing::LoadSharingSettings;
 use myoinverse::{Model, Motion};
 
 /// The bundled triphasic inputs of the arm.
@@ -44,4 +46,33 @@ pub fn reference_movement() -> (Table, Motion, Inputs) {
     }
     let inputs = Inputs::from_table(&inputs, &model.muscle_names()).unwrap();
     (t, motion, inputs)
+}
+
+/// The same solve with the load-sharing fast path (the default) and with clarabel alone.
+pub fn fast_and_clarabel(model: &Model, motion: &Motion) -> (Solution, Solution) {
+    let run = |fast_path: bool| {
+        let load_sharing = LoadSharingSettings {
+            fast_path,
+            ..Default::default()
+        };
+        solve(
+            model,
+            motion,
+            &InverseOptions {
+                load_sharing,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (fast, slow) = (run(true), run(false));
+    assert_eq!(slow.diagnostics.fast_path_solves, 0);
+    (fast, slow)
+}
+
+/// Forces of two solutions agree to `tolerance` relative (plus 1 N absolute scale).
+pub fn assert_same_forces(a: &Solution, b: &Solution, tolerance: f64, what: &str) {
+    for (x, y) in a.force.iter().zip(&b.force) {
+        assert!((x - y).abs() <= tolerance * (1.0 + y.abs()), "{what}: {x} vs {y}");
+    }
 }
