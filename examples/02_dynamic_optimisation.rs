@@ -80,15 +80,7 @@ fn main() -> Result<()> {
         "largest |theta - 1| over 0.40-0.70 s: {:.2} mrad",
         report.max_position_error * 1e3
     );
-    let n = model.muscles.len();
-    for (i, name) in model.muscle_names().iter().enumerate() {
-        let peak = report
-            .simulation
-            .force
-            .iter()
-            .skip(i)
-            .step_by(n)
-            .fold(0.0f64, |a, &f| a.max(f));
+    for (name, peak) in model.muscle_names().iter().zip(report.simulation.peak_forces()) {
         println!("peak force of the {name}: {peak:.0} N");
     }
     println!(

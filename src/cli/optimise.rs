@@ -142,15 +142,7 @@ pub(crate) fn run(args: Args) -> Result<()> {
         "position   largest |q - target| {:.3e} over [{}, {}] s",
         report.max_position_error, spec.from, spec.to
     );
-    let n = model.muscles.len();
-    for (i, name) in model.muscle_names().iter().enumerate() {
-        let peak = report
-            .simulation
-            .force
-            .iter()
-            .skip(i)
-            .step_by(n)
-            .fold(0.0f64, |a, &f| a.max(f));
+    for (name, peak) in model.muscle_names().iter().zip(report.simulation.peak_forces()) {
         println!("force      {name}: peak {peak:.1} N");
     }
     println!(

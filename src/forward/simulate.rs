@@ -61,6 +61,14 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// The largest force of every muscle over the simulation (N), in the model's order.
+    pub fn peak_forces(&self) -> Vec<f64> {
+        let n = self.muscle_names.len();
+        (0..n)
+            .map(|i| self.force.iter().skip(i).step_by(n).fold(0.0f64, |a, &f| a.max(f)))
+            .collect()
+    }
+
     /// The MOTION.csv table: the motion's columns, then per DOF `<dof>.torque`, per muscle
     /// `<muscle>.input`, `.force`, `.excitation`, `.active_state`, `.lce`.
     pub fn to_table(&self) -> Table {
