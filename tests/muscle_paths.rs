@@ -505,3 +505,41 @@ fn path_specs_build_and_name_what_is_missing() {
     assert!(err(bad_body.build(&tree).err().unwrap()).contains("femur"));
     assert!(ron::from_str::<PathSpec>(&ron_text.replace("range", "rnage")).is_err());
 }
+
+/// The polyline's pull on the bodies a DOF moves does the virtual work of the moment arm:
+/// `r_k = f . v_k + m . w_k` per unit tension, (w_k, v_k) the DOF's world twist, for straight
+/// and wrapped paths on random poses. This is what the joint-reaction constraint relies on.
+#[test]
+fn the_polyline_pulls_with_the_moment_arms() {
+    let tree = arm();
+    let mut rng = Rng(0xF00D);
+    let mut data = tree.new_data();
+    let mut line = Vec::new();
+    let mut arms = vec![0.0; tree.dof_count()];
+    let paths: Vec<Box<dyn MusclePath>> = vec![
+        Box::new(ViaPointPath::new(&tree, biceps_like(&tree)).unwrap()),
+        Box::new(triceps_like(&tree, elbow_obstacle(shapes()[0].1.clone(), None))),
+    ];
+    let mut wrapped = 0;
+    for path in &paths {
+        for _ in 0..100 {
+            let q = random_pose(&mut rng);
+            tree.kinematics(&q, &mut data);
+            path.evaluate(&q, &data, &mut arms);
+            path.polyline(&data, &mut line);
+            assert!(line.len() >= 2);
+            wrapped += usize::from(line.len() > 4);
+            for k in 0..tree.dof_count() {
+                let (f, m) = myoinverse::geometry::pull_on(&line, |b| tree.dof_moves_body(k, b));
+                let twist = &data.dof_motions[k];
+                let work = f.dot(&twist.linear) + m.dot(&twist.angular);
+                assert!(
+                    (work - arms[k]).abs() < 1e-9,
+                    "DOF {k}: pull does {work} m of work per rad, moment arm {} m",
+                    arms[k]
+                );
+            }
+        }
+    }
+    assert!(wrapped > 10, "only {wrapped} wrapped poses");
+}

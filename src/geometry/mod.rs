@@ -7,6 +7,7 @@
 mod attachment;
 mod constant;
 mod path_spec;
+mod polyline;
 mod report;
 mod via_points;
 pub mod wrap;
@@ -15,6 +16,7 @@ mod wrapped_path;
 pub use attachment::PathPoint;
 pub use constant::ConstantMomentArms;
 pub use path_spec::{ObstacleSpec, PathSpec, PathWrapSpec, PointSpec, ShapeSpec};
+pub use polyline::{pull_on, PolylineKind, PolylinePoint};
 pub use report::geometry_table;
 pub use via_points::ViaPointPath;
 pub use wrapped_path::{PathWrap, WrappedPath};
@@ -37,4 +39,17 @@ pub trait MusclePath: Send + Sync + fmt::Debug {
     /// skeleton written into `moment_arms` (dim n; zero where the path does not span the DOF).
     /// `data` holds the body poses of `q`, already computed by the skeleton.
     fn evaluate(&self, q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64;
+
+    /// The path in the world at the pose held in `data`, written into `out` (cleared first):
+    /// origin, via points, the contact points of each wrap, insertion, each with the body its
+    /// force acts on. Consecutive points are joined by straight segments, except between the
+    /// two contacts of one wrap (an arc over the obstacle, both on the obstacle's body).
+    ///
+    /// What a drawing shows and what the pull of the muscle on a body needs: a tension F pulls
+    /// each point towards its neighbours along the segments (the arc's pulls cancel on its
+    /// body). A path without points in bodies (constant moment arms) leaves `out` empty.
+    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+        let _ = data;
+        out.clear();
+    }
 }

@@ -1,6 +1,7 @@
 //! A muscle path through points fixed in bodies: origin, via points, insertion.
 
 use super::attachment::{unit_or_zero, DofCoupling, PathPoint};
+use super::polyline::{PolylineKind, PolylinePoint};
 use super::MusclePath;
 use crate::skeleton::{KinematicTree, SkeletonData};
 use crate::{Error, Result};
@@ -58,5 +59,14 @@ impl MusclePath for ViaPointPath {
             a = b;
         }
         length
+    }
+
+    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+        out.clear();
+        out.extend(self.points.iter().map(|p| PolylinePoint {
+            position: p.world(data),
+            body: p.body,
+            kind: PolylineKind::Attachment,
+        }));
     }
 }

@@ -2,6 +2,7 @@
 //! PathWraps over a range of points).
 
 use super::attachment::{unit_or_zero, DofCoupling, PathPoint};
+use super::polyline::{PolylineKind, PolylinePoint};
 use super::wrap::{WrapObstacle, WrapResult};
 use super::MusclePath;
 use crate::skeleton::{KinematicTree, SkeletonData};
@@ -136,5 +137,31 @@ impl MusclePath for WrappedPath {
             }
         }
         length
+    }
+
+    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+        out.clear();
+        let attachment = |p: &PathPoint| PolylinePoint {
+            position: p.world(data),
+            body: p.body,
+            kind: PolylineKind::Attachment,
+        };
+        out.push(attachment(&self.points[0]));
+        for j in 0..self.points.len() - 1 {
+            if let Some((w, hit)) = self.active_wrap(j, data) {
+                let body = self.wraps[w].obstacle.body;
+                out.push(PolylinePoint {
+                    position: hit.first_contact,
+                    body,
+                    kind: PolylineKind::WrapEntry { wrap: w },
+                });
+                out.push(PolylinePoint {
+                    position: hit.last_contact,
+                    body,
+                    kind: PolylineKind::WrapExit { wrap: w },
+                });
+            }
+            out.push(attachment(&self.points[j + 1]));
+        }
     }
 }
