@@ -151,13 +151,16 @@ impl KuttaMerson {
         }
         f(t + h, stage, k5);
         let mut ratio: f64 = 0.0;
+        let mut finite = true;
         for i in 0..n {
             self.next[i] = y[i] + h * (k1[i] + 4.0 * k4[i] + k5[i]) / 6.0;
             let err = h * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]) / 30.0;
             let scale = self.tol.abs_tol + self.tol.rel_tol * y[i].abs().max(self.next[i].abs());
+            // (f64::max ignores a NaN: a step that left the finite numbers is flagged apart)
+            finite &= self.next[i].is_finite() && err.is_finite();
             ratio = ratio.max(err.abs() / scale);
         }
-        if ratio.is_finite() {
+        if finite && ratio.is_finite() {
             ratio
         } else {
             1e10
@@ -330,5 +333,39 @@ mod tests {
         let worst = km.integrate_on_grid(f, 0.0, &grid, &mut b).unwrap();
         assert_eq!(a[0], b[0]);
         assert!(worst <= 1.0);
+    }
+}
+
+#[cfg(test)]
+mod nan_tests {
+    use super::*;
+
+    /// A step whose stages leave the finite numbers (a stiff equation stepped too far) must be
+    /// rejected, never accepted with a zero error estimate: f64::max drops NaN.
+    #[test]
+    fn a_step_into_nan_is_rejected_and_the_run_shrinks_its_steps() {
+        let mut km = KuttaMerson::new(
+            1,
+            Tolerances {
+                abs_tol: 1e-9,
+                rel_tol: 1e-9,
+                min_step: 1e-14,
+                max_steps: 1_000_000,
+            },
+        );
+        // y' = -k sinh(y): very stiff near y = 1 for large k, overflows on a large step
+        let mut y = [1.0];
+        let mut points = Vec::new();
+        km.integrate_recording(
+            |_, y, d| d[0] = -1e4 * y[0].sinh(),
+            0.0,
+            0.02,
+            &mut y,
+            0.0025,
+            &mut points,
+        )
+        .unwrap();
+        assert!(y[0].is_finite() && y[0].abs() < 1e-3, "{}", y[0]);
+        assert!(points.len() > 10, "{} steps", points.len());
     }
 }
