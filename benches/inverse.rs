@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
-use myoinverse::muscle::{Interval, MuscleWork};
+use myoinverse::muscle::Interval;
 use myoinverse::Model;
 
 fn demo_inputs(model: &Model) -> Inputs {
@@ -44,12 +44,15 @@ fn bench(c: &mut Criterion) {
 
     // the muscle's share: bounds (2 CE/SE simulations) and one inversion strictly inside them
     let muscle = &model.muscles[0].dynamics;
+    let mut history = vec![0.0; muscle.layout().len()];
+    muscle.stationary_state(0.3, 0.3, &mut history);
+    let mut next = history.clone();
     let interval = Interval {
-        history: muscle.stationary_state(0.3, 0.3),
+        history: &history,
         lengths: [0.3, 0.298],
         dt: 0.01,
     };
-    let mut work = MuscleWork::new();
+    let mut work = muscle.new_work();
     let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
     let inside = 0.5 * (bounds.lower + bounds.upper);
     let mut group = c.benchmark_group("one_muscle_one_sample");
@@ -60,7 +63,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("invert_inside_bounds", |b| {
         b.iter(|| {
             muscle
-                .invert(black_box(&interval), &bounds, black_box(inside), &mut work)
+                .invert(black_box(&interval), &bounds, black_box(inside), &mut work, &mut next)
                 .unwrap()
         })
     });

@@ -67,7 +67,11 @@ fn measure(model: &Model, solution: &Solution, reference: &Inputs, fine: &myoinv
         })
         .collect();
     // where a muscle's excitation crosses its active state (between samples k and k + 1)
-    let gap = |k: usize, i: usize| solution.excitation[k * n + i] - solution.active_state[k * n + i];
+    let (excitation, active_state) = (
+        solution.state("excitation").unwrap(),
+        solution.state("active_state").unwrap(),
+    );
+    let gap = |k: usize, i: usize| excitation[k * n + i] - active_state[k * n + i];
     let crossings: Vec<(f64, usize)> = (0..s.saturating_sub(1))
         .flat_map(|k| (0..n).map(move |i| (k, i)))
         .filter(|&(k, i)| gap(k, i) * gap(k + 1, i) < 0.0)

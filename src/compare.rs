@@ -58,7 +58,8 @@ pub struct RoundTrip {
 }
 
 /// Simulates the solution's inputs (linear between their input times, held outside) at the
-/// motion's sample times and compares the positions with the motion's.
+/// motion's sample times, from the motion's first position and velocity and the muscle states
+/// the inverse found at the first sample, and compares the positions with the motion's.
 pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
     let inputs = Inputs::from_table(&solution.inputs_table(), &model.muscle_names())?;
     if inputs.time.is_empty() {
@@ -69,6 +70,14 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
     let mut options = SimulationOptions::new(motion.dofs(), dt, motion.time[s - 1] - motion.time[0]);
     options.start = motion.time[0];
     options.initial_position = motion.q(0).to_vec();
+    options.initial_velocity = motion.qd(0).to_vec();
+    // start from the states the inverse found at the first sample, where all are determined
+    let first: Vec<f64> = (0..model.muscles.len())
+        .flat_map(|i| solution.states.of_muscle(i).map(move |(_, v)| v[i]))
+        .collect();
+    if first.iter().all(|v| v.is_finite()) {
+        options.initial_muscle_states = Some(first);
+    }
     let simulation = simulate(model, &inputs, &options)?;
     let mut worst = 0.0f64;
     let rows = simulation.motion.samples().min(s);

@@ -116,6 +116,53 @@ impl Motion {
         Ok(motion)
     }
 
+    /// A sinusoidal movement of every DOF, `q_k = mean_k - amplitude_k cos(2 pi f t)` (rad or
+    /// m), `frequency` f (Hz), sampled every `dt` over [0, `end`] (s), with exact velocities and
+    /// accelerations: a slow, smooth test motion (e.g. flexion-extension at 0.5 Hz). It starts
+    /// at rest at `mean - amplitude`, as the inverse assumes (stationary muscles at the first
+    /// sample).
+    pub fn sinusoid(
+        dofs: &[String],
+        mean: &[f64],
+        amplitude: &[f64],
+        frequency: f64,
+        dt: f64,
+        end: f64,
+    ) -> Result<Self> {
+        let n = dofs.len();
+        if mean.len() != n || amplitude.len() != n {
+            return Err(Error::invalid(format!(
+                "sinusoid: `mean` and `amplitude` need {n} values, one per DOF"
+            )));
+        }
+        if !(frequency > 0.0 && dt > 0.0 && end > 0.0 && frequency.is_finite() && end.is_finite()) {
+            return Err(Error::invalid(
+                "sinusoid: frequency (Hz), dt and end (s) must be finite and > 0",
+            ));
+        }
+        let samples = (end / dt + 1e-9).floor() as usize + 1;
+        let w = 2.0 * std::f64::consts::PI * frequency;
+        let mut motion = Motion {
+            dof_names: dofs.to_vec(),
+            time: Vec::with_capacity(samples),
+            position: Vec::with_capacity(samples * n),
+            velocity: Vec::with_capacity(samples * n),
+            acceleration: Vec::with_capacity(samples * n),
+            external: vec![0.0; samples * n],
+        };
+        for j in 0..samples {
+            let t = j as f64 * dt;
+            let (sin, cos) = (w * t).sin_cos();
+            motion.time.push(t);
+            for k in 0..n {
+                motion.position.push(mean[k] - amplitude[k] * cos);
+                motion.velocity.push(amplitude[k] * w * sin);
+                motion.acceleration.push(amplitude[k] * w * w * cos);
+            }
+        }
+        Ok(motion)
+    }
+
     /// Reads only the coordinates of DOFs `dofs` (velocities and accelerations set to zero):
     /// for geometry, which needs no derivatives.
     pub fn coordinates_from_table(table: &Table, dofs: &[String]) -> Result<Self> {

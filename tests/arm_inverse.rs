@@ -105,9 +105,13 @@ fn the_last_inputs_are_missing_not_invented_and_shifted_by_one_and_a_half_steps(
         for k in 0..n {
             let determined = s.at(&s.input, k, i).is_finite();
             assert_eq!(determined, k + 3 < n, "input row {k}");
-            assert_eq!(s.at(&s.excitation, k, i).is_finite(), k + 2 < n, "excitation row {k}");
             assert_eq!(
-                s.at(&s.active_state, k, i).is_finite(),
+                s.at(s.state("excitation").unwrap(), k, i).is_finite(),
+                k + 2 < n,
+                "excitation row {k}"
+            );
+            assert_eq!(
+                s.at(s.state("active_state").unwrap(), k, i).is_finite(),
                 k + 1 < n,
                 "active state row {k}"
             );
@@ -151,7 +155,7 @@ fn the_solve_works_from_half_a_millisecond_to_twenty_without_nan() {
         )
         .unwrap();
         assert!(s.force.iter().all(|f| f.is_finite()), "DT {dt}");
-        assert!(s.contractile_length.iter().all(|f| f.is_finite()), "DT {dt}");
+        assert!(s.state("lce").unwrap().iter().all(|f| f.is_finite()), "DT {dt}");
         let inputs_ok = s.input.iter().filter(|u| !u.is_nan()).all(|u| u.is_finite());
         assert!(inputs_ok, "DT {dt}");
         // any infeasible sample is reported, with its DOF

@@ -32,8 +32,9 @@ fn static_problem(model: &Model) -> Problem {
         let mut arm = [0.0];
         let l = m.path.evaluate(&[0.0], &data, &mut arm);
         r.push(arm[0]);
-        let lb = m.dynamics.force(l, &m.dynamics.stationary_state(0.0, l));
-        let ub = m.dynamics.force(l, &m.dynamics.stationary_state(1.0, l));
+        let mut state = vec![0.0; m.dynamics.layout().len()];
+        let lb = m.dynamics.stationary_force(0.0, l, &mut state);
+        let ub = m.dynamics.stationary_force(1.0, l, &mut state);
         terms.push(model.criterion_terms(i, lb, ub));
     }
     Problem { r, terms }

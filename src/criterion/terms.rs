@@ -1,6 +1,6 @@
 //! What a criterion may know of one muscle at one sample.
 
-use crate::muscle::{ForceBounds, MuscleState};
+use crate::muscle::ForceBounds;
 
 /// What a criterion may know of one muscle at one sample: its size, its dynamic bounds and the
 /// states that reach them, and the previous sample's state.
@@ -54,24 +54,20 @@ impl MuscleTerms {
     }
 
     /// These terms with the states of a dynamic sample: `bounds` from the muscle's
-    /// `dynamic_bounds`, `history` its known states (l_ce,{i-1}), `previous_force` F_{i-1} (N),
-    /// `lengths` l_m at t_{i-1} and t_i (m), `interval` DT (s).
+    /// `dynamic_bounds` (with the activation and l_ce at each bound, and l_ce,{i-1}),
+    /// `previous_force` F_{i-1} (N), `lengths` l_m at t_{i-1} and t_i (m), `interval` DT (s).
     pub fn with_dynamics(
         mut self,
         bounds: &ForceBounds,
-        history: &MuscleState,
         previous_force: f64,
         lengths: [f64; 2],
         interval: f64,
     ) -> Self {
         self.lower = bounds.lower;
         self.upper = bounds.upper;
-        self.active_state = [bounds.lower_state.active_state, bounds.upper_state.active_state];
-        self.contractile_length = [
-            bounds.lower_state.contractile_length,
-            bounds.upper_state.contractile_length,
-        ];
-        self.previous_contractile_length = history.contractile_length;
+        self.active_state = bounds.activation;
+        self.contractile_length = bounds.contractile_length;
+        self.previous_contractile_length = bounds.previous_contractile_length;
         self.previous_force = previous_force;
         self.lengths = lengths;
         self.interval = interval;

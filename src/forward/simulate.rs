@@ -1,8 +1,8 @@
-//! The simulation loop: state x = [q, q', (E, A, l_ce) per muscle].
+//! The simulation loop: state x = [q, q', the states of each muscle in its layout's order].
 
 use crate::integrate::{KuttaMerson, Tolerances};
 use crate::io::Table;
-use crate::muscle::MuscleState;
+use crate::muscle::{Musculotendon, StateSeries};
 use crate::skeleton::SkeletonData;
 use crate::{Error, Model, Motion, Result};
 
@@ -19,6 +19,11 @@ pub struct SimulationOptions {
     pub duration: f64,
     /// Initial q (dim DOFs); the muscles start in the stationary state of their first input.
     pub initial_position: Vec<f64>,
+    /// Initial q' (dim DOFs); default zero (at rest).
+    pub initial_velocity: Vec<f64>,
+    /// Initial muscle states, each muscle's in its layout's order, one after the other; `None`
+    /// (the default): each muscle stationary at its first input.
+    pub initial_muscle_states: Option<Vec<f64>>,
     /// Integrator tolerances.
     pub tolerances: Tolerances,
 }
@@ -31,6 +36,8 @@ impl SimulationOptions {
             start: 0.0,
             duration,
             initial_position: vec![0.0; dofs],
+            initial_velocity: vec![0.0; dofs],
+            initial_muscle_states: None,
             tolerances: Tolerances {
                 abs_tol: 1e-10,
                 rel_tol: 1e-10,
@@ -52,8 +59,8 @@ pub struct Simulation {
     pub input: Vec<f64>,
     /// Force per sample and muscle (N).
     pub force: Vec<f64>,
-    /// States per sample and muscle.
-    pub states: Vec<MuscleState>,
+    /// The muscles' states by name (samples x muscles each).
+    pub states: StateSeries,
     /// Muscles' net generalised force per sample and DOF (N m).
     pub torque: Vec<f64>,
     /// Right-hand-side evaluations of the whole model (each is one limb and N muscle evaluations).
@@ -70,7 +77,8 @@ impl Simulation {
     }
 
     /// The MOTION.csv table: the motion's columns, then per DOF `<dof>.torque`, per muscle
-    /// `<muscle>.input`, `.force`, `.excitation`, `.active_state`, `.lce`.
+    /// `<muscle>.input`, `.force` and one column per state (`.excitation`, `.active_state`,
+    /// `.lce` for the paper's muscle).
     pub fn to_table(&self) -> Table {
         let mut t = self.motion.to_table();
         let (s, n, m) = (self.motion.samples(), self.muscle_names.len(), self.motion.dofs());
@@ -85,18 +93,9 @@ impl Simulation {
         for (i, mu) in self.muscle_names.iter().enumerate() {
             add(format!("{mu}.input"), (0..s).map(|j| self.input[j * n + i]).collect());
             add(format!("{mu}.force"), (0..s).map(|j| self.force[j * n + i]).collect());
-            add(
-                format!("{mu}.excitation"),
-                (0..s).map(|j| self.states[j * n + i].excitation).collect(),
-            );
-            add(
-                format!("{mu}.active_state"),
-                (0..s).map(|j| self.states[j * n + i].active_state).collect(),
-            );
-            add(
-                format!("{mu}.lce"),
-                (0..s).map(|j| self.states[j * n + i].contractile_length).collect(),
-            );
+            for (name, values) in self.states.of_muscle(i) {
+                add(format!("{mu}.{name}"), (0..s).map(|j| values[j * n + i]).collect());
+            }
         }
         t
     }
@@ -104,6 +103,8 @@ impl Simulation {
 
 struct Scratch {
     data: SkeletonData,
+    /// Offset of each muscle's states in x (after q and q').
+    offsets: Vec<usize>,
     u: Vec<f64>,
     arms: Vec<f64>,
     tau: Vec<f64>,
@@ -121,22 +122,17 @@ fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mu
     model.skeleton.kinematics(q, &mut s.data);
     s.tau.iter_mut().for_each(|v| *v = 0.0);
     for (i, muscle) in model.muscles.iter().enumerate() {
-        let l = muscle.path.evaluate(q, &s.data, &mut s.arms);
-        let o = 2 * m + 3 * i;
-        let state = MuscleState {
-            excitation: x[o],
-            active_state: x[o + 1],
-            contractile_length: x[o + 2],
-        };
-        let f = muscle.dynamics.force(l, &state);
+        let length = muscle.path.evaluate(q, &s.data, &mut s.arms);
+        // r_k = -dl/dq_k, so dl/dt = -sum_k r_k q'_k
+        let velocity = -(0..m).map(|k| s.arms[k] * qd[k]).sum::<f64>();
+        let mt = Musculotendon { length, velocity };
+        let (o, end) = (s.offsets[i], s.offsets[i + 1]);
+        let f = muscle.dynamics.force(mt, &x[o..end]);
         s.forces[i] = f;
         for k in 0..m {
             s.tau[k] += s.arms[k] * f;
         }
-        let d = muscle.dynamics.derivatives(s.u[i], l, &state);
-        dx[o] = d.excitation;
-        dx[o + 1] = d.active_state;
-        dx[o + 2] = d.contractile_length;
+        muscle.dynamics.derivatives(s.u[i], mt, &x[o..end], &mut dx[o..end]);
     }
     dx[..m].copy_from_slice(qd);
     let (_, rest) = dx.split_at_mut(m);
@@ -163,12 +159,19 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
             options.dt, options.duration
         )));
     }
-    if options.initial_position.len() != m {
-        return Err(Error::invalid(format!("the initial position needs {m} values")));
+    if options.initial_position.len() != m || options.initial_velocity.len() != m {
+        return Err(Error::invalid(format!(
+            "the initial position and velocity need {m} values each"
+        )));
     }
     let samples = (options.duration / options.dt + 1e-9).floor() as usize + 1;
+    let mut offsets = vec![2 * m];
+    for muscle in &model.muscles {
+        offsets.push(offsets.last().copied().unwrap_or(0) + muscle.dynamics.layout().len());
+    }
     let mut s = Scratch {
         data: model.skeleton.new_data(),
+        offsets,
         u: vec![0.0; n],
         arms: vec![0.0; m],
         tau: vec![0.0; m],
@@ -178,14 +181,29 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         failure: None,
     };
     // initial state: at q0 at rest, each muscle stationary at its first input
-    let mut x = vec![0.0; 2 * m + 3 * n];
+    let mut x = vec![0.0; s.offsets[n]];
     x[..m].copy_from_slice(&options.initial_position);
+    x[m..2 * m].copy_from_slice(&options.initial_velocity);
     inputs.at(options.start, &mut s.u);
     model.skeleton.kinematics(&options.initial_position, &mut s.data);
-    for (i, muscle) in model.muscles.iter().enumerate() {
-        let l = muscle.path.evaluate(&options.initial_position, &s.data, &mut s.arms);
-        let st = muscle.dynamics.stationary_state(s.u[i], l);
-        x[2 * m + 3 * i..2 * m + 3 * i + 3].copy_from_slice(&[st.excitation, st.active_state, st.contractile_length]);
+    match &options.initial_muscle_states {
+        Some(states) => {
+            if states.len() != s.offsets[n] - 2 * m || states.iter().any(|v| !v.is_finite()) {
+                return Err(Error::invalid(format!(
+                    "the initial muscle states need {} finite values (the muscles' states one after the other)",
+                    s.offsets[n] - 2 * m
+                )));
+            }
+            x[2 * m..].copy_from_slice(states);
+        }
+        None => {
+            for (i, muscle) in model.muscles.iter().enumerate() {
+                let l = muscle.path.evaluate(&options.initial_position, &s.data, &mut s.arms);
+                muscle
+                    .dynamics
+                    .stationary_state(s.u[i], l, &mut x[s.offsets[i]..s.offsets[i + 1]]);
+            }
+        }
     }
     let mut sim = Simulation {
         motion: Motion {
@@ -199,7 +217,10 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         muscle_names: model.muscle_names(),
         input: Vec::with_capacity(samples * n),
         force: Vec::with_capacity(samples * n),
-        states: Vec::with_capacity(samples * n),
+        states: StateSeries::new(
+            &model.muscles.iter().map(|mu| mu.dynamics.layout()).collect::<Vec<_>>(),
+            samples,
+        ),
         torque: Vec::with_capacity(samples * m),
         evaluations: 0,
     };
@@ -232,12 +253,7 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         sim.input.extend_from_slice(&s.u);
         sim.force.extend_from_slice(&s.forces);
         for i in 0..n {
-            let o = 2 * m + 3 * i;
-            sim.states.push(MuscleState {
-                excitation: x[o],
-                active_state: x[o + 1],
-                contractile_length: x[o + 2],
-            });
+            sim.states.set_all(j, i, &x[s.offsets[i]..s.offsets[i + 1]]);
         }
         if x.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(format!(

@@ -19,6 +19,10 @@ pub struct GeometryPass {
     pub moment_arms: Vec<f64>,
     /// Inverse-dynamics evaluations of the skeleton (one per sample).
     pub limb_evaluations: u64,
+    /// Time spent in kinematics and inverse dynamics.
+    pub dynamics_time: std::time::Duration,
+    /// Time spent in the muscle paths.
+    pub path_time: std::time::Duration,
 }
 
 impl GeometryPass {
@@ -29,7 +33,9 @@ impl GeometryPass {
         let mut torques = vec![0.0; samples * m];
         let mut lengths = vec![0.0; samples * n];
         let mut moment_arms = vec![0.0; samples * n * m];
+        let (mut dynamics_time, mut path_time) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
         for j in 0..samples {
+            let start = std::time::Instant::now();
             let q = motion.q(j);
             model.skeleton.kinematics(q, &mut data);
             model.skeleton.inverse_dynamics(
@@ -40,10 +46,14 @@ impl GeometryPass {
                 &mut data,
                 &mut torques[j * m..(j + 1) * m],
             );
+            // the skeleton's inverse dynamics leaves the kinematics of q in `data`
+            let paths = std::time::Instant::now();
+            dynamics_time += paths - start;
             for (i, muscle) in model.muscles.iter().enumerate() {
                 let arms = &mut moment_arms[(j * n + i) * m..(j * n + i + 1) * m];
                 lengths[j * n + i] = muscle.path.evaluate(q, &data, arms);
             }
+            path_time += paths.elapsed();
         }
         let spans = model.muscles.iter().map(|mu| mu.path.spanned_dofs().to_vec()).collect();
         Self {
@@ -54,6 +64,8 @@ impl GeometryPass {
             lengths,
             moment_arms,
             limb_evaluations: samples as u64,
+            dynamics_time,
+            path_time,
         }
     }
 

@@ -1,14 +1,16 @@
 //! The inverse method of Happee (1994): motion -> net torques -> muscle lengths and moment arms
 //! -> per sample: dynamic bounds -> load sharing -> inverse muscle model -> states and inputs.
 
+mod data;
 mod geometry_pass;
 mod solution;
+pub mod stages;
 
+pub use data::{InverseData, StageTimes};
 pub use geometry_pass::GeometryPass;
-pub use solution::{Diagnostics, SampleStatus, Solution};
+pub use solution::{Diagnostics, Fault, FaultStage, SampleStatus, Solution};
 
-use crate::load_sharing::{LoadSharing, LoadSharingSettings, SharingStatus};
-use crate::muscle::{ForceBounds, Interval, MuscleState, MuscleWork};
+use crate::load_sharing::LoadSharingSettings;
 use crate::{Error, Model, Motion, Result};
 
 /// How the muscle model is inverted.
@@ -36,8 +38,15 @@ pub struct InverseOptions {
 
 /// Solves the inverse problem for `motion` on `model`.
 ///
-/// Never aborts on a sample the muscles cannot deliver: such a sample gets reserve torques and
-/// is marked [`SampleStatus::Infeasible`]; the [`Diagnostics`] say how many and where.
+/// Never aborts on a sample: a sample the muscles cannot deliver gets reserve torques and is
+/// marked [`SampleStatus::Infeasible`]; a muscle whose bounds or inversion fail at a sample is
+/// recovered as [`stages`] documents and the sample is marked [`SampleStatus::Fault`]; the
+/// [`Diagnostics`] say how many and where. Errors are for what the caller must fix: a motion
+/// that does not fit the model, NaN in it, fewer than two samples.
+///
+/// The loop is the paper's algorithm, stage by stage over the workspace [`InverseData`]:
+/// geometry and inverse dynamics once for the motion ([`GeometryPass`]), then per sample the
+/// dynamic bounds, the load-sharing programme, the inverse muscle model and the bookkeeping.
 pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result<Solution> {
     check_motion(model, motion)?;
     let resampled;
@@ -48,119 +57,21 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
         }
         None => motion,
     };
-    let n = model.muscles.len();
-    let m = model.dof_names().len();
-    let samples = motion.samples();
-    if samples < 2 {
+    if motion.samples() < 2 {
         return Err(Error::invalid("the motion needs at least two samples"));
     }
     let geometry = GeometryPass::run(model, motion);
+    let mut data = InverseData::new(model, &geometry, options)?;
+    data.times.geometry = geometry.path_time;
+    data.times.inverse_dynamics = geometry.dynamics_time;
     let mut solution = Solution::new(model, motion, &geometry);
-    let mut sharing = LoadSharing::new(&geometry.arms_pattern(), model.criterion.as_ref(), options.load_sharing)?;
-    let mut arms = geometry.arms_pattern();
-    let mut works: Vec<MuscleWork> = (0..n).map(|_| MuscleWork::new()).collect();
-    let mut history = vec![MuscleState::default(); n];
-    let mut bounds = vec![ForceBounds::default(); n];
-    let mut intervals = vec![
-        Interval {
-            history: MuscleState::default(),
-            lengths: [0.0; 2],
-            dt: 0.0
-        };
-        n
-    ];
-    let (mut lower, mut upper) = (vec![0.0; n], vec![0.0; n]);
-    let mut terms = Vec::with_capacity(n);
-    let (mut forces, mut reserves) = (vec![0.0; n], vec![0.0; m]);
-    for j in 0..samples {
-        geometry.fill_arms(j, &mut arms);
-        if j == 0 {
-            // the first sample: bounds of a stationary isometric muscle, u = E = A = 0 or 1
-            for (i, muscle) in model.muscles.iter().enumerate() {
-                let l = geometry.length(0, i);
-                lower[i] = muscle.dynamics.force(l, &muscle.dynamics.stationary_state(0.0, l));
-                upper[i] = muscle.dynamics.force(l, &muscle.dynamics.stationary_state(1.0, l));
-            }
-        } else {
-            let dt = motion.time[j] - motion.time[j - 1];
-            for (i, muscle) in model.muscles.iter().enumerate() {
-                let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-                intervals[i] = Interval {
-                    history: history[i],
-                    lengths,
-                    dt,
-                };
-                bounds[i] = muscle.dynamics.dynamic_bounds(&intervals[i], &mut works[i])?;
-                lower[i] = bounds[i].lower;
-                upper[i] = bounds[i].upper;
-            }
-        }
-        terms.clear();
-        // what the criterion may know: bounds, the states that reach them, the previous sample
-        terms.extend((0..n).map(|i| {
-            let stationary = model.criterion_terms(i, lower[i], upper[i]);
-            if j == 0 {
-                return stationary;
-            }
-            let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-            stationary.with_dynamics(
-                &bounds[i],
-                &history[i],
-                forces[i],
-                lengths,
-                motion.time[j] - motion.time[j - 1],
-            )
-        }));
-        let outcome = sharing.solve(
-            &arms,
-            geometry.torque(j),
-            &terms,
-            model.criterion.as_ref(),
-            &mut forces,
-            &mut reserves,
-        )?;
-        let status = match outcome.status {
-            SharingStatus::Solved => SampleStatus::Ok,
-            SharingStatus::Infeasible { dofs } => SampleStatus::Infeasible { dofs },
-            SharingStatus::Inaccurate(why) => SampleStatus::Inaccurate(why),
-        };
-        solution.record_sharing(j, status, &forces, &lower, &upper, &arms, outcome.iterations);
-        solution.diagnostics.fast_path_solves += u64::from(outcome.fast);
-        if j == 0 {
-            for (i, muscle) in model.muscles.iter().enumerate() {
-                let l = geometry.length(0, i);
-                let a = muscle.dynamics.stationary_activation(forces[i], l).clamp(0.0, 1.0);
-                history[i] = muscle.dynamics.stationary_state(a, l);
-                solution.record_start(i, &history[i]);
-            }
-            continue;
-        }
-        for (i, muscle) in model.muscles.iter().enumerate() {
-            let step = match options.inversion {
-                Inversion::ThreeStage => muscle
-                    .dynamics
-                    .invert(&intervals[i], &bounds[i], forces[i], &mut works[i]),
-                Inversion::OneStage => {
-                    muscle
-                        .dynamics
-                        .invert_one_stage(&intervals[i], &bounds[i], forces[i], &mut works[i])
-                }
-            }
-            .map_err(|e| {
-                Error::invalid(format!(
-                    "sample {j} (t = {} s), muscle `{}`: {e}",
-                    motion.time[j], muscle.name
-                ))
-            })?;
-            solution.record_inverse(j, i, &step);
-            history[i] = MuscleState {
-                excitation: step.excitation,
-                active_state: step.active_state,
-                contractile_length: step.contractile_length,
-            };
-        }
+    for j in 0..motion.samples() {
+        stages::bounds(model, &geometry, motion, j, &mut data);
+        let sharing = stages::programme(model, &geometry, motion, j, &mut data)?;
+        stages::inverse_muscle(model, &geometry, motion, j, options.inversion, &mut data);
+        stages::bookkeeping(model, j, &sharing, &mut data, &mut solution);
     }
-    solution.finish(&works, sharing.solves);
+    solution.finish(&data.works, data.sharing.solves, data.times);
     Ok(solution)
 }
 

@@ -3,10 +3,10 @@
 
 use std::fmt;
 
-use super::GeometryPass;
+use super::{GeometryPass, StageTimes};
 use crate::io::Table;
 use crate::load_sharing::MomentArms;
-use crate::muscle::{InverseStep, MuscleState, MuscleWork};
+use crate::muscle::{MuscleWork, StateLayout, StateSeries};
 use crate::{Model, Motion};
 
 /// How one sample's load sharing ended.
@@ -21,6 +21,36 @@ pub enum SampleStatus {
     },
     /// The solver did not reach its tolerances.
     Inaccurate(String),
+    /// A muscle's bounds or inversion failed at this sample and was recovered (the
+    /// [`Diagnostics::faults`] say how); the sample may also be infeasible.
+    Fault {
+        /// Muscle indices.
+        muscles: Vec<usize>,
+    },
+}
+
+/// Which stage of a muscle failed at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FaultStage {
+    /// The dynamic bounds: the muscle was held at its previous force and states.
+    Bounds,
+    /// The inverse muscle model: the force was moved to its nearest bound.
+    Inversion,
+}
+
+/// One muscle's failure at one sample, and how the solve recovered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fault {
+    /// Sample index.
+    pub sample: usize,
+    /// Sample time (s).
+    pub time: f64,
+    /// Muscle name.
+    pub muscle: String,
+    /// The stage that failed.
+    pub stage: FaultStage,
+    /// What failed, and the recovery.
+    pub message: String,
 }
 
 /// Counters and figures of a solve (paper eq. 5: limb + muscle simulations + load-sharing solves).
@@ -46,8 +76,12 @@ pub struct Diagnostics {
     pub infeasible: Vec<(usize, f64, Vec<String>)>,
     /// Samples where the solver did not reach its tolerances.
     pub inaccurate: usize,
-    /// Largest |torque residual| (N m) over the feasible samples.
+    /// Largest |torque residual| (N m) over the feasible samples without faults.
     pub max_residual: f64,
+    /// Muscles' failures, sample by sample, with the recovery.
+    pub faults: Vec<Fault>,
+    /// Wall-clock time per stage of the solve.
+    pub times: StageTimes,
 }
 
 impl Diagnostics {
@@ -87,12 +121,9 @@ pub struct Solution {
     pub force_ub: Vec<f64>,
     /// Discrete neural input u_k, held over [t_k, t_k+1] (-).
     pub input: Vec<f64>,
-    /// Neural excitation E_k (-).
-    pub excitation: Vec<f64>,
-    /// Active state A_k (-).
-    pub active_state: Vec<f64>,
-    /// Contractile element length l_ce,k (m).
-    pub contractile_length: Vec<f64>,
+    /// The muscles' states by name, samples x muscles each (`excitation`, `active_state`, `lce`
+    /// for the paper's muscle): `states.get("active_state")`.
+    pub states: StateSeries,
     /// CE/SE simulations of the active-state search per sample and muscle.
     pub search_iterations: Vec<u32>,
     /// Diagnostics of the solve.
@@ -124,10 +155,11 @@ impl Solution {
             force: nan.clone(),
             force_lb: nan.clone(),
             force_ub: nan.clone(),
-            input: nan.clone(),
-            excitation: nan.clone(),
-            active_state: nan.clone(),
-            contractile_length: nan,
+            input: nan,
+            states: StateSeries::new(
+                &model.muscles.iter().map(|mu| mu.dynamics.layout()).collect::<Vec<_>>(),
+                s,
+            ),
             search_iterations: vec![0; s * n],
             diagnostics: Diagnostics {
                 limb_evaluations: geometry.limb_evaluations,
@@ -179,36 +211,69 @@ impl Solution {
                 self.diagnostics.infeasible.push((j, self.time[j], names));
             }
             SampleStatus::Inaccurate(_) => self.diagnostics.inaccurate += 1,
+            SampleStatus::Fault { .. } => {}
         }
         self.status[j] = status;
     }
 
-    pub(crate) fn record_start(&mut self, i: usize, state: &MuscleState) {
-        self.contractile_length[i] = state.contractile_length;
+    /// Counts an infeasible sample whose status says something else first (a fault).
+    pub(crate) fn note_infeasible(&mut self, j: usize, dofs: &[usize]) {
+        let names = dofs.iter().map(|&k| self.dof_names[k].clone()).collect();
+        self.diagnostics.infeasible.push((j, self.time[j], names));
     }
 
-    pub(crate) fn record_inverse(&mut self, j: usize, i: usize, step: &InverseStep) {
+    /// Muscle i's states after sample j (`next`, its layout's order), each written at its own
+    /// lag (state s at row j - lag_s), and the input at row j - input lag.
+    pub(crate) fn record_states(
+        &mut self,
+        j: usize,
+        i: usize,
+        layout: &StateLayout,
+        next: &[f64],
+        input: f64,
+        iterations: usize,
+    ) {
         let n = self.muscles();
-        self.contractile_length[j * n + i] = step.contractile_length;
-        self.active_state[(j - 1) * n + i] = step.active_state;
-        if j >= 2 {
-            self.excitation[(j - 2) * n + i] = step.excitation;
+        for (s, info) in layout.states.iter().enumerate() {
+            if let Some(row) = j.checked_sub(info.lag) {
+                self.states.set(row, i, s, next[s]);
+            }
         }
-        if j >= 3 {
-            self.input[(j - 3) * n + i] = step.input;
+        if j > 0 {
+            if let Some(row) = j.checked_sub(layout.input_lag) {
+                self.input[row * n + i] = input;
+            }
         }
-        self.search_iterations[j * n + i] = step.iterations as u32;
+        self.search_iterations[j * n + i] = iterations as u32;
     }
 
-    pub(crate) fn finish(&mut self, works: &[MuscleWork], solves: u64) {
+    pub(crate) fn record_fault(&mut self, j: usize, muscle: &str, stage: FaultStage, message: String) {
+        self.diagnostics.faults.push(Fault {
+            sample: j,
+            time: self.time[j],
+            muscle: muscle.to_string(),
+            stage,
+            message,
+        });
+    }
+
+    pub(crate) fn finish(&mut self, works: &[MuscleWork], solves: u64, times: StageTimes) {
         let d = &mut self.diagnostics;
         d.load_sharing_solves = solves;
+        d.times = times;
         for w in works {
-            d.muscle_simulations += w.simulations;
-            d.searches += w.searches;
-            d.search_iterations += w.search_iterations;
-            d.max_search_iterations = d.max_search_iterations.max(w.max_search_iterations);
+            let c = &w.counters;
+            d.muscle_simulations += c.simulations;
+            d.searches += c.searches;
+            d.search_iterations += c.search_iterations;
+            d.max_search_iterations = d.max_search_iterations.max(c.max_search_iterations);
         }
+    }
+
+    /// The samples x muscles matrix of state `name` (NaN where undetermined or where a muscle
+    /// has no such state), e.g. `active_state`.
+    pub fn state(&self, name: &str) -> Option<&[f64]> {
+        self.states.get(name)
     }
 
     /// The sample's status as written in the `status` column: `ok`, `infeasible(dof+dof)`,
@@ -221,6 +286,10 @@ impl Solution {
                 format!("infeasible({})", names.join("+"))
             }
             SampleStatus::Inaccurate(why) => format!("inaccurate({why})"),
+            SampleStatus::Fault { muscles } => {
+                let names: Vec<&str> = muscles.iter().map(|&i| self.muscle_names[i].as_str()).collect();
+                format!("fault({})", names.join("+"))
+            }
         }
     }
 
@@ -253,17 +322,10 @@ impl Solution {
         for d in &self.dof_names {
             names.extend([format!("{d}.torque"), format!("{d}.residual")]);
         }
-        let fields = [
-            "force",
-            "force_lb",
-            "force_ub",
-            "input",
-            "excitation",
-            "active_state",
-            "lce",
-        ];
-        for mu in &self.muscle_names {
+        let fields = ["force", "force_lb", "force_ub", "input"];
+        for (i, mu) in self.muscle_names.iter().enumerate() {
             names.extend(fields.iter().map(|f| format!("{mu}.{f}")));
+            names.extend(self.states.of_muscle(i).map(|(state, _)| format!("{mu}.{state}")));
         }
         let mut t = Table::with_names(&names);
         let (n, m) = (self.muscles(), self.dof_names.len());
@@ -274,15 +336,8 @@ impl Solution {
             }
             for i in 0..n {
                 let ix = j * n + i;
-                row.extend([
-                    self.force[ix],
-                    self.force_lb[ix],
-                    self.force_ub[ix],
-                    self.input[ix],
-                    self.excitation[ix],
-                    self.active_state[ix],
-                    self.contractile_length[ix],
-                ]);
+                row.extend([self.force[ix], self.force_lb[ix], self.force_ub[ix], self.input[ix]]);
+                row.extend(self.states.of_muscle(i).map(|(_, values)| values[ix]));
             }
             t.push_row(&row);
         }
@@ -334,6 +389,28 @@ impl fmt::Display for Solution {
                 d.infeasible.len(),
                 first.join(", "),
                 if d.infeasible.len() > 5 { ", ..." } else { "" }
+            )?;
+        }
+        if d.faults.is_empty() {
+            writeln!(f, "faults             none")?;
+        } else {
+            let first: Vec<String> = d
+                .faults
+                .iter()
+                .take(3)
+                .map(|x| {
+                    format!(
+                        "#{} t={:.3}s {} ({:?}: {})",
+                        x.sample, x.time, x.muscle, x.stage, x.message
+                    )
+                })
+                .collect();
+            writeln!(
+                f,
+                "FAULTS             {} muscle-sample(s) recovered: {}{}",
+                d.faults.len(),
+                first.join("; "),
+                if d.faults.len() > 3 { "; ..." } else { "" }
             )?;
         }
         if d.inaccurate > 0 {

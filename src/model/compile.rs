@@ -2,22 +2,19 @@
 //! computed, cross-field checks done once, with errors that point into the file.
 
 use std::path::Path;
-use std::sync::Arc;
 
+use super::dynamics::compile_dynamics;
 use super::locate::{locate, location_at};
 use super::spec::*;
+use super::MuscleRegistry;
 use super::{Model, Muscle};
 use crate::criterion::CriterionSpec;
 use crate::geometry::{ConstantMomentArms, MusclePath, PathSpec as GeometricPath};
-use crate::muscle::{
-    ActivationDynamics, ExponentialParallelElastic, ExponentialSeriesElastic, MuscleDynamics, TangentForceVelocity,
-    WintersStarkMuscle,
-};
 use crate::skeleton::{KinematicTree, SingleJoint, Skeleton};
 use crate::{Error, Result};
 use nalgebra::Vector3;
 
-pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Model> {
+pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &MuscleRegistry) -> Result<Model> {
     let at = |anchor: &str, needle: &str, message: String| Error::ModelSyntax {
         location: locate(text, source, anchor, needle),
         message,
@@ -151,9 +148,9 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
                     .map_err(|e| at(&anchor, "path", format!("muscle `{}`: {e}", m.name)))?
             }
         };
-        let dynamics: Box<dyn MuscleDynamics> = match &m.dynamics {
-            DynamicsSpec::WintersStark(ws) => Box::new(winters_stark(ws)),
-        };
+        let dynamics = compile_dynamics(&m.dynamics, &m.name, registry, &|needle: &str, message: String| {
+            at(&anchor, needle, message)
+        })?;
         muscles.push(Muscle {
             name: m.name.clone(),
             path,
@@ -200,46 +197,4 @@ pub(crate) fn check_criterion(spec: &CriterionSpec, muscles: &[Muscle]) -> Resul
         }
     }
     Ok(())
-}
-
-fn winters_stark(ws: &WintersStarkSpec) -> WintersStarkMuscle {
-    let fmax = ws.fmax.0;
-    let force_velocity = match ws.force_velocity {
-        ForceVelocitySpec::Tangent {
-            max_shortening_velocity,
-            p1,
-            p2,
-        } => Arc::new(TangentForceVelocity::new(p1.0, p2.0, max_shortening_velocity.0)),
-    };
-    let series_elastic = match ws.series_elastic {
-        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => Arc::new(ExponentialSeriesElastic {
-            fmax,
-            stretch_at_fmax: stretch_at_fmax.0,
-            shape: shape.0,
-        }),
-    };
-    let parallel_elastic = ws.parallel_elastic.as_ref().map(|pe| match *pe {
-        ParallelElasticSpec::Exponential {
-            slack_length,
-            stretch_at_fmax,
-            shape,
-        } => Arc::new(ExponentialParallelElastic {
-            fmax,
-            slack_length: slack_length.0,
-            stretch_at_fmax: stretch_at_fmax.0,
-            shape: shape.0,
-        }) as Arc<dyn crate::muscle::ParallelElastic>,
-    });
-    WintersStarkMuscle {
-        fmax,
-        activation: ActivationDynamics {
-            excitation_time: ws.excitation_time.0,
-            activation_time: ws.activation_time.0,
-            deactivation_time: ws.deactivation_time.0,
-            minimal_active_state: ws.minimal_active_state.0,
-        },
-        force_velocity,
-        series_elastic,
-        parallel_elastic,
-    }
 }

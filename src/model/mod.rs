@@ -5,7 +5,9 @@
 
 mod checked;
 mod compile;
+mod dynamics;
 mod locate;
+mod registry;
 pub mod spec;
 
 use std::path::{Path, PathBuf};
@@ -17,6 +19,7 @@ use crate::skeleton::Skeleton;
 use crate::{Error, Location, Result};
 
 pub use checked::{Finite, Fraction, NonNegative, Positive};
+pub use registry::MuscleRegistry;
 pub use spec::ModelSpec;
 
 /// The paper's two-muscle arm (Happee 1994, Table 2), embedded in the crate.
@@ -59,13 +62,23 @@ pub struct Model {
 impl Model {
     /// Reads and validates a RON model file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        Self::from_file_with(path, &MuscleRegistry::new())
+    }
+
+    /// Reads and validates a RON model file whose `Custom` muscles name kinds of `registry`.
+    pub fn from_file_with(path: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_ron(&text, path)
+        Self::from_ron_with(&text, path, registry)
     }
 
     /// Parses and validates RON text; `source` names it in messages.
     pub fn from_ron(text: &str, source: impl AsRef<Path>) -> Result<Self> {
+        Self::from_ron_with(text, source, &MuscleRegistry::new())
+    }
+
+    /// Parses and validates RON text whose `Custom` muscles name kinds of `registry`.
+    pub fn from_ron_with(text: &str, source: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let source = source.as_ref();
         let options =
             ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
@@ -73,7 +86,13 @@ impl Model {
             location: Location::new(source, e.span.start.line, e.span.start.col),
             message: syntax_message(&e.code),
         })?;
-        compile::compile(spec, text, source)
+        compile::compile(spec, text, source, registry)
+    }
+
+    /// Validates a model built in code (or generated): `source` names it in messages and is
+    /// where relative files (a URDF) are found from. Errors carry no line and column (line 0).
+    pub fn from_spec(spec: ModelSpec, source: impl AsRef<Path>) -> Result<Self> {
+        compile::compile(spec, "", source.as_ref(), &MuscleRegistry::new())
     }
 
     /// The bundled two-muscle arm of the paper.

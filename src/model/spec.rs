@@ -108,6 +108,15 @@ pub enum PathSpec {
 pub enum DynamicsSpec {
     /// The Winters-Stark muscle of Happee (1994): excitation, active state, CE + SE (+ PE).
     WintersStark(WintersStarkSpec),
+    /// A muscle kind registered by the program that loads the model
+    /// ([`crate::model::MuscleRegistry`]), with its own parameters.
+    Custom {
+        /// The registered name of the kind.
+        kind: String,
+        /// The kind's parameters, as RON (a struct, usually); given to the kind's builder.
+        #[serde(default)]
+        parameters: Option<ron::Value>,
+    },
 }
 
 /// Parameters of the Winters-Stark muscle (defaults: Happee 1994, Table 2).
@@ -130,6 +139,9 @@ pub struct WintersStarkSpec {
     pub deactivation_time: Positive,
     /// CE force-velocity relation.
     pub force_velocity: ForceVelocitySpec,
+    /// CE active force-length relation, default none (f_l = 1, as in the paper).
+    #[serde(default)]
+    pub force_length: Option<ForceLengthSpec>,
     /// Series elastic element.
     pub series_elastic: SeriesElasticSpec,
     /// Parallel elastic element, default none (F_pe = 0).
@@ -151,6 +163,23 @@ pub enum ForceVelocitySpec {
         /// Shape P2 (-), default 1.38.
         #[serde(default = "default_p2")]
         p2: Positive,
+    },
+}
+
+/// An active force-length relation of the CE.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum ForceLengthSpec {
+    /// `f_l = max(exp(-((l_ce / l_opt - 1) / width)^2), floor)`.
+    Gaussian {
+        /// Optimal CE length l_opt (m).
+        optimal_length: Positive,
+        /// Width relative to l_opt (-), default 0.67 (Thelen 2003's gamma = 0.45).
+        #[serde(default = "default_fl_width")]
+        width: Positive,
+        /// Smallest factor (-), default 0.01, in (0, 1).
+        #[serde(default = "default_fl_floor")]
+        floor: Fraction,
     },
 }
 
@@ -207,6 +236,12 @@ fn default_p2() -> Positive {
 }
 fn default_se_shape() -> Positive {
     Positive(3.0)
+}
+fn default_fl_width() -> Positive {
+    Positive(0.67)
+}
+fn default_fl_floor() -> Fraction {
+    Fraction(0.01)
 }
 fn default_pe_shape() -> Positive {
     Positive(4.0)

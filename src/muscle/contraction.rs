@@ -1,9 +1,57 @@
 //! The CE/SE stage of the discrete analogue: contraction over one sample interval with the
-//! active state held constant, and its inverse (the active-state search).
+//! active state held constant, and its inverse (the active-state search), for any contractile
+//! element with a series elastic tendon.
 
 use super::root::increasing_root;
-use super::{MuscleWork, WintersStarkMuscle};
+use super::MuscleCounters;
+use crate::integrate::{KuttaMerson, Tolerances};
 use crate::{Error, Result};
+
+/// A contractile element in series with an elastic element: what the CE/SE simulation needs.
+pub trait ContractileElement {
+    /// dl_ce/dt (m/s) with the active state `active_state` (-) held, at musculotendon length
+    /// `length` (m) and contractile length `contractile_length` (m).
+    fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64;
+    /// Musculotendon force (N) at musculotendon length `length` and contractile length
+    /// `contractile_length` (m): the series elastic element's force.
+    fn force_at(&self, length: f64, contractile_length: f64) -> f64;
+}
+
+/// Work memory of the CE/SE simulations of one muscle: the integrator and the grid of the
+/// current interval.
+#[derive(Debug, Clone)]
+pub struct ContractionWork {
+    /// The CE/SE integrator.
+    pub integrator: KuttaMerson,
+    /// The integration grid of the current interval (s from its start; the last is DT).
+    pub grid: Vec<f64>,
+    grid_other: Vec<f64>,
+}
+
+impl ContractionWork {
+    /// Work memory with the integrator at the tolerances the inverse needs (1e-9).
+    pub fn new() -> Self {
+        Self {
+            integrator: KuttaMerson::new(
+                1,
+                Tolerances {
+                    abs_tol: 1e-9,
+                    rel_tol: 1e-9,
+                    min_step: 1e-12,
+                    max_steps: 200_000,
+                },
+            ),
+            grid: Vec::with_capacity(64),
+            grid_other: Vec::with_capacity(64),
+        }
+    }
+}
+
+impl Default for ContractionWork {
+    fn default() -> Self {
+        Self::new()
+    }
+}
 
 /// One CE/SE simulation over [t_{i-1}, t_i]: A held, l_m linear in time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,7 +75,9 @@ impl ContractionStep {
     /// The adaptive Kutta-Merson method simulates the upper bound's active state `a_hi` (the
     /// fastest change of force) and records its steps: that grid, replayed, gives the same bits.
     /// The lower bound's `a_lo` is replayed on it, and its error estimate checked; where the grid
-    /// is too coarse for `a_lo`, `a_lo` is simulated adaptively as well and both are replayed on
+    /// is too coarse for `a_lo` (its error estimate too large, or the replay unstable: a low
+    /// active state makes the CE/SE equation stiff, and an explicit step on a grid made for a
+    /// high one can diverge), `a_lo` is simulated adaptively as well and both are replayed on
     /// the union of the two grids. Every later simulation of the interval (the search) runs on the same grid, so the
     /// force at the end is a smooth function of the active state (the secant search converges
     /// cleanly) and the bounds are exactly the forces of u = 0 and u = 1.
@@ -35,38 +85,48 @@ impl ContractionStep {
     /// (1e-8 with the inverse's 1e-9; the demo's figures are the same to every printed digit for
     /// tolerances from 1e-11 to 1e-8). Returns ((l_ce, F) at `a_lo`, (l_ce, F) at `a_hi`): 2 CE/SE
     /// simulations, or 5.
-    pub fn bounds(
+    pub fn bounds<C: ContractileElement + ?Sized>(
         &self,
-        muscle: &WintersStarkMuscle,
+        muscle: &C,
         a_lo: f64,
         a_hi: f64,
-        work: &mut MuscleWork,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
         work.grid.clear();
-        let upper = self.adaptive(muscle, a_hi, work, false)?;
-        let (lower, worst) = self.replay(muscle, a_lo, work)?;
-        if worst <= 10.0 {
-            return Ok((lower, upper));
+        let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
+        if let Ok((lower, worst)) = self.replay(muscle, a_lo, work, counters) {
+            if worst <= 10.0 {
+                return Ok((lower, upper));
+            }
         }
         work.grid_other.clear();
-        self.adaptive(muscle, a_lo, work, true)?;
-        let MuscleWork { grid, grid_other, .. } = work;
+        self.adaptive(muscle, a_lo, work, counters, true)?;
+        let ContractionWork { grid, grid_other, .. } = work;
         grid.extend_from_slice(grid_other);
         grid.sort_by(f64::total_cmp);
         grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * self.dt);
-        Ok((self.simulate(muscle, a_lo, work)?, self.simulate(muscle, a_hi, work)?))
+        Ok((
+            self.simulate(muscle, a_lo, work, counters)?,
+            self.simulate(muscle, a_hi, work, counters)?,
+        ))
     }
 
     /// An adaptive simulation that records its steps into `work.grid` (or `work.grid_other`).
-    fn adaptive(&self, muscle: &WintersStarkMuscle, a: f64, work: &mut MuscleWork, other: bool) -> Result<(f64, f64)> {
+    fn adaptive<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a: f64,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
+        other: bool,
+    ) -> Result<(f64, f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
-        let MuscleWork {
+        let ContractionWork {
             integrator,
             grid,
             grid_other,
-            simulations,
-            ..
         } = work;
         let points = if other { grid_other } else { grid };
         let mut y = [self.start_length];
@@ -80,37 +140,34 @@ impl ContractionStep {
                 points,
             )
             .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
-        *simulations += 1;
+        counters.simulations += 1;
         Ok((y[0], muscle.force_at(l1, y[0])))
     }
 
     /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval, on
     /// the grid of the last [`ContractionStep::bounds`] of `work`.
-    pub fn simulate(
+    pub fn simulate<C: ContractileElement + ?Sized>(
         &self,
-        muscle: &WintersStarkMuscle,
+        muscle: &C,
         active_state: f64,
-        work: &mut MuscleWork,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
-        self.replay(muscle, active_state, work).map(|(end, _)| end)
+        self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
     }
 
     /// A simulation on `work.grid`, with the largest error estimate over the tolerance.
-    fn replay(
+    fn replay<C: ContractileElement + ?Sized>(
         &self,
-        muscle: &WintersStarkMuscle,
+        muscle: &C,
         active_state: f64,
-        work: &mut MuscleWork,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let mut y = [self.start_length];
-        let MuscleWork {
-            integrator,
-            grid,
-            simulations,
-            ..
-        } = work;
+        let ContractionWork { integrator, grid, .. } = work;
         let worst = integrator
             .integrate_on_grid(
                 |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
@@ -119,23 +176,24 @@ impl ContractionStep {
                 &mut y,
             )
             .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}")))?;
-        *simulations += 1;
+        counters.simulations += 1;
         Ok(((y[0], muscle.force_at(l1, y[0])), worst))
     }
 
     /// The active state whose simulation ends at `force` (N), given the bracket
     /// `(a_lo, f_lo)`, `(a_hi, f_hi)` with f_lo < force < f_hi (the dynamic bounds).
     /// Returns (A, l_ce,i, CE/SE simulations used).
-    pub fn search_active_state(
+    pub fn search_active_state<C: ContractileElement + ?Sized>(
         &self,
-        muscle: &WintersStarkMuscle,
+        muscle: &C,
         force: f64,
         lower: (f64, f64),
         upper: (f64, f64),
-        work: &mut MuscleWork,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
         let found = increasing_root(
-            |a| self.simulate(muscle, a, work).map(|(lce, f)| (f, lce)),
+            |a| self.simulate(muscle, a, work, counters).map(|(lce, f)| (f, lce)),
             force,
             lower,
             upper,
@@ -143,9 +201,7 @@ impl ContractionStep {
             MAX_SEARCH_ITERATIONS,
         )
         .map_err(|e| Error::invalid(format!("the active-state search for F = {force:.6} N failed: {e}")))?;
-        work.search_iterations += found.2 as u64;
-        work.searches += 1;
-        work.max_search_iterations = work.max_search_iterations.max(found.2);
+        counters.count_search(found.2);
         Ok(found)
     }
 }

@@ -1,206 +1,250 @@
 //! Muscle dynamics: the continuous model, its discrete analogue, the stage-by-stage inverse and
 //! the dynamic force bounds.
 //!
-//! The seam is [`MuscleDynamics`]: one muscle, three states ([`MuscleState`]: neural excitation
-//! E, active state A, contractile length l_ce) driven by the neural input u in [0, 1] and the
-//! musculotendon length l_m(t). The paper's Winters-Stark muscle is [`WintersStarkMuscle`], built
-//! from swappable pieces: a [`ForceVelocity`] relation, a [`SeriesElastic`] and an optional
-//! [`ParallelElastic`] element.
+//! A muscle model implements [`MuscleModel`]: it declares its own states (names and lags, a
+//! [`StateLayout`]), its own work memory (the associated type `Work`), the continuous model
+//! (for the forward simulation) and the discrete analogue with its inverse (for the inverse
+//! method). Every `MuscleModel` is a [`MuscleDynamics`] (a blanket implementation), the
+//! object-safe form the [`crate::Model`] holds, so models of different kinds mix in one model.
+//!
+//! The paper's Winters-Stark muscle is [`WintersStarkMuscle`] (three states E, A, l_ce; three
+//! stages with lags 2, 1, 0 and the input three samples behind the force). It is built from
+//! parts a user may compose into a model of their own: [`ActivationDynamics`] (excitation and
+//! active state), [`FirstOrderActivation`] (one activation state), [`ContractionStep`] (the CE/SE
+//! simulation over one interval with its bounds and active-state search, for any
+//! [`ContractileElement`]), a [`ForceVelocity`] and an [`ActiveForceLength`] relation, a
+//! [`SeriesElastic`] and a [`ParallelElastic`] element, and [`Pennation`].
+//! `examples/06_custom_muscle.rs` defines a rigid-tendon Hill muscle outside the crate.
 
+mod activation;
 mod contraction;
+mod dynamics;
 mod elastic;
+mod first_order;
+mod force_length;
 mod force_velocity;
+mod layout;
+mod pennation;
 mod root;
+mod series;
 mod winters_stark;
 
-pub use contraction::ContractionStep;
+pub use activation::ActivationDynamics;
+pub use contraction::{ContractileElement, ContractionStep, ContractionWork, ACTIVE_STATE_TOLERANCE};
+pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
+pub use first_order::FirstOrderActivation;
+pub use force_length::{ActiveForceLength, GaussianForceLength};
 pub use force_velocity::{ForceVelocity, TangentForceVelocity};
-pub use winters_stark::{ActivationDynamics, WintersStarkMuscle};
+pub use layout::{StateInfo, StateLayout};
+pub use pennation::Pennation;
+pub use root::increasing_root;
+pub use series::StateSeries;
+pub use winters_stark::{WintersStarkMuscle, WintersStarkWork, BOUND_SNAP};
 
 use std::fmt;
 
-use crate::integrate::{KuttaMerson, Tolerances};
 use crate::Result;
 
-/// The three states of a Hill-type muscle with two first-order activation systems.
+/// Length and lengthening velocity of a musculotendon at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct MuscleState {
-    /// Neural excitation E (-), in [0, 1].
-    pub excitation: f64,
-    /// Active state A (-), in [0, 1].
-    pub active_state: f64,
-    /// Length of the contractile element l_ce (m).
-    pub contractile_length: f64,
+pub struct Musculotendon {
+    /// Musculotendon length l_m (m).
+    pub length: f64,
+    /// Lengthening velocity dl_m/dt (m/s).
+    pub velocity: f64,
+}
+
+impl Musculotendon {
+    /// A musculotendon at length `length` (m), not moving.
+    pub fn still(length: f64) -> Self {
+        Self { length, velocity: 0.0 }
+    }
 }
 
 /// One sample interval [t_{i-1}, t_i] of one muscle in the discrete analogue: what is known
 /// before the force F_i is chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Interval {
-    /// The states known from earlier samples: E_{i-3}, A_{i-2} and l_ce,{i-1}.
-    pub history: MuscleState,
+pub struct Interval<'a> {
+    /// The muscle's history: each state s at sample i - 1 - lag_s (the model's
+    /// [`StateLayout`]); for the paper's muscle E_{i-3}, A_{i-2} and l_ce,{i-1}.
+    pub history: &'a [f64],
     /// Musculotendon length l_m at t_{i-1} and at t_i (m), linear in between.
     pub lengths: [f64; 2],
     /// DT = t_i - t_{i-1} (s).
     pub dt: f64,
 }
 
-/// The dynamic bounds of one muscle's force at one sample, with the states that reach them.
+impl Interval<'_> {
+    /// The musculotendon's mean lengthening velocity over the interval (m/s).
+    pub fn velocity(&self) -> f64 {
+        (self.lengths[1] - self.lengths[0]) / self.dt
+    }
+}
+
+/// The dynamic bounds of one muscle's force at one sample, with what a criterion may know of
+/// the states that reach them (activation- and energy-based terms use these).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ForceBounds {
     /// Lowest reachable force F_lb (N), with u = 0.
     pub lower: f64,
     /// Highest reachable force F_ub (N), with u = 1.
     pub upper: f64,
-    /// States at the lower bound: E and A of the previous samples, l_ce at this sample.
-    pub lower_state: BoundState,
-    /// States at the upper bound.
-    pub upper_state: BoundState,
+    /// The activation (the active state A_{i-1} for the paper's muscle) that puts the force on
+    /// the lower and on the upper bound (-).
+    pub activation: [f64; 2],
+    /// The contractile (fibre) length l_ce,i at the lower and the upper bound (m).
+    pub contractile_length: [f64; 2],
+    /// The contractile length at the previous sample, l_ce,{i-1} (m).
+    pub previous_contractile_length: f64,
 }
 
-impl ForceBounds {
-    /// The inverse step of a force within `snap` (N) of a bound: that bound's states, no search.
-    pub fn step_on_bound(&self, force: f64, snap: f64) -> Option<InverseStep> {
-        let state = if force <= self.lower + snap {
-            &self.lower_state
-        } else if force >= self.upper - snap {
-            &self.upper_state
-        } else {
-            return None;
-        };
-        Some(InverseStep {
-            input: state.input,
-            excitation: state.excitation,
-            active_state: state.active_state,
-            contractile_length: state.contractile_length,
-            iterations: 0,
-        })
-    }
-}
-
-/// The states that put a muscle on one of its bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct BoundState {
-    /// Neural input u_{i-3} (-): 0 at the lower bound, 1 at the upper.
-    pub input: f64,
-    /// E_{i-2} (-).
-    pub excitation: f64,
-    /// A_{i-1} (-).
-    pub active_state: f64,
-    /// l_ce,i (m).
-    pub contractile_length: f64,
-}
-
-/// The result of inverting one chosen force at sample i (the three stages of the paper).
+/// The result of inverting one chosen force at sample i (the stages of the model, the paper's
+/// three for the Winters-Stark muscle); the states themselves go to the caller's buffer.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InverseStep {
-    /// Neural input u_{i-3} (-).
+    /// The neural input u_{i - input lag} (-).
     pub input: f64,
-    /// Neural excitation E_{i-2} (-).
-    pub excitation: f64,
-    /// Active state A_{i-1} (-), held over [t_{i-1}, t_i].
-    pub active_state: f64,
-    /// Contractile length l_ce,i (m).
-    pub contractile_length: f64,
-    /// CE/SE simulations of the active-state search (0 when the force sat on a bound).
+    /// Simulations of the iterative stage (0 when the force sat on a bound).
     pub iterations: usize,
 }
 
-/// Per-muscle work memory of a solve: the integrator and the counters.
-#[derive(Debug, Clone)]
-pub struct MuscleWork {
-    /// The CE/SE integrator.
-    pub integrator: KuttaMerson,
-    /// The integration grid of the current interval (s from its start; the last is DT).
-    pub grid: Vec<f64>,
-    grid_other: Vec<f64>,
-    /// CE/SE simulations run so far (bounds and search).
+/// Counters of a muscle's work over a solve (paper eq. 5 counts simulations).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MuscleCounters {
+    /// Simulations over one sample interval (the CE/SE system for the paper's muscle), bounds
+    /// and searches.
     pub simulations: u64,
-    /// Active-state search iterations so far.
+    /// Iterations of all searches (simulations of the iterative stage).
     pub search_iterations: u64,
-    /// Active-state searches so far (forces strictly between their bounds).
+    /// Searches run (forces strictly inside their bounds).
     pub searches: u64,
-    /// Largest number of iterations one search needed.
+    /// Most iterations one search needed.
     pub max_search_iterations: usize,
 }
 
+impl MuscleCounters {
+    /// Counts one search of `iterations` iterations.
+    pub fn count_search(&mut self, iterations: usize) {
+        self.search_iterations += iterations as u64;
+        self.searches += 1;
+        self.max_search_iterations = self.max_search_iterations.max(iterations);
+    }
+}
+
+/// The per-solve work memory of one muscle: its counters and the scratch its model made
+/// ([`MuscleModel::new_work`]), boxed so that muscles of different kinds share one loop.
+pub struct MuscleWork {
+    /// What the muscle has done so far.
+    pub counters: MuscleCounters,
+    scratch: Box<dyn std::any::Any + Send>,
+}
+
+impl fmt::Debug for MuscleWork {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("MuscleWork").field("counters", &self.counters).finish()
+    }
+}
+
 impl MuscleWork {
-    /// Work memory with the CE/SE integrator at the tolerances the inverse needs.
-    pub fn new() -> Self {
+    /// Work memory around a model's scratch.
+    pub fn new<W: Send + 'static>(scratch: W) -> Self {
         Self {
-            integrator: KuttaMerson::new(
-                1,
-                Tolerances {
-                    abs_tol: 1e-9,
-                    rel_tol: 1e-9,
-                    min_step: 1e-12,
-                    max_steps: 200_000,
-                },
-            ),
-            grid: Vec::with_capacity(64),
-            grid_other: Vec::with_capacity(64),
-            simulations: 0,
-            search_iterations: 0,
-            searches: 0,
-            max_search_iterations: 0,
+            counters: MuscleCounters::default(),
+            scratch: Box::new(scratch),
         }
     }
-}
 
-impl Default for MuscleWork {
-    fn default() -> Self {
-        Self::new()
+    /// The scratch as the model's own type, with the counters; `None` when `W` is not the type
+    /// this work was made with (work of another muscle).
+    pub fn parts<W: 'static>(&mut self) -> Option<(&mut W, &mut MuscleCounters)> {
+        let Self { counters, scratch } = self;
+        scratch.downcast_mut::<W>().map(|w| (w, counters))
     }
 }
 
-/// One muscle's dynamics, forward and inverse: what the inverse method and the forward
-/// simulation need from a muscle model.
+/// A muscle model, typed: what a user implements to bring a model of their own.
 ///
-/// Time stepping of the discrete analogue: at sample i the states known from earlier samples are
-/// the `history` E_{i-3}, A_{i-2} and l_ce,{i-1}; the force F_i is reached through A_{i-1}
-/// (held over [t_{i-1}, t_i]), E_{i-2} and u_{i-3}.
-pub trait MuscleDynamics: Send + Sync + fmt::Debug {
+/// States are plain `f64` slices laid out as [`MuscleModel::layout`] says. Time stepping of the
+/// discrete analogue: at sample i the caller holds the `history`, each state s at sample
+/// i - 1 - lag_s; choosing the force F_i fixes the next history, each state at i - lag_s, and the
+/// input at i - [`StateLayout::input_lag`]. The caller keeps the bookkeeping of the lags (the
+/// inverse loop and the solution's rows); the model only maps history to next history.
+///
+/// Contract: `dynamic_bounds` is called for an interval before `invert` for the same interval
+/// and work (the model may keep what the bounds found in its `Work`); `invert` at a force equal
+/// to a bound returns that bound's states without iterating and does not fail.
+pub trait MuscleModel: Send + Sync + fmt::Debug + 'static {
+    /// Work memory of one solve (integrator buffers, the states at the bounds, ...).
+    type Work: Send + 'static;
+
+    /// Fresh work memory, sized once per solve.
+    fn new_work(&self) -> Self::Work;
+
+    /// The states, their names and lags, and the input's lag.
+    fn layout(&self) -> &StateLayout;
+
     /// Maximal isometric force Fmax (N).
     fn max_isometric_force(&self) -> f64;
 
-    /// Continuous model: the time derivatives of the states at input `input` and musculotendon
-    /// length `length` (m).
-    fn derivatives(&self, input: f64, length: f64, state: &MuscleState) -> MuscleState;
+    /// Continuous model: the time derivatives `rates` of the states `state` at input `input`
+    /// for the musculotendon `mt`.
+    fn derivatives(&self, input: f64, mt: Musculotendon, state: &[f64], rates: &mut [f64]);
 
-    /// Musculotendon force F (N) at length `length` (m) in state `state`.
-    fn force(&self, length: f64, state: &MuscleState) -> f64;
+    /// Musculotendon force F (N) of the musculotendon `mt` in state `state`.
+    fn force(&self, mt: Musculotendon, state: &[f64]) -> f64;
 
-    /// The stationary isometric state with u = E = A = `activation` at length `length` (m).
-    fn stationary_state(&self, activation: f64, length: f64) -> MuscleState;
+    /// The stationary isometric state at constant input u = `activation` (-) and musculotendon
+    /// length `length` (m), written into `state`.
+    fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]);
 
-    /// The activation a of the stationary isometric state that holds `force` (N) at `length`.
+    /// The activation (-) of the stationary isometric state that holds `force` (N) at `length`
+    /// (m); may fall outside [0, 1] for a force the muscle cannot hold.
     fn stationary_activation(&self, force: f64, length: f64) -> f64;
 
-    /// Dynamic bounds of F_i over `interval`.
-    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds>;
+    /// Dynamic bounds of F_i over `interval`: the forces of u = 0 and u = 1.
+    fn dynamic_bounds(
+        &self,
+        interval: &Interval,
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+    ) -> Result<ForceBounds>;
 
-    /// Inverts a chosen force F_i within `bounds` (the result of [`MuscleDynamics::dynamic_bounds`]
-    /// for the same interval and work, just before) into the states and the input.
+    /// Inverts a chosen force F_i within `bounds` (from [`MuscleModel::dynamic_bounds`] of the
+    /// same interval and work, just before): writes the next history into `next` and returns
+    /// the input.
     fn invert(
         &self,
         interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        work: &mut MuscleWork,
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
     ) -> Result<InverseStep>;
 
-    /// Inverts a chosen force in one stage: the input u_{i-3} is iterated through all three
-    /// systems at once (the alternative the paper rejects below DT = 10 ms).
+    /// Inverts a chosen force in one stage (the input iterated through all stages at once);
+    /// by default the same as [`MuscleModel::invert`].
     fn invert_one_stage(
         &self,
         interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        work: &mut MuscleWork,
-    ) -> Result<InverseStep>;
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<InverseStep> {
+        self.invert(interval, bounds, force, work, counters, next)
+    }
 
-    /// One step of the discrete analogue forward over `interval` with the input u_{i-3}: the next
-    /// history (E_{i-2}, A_{i-1}, l_ce,i) and the force F_i (N).
-    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork) -> Result<(MuscleState, f64)>;
+    /// One step of the discrete analogue forward over `interval` with the input
+    /// u_{i - input lag}: writes the next history into `next`, returns the force F_i (N).
+    fn discrete_step(
+        &self,
+        interval: &Interval,
+        input: f64,
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<f64>;
 }

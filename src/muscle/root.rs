@@ -10,7 +10,7 @@ use crate::{Error, Result};
 /// Secant steps from the two latest points; a step that would leave the bracket is replaced by
 /// false position with the Illinois halving. Stops when the secant correction is below `tol`:
 /// the root is then known to `tol`. Returns (x, by-product, evaluations of f).
-pub(crate) fn increasing_root<T, F>(
+pub fn increasing_root<T, F>(
     mut f: F,
     target: f64,
     lower: (f64, f64),

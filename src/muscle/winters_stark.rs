@@ -1,93 +1,48 @@
-//! The lumped Hill-type muscle of Winters and Stark, as used by Happee (1994), Table 1.
+//! The lumped Hill-type muscle of Winters and Stark, as used by Happee (1994), Table 1: the
+//! paper's three-stage chain (excitation E, active state A, contractile length l_ce).
 
 use std::sync::Arc;
 
-use super::contraction::{ContractionStep, ACTIVE_STATE_TOLERANCE};
+use super::contraction::{ContractileElement, ContractionStep, ContractionWork};
 use super::root::increasing_root;
 use super::{
-    BoundState, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleDynamics, MuscleState, MuscleWork,
-    ParallelElastic, SeriesElastic,
+    ActivationDynamics, ActiveForceLength, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleCounters,
+    MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
 };
 use crate::Result;
 
-/// Neural excitation and active-state dynamics: two first-order systems in series.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ActivationDynamics {
-    /// Neural-excitation time constant T_ne (s).
-    pub excitation_time: f64,
-    /// Active-state rise time constant T_act (s), used while E > A.
-    pub activation_time: f64,
-    /// Active-state decay time constant T_deact (s), used while E <= A.
-    pub deactivation_time: f64,
-    /// Minimal (resting) active state A_min (-): A_r = A_min + (1 - A_min) A.
-    pub minimal_active_state: f64,
-}
-
-impl ActivationDynamics {
-    /// dE/dt = (u - E) / T_ne (1/s).
-    pub fn excitation_rate(&self, input: f64, excitation: f64) -> f64 {
-        (input - excitation) / self.excitation_time
-    }
-
-    /// dA/dt = (E - A) / T_a with T_a = T_act if E > A else T_deact (1/s).
-    pub fn active_state_rate(&self, excitation: f64, active_state: f64) -> f64 {
-        let tau = if excitation > active_state {
-            self.activation_time
-        } else {
-            self.deactivation_time
-        };
-        (excitation - active_state) / tau
-    }
-
-    /// The rescaled active state A_r (-), never below A_min.
-    pub fn rescaled(&self, active_state: f64) -> f64 {
-        self.minimal_active_state + (1.0 - self.minimal_active_state) * active_state
-    }
-
-    /// The active state whose rescaled value is `rescaled`.
-    pub fn unscaled(&self, rescaled: f64) -> f64 {
-        (rescaled - self.minimal_active_state) / (1.0 - self.minimal_active_state)
-    }
-
-    /// Discrete coefficient of excitation, c_ne = 1 - exp(-DT / T_ne).
-    pub fn excitation_coefficient(&self, dt: f64) -> f64 {
-        -(-dt / self.excitation_time).exp_m1()
-    }
-
-    /// Discrete coefficient of the active state, c_a = 1 - exp(-DT / T_a), T_a by the sign of E - A.
-    pub fn active_state_coefficient(&self, dt: f64, rising: bool) -> f64 {
-        let tau = if rising {
-            self.activation_time
-        } else {
-            self.deactivation_time
-        };
-        -(-dt / tau).exp_m1()
-    }
-
-    /// Discrete excitation: E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne.
-    pub fn next_excitation(&self, excitation: f64, input: f64, dt: f64) -> f64 {
-        excitation + (input - excitation) * self.excitation_coefficient(dt)
-    }
-
-    /// Discrete active state: A_i = A_{i-1} + (E_{i-1} - A_{i-1}) c_a(E_{i-1}, A_{i-1}).
-    pub fn next_active_state(&self, active_state: f64, excitation: f64, dt: f64) -> f64 {
-        active_state + (excitation - active_state) * self.active_state_coefficient(dt, excitation >= active_state)
-    }
-
-    /// Inverse of the active-state stage: E_{i-2} from A_{i-2} and A_{i-1}.
-    pub fn excitation_for(&self, active_state: f64, next_active_state: f64, dt: f64) -> f64 {
-        let rising = next_active_state >= active_state;
-        active_state + (next_active_state - active_state) / self.active_state_coefficient(dt, rising)
-    }
-
-    /// Inverse of the excitation stage: u_{i-3} from E_{i-3} and E_{i-2}.
-    pub fn input_for(&self, excitation: f64, next_excitation: f64, dt: f64) -> f64 {
-        excitation + (next_excitation - excitation) / self.excitation_coefficient(dt)
-    }
-}
+/// The paper's states: E at lag 2, A at lag 1, l_ce at lag 0; the input three samples behind.
+const LAYOUT: StateLayout = StateLayout::new(
+    &[
+        StateInfo {
+            name: "excitation",
+            lag: 2,
+            unit: "-",
+        },
+        StateInfo {
+            name: "active_state",
+            lag: 1,
+            unit: "-",
+        },
+        StateInfo {
+            name: "lce",
+            lag: 0,
+            unit: "m",
+        },
+    ],
+    3,
+);
+const E: usize = 0;
+const A: usize = 1;
+const LCE: usize = 2;
 
 /// The Winters-Stark muscle: activation dynamics, a contractile element with a force-velocity
-/// relation, a series elastic element and an optional parallel elastic element.
+/// relation (and optionally an active force-length relation), a series elastic element and an
+/// optional parallel elastic element.
+///
+/// CE force: `F_ce = A_r Fmax f_l(l_ce) f_v(dl_ce/dt)`, solved for the velocity:
+/// `dl_ce/dt = v((F_se - F_pe) / (A_r Fmax f_l(l_ce)))`. Without a force-length relation
+/// (`f_l = 1`, the paper's model) this is Happee's Table 1.
 #[derive(Debug, Clone)]
 pub struct WintersStarkMuscle {
     /// Maximal isometric force Fmax (N).
@@ -96,6 +51,8 @@ pub struct WintersStarkMuscle {
     pub activation: ActivationDynamics,
     /// CE force-velocity relation.
     pub force_velocity: Arc<dyn ForceVelocity>,
+    /// CE active force-length relation (None: f_l = 1, as in the paper).
+    pub force_length: Option<Arc<dyn ActiveForceLength>>,
     /// Series elastic element.
     pub series_elastic: Arc<dyn SeriesElastic>,
     /// Parallel elastic element (None: F_pe = 0, as in the paper).
@@ -105,20 +62,43 @@ pub struct WintersStarkMuscle {
 /// A force within this of a bound (N) is that bound: no search is run for it.
 pub const BOUND_SNAP: f64 = 1e-9;
 
+/// Work memory of a Winters-Stark muscle: the CE/SE simulations and the states at the bounds
+/// of the current interval (input, E, A, l_ce at u = 0 and at u = 1).
+#[derive(Debug, Clone, Default)]
+pub struct WintersStarkWork {
+    /// The CE/SE integrator and grid.
+    pub contraction: ContractionWork,
+    /// [u, E_{i-2}, A_{i-1}, l_ce,i] at the lower and the upper bound.
+    bound_states: [[f64; 4]; 2],
+}
+
+impl ContractileElement for WintersStarkMuscle {
+    fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
+        let mut force = self.force_at(length, contractile_length);
+        if let Some(pe) = &self.parallel_elastic {
+            force -= pe.force(contractile_length);
+        }
+        let relative =
+            force / (self.activation.rescaled(active_state) * self.fmax * self.length_factor(contractile_length));
+        self.force_velocity.velocity(relative)
+    }
+
+    fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
+        WintersStarkMuscle::force_at(self, length, contractile_length)
+    }
+}
+
 impl WintersStarkMuscle {
     /// Musculotendon force (N) when l_m = `length` and l_ce = `contractile_length`: the SE force.
     pub fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
         self.series_elastic.force(length - contractile_length)
     }
 
-    /// dl_ce/dt (m/s) with active state `active_state` held, at l_m = `length`.
-    pub fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
-        let mut force = self.force_at(length, contractile_length);
-        if let Some(pe) = &self.parallel_elastic {
-            force -= pe.force(contractile_length);
-        }
-        let relative = force / (self.activation.rescaled(active_state) * self.fmax);
-        self.force_velocity.velocity(relative)
+    /// The active force-length factor f_l(l_ce) (-), 1 without a force-length relation.
+    pub fn length_factor(&self, contractile_length: f64) -> f64 {
+        self.force_length
+            .as_ref()
+            .map_or(1.0, |fl| fl.factor(contractile_length))
     }
 
     fn passive(&self, contractile_length: f64) -> f64 {
@@ -126,37 +106,85 @@ impl WintersStarkMuscle {
             .as_ref()
             .map_or(0.0, |pe| pe.force(contractile_length))
     }
+
+    /// The step of the CE/SE stage over `interval`.
+    fn contraction(interval: &Interval) -> ContractionStep {
+        ContractionStep {
+            start_length: interval.history[LCE],
+            lengths: interval.lengths,
+            dt: interval.dt,
+        }
+    }
+
+    /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
+    fn activation_step(&self, history: &[f64], input: f64, dt: f64) -> (f64, f64) {
+        let excitation = self.activation.next_excitation(history[E], input, dt);
+        (
+            excitation,
+            self.activation.next_active_state(history[A], excitation, dt),
+        )
+    }
+
+    /// The discrete step on the grid already in `work` (built for the same interval).
+    fn step_on_grid(
+        &self,
+        interval: &Interval,
+        input: f64,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<f64> {
+        let (excitation, active_state) = self.activation_step(interval.history, input, interval.dt);
+        let (contractile_length, force) =
+            Self::contraction(interval).simulate(self, active_state, &mut work.contraction, counters)?;
+        next[E] = excitation;
+        next[A] = active_state;
+        next[LCE] = contractile_length;
+        Ok(force)
+    }
 }
 
-impl MuscleDynamics for WintersStarkMuscle {
+impl MuscleModel for WintersStarkMuscle {
+    type Work = WintersStarkWork;
+
+    fn new_work(&self) -> WintersStarkWork {
+        WintersStarkWork::default()
+    }
+
+    fn layout(&self) -> &StateLayout {
+        &LAYOUT
+    }
+
     fn max_isometric_force(&self) -> f64 {
         self.fmax
     }
 
-    fn derivatives(&self, input: f64, length: f64, state: &MuscleState) -> MuscleState {
-        MuscleState {
-            excitation: self.activation.excitation_rate(input, state.excitation),
-            active_state: self.activation.active_state_rate(state.excitation, state.active_state),
-            contractile_length: self.contractile_velocity(state.active_state, length, state.contractile_length),
-        }
+    fn derivatives(&self, input: f64, mt: Musculotendon, state: &[f64], rates: &mut [f64]) {
+        rates[E] = self.activation.excitation_rate(input, state[E]);
+        rates[A] = self.activation.active_state_rate(state[E], state[A]);
+        rates[LCE] = self.contractile_velocity(state[A], mt.length, state[LCE]);
     }
 
-    fn force(&self, length: f64, state: &MuscleState) -> f64 {
-        self.force_at(length, state.contractile_length)
+    fn force(&self, mt: Musculotendon, state: &[f64]) -> f64 {
+        self.force_at(mt.length, state[LCE])
     }
 
-    fn stationary_state(&self, activation: f64, length: f64) -> MuscleState {
-        // F_se(l_m - l_ce) = A_r Fmax + F_pe(l_ce): without a PE in closed form, else by bisection
+    fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]) {
+        // F_se(l_m - l_ce) = A_r Fmax f_l(l_ce) + F_pe(l_ce): in closed form with neither a PE
+        // nor a force-length relation, else by bisection (the residual falls with l_ce)
         let active = self.activation.rescaled(activation) * self.fmax;
         let mut lce = length - self.series_elastic.stretch(active);
-        if self.parallel_elastic.is_some() {
-            let residual = |l: f64| self.force_at(length, l) - active - self.passive(l);
+        if self.parallel_elastic.is_some() || self.force_length.is_some() {
+            let residual = |l: f64| self.force_at(length, l) - active * self.length_factor(l) - self.passive(l);
             let (mut lo, mut hi) = (lce, lce);
-            while residual(lo) < 0.0 {
+            let mut widen = 0;
+            while residual(lo) < 0.0 && widen < 200 {
                 lo -= 0.01;
+                widen += 1;
             }
-            while residual(hi) > 0.0 {
+            while residual(hi) > 0.0 && widen < 400 {
                 hi += 0.01;
+                widen += 1;
             }
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
@@ -168,52 +196,36 @@ impl MuscleDynamics for WintersStarkMuscle {
             }
             lce = 0.5 * (lo + hi);
         }
-        MuscleState {
-            excitation: activation,
-            active_state: activation,
-            contractile_length: lce,
-        }
+        state[E] = activation;
+        state[A] = activation;
+        state[LCE] = lce;
     }
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
         let lce = length - self.series_elastic.stretch(force);
-        self.activation.unscaled((force - self.passive(lce)) / self.fmax)
+        self.activation
+            .unscaled((force - self.passive(lce)) / (self.fmax * self.length_factor(lce)))
     }
 
-    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds> {
-        let Interval { history, lengths, dt } = *interval;
-        let history = &history;
-        let step = ContractionStep {
-            start_length: history.contractile_length,
-            lengths,
-            dt,
-        };
-        let states = |input: f64| {
-            let excitation = self.activation.next_excitation(history.excitation, input, dt);
-            (
-                excitation,
-                self.activation.next_active_state(history.active_state, excitation, dt),
-            )
-        };
-        let ((e_lo, a_lo), (e_hi, a_hi)) = (states(0.0), states(1.0));
-        let ((lce_lo, lower), (lce_hi, upper)) = step.bounds(self, a_lo, a_hi, work)?;
-        let lower_state = BoundState {
-            input: 0.0,
-            excitation: e_lo,
-            active_state: a_lo,
-            contractile_length: lce_lo,
-        };
-        let upper_state = BoundState {
-            input: 1.0,
-            excitation: e_hi,
-            active_state: a_hi,
-            contractile_length: lce_hi,
-        };
+    fn dynamic_bounds(
+        &self,
+        interval: &Interval,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<ForceBounds> {
+        let ((e_lo, a_lo), (e_hi, a_hi)) = (
+            self.activation_step(interval.history, 0.0, interval.dt),
+            self.activation_step(interval.history, 1.0, interval.dt),
+        );
+        let ((lce_lo, lower), (lce_hi, upper)) =
+            Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)?;
+        work.bound_states = [[0.0, e_lo, a_lo, lce_lo], [1.0, e_hi, a_hi, lce_hi]];
         Ok(ForceBounds {
             lower,
             upper,
-            lower_state,
-            upper_state,
+            activation: [a_lo, a_hi],
+            contractile_length: [lce_lo, lce_hi],
+            previous_contractile_length: interval.history[LCE],
         })
     }
 
@@ -222,36 +234,30 @@ impl MuscleDynamics for WintersStarkMuscle {
         interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        work: &mut MuscleWork,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
     ) -> Result<InverseStep> {
-        let Interval { history, lengths, dt } = *interval;
-        let history = &history;
-        if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
+        if let Some(step) = on_bound(bounds, force, work, next) {
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
-        let step = ContractionStep {
-            start_length: history.contractile_length,
-            lengths,
-            dt,
-        };
-        let (active_state, contractile_length, iterations) = step.search_active_state(
+        let (active_state, contractile_length, iterations) = Self::contraction(interval).search_active_state(
             self,
             force,
-            (bounds.lower_state.active_state, bounds.lower),
-            (bounds.upper_state.active_state, bounds.upper),
-            work,
+            (bounds.activation[0], bounds.lower),
+            (bounds.activation[1], bounds.upper),
+            &mut work.contraction,
+            counters,
         )?;
         // stages 2 and 3: active state and excitation, analytically
-        let excitation = self.activation.excitation_for(history.active_state, active_state, dt);
-        let input = self.activation.input_for(history.excitation, excitation, dt);
-        Ok(InverseStep {
-            input,
-            excitation,
-            active_state,
-            contractile_length,
-            iterations,
-        })
+        let history = interval.history;
+        let excitation = self.activation.excitation_for(history[A], active_state, interval.dt);
+        let input = self.activation.input_for(history[E], excitation, interval.dt);
+        next[E] = excitation;
+        next[A] = active_state;
+        next[LCE] = contractile_length;
+        Ok(InverseStep { input, iterations })
     }
 
     fn invert_one_stage(
@@ -259,87 +265,68 @@ impl MuscleDynamics for WintersStarkMuscle {
         interval: &Interval,
         bounds: &ForceBounds,
         force: f64,
-        work: &mut MuscleWork,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
     ) -> Result<InverseStep> {
-        let Interval { history, lengths, dt } = *interval;
-        let history = &history;
-        if let Some(step) = bounds.step_on_bound(force, BOUND_SNAP) {
+        if let Some(step) = on_bound(bounds, force, work, next) {
             return Ok(step);
         }
-        let (input, next, iterations) = increasing_root(
+        let mut state = [0.0; 3];
+        let (input, found, iterations) = increasing_root(
             |u| {
-                self.step_on_grid(history, u, lengths, dt, work)
-                    .map(|(next, f)| (f, next))
+                self.step_on_grid(interval, u, work, counters, &mut state)
+                    .map(|f| (f, state))
             },
             force,
             (0.0, bounds.lower),
             (1.0, bounds.upper),
-            ACTIVE_STATE_TOLERANCE,
+            super::ACTIVE_STATE_TOLERANCE,
             60,
         )?;
-        work.search_iterations += iterations as u64;
-        work.searches += 1;
-        work.max_search_iterations = work.max_search_iterations.max(iterations);
-        Ok(InverseStep {
-            input,
-            excitation: next.excitation,
-            active_state: next.active_state,
-            contractile_length: next.contractile_length,
-            iterations,
-        })
+        counters.count_search(iterations);
+        next[..3].copy_from_slice(&found);
+        Ok(InverseStep { input, iterations })
     }
 
-    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork) -> Result<(MuscleState, f64)> {
-        let Interval { history, lengths, dt } = *interval;
-        let history = &history;
+    fn discrete_step(
+        &self,
+        interval: &Interval,
+        input: f64,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<f64> {
         // the grid of the interval comes from the bounds, as in the inverse
-        let bound = |u: f64| {
-            let e = self.activation.next_excitation(history.excitation, u, dt);
-            self.activation.next_active_state(history.active_state, e, dt)
-        };
-        let step = ContractionStep {
-            start_length: history.contractile_length,
-            lengths,
-            dt,
-        };
-        step.bounds(self, bound(0.0), bound(1.0), work)?;
-        self.step_on_grid(history, input, lengths, dt, work)
+        let (_, a_lo) = self.activation_step(interval.history, 0.0, interval.dt);
+        let (_, a_hi) = self.activation_step(interval.history, 1.0, interval.dt);
+        Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)?;
+        self.step_on_grid(interval, input, work, counters, next)
     }
 }
 
-impl WintersStarkMuscle {
-    /// The discrete step on the grid already in `work` (built for the same interval).
-    fn step_on_grid(
-        &self,
-        history: &MuscleState,
-        input: f64,
-        lengths: [f64; 2],
-        dt: f64,
-        work: &mut MuscleWork,
-    ) -> Result<(MuscleState, f64)> {
-        let excitation = self.activation.next_excitation(history.excitation, input, dt);
-        let active_state = self.activation.next_active_state(history.active_state, excitation, dt);
-        let step = ContractionStep {
-            start_length: history.contractile_length,
-            lengths,
-            dt,
-        };
-        let (contractile_length, force) = step.simulate(self, active_state, work)?;
-        Ok((
-            MuscleState {
-                excitation,
-                active_state,
-                contractile_length,
-            },
-            force,
-        ))
-    }
+/// The states of a force within [`BOUND_SNAP`] of a bound: that bound's, no search.
+fn on_bound(bounds: &ForceBounds, force: f64, work: &WintersStarkWork, next: &mut [f64]) -> Option<InverseStep> {
+    let side = if force <= bounds.lower + BOUND_SNAP {
+        0
+    } else if force >= bounds.upper - BOUND_SNAP {
+        1
+    } else {
+        return None;
+    };
+    let [input, e, a, lce] = work.bound_states[side];
+    next[E] = e;
+    next[A] = a;
+    next[LCE] = lce;
+    Some(InverseStep { input, iterations: 0 })
 }
 
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::muscle::{ExponentialSeriesElastic, TangentForceVelocity};
+    use crate::muscle::{
+        ExponentialSeriesElastic, GaussianForceLength, MuscleDynamics, MuscleWork, TangentForceVelocity,
+    };
 
     /// The paper's muscle (Table 2).
     pub(crate) fn paper_muscle() -> WintersStarkMuscle {
@@ -352,6 +339,7 @@ pub(crate) mod tests {
                 minimal_active_state: 0.005,
             },
             force_velocity: Arc::new(TangentForceVelocity::happee1994(1.0)),
+            force_length: None,
             series_elastic: Arc::new(ExponentialSeriesElastic {
                 fmax: 2500.0,
                 stretch_at_fmax: 0.0201,
@@ -361,55 +349,49 @@ pub(crate) mod tests {
         }
     }
 
-    #[test]
-    fn rest_holds_12_5_newton_isometrically() {
-        let m = paper_muscle();
-        let s = m.stationary_state(0.0, 0.3);
-        assert!((m.force(0.3, &s) - 12.5).abs() < 1e-12);
-        let d = m.derivatives(0.0, 0.3, &s);
-        assert!(d.contractile_length.abs() < 1e-13 && d.excitation == 0.0 && d.active_state == 0.0);
-        assert!((m.stationary_activation(12.5, 0.3)).abs() < 1e-12);
+    fn stationary(m: &WintersStarkMuscle, a: f64, l: f64) -> [f64; 3] {
+        let mut s = [0.0; 3];
+        MuscleModel::stationary_state(m, a, l, &mut s);
+        s
+    }
+
+    /// A history [E, A, l_ce] with excitation `e` and active state `a`, l_ce stationary at `a`.
+    fn history(m: &WintersStarkMuscle, e: f64, a: f64, l: f64) -> [f64; 3] {
+        let mut h = stationary(m, a, l);
+        h[E] = e;
+        h
     }
 
     #[test]
-    fn each_discrete_stage_and_its_inverse_round_trip() {
-        let act = paper_muscle().activation;
-        for dt in [0.0005, 0.001, 0.01, 0.02] {
-            for &(e, u) in &[(0.0, 1.0), (0.3, 0.1), (0.9, 0.0), (0.5, 0.5)] {
-                let next = act.next_excitation(e, u, dt);
-                assert!((act.input_for(e, next, dt) - u).abs() < 1e-12, "dt {dt} e {e} u {u}");
-                let a = 0.4;
-                let na = act.next_active_state(a, e, dt);
-                assert!((act.excitation_for(a, na, dt) - e).abs() < 1e-12, "dt {dt} a {a} e {e}");
-            }
-        }
+    fn rest_holds_12_5_newton_isometrically() {
+        let m = paper_muscle();
+        let s = stationary(&m, 0.0, 0.3);
+        assert!((MuscleModel::force(&m, Musculotendon::still(0.3), &s) - 12.5).abs() < 1e-12);
+        let mut d = [1.0; 3];
+        MuscleModel::derivatives(&m, 0.0, Musculotendon::still(0.3), &s, &mut d);
+        assert!(d[LCE].abs() < 1e-13 && d[E] == 0.0 && d[A] == 0.0);
+        assert!((MuscleModel::stationary_activation(&m, 12.5, 0.3)).abs() < 1e-12);
     }
 
     #[test]
     fn ce_se_stage_inverse_recovers_the_active_state_in_few_iterations() {
         let m = paper_muscle();
         let dt = 0.01;
-        let mut work = MuscleWork::new();
-        let history = MuscleState {
-            excitation: 0.4,
-            active_state: 0.3,
-            ..m.stationary_state(0.3, 0.3)
+        let mut work = MuscleDynamics::new_work(&m);
+        let h = history(&m, 0.4, 0.3, 0.3);
+        let interval = Interval {
+            history: &h,
+            lengths: [0.3, 0.298],
+            dt,
         };
-        let lengths = [0.3, 0.298];
-        let bounds = m.dynamic_bounds(&Interval { history, lengths, dt }, &mut work).unwrap();
+        let (mut next, mut inv) = ([0.0; 3], [0.0; 3]);
         for u in [0.1, 0.37, 0.5, 0.83] {
-            let (next, force) = m
-                .discrete_step(&Interval { history, lengths, dt }, u, &mut work)
-                .unwrap();
-            let inv = m
-                .invert(&Interval { history, lengths, dt }, &bounds, force, &mut work)
-                .unwrap();
-            assert!(
-                (inv.active_state - next.active_state).abs() < 1e-10,
-                "u {u}: {inv:?} vs {next:?}"
-            );
-            assert!(inv.iterations <= 7, "u {u}: {} iterations", inv.iterations);
-            assert!((inv.input - u).abs() < 1e-6, "u {u}: {}", inv.input);
+            let force = MuscleDynamics::discrete_step(&m, &interval, u, &mut work, &mut next).unwrap();
+            let bounds = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work).unwrap();
+            let step = MuscleDynamics::invert(&m, &interval, &bounds, force, &mut work, &mut inv).unwrap();
+            assert!((inv[A] - next[A]).abs() < 1e-10, "u {u}: {inv:?} vs {next:?}");
+            assert!(step.iterations <= 7, "u {u}: {} iterations", step.iterations);
+            assert!((step.input - u).abs() < 1e-6, "u {u}: {}", step.input);
         }
     }
 
@@ -417,40 +399,132 @@ pub(crate) mod tests {
     fn bounds_contain_every_reachable_force_and_are_reached_by_u_0_and_1() {
         let m = paper_muscle();
         let dt = 0.01;
-        let mut work = MuscleWork::new();
+        let mut work = MuscleDynamics::new_work(&m);
+        let mut next = [0.0; 3];
         for (e, a, dl) in [
             (0.0, 0.0, 0.0),
             (0.6, 0.2, -0.003),
             (0.2, 0.7, 0.002),
             (1.0, 1.0, 0.004),
         ] {
-            let history = MuscleState {
-                excitation: e,
-                active_state: a,
-                ..m.stationary_state(a, 0.3)
+            let h = history(&m, e, a, 0.3);
+            let interval = Interval {
+                history: &h,
+                lengths: [0.3, 0.3 + dl],
+                dt,
             };
-            let lengths = [0.3, 0.3 + dl];
-            let b = m.dynamic_bounds(&Interval { history, lengths, dt }, &mut work).unwrap();
-            let (_, f0) = m
-                .discrete_step(&Interval { history, lengths, dt }, 0.0, &mut work)
-                .unwrap();
-            let (_, f1) = m
-                .discrete_step(&Interval { history, lengths, dt }, 1.0, &mut work)
-                .unwrap();
+            let b = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work).unwrap();
+            let f0 = MuscleDynamics::discrete_step(&m, &interval, 0.0, &mut work, &mut next).unwrap();
+            let f1 = MuscleDynamics::discrete_step(&m, &interval, 1.0, &mut work, &mut next).unwrap();
             assert!(
                 (f0 - b.lower).abs() < 1e-12 && (f1 - b.upper).abs() < 1e-12,
                 "{f0} {f1} {b:?}"
             );
             for k in 0..=20 {
-                let (_, f) = m
-                    .discrete_step(&Interval { history, lengths, dt }, k as f64 / 20.0, &mut work)
-                    .unwrap();
-                assert!(
-                    f >= b.lower - 1e-9 && f <= b.upper + 1e-9,
-                    "u {} f {f} not in {b:?}",
-                    k as f64 / 20.0
-                );
+                let u = k as f64 / 20.0;
+                let f = MuscleDynamics::discrete_step(&m, &interval, u, &mut work, &mut next).unwrap();
+                assert!(f >= b.lower - 1e-9 && f <= b.upper + 1e-9, "u {u} f {f} not in {b:?}");
             }
         }
+    }
+
+    /// Low active states make the CE/SE equation stiff (A_r = A_min: 200 times the stiffness of
+    /// A = 1); an explicit replay of the lower bound on the grid of the upper one can diverge.
+    /// Every such interval must give finite bounds that are the forces of u = 0 and 1, and agree
+    /// with an independent fine-tolerance integration.
+    #[test]
+    fn bounds_at_low_active_state_and_long_intervals_never_fail() {
+        let m = paper_muscle();
+        let mut work = MuscleWork::new(WintersStarkWork::default());
+        let mut checked = 0;
+        for &dt in &[0.001, 0.005, 0.01, 0.02] {
+            for &a in &[0.0, 0.001, 0.01, 0.05, 0.6] {
+                for &e in &[0.0, 0.01, 1.0] {
+                    for &dl in &[-0.02, -0.005, 0.0, 0.005, 0.02] {
+                        for &offset in &[-0.003, 0.0, 0.007] {
+                            let mut h = history(&m, e, a, 0.3);
+                            h[LCE] += offset;
+                            let interval = Interval {
+                                history: &h,
+                                lengths: [0.3, 0.3 + dl * dt / 0.01],
+                                dt,
+                            };
+                            let b = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work)
+                                .unwrap_or_else(|err| panic!("dt {dt} a {a} e {e} dl {dl} {offset}: {err}"));
+                            // ordered while the series elastic element is taut: pushed slack (a
+                            // negative force, the exponential continued), a higher active state
+                            // slows the CE and the order can flip; the inverse reports such
+                            // bounds as a fault
+                            let taut = m.force_at(0.3, h[LCE]) > 0.0 && b.lower > 0.0;
+                            assert!(
+                                b.lower.is_finite() && b.upper.is_finite() && (b.lower <= b.upper || !taut),
+                                "dt {dt} a {a} e {e} dl {dl} {offset}: {b:?}"
+                            );
+                            // an independent reference: the same ODE at a tolerance 1000 times finer
+                            let (_, a_lo) = m.activation_step(&h, 0.0, dt);
+                            let mut reference = crate::integrate::KuttaMerson::new(
+                                1,
+                                crate::integrate::Tolerances {
+                                    abs_tol: 1e-12,
+                                    rel_tol: 1e-12,
+                                    min_step: 1e-14,
+                                    max_steps: 10_000_000,
+                                },
+                            );
+                            let [l0, l1] = interval.lengths;
+                            let mut y = [h[LCE]];
+                            reference
+                                .integrate(
+                                    |t, y, d| d[0] = m.contractile_velocity(a_lo, l0 + (l1 - l0) * t / dt, y[0]),
+                                    0.0,
+                                    dt,
+                                    &mut y,
+                                    dt / 100.0,
+                                )
+                                .unwrap();
+                            let exact = m.force_at(l1, y[0]);
+                            assert!(
+                                (b.lower - exact).abs() <= 1e-6 * m.fmax,
+                                "dt {dt} a {a} e {e} dl {dl}: F_lb {} vs {exact}",
+                                b.lower
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 900);
+    }
+
+    #[test]
+    fn a_force_length_relation_lowers_the_force_away_from_the_optimum_and_still_inverts() {
+        let mut m = paper_muscle();
+        let l = 0.3;
+        let plain = stationary(&m, 1.0, l);
+        m.force_length = Some(Arc::new(GaussianForceLength {
+            optimal_length: plain[LCE] * 0.8,
+            width: 0.5,
+            floor: 0.01,
+        }));
+        let s = stationary(&m, 1.0, l);
+        let f = MuscleModel::force(&m, Musculotendon::still(l), &s);
+        let expected = m.fmax * m.length_factor(s[LCE]);
+        assert!((f - expected).abs() < 1e-6, "{f} vs {expected}");
+        assert!(f < 0.9 * m.fmax);
+        assert!((MuscleModel::stationary_activation(&m, f, l) - 1.0).abs() < 1e-6);
+        // the discrete step and its inverse still meet
+        let mut work = MuscleDynamics::new_work(&m);
+        let h = history(&m, 0.5, 0.4, l);
+        let interval = Interval {
+            history: &h,
+            lengths: [l, l - 0.002],
+            dt: 0.01,
+        };
+        let (mut next, mut inv) = ([0.0; 3], [0.0; 3]);
+        let force = MuscleDynamics::discrete_step(&m, &interval, 0.6, &mut work, &mut next).unwrap();
+        let bounds = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work).unwrap();
+        let step = MuscleDynamics::invert(&m, &interval, &bounds, force, &mut work, &mut inv).unwrap();
+        assert!((step.input - 0.6).abs() < 1e-6 && (inv[LCE] - next[LCE]).abs() < 1e-9);
     }
 }

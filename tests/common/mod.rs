@@ -1,6 +1,8 @@
 //! Shared set-up of the integration tests: the bundled arm and its demo movement.
 #![allow(dead_code)]
 
+pub mod synergists;
+
 use std::path::Path;
 
 use myoinverse::forward::{simulate, Inputs, Simulation, SimulationOptions};

@@ -1,0 +1,264 @@
+//! The stages of one sample of the inverse, in the paper's order: the muscles' dynamic bounds,
+//! the load-sharing programme, the inverse muscle model, the bookkeeping. Each is a function over
+//! the solve's workspace ([`InverseData`]) and is timed.
+//!
+//! Faults: a muscle whose bounds fail (an error, or a non-finite number) is held at its previous
+//! force and states for the sample (its bounds are that force, its input is undetermined); a
+//! muscle whose inversion fails has its force moved to the nearest bound and takes that bound's
+//! states (an inversion on a bound does not iterate); if even that fails, it is held like a
+//! failed bound. Either way the sample is marked [`SampleStatus::Fault`], the residual shows any
+//! torque the moved force no longer delivers, and the solve goes on from consistent states.
+
+use std::time::Instant;
+
+use super::data::PendingFault;
+use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, Solution};
+use crate::load_sharing::{Sharing, SharingStatus};
+use crate::muscle::{ForceBounds, Interval};
+use crate::{Model, Motion, Result};
+
+/// The sample interval ending at sample j (s); 0 at the first sample.
+fn interval_length(motion: &Motion, j: usize) -> f64 {
+    if j == 0 {
+        0.0
+    } else {
+        motion.time[j] - motion.time[j - 1]
+    }
+}
+
+/// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
+/// isometric muscle at u = 0 and u = 1).
+pub(crate) fn bounds(model: &Model, geometry: &GeometryPass, motion: &Motion, j: usize, data: &mut InverseData) {
+    let start = Instant::now();
+    let dt = interval_length(motion, j);
+    for (i, muscle) in model.muscles.iter().enumerate() {
+        let range = data.states_of(i);
+        if j == 0 {
+            let l = geometry.length(0, i);
+            let scratch = &mut data.next[range];
+            data.lower[i] = muscle.dynamics.stationary_force(0.0, l, scratch);
+            data.upper[i] = muscle.dynamics.stationary_force(1.0, l, scratch);
+            continue;
+        }
+        let interval = Interval {
+            history: &data.history[range],
+            lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
+            dt,
+        };
+        let found = muscle
+            .dynamics
+            .dynamic_bounds(&interval, &mut data.works[i])
+            .and_then(|b| {
+                if b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper {
+                    Ok(b)
+                } else {
+                    Err(crate::Error::invalid(format!(
+                        "the bounds are not an interval of finite forces: [{}, {}] N",
+                        b.lower, b.upper
+                    )))
+                }
+            });
+        match found {
+            Ok(b) => {
+                data.bounds[i] = b;
+                data.held[i] = false;
+            }
+            Err(e) => {
+                // held at the previous force: its bounds are that force
+                let previous = data.forces[i];
+                data.bounds[i] = ForceBounds {
+                    lower: previous,
+                    upper: previous,
+                    ..Default::default()
+                };
+                data.held[i] = true;
+                data.faults.push(PendingFault {
+                    muscle: i,
+                    stage: FaultStage::Bounds,
+                    message: e.to_string(),
+                });
+            }
+        }
+        data.lower[i] = data.bounds[i].lower;
+        data.upper[i] = data.bounds[i].upper;
+    }
+    data.times.bounds += start.elapsed();
+}
+
+/// Stage 2: the per-sample programme: what the criterion may know of each muscle, then the load
+/// sharing over the bounds. `data.forces` holds the previous sample's forces on entry and the
+/// chosen forces on return.
+pub(crate) fn programme(
+    model: &Model,
+    geometry: &GeometryPass,
+    motion: &Motion,
+    j: usize,
+    data: &mut InverseData,
+) -> Result<Sharing> {
+    let start = Instant::now();
+    let dt = interval_length(motion, j);
+    data.terms.clear();
+    for i in 0..model.muscles.len() {
+        let stationary = model.criterion_terms(i, data.lower[i], data.upper[i]);
+        data.terms.push(if j == 0 {
+            stationary
+        } else {
+            let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
+            stationary.with_dynamics(&data.bounds[i], data.forces[i], lengths, dt)
+        });
+    }
+    geometry.fill_arms(j, &mut data.arms);
+    let outcome = data.sharing.solve(
+        &data.arms,
+        geometry.torque(j),
+        &data.terms,
+        model.criterion.as_ref(),
+        &mut data.forces,
+        &mut data.reserves,
+    );
+    data.times.programme += start.elapsed();
+    outcome
+}
+
+/// Stage 3: the inverse muscle model: from each chosen force the next states and the input.
+/// At the first sample, the stationary state that holds the chosen force.
+pub(crate) fn inverse_muscle(
+    model: &Model,
+    geometry: &GeometryPass,
+    motion: &Motion,
+    j: usize,
+    inversion: Inversion,
+    data: &mut InverseData,
+) {
+    let start = Instant::now();
+    let dt = interval_length(motion, j);
+    for (i, muscle) in model.muscles.iter().enumerate() {
+        let range = data.states_of(i);
+        data.inputs[i] = f64::NAN;
+        data.iterations[i] = 0;
+        if j == 0 {
+            let l = geometry.length(0, i);
+            let a = muscle.dynamics.stationary_activation(data.forces[i], l).clamp(0.0, 1.0);
+            muscle.dynamics.stationary_state(a, l, &mut data.next[range]);
+            continue;
+        }
+        if data.held[i] {
+            let (history, next) = (&data.history, &mut data.next);
+            next[range.clone()].copy_from_slice(&history[range]);
+            continue;
+        }
+        let InverseData {
+            history,
+            next,
+            bounds,
+            forces,
+            lower,
+            upper,
+            works,
+            faults,
+            inputs,
+            iterations,
+            ..
+        } = &mut *data;
+        let interval = Interval {
+            history: &history[range.clone()],
+            lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
+            dt,
+        };
+        let next = &mut next[range];
+        let mut invert = |force: f64| {
+            let step = match inversion {
+                Inversion::ThreeStage => muscle
+                    .dynamics
+                    .invert(&interval, &bounds[i], force, &mut works[i], next),
+                Inversion::OneStage => {
+                    muscle
+                        .dynamics
+                        .invert_one_stage(&interval, &bounds[i], force, &mut works[i], next)
+                }
+            }?;
+            if step.input.is_finite() && next.iter().all(|v| v.is_finite()) {
+                Ok(step)
+            } else {
+                Err(crate::Error::invalid(format!(
+                    "the inversion of F = {force:.6} N gave a non-finite state or input"
+                )))
+            }
+        };
+        match invert(forces[i]) {
+            Ok(step) => {
+                inputs[i] = step.input;
+                iterations[i] = step.iterations;
+            }
+            Err(e) => {
+                // the nearest bound: its states are known without a search
+                let nearest = if forces[i] - lower[i] <= upper[i] - forces[i] {
+                    lower[i]
+                } else {
+                    upper[i]
+                };
+                let message = format!("{e}; force moved to its nearest bound, {nearest:.6} N");
+                forces[i] = nearest;
+                match invert(nearest) {
+                    Ok(step) => inputs[i] = step.input,
+                    // held at its states: the inversion on a bound failed as well
+                    Err(_) => next.copy_from_slice(interval.history),
+                }
+                faults.push(PendingFault {
+                    muscle: i,
+                    stage: FaultStage::Inversion,
+                    message,
+                });
+            }
+        }
+    }
+    std::mem::swap(&mut data.history, &mut data.next);
+    data.times.inverse_muscle += start.elapsed();
+}
+
+/// Stage 4: the sample into the solution: forces, bounds, residual, status, states at their
+/// lags, inputs, faults.
+pub(crate) fn bookkeeping(model: &Model, j: usize, sharing: &Sharing, data: &mut InverseData, solution: &mut Solution) {
+    let start = Instant::now();
+    let status = if data.faults.is_empty() {
+        match &sharing.status {
+            SharingStatus::Solved => SampleStatus::Ok,
+            SharingStatus::Infeasible { dofs } => SampleStatus::Infeasible { dofs: dofs.clone() },
+            SharingStatus::Inaccurate(why) => SampleStatus::Inaccurate(why.clone()),
+        }
+    } else {
+        let mut muscles: Vec<usize> = data.faults.iter().map(|f| f.muscle).collect();
+        muscles.dedup();
+        SampleStatus::Fault { muscles }
+    };
+    if let SharingStatus::Infeasible { dofs } = &sharing.status {
+        if !matches!(status, SampleStatus::Infeasible { .. }) {
+            solution.note_infeasible(j, dofs);
+        }
+    }
+    solution.record_sharing(
+        j,
+        status,
+        &data.forces,
+        &data.lower,
+        &data.upper,
+        &data.arms,
+        sharing.iterations,
+    );
+    solution.diagnostics.fast_path_solves += u64::from(sharing.fast);
+    for (i, muscle) in model.muscles.iter().enumerate() {
+        let layout = muscle.dynamics.layout();
+        solution.record_states(
+            j,
+            i,
+            layout,
+            &data.history[data.states_of(i)],
+            data.inputs[i],
+            data.iterations[i],
+        );
+    }
+    for fault in data.faults.drain(..) {
+        solution.record_fault(j, &model.muscles[fault.muscle].name, fault.stage, fault.message);
+    }
+    data.times.bookkeeping += start.elapsed();
+}

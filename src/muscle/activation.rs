@@ -1,0 +1,102 @@
+//! Neural excitation and active-state dynamics: two first-order systems in series (the paper's
+//! first two stages), continuous and discrete, with their inverses.
+
+/// Neural excitation and active-state dynamics: two first-order systems in series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActivationDynamics {
+    /// Neural-excitation time constant T_ne (s).
+    pub excitation_time: f64,
+    /// Active-state rise time constant T_act (s), used while E > A.
+    pub activation_time: f64,
+    /// Active-state decay time constant T_deact (s), used while E <= A.
+    pub deactivation_time: f64,
+    /// Minimal (resting) active state A_min (-), in (0, 1): A_r = A_min + (1 - A_min) A.
+    pub minimal_active_state: f64,
+}
+
+impl ActivationDynamics {
+    /// dE/dt = (u - E) / T_ne (1/s).
+    pub fn excitation_rate(&self, input: f64, excitation: f64) -> f64 {
+        (input - excitation) / self.excitation_time
+    }
+
+    /// dA/dt = (E - A) / T_a with T_a = T_act if E > A else T_deact (1/s).
+    pub fn active_state_rate(&self, excitation: f64, active_state: f64) -> f64 {
+        let tau = if excitation > active_state {
+            self.activation_time
+        } else {
+            self.deactivation_time
+        };
+        (excitation - active_state) / tau
+    }
+
+    /// The rescaled active state A_r (-), never below A_min.
+    pub fn rescaled(&self, active_state: f64) -> f64 {
+        self.minimal_active_state + (1.0 - self.minimal_active_state) * active_state
+    }
+
+    /// The active state whose rescaled value is `rescaled`.
+    pub fn unscaled(&self, rescaled: f64) -> f64 {
+        (rescaled - self.minimal_active_state) / (1.0 - self.minimal_active_state)
+    }
+
+    /// Discrete coefficient of excitation, c_ne = 1 - exp(-DT / T_ne).
+    pub fn excitation_coefficient(&self, dt: f64) -> f64 {
+        -(-dt / self.excitation_time).exp_m1()
+    }
+
+    /// Discrete coefficient of the active state, c_a = 1 - exp(-DT / T_a), T_a by the sign of E - A.
+    pub fn active_state_coefficient(&self, dt: f64, rising: bool) -> f64 {
+        let tau = if rising {
+            self.activation_time
+        } else {
+            self.deactivation_time
+        };
+        -(-dt / tau).exp_m1()
+    }
+
+    /// Discrete excitation: E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne.
+    pub fn next_excitation(&self, excitation: f64, input: f64, dt: f64) -> f64 {
+        excitation + (input - excitation) * self.excitation_coefficient(dt)
+    }
+
+    /// Discrete active state: A_i = A_{i-1} + (E_{i-1} - A_{i-1}) c_a(E_{i-1}, A_{i-1}).
+    pub fn next_active_state(&self, active_state: f64, excitation: f64, dt: f64) -> f64 {
+        active_state + (excitation - active_state) * self.active_state_coefficient(dt, excitation >= active_state)
+    }
+
+    /// Inverse of the active-state stage: E_{i-2} from A_{i-2} and A_{i-1}.
+    pub fn excitation_for(&self, active_state: f64, next_active_state: f64, dt: f64) -> f64 {
+        let rising = next_active_state >= active_state;
+        active_state + (next_active_state - active_state) / self.active_state_coefficient(dt, rising)
+    }
+
+    /// Inverse of the excitation stage: u_{i-3} from E_{i-3} and E_{i-2}.
+    pub fn input_for(&self, excitation: f64, next_excitation: f64, dt: f64) -> f64 {
+        excitation + (next_excitation - excitation) / self.excitation_coefficient(dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_discrete_stage_and_its_inverse_round_trip() {
+        let act = ActivationDynamics {
+            excitation_time: 0.040,
+            activation_time: 0.010,
+            deactivation_time: 0.050,
+            minimal_active_state: 0.005,
+        };
+        for dt in [0.0005, 0.001, 0.01, 0.02] {
+            for &(e, u) in &[(0.0, 1.0), (0.3, 0.1), (0.9, 0.0), (0.5, 0.5)] {
+                let next = act.next_excitation(e, u, dt);
+                assert!((act.input_for(e, next, dt) - u).abs() < 1e-12, "dt {dt} e {e} u {u}");
+                let a = 0.4;
+                let na = act.next_active_state(a, e, dt);
+                assert!((act.excitation_for(a, na, dt) - e).abs() < 1e-12, "dt {dt} a {a} e {e}");
+            }
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! The object-safe face of a muscle model: what the inverse loop and the forward simulation call,
+//! for muscles of any kind mixed in one model.
+
+use std::fmt;
+
+use super::{ForceBounds, Interval, InverseStep, MuscleModel, MuscleWork, Musculotendon, StateLayout};
+use crate::{Error, Result};
+
+/// One muscle's dynamics, forward and inverse, behind a pointer (`Box<dyn MuscleDynamics>`).
+///
+/// Implemented for every [`MuscleModel`]; implement [`MuscleModel`], not this. The methods are
+/// those of [`MuscleModel`], with the work memory boxed in a [`MuscleWork`] made by
+/// [`MuscleDynamics::new_work`].
+pub trait MuscleDynamics: Send + Sync + fmt::Debug {
+    /// Fresh work memory for one solve.
+    fn new_work(&self) -> MuscleWork;
+    /// The states, their names and lags.
+    fn layout(&self) -> &StateLayout;
+    /// Maximal isometric force Fmax (N).
+    fn max_isometric_force(&self) -> f64;
+    /// See [`MuscleModel::derivatives`].
+    fn derivatives(&self, input: f64, mt: Musculotendon, state: &[f64], rates: &mut [f64]);
+    /// See [`MuscleModel::force`].
+    fn force(&self, mt: Musculotendon, state: &[f64]) -> f64;
+    /// See [`MuscleModel::stationary_state`].
+    fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]);
+    /// See [`MuscleModel::stationary_activation`].
+    fn stationary_activation(&self, force: f64, length: f64) -> f64;
+    /// See [`MuscleModel::dynamic_bounds`].
+    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds>;
+    /// See [`MuscleModel::invert`].
+    fn invert(
+        &self,
+        interval: &Interval,
+        bounds: &ForceBounds,
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<InverseStep>;
+    /// See [`MuscleModel::invert_one_stage`].
+    fn invert_one_stage(
+        &self,
+        interval: &Interval,
+        bounds: &ForceBounds,
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<InverseStep>;
+    /// See [`MuscleModel::discrete_step`].
+    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork, next: &mut [f64]) -> Result<f64>;
+
+    /// The force (N) of a stationary isometric muscle at u = `activation` and `length` (m); the
+    /// first sample's bounds are this at 0 and 1. `state` is scratch of the layout's size.
+    fn stationary_force(&self, activation: f64, length: f64, state: &mut [f64]) -> f64 {
+        self.stationary_state(activation, length, state);
+        self.force(Musculotendon::still(length), state)
+    }
+}
+
+fn foreign() -> Error {
+    Error::invalid("a muscle was given the work memory of another muscle kind")
+}
+
+impl<M: MuscleModel> MuscleDynamics for M {
+    fn new_work(&self) -> MuscleWork {
+        MuscleWork::new(MuscleModel::new_work(self))
+    }
+    fn layout(&self) -> &StateLayout {
+        MuscleModel::layout(self)
+    }
+    fn max_isometric_force(&self) -> f64 {
+        MuscleModel::max_isometric_force(self)
+    }
+    fn derivatives(&self, input: f64, mt: Musculotendon, state: &[f64], rates: &mut [f64]) {
+        MuscleModel::derivatives(self, input, mt, state, rates)
+    }
+    fn force(&self, mt: Musculotendon, state: &[f64]) -> f64 {
+        MuscleModel::force(self, mt, state)
+    }
+    fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]) {
+        MuscleModel::stationary_state(self, activation, length, state)
+    }
+    fn stationary_activation(&self, force: f64, length: f64) -> f64 {
+        MuscleModel::stationary_activation(self, force, length)
+    }
+    fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::dynamic_bounds(self, interval, w, c)
+    }
+    fn invert(
+        &self,
+        interval: &Interval,
+        bounds: &ForceBounds,
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<InverseStep> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::invert(self, interval, bounds, force, w, c, next)
+    }
+    fn invert_one_stage(
+        &self,
+        interval: &Interval,
+        bounds: &ForceBounds,
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<InverseStep> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::invert_one_stage(self, interval, bounds, force, w, c, next)
+    }
+    fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork, next: &mut [f64]) -> Result<f64> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::discrete_step(self, interval, input, w, c, next)
+    }
+}
