@@ -61,7 +61,13 @@ pub struct RoundTrip {
 /// motion's sample times, from the motion's first position and velocity and the muscle states
 /// the inverse found at the first sample, and compares the positions with the motion's.
 pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
-    let inputs = Inputs::from_table(&solution.inputs_table(), &model.muscle_names())?;
+    // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
+    // inputs in [0, 1] only
+    let mut table = solution.inputs_table();
+    for column in table.columns.iter_mut().skip(1) {
+        column.iter_mut().for_each(|u| *u = u.clamp(0.0, 1.0));
+    }
+    let inputs = Inputs::from_table(&table, &model.muscle_names())?;
     if inputs.time.is_empty() {
         return Err(Error::invalid("the solution has no determined input to simulate"));
     }

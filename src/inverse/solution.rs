@@ -105,8 +105,12 @@ pub struct Solution {
     pub muscle_names: Vec<String>,
     /// Sample times (s).
     pub time: Vec<f64>,
-    /// Time at which `input` of each row estimates the continuous input: t_k + 1.5 DT (s).
+    /// Time at which `input` of each row estimates the continuous input (s): t_k + c DT, c
+    /// from the first muscle's layout ([`StateLayout::input_time`]; 1.5 for the paper's muscle).
     pub input_time: Vec<f64>,
+    /// Per muscle, c of its input time t_k + c DT (-); a muscle whose c differs from the
+    /// first's has its inputs interpolated to `input_time` in [`Solution::inputs_table`].
+    pub input_offsets: Vec<f64>,
     /// Status per sample.
     pub status: Vec<SampleStatus>,
     /// Net torque per sample and DOF, from inverse dynamics (N m).
@@ -133,22 +137,15 @@ pub struct Solution {
 impl Solution {
     pub(crate) fn new(model: &Model, motion: &Motion, geometry: &GeometryPass) -> Self {
         let (s, n, m) = (motion.samples(), model.muscles.len(), model.dof_names().len());
-        let input_time = (0..s)
-            .map(|k| {
-                let dt = if k + 1 < s {
-                    motion.time[k + 1] - motion.time[k]
-                } else {
-                    motion.time[k] - motion.time[k - 1]
-                };
-                motion.time[k] + 1.5 * dt
-            })
-            .collect();
+        let input_offsets: Vec<f64> = model.muscles.iter().map(|mu| mu.dynamics.layout().input_time).collect();
+        let input_time = input_times(&motion.time, input_offsets[0]);
         let nan = vec![f64::NAN; s * n];
         Self {
             dof_names: model.dof_names().to_vec(),
             muscle_names: model.muscle_names(),
             time: motion.time.clone(),
             input_time,
+            input_offsets,
             status: vec![SampleStatus::Ok; s],
             torque: geometry.torques.clone(),
             residual: vec![0.0; s * m],
@@ -304,12 +301,26 @@ impl Solution {
         let mut names = vec!["time".to_string()];
         names.extend(self.muscle_names.iter().cloned());
         let mut t = Table::with_names(&names);
-        let n = self.muscles();
-        for k in 0..self.samples() {
-            let row = &self.input[k * n..(k + 1) * n];
-            if row.iter().all(|v| v.is_finite()) {
-                let mut r = vec![self.input_time[k]];
-                r.extend_from_slice(row);
+        let (n, s) = (self.muscles(), self.samples());
+        // each muscle's inputs at the first muscle's input times
+        let columns: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                let own: Vec<f64> = (0..s).map(|k| self.input[k * n + i]).collect();
+                if self.input_offsets[i] == self.input_offsets[0] {
+                    own
+                } else {
+                    let times = input_times(&self.time, self.input_offsets[i]);
+                    self.input_time
+                        .iter()
+                        .map(|&at| interpolate(&times, &own, at))
+                        .collect()
+                }
+            })
+            .collect();
+        for k in 0..s {
+            let mut r = vec![self.input_time[k]];
+            r.extend(columns.iter().map(|c| c[k]));
+            if r.iter().all(|v| v.is_finite()) {
                 t.push_row(&r);
             }
         }
@@ -350,6 +361,31 @@ impl Solution {
         move_to(&mut t.text, last, 1);
         t
     }
+}
+
+/// t_k + c DT_k per sample (s), DT_k the interval after t_k (before it at the last sample).
+fn input_times(time: &[f64], c: f64) -> Vec<f64> {
+    let s = time.len();
+    (0..s)
+        .map(|k| {
+            let dt = if k + 1 < s {
+                time[k + 1] - time[k]
+            } else {
+                time[k] - time[k - 1]
+            };
+            time[k] + c * dt
+        })
+        .collect()
+}
+
+/// Linear interpolation of (times, values) at `at`; NaN outside, or next to a NaN value.
+fn interpolate(times: &[f64], values: &[f64], at: f64) -> f64 {
+    let k = times.partition_point(|&t| t <= at);
+    if k == 0 || k == times.len() {
+        return f64::NAN;
+    }
+    let w = (at - times[k - 1]) / (times[k] - times[k - 1]);
+    values[k - 1] + w * (values[k] - values[k - 1])
 }
 
 fn move_to<T>(v: &mut Vec<T>, from: usize, to: usize) {

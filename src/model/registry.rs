@@ -70,7 +70,7 @@ impl MuscleRegistry {
     pub(crate) fn build(
         &self,
         kind: &str,
-        parameters: Option<ron::Value>,
+        parameters: ron::Value,
     ) -> std::result::Result<Box<dyn MuscleDynamics>, String> {
         let builder = self.kinds.get(kind).ok_or_else(|| {
             let known: Vec<&str> = self.kinds().collect();
@@ -83,6 +83,6 @@ impl MuscleRegistry {
                 format!("unknown muscle kind `{kind}`; registered kinds: {}", known.join(", "))
             }
         })?;
-        builder(parameters.unwrap_or(ron::Value::Unit))
+        builder(parameters)
     }
 }

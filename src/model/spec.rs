@@ -114,8 +114,8 @@ pub enum DynamicsSpec {
         /// The registered name of the kind.
         kind: String,
         /// The kind's parameters, as RON (a struct, usually); given to the kind's builder.
-        #[serde(default)]
-        parameters: Option<ron::Value>,
+        #[serde(default = "no_parameters")]
+        parameters: ron::Value,
     },
 }
 
@@ -213,6 +213,9 @@ pub enum ParallelElasticSpec {
     },
 }
 
+fn no_parameters() -> ron::Value {
+    ron::Value::Unit
+}
 fn zero() -> NonNegative {
     NonNegative(0.0)
 }

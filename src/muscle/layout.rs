@@ -13,19 +13,30 @@ pub struct StateInfo {
 }
 
 /// The states of a muscle model and the lag of its input.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StateLayout {
     /// The states, in the order of every state slice.
     pub states: &'static [StateInfo],
     /// Lag of the neural input: choosing F_i fixes u_{i - input_lag} (3 for the paper's chain,
     /// one more than the slowest state).
     pub input_lag: usize,
+    /// Where the discrete input u_k best estimates the continuous input: at t_k + c DT, c (-).
+    /// u_k is held over [t_k, t_k+1] (its middle: 0.5), and each stage that holds the previous
+    /// stage's output over an interval adds half an interval: 1.5 for the paper's chain
+    /// (the excitation held by the active-state stage, the active state by the CE/SE stage),
+    /// 0.5 for a model whose one stage is exact for a held input.
+    pub input_time: f64,
 }
 
 impl StateLayout {
-    /// A layout; the input's lag must exceed every state's (the input drives the slowest stage).
-    pub const fn new(states: &'static [StateInfo], input_lag: usize) -> Self {
-        Self { states, input_lag }
+    /// A layout: the states, the input's lag (it must exceed every state's: the input drives
+    /// the slowest stage), and c of the input time t_k + c DT.
+    pub const fn new(states: &'static [StateInfo], input_lag: usize, input_time: f64) -> Self {
+        Self {
+            states,
+            input_lag,
+            input_time,
+        }
     }
 
     /// Number of states.

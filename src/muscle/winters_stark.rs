@@ -31,6 +31,7 @@ const LAYOUT: StateLayout = StateLayout::new(
         },
     ],
     3,
+    1.5,
 );
 const E: usize = 0;
 const A: usize = 1;
