@@ -6,6 +6,7 @@
 
 mod body;
 mod data;
+mod function;
 mod joint;
 mod rnea;
 mod single_joint;
@@ -17,6 +18,7 @@ pub use urdf::pose_from_xyz_rpy;
 
 pub use body::Body;
 pub use data::SkeletonData;
+pub use function::{CubicSpline, Function};
 pub use joint::{prismatic, revolute, Joint, JointKind};
 pub use single_joint::SingleJoint;
 pub use spatial::{SpatialForce, SpatialInertia, SpatialMotion};
