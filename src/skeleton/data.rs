@@ -50,8 +50,8 @@ impl SkeletonData {
 
     /// Sizes the kinematic tree's scratch for `bodies` bodies and `dofs` DOFs (no-op when sized).
     pub(crate) fn ensure_tree(&mut self, bodies: usize, dofs: usize) {
-        if self.tree.local_poses.len() != bodies {
-            self.tree = TreeScratch::new(bodies);
+        if self.tree.local_poses.len() != bodies || self.tree.subspaces.len() != dofs {
+            self.tree = TreeScratch::new(bodies, dofs);
         }
         if self.body_poses.len() != bodies {
             self.body_poses = vec![Isometry3::identity(); bodies];

@@ -5,6 +5,7 @@
 //! The paper's one-joint limb is [`SingleJoint`]; kinematic trees come with the many-DOF work.
 
 mod body;
+mod custom_joint;
 mod data;
 mod function;
 mod joint;
@@ -17,6 +18,7 @@ mod urdf;
 pub use urdf::pose_from_xyz_rpy;
 
 pub use body::Body;
+pub use custom_joint::{SpatialTransform, TransformAxis, MAX_AXES, MAX_COORDINATES};
 pub use data::SkeletonData;
 pub use function::{CubicSpline, Function};
 pub use joint::{prismatic, revolute, Joint, JointKind};

@@ -12,7 +12,7 @@ use super::SkeletonData;
 pub(crate) struct TreeScratch {
     /// Pose of each body frame in its parent's frame.
     pub local_poses: Vec<Isometry3<f64>>,
-    /// Motion subspace of each body's joint, body frame (zero for fixed joints and the root).
+    /// Motion subspace column of each DOF, in the frame of the body its joint moves (dim n).
     pub subspaces: Vec<SpatialMotion>,
     /// Spatial velocity of each body, body frame.
     pub velocities: Vec<SpatialMotion>,
@@ -23,10 +23,10 @@ pub(crate) struct TreeScratch {
 }
 
 impl TreeScratch {
-    pub(crate) fn new(bodies: usize) -> Self {
+    pub(crate) fn new(bodies: usize, dofs: usize) -> Self {
         Self {
             local_poses: vec![Isometry3::identity(); bodies],
-            subspaces: vec![SpatialMotion::zero(); bodies],
+            subspaces: vec![SpatialMotion::zero(); dofs],
             velocities: vec![SpatialMotion::zero(); bodies],
             accelerations: vec![SpatialMotion::zero(); bodies],
             forces: vec![SpatialForce::zero(); bodies],
@@ -61,13 +61,19 @@ pub(crate) fn rnea(
         let x = s.local_poses[b];
         let mut v = s.velocities[p].to_child(&x);
         let mut a = s.accelerations[p].to_child(&x);
-        if let Some(k) = tree.body_dof_index(b) {
-            let sub = s.subspaces[b];
-            let vj = sub.scale(qd[k]);
+        let dofs = tree.body_dofs(b);
+        if !dofs.is_empty() {
+            let mut vj = SpatialMotion::zero();
+            let mut s_qdd = SpatialMotion::zero();
+            for k in dofs.clone() {
+                vj = vj.add(&s.subspaces[k].scale(qd[k]));
+                s_qdd = s_qdd.add(&s.subspaces[k].scale(qdd[k]));
+            }
             v = v.add(&vj);
-            let kind = &tree.joint_of_body(b).map(|j| &j.kind);
-            let cj = kind.map_or(SpatialMotion::zero(), |k2| k2.bias_acceleration(q[k], qd[k]));
-            a = a.add(&sub.scale(qdd[k])).add(&cj).add(&v.cross_motion(&vj));
+            let cj = tree.joint_of_body(b).map_or(SpatialMotion::zero(), |j| {
+                j.kind.bias_acceleration_at(&q[dofs.clone()], &qd[dofs.clone()])
+            });
+            a = a.add(&s_qdd).add(&cj).add(&v.cross_motion(&vj));
         }
         let inertia = tree.bodies()[b].spatial_inertia();
         let mut f = inertia.momentum(&a).add(&v.cross_force(&inertia.momentum(&v)));
@@ -80,8 +86,8 @@ pub(crate) fn rnea(
     }
     for b in (1..nb).rev() {
         let f = s.forces[b];
-        if let Some(k) = tree.body_dof_index(b) {
-            tau[k] = f.dot(&s.subspaces[b]);
+        for k in tree.body_dofs(b) {
+            tau[k] = f.dot(&s.subspaces[k]);
         }
         let p = tree.parent_of(b).unwrap_or(0);
         let fp = f.to_parent(&s.local_poses[b]);

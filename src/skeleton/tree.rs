@@ -1,5 +1,11 @@
 //! A kinematic tree skeleton: rigid bodies connected by joints, rooted in a body fixed to the
 //! world (the ground, or the thorax of a shoulder model).
+//!
+//! A joint carries 0 (weld), 1 (revolute, prismatic) or k (custom) coordinates; the DOFs of one
+//! joint are consecutive, in the order of its coordinates, and the joints follow the
+//! breadth-first order of their child bodies.
+
+use std::ops::Range;
 
 use nalgebra::{Isometry3, Vector3};
 
@@ -14,10 +20,11 @@ use crate::{Error, Result};
 pub const GRAVITY_Z_UP: [f64; 3] = [0.0, 0.0, -9.80665];
 
 /// A kinematic tree: bodies in topological order (body 0 is the root, fixed to the world at the
-/// identity pose), one joint per non-root body, at most one coordinate per joint.
+/// identity pose), one joint per non-root body, each with its coordinates.
 ///
-/// The degrees of freedom are the joints with a coordinate, in the topological order of their
-/// child bodies; a DOF is named after its joint.
+/// The degrees of freedom are the coordinates of the joints, in the topological order of their
+/// child bodies and, within a joint, in the order of its coordinates. A revolute or prismatic
+/// DOF is named after its joint, a custom joint's DOFs after its coordinates.
 #[derive(Debug, Clone)]
 pub struct KinematicTree {
     bodies: Vec<Body>,
@@ -25,7 +32,8 @@ pub struct KinematicTree {
     /// `joints[i - 1]` moves body i.
     joints: Vec<Joint>,
     parent: Vec<usize>,
-    body_dof: Vec<Option<usize>>,
+    /// `body_dofs[b]`: the DOFs of body b's joint (empty for the root and welds).
+    body_dofs: Vec<Range<usize>>,
     dof_names: Vec<String>,
     dof_body: Vec<usize>,
     /// `moves[k * nb + b]`: DOF k moves body b (b is in the subtree of DOF k's body).
@@ -36,9 +44,9 @@ pub struct KinematicTree {
 impl KinematicTree {
     /// Builds a tree from bodies and joints (in any order) and gravity (m/s^2, world frame).
     ///
-    /// Errors name the bodies and joints involved: unknown or duplicate names, a body with two
-    /// parents or a cycle (kinematic loop), several roots, unphysical inertia, and a DOF that
-    /// moves only massless bodies (its mass matrix would be singular).
+    /// Errors name the bodies and joints involved: unknown or duplicate names (of bodies, joints
+    /// or DOFs), a body with two parents or a cycle (kinematic loop), several roots, unphysical
+    /// inertia, and a DOF that moves only massless bodies (its mass matrix would be singular).
     pub fn new(bodies: Vec<Body>, joints: Vec<Joint>, gravity: Vector3<f64>) -> Result<Self> {
         if bodies.is_empty() {
             return Err(Error::invalid("a kinematic tree needs at least one body"));
@@ -131,19 +139,29 @@ impl KinematicTree {
         let mut tree_bodies = Vec::with_capacity(nb);
         let mut tree_joints = Vec::with_capacity(nb - 1);
         let mut parent = vec![usize::MAX; nb];
-        let mut body_dof = vec![None; nb];
-        let mut dof_names = Vec::new();
+        let mut body_dofs = vec![0..0; nb];
+        let mut dof_names: Vec<String> = Vec::new();
         let mut dof_body = Vec::new();
+        let mut dof_joint: Vec<usize> = Vec::new();
         for (new, &old) in order.iter().enumerate() {
             tree_bodies.push(bodies[old].clone());
             if let Some(j) = parent_joint[old] {
                 let joint = joints[j].clone();
                 parent[new] = new_index[find(&joint.parent).unwrap_or(0)];
-                if joint.kind.dof_count() == 1 {
-                    body_dof[new] = Some(dof_names.len());
-                    dof_names.push(joint.name.clone());
+                let first = dof_names.len();
+                for name in joint.dof_names() {
+                    if let Some(k) = dof_names.iter().position(|d| d == name) {
+                        return Err(Error::invalid(format!(
+                            "DOF '{name}' is defined twice, by joints '{}' and '{}'",
+                            tree_joints_name(&tree_joints, dof_joint[k]),
+                            joint.name
+                        )));
+                    }
+                    dof_names.push(name.to_string());
                     dof_body.push(new);
+                    dof_joint.push(tree_joints.len());
                 }
+                body_dofs[new] = first..dof_names.len();
                 tree_joints.push(joint);
             }
         }
@@ -167,10 +185,15 @@ impl KinematicTree {
                     .filter(|&b| moves[k * nb + b])
                     .map(|b| tree_bodies[b].name.as_str())
                     .collect();
+                let joint = &tree_joints[dof_joint[k]].name;
+                let coordinate = if *joint == dof_names[k] {
+                    String::new()
+                } else {
+                    format!(" (coordinate '{}')", dof_names[k])
+                };
                 return Err(Error::invalid(format!(
-                    "joint '{}' moves only massless bodies ({}): the mass matrix would be \
-                     singular; give link '{}' or one of its descendants mass and inertia",
-                    dof_names[k],
+                    "joint '{joint}'{coordinate} moves only massless bodies ({}): the mass matrix \
+                     would be singular; give link '{}' or one of its descendants mass and inertia",
                     moved.join(", "),
                     tree_bodies[kb].name
                 )));
@@ -184,7 +207,7 @@ impl KinematicTree {
             bodies: tree_bodies,
             joints: tree_joints,
             parent,
-            body_dof,
+            body_dofs,
             dof_names,
             dof_body,
             moves,
@@ -227,6 +250,11 @@ impl KinematicTree {
         self.dof_body[dof]
     }
 
+    /// The DOFs of the joint that moves body `body` (empty for the root and welds).
+    pub fn body_dofs(&self, body: usize) -> Range<usize> {
+        self.body_dofs[body].clone()
+    }
+
     /// True when DOF `dof` moves body `body` (the body is in the subtree of the DOF's joint).
     pub fn dof_moves_body(&self, dof: usize, body: usize) -> bool {
         self.moves[dof * self.bodies.len() + body]
@@ -244,19 +272,22 @@ impl KinematicTree {
     }
 
     /// Forward kinematics at `q` (dim n): fills `data.body_poses` (dim nb, world poses),
-    /// `data.dof_motions` (dim n, world unit twists) and the tree's scratch.
+    /// `data.dof_motions` (dim n, world unit twists: for a custom joint, column k of its motion
+    /// subspace carried to the world) and the tree's scratch.
     pub fn update_kinematics(&self, q: &[f64], data: &mut SkeletonData) {
         data.ensure_tree(self.bodies.len(), self.dof_names.len());
         data.body_poses[0] = Isometry3::identity();
         for b in 1..self.bodies.len() {
             let joint = &self.joints[b - 1];
-            let qb = self.body_dof[b].map_or(0.0, |k| q[k]);
-            let local = joint.child_pose(qb);
+            let dofs = self.body_dofs[b].clone();
+            let local = joint.origin
+                * joint
+                    .kind
+                    .motion_at(&q[dofs.clone()], &mut data.tree.subspaces[dofs.clone()]);
             let world = data.body_poses[self.parent[b]] * local;
             data.tree.local_poses[b] = local;
-            data.tree.subspaces[b] = joint.kind.motion_subspace(qb);
-            if let Some(k) = self.body_dof[b] {
-                data.dof_motions[k] = data.tree.subspaces[b].to_parent(&world);
+            for k in dofs {
+                data.dof_motions[k] = data.tree.subspaces[k].to_parent(&world);
             }
             data.body_poses[b] = world;
         }
@@ -300,10 +331,10 @@ impl KinematicTree {
         rnea::rnea(self, q, qd, qdd, Some(wrenches), data, tau);
         Ok(())
     }
+}
 
-    pub(crate) fn body_dof_index(&self, body: usize) -> Option<usize> {
-        self.body_dof[body]
-    }
+fn tree_joints_name(joints: &[Joint], j: usize) -> &str {
+    joints.get(j).map_or("?", |joint| joint.name.as_str())
 }
 
 impl Skeleton for KinematicTree {
