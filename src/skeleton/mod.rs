@@ -6,6 +6,7 @@
 
 mod body;
 mod custom_joint;
+mod custom_spec;
 mod data;
 mod function;
 mod joint;
@@ -19,6 +20,7 @@ pub use urdf::pose_from_xyz_rpy;
 
 pub use body::Body;
 pub use custom_joint::{SpatialTransform, TransformAxis, MAX_AXES, MAX_COORDINATES};
+pub use custom_spec::{AxisSpec, FunctionSpec};
 pub use data::SkeletonData;
 pub use function::{CubicSpline, Function};
 pub use joint::{prismatic, revolute, Joint, JointKind};

@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::body::Body;
+use super::custom_spec::{build_custom, AxisSpec};
 use super::joint::{prismatic, revolute, Joint, JointKind};
 use super::tree::{KinematicTree, GRAVITY_Z_UP};
 use super::urdf::pose_from_xyz_rpy;
@@ -62,13 +63,27 @@ pub enum JointTypeSpec {
     },
     /// A weld.
     Fixed,
+    /// A custom joint (OpenSim's CustomJoint): up to three rotations applied in sequence
+    /// (body-fixed) and up to three translations along joint-frame axes, each a function of one
+    /// of the joint's coordinates (docs/skeleton-and-paths.md).
+    Custom {
+        /// Names of the joint's coordinates, which are its DOF names.
+        coordinates: Vec<String>,
+        /// Rotations (rad), at most 3; default none.
+        #[serde(default)]
+        rotations: Vec<AxisSpec>,
+        /// Translations (m), at most 3; default none.
+        #[serde(default)]
+        translations: Vec<AxisSpec>,
+    },
 }
 
 /// One joint of a [`TreeSpec`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointSpec {
-    /// Name; also the DOF name for a revolute or prismatic joint.
+    /// Name; also the DOF name for a revolute or prismatic joint (a custom joint's DOFs are
+    /// named by its coordinates).
     pub name: String,
     /// Parent body name.
     pub parent: String,
@@ -110,6 +125,11 @@ impl TreeSpec {
                 JointTypeSpec::Revolute { axis } => revolute(Vector3::from(*axis)).ok_or_else(zero)?,
                 JointTypeSpec::Prismatic { axis } => prismatic(Vector3::from(*axis)).ok_or_else(zero)?,
                 JointTypeSpec::Fixed => JointKind::Fixed,
+                JointTypeSpec::Custom {
+                    coordinates,
+                    rotations,
+                    translations,
+                } => build_custom(&j.name, coordinates, rotations, translations)?,
             };
             let mut joint = Joint::new(
                 j.name.clone(),
