@@ -550,3 +550,16 @@ fn custom_joint_errors_name_the_joint_and_what_is_wrong() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_custom_joint_spec_round_trips_through_ron() {
+    let spec: TreeSpec = ron::from_str(KNEE).unwrap();
+    let text = ron::to_string(&spec).unwrap();
+    // an axis without a coordinate writes none, one with a coordinate a plain string
+    assert!(
+        text.contains(r#"coordinate:"knee_angle""#) && !text.contains("Some("),
+        "{text}"
+    );
+    let back: TreeSpec = ron::from_str(&text).unwrap();
+    assert_eq!(back, spec);
+}
