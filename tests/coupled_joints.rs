@@ -350,6 +350,38 @@ fn a_custom_joint_of_one_identity_rotation_is_a_revolute_joint() {
 }
 
 #[test]
+fn a_ball_joint_equals_three_revolute_joints_through_massless_frames() {
+    // successive body-fixed rotations are what a chain of hinges does
+    let ball = tree(BALL);
+    let hinges = tree(
+        r#"(gravity: (0.0, 0.0, -9.81), bodies: [(name: "ground"), (name: "f1"), (name: "f2"),
+        (name: "bob", mass: 2.0, com: (0.03, -0.02, -0.4), inertia: (0.03, 0.001, -0.002, 0.025, 0.003, 0.01))],
+        joints: [(name: "rx", parent: "ground", child: "f1", xyz: (0.1, 0.0, 1.0), rpy: (0.2, -0.1, 0.3),
+                  kind: Revolute(axis: (1.0, 0.0, 0.0))),
+                 (name: "ry", parent: "f1", child: "f2", kind: Revolute(axis: (0.0, 1.0, 0.0))),
+                 (name: "rz", parent: "f2", child: "bob", kind: Revolute(axis: (0.3, 0.2, 1.0)))])"#,
+    );
+    let (mut d1, mut d2) = (ball.new_data(), hinges.new_data());
+    let (mut t1, mut t2) = ([0.0; 3], [0.0; 3]);
+    for i in 0..10 {
+        let (q, qd, qdd) = motion(3, 0.31 * i as f64);
+        ball.inverse_dynamics(&q, &qd, &qdd, &[0.0; 3], &mut d1, &mut t1);
+        hinges.inverse_dynamics(&q, &qd, &qdd, &[0.0; 3], &mut d2, &mut t2);
+        for k in 0..3 {
+            assert!(
+                (t1[k] - t2[k]).abs() < 1e-12 * (1.0 + t2[k].abs()),
+                "DOF {k}: {} vs {}",
+                t1[k],
+                t2[k]
+            );
+        }
+        let (p1, p2) = (d1.body_poses[1], d2.body_poses[3]);
+        assert!((p1.translation.vector - p2.translation.vector).norm() < 1e-14);
+        assert!(p1.rotation.angle_to(&p2.rotation) < 1e-12);
+    }
+}
+
+#[test]
 fn the_pose_follows_opensims_convention() {
     // Simbody's FunctionBased mobilizer (OpenSim's CustomJoint): R = R(n1, f1) R(n2, f2) R(n3, f3)
     // (body-fixed, each axis listed in the joint frame), then p = sum s_b t_b in the joint frame
