@@ -65,6 +65,13 @@ impl TransformAxis {
     }
 }
 
+/// R = R_1 R_2 R_3, the rotation axes u_a in the child frame, and (f, f', f'') of each rotation.
+type RotationTerms = (
+    UnitQuaternion<f64>,
+    [Vector3<f64>; MAX_AXES],
+    [(f64, f64, f64); MAX_AXES],
+);
+
 /// Up to three rotations and three translations, functions of the joint's coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpatialTransform {
@@ -208,15 +215,7 @@ impl SpatialTransform {
     }
 
     /// R, the axes u_a in the child frame, and (f, f', f'') of every rotation.
-    #[allow(clippy::type_complexity)]
-    fn rotation_terms(
-        &self,
-        q: &[f64],
-    ) -> (
-        UnitQuaternion<f64>,
-        [Vector3<f64>; MAX_AXES],
-        [(f64, f64, f64); MAX_AXES],
-    ) {
+    fn rotation_terms(&self, q: &[f64]) -> RotationTerms {
         let mut u = [Vector3::zeros(); MAX_AXES];
         let mut d = [(0.0, 0.0, 0.0); MAX_AXES];
         let mut after = UnitQuaternion::identity(); // R_{a+1} .. R_3
