@@ -21,7 +21,8 @@ pub struct SkeletonData {
     /// World-frame unit twist of every DOF at the current pose (dim n; filled by a kinematic
     /// tree): a point p fixed in a body that DOF k moves has dp/dq_k = w_k x p + v_k
     /// (`angular` = w_k, the world joint axis of a revolute joint; `linear` = v_k, the world
-    /// axis of a prismatic joint, or p0 x w_k for a revolute axis through the world point p0).
+    /// axis of a prismatic joint, or p0 x w_k for a revolute axis through the world point p0;
+    /// for a custom joint, column k of its motion subspace carried to the world).
     pub dof_motions: Vec<SpatialMotion>,
     /// Scratch of the kinematic tree's recursive algorithms (empty for other skeletons).
     pub(crate) tree: TreeScratch,
