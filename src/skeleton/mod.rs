@@ -5,7 +5,10 @@
 //! The paper's one-joint limb is [`SingleJoint`]; kinematic trees come with the many-DOF work.
 
 mod body;
+mod custom_joint;
+mod custom_spec;
 mod data;
+mod function;
 mod joint;
 mod rnea;
 mod single_joint;
@@ -16,7 +19,10 @@ mod urdf;
 pub use urdf::pose_from_xyz_rpy;
 
 pub use body::Body;
+pub use custom_joint::{SpatialTransform, TransformAxis, MAX_AXES, MAX_COORDINATES};
+pub use custom_spec::{AxisSpec, FunctionSpec};
 pub use data::SkeletonData;
+pub use function::{CubicSpline, Function};
 pub use joint::{prismatic, revolute, Joint, JointKind};
 pub use single_joint::SingleJoint;
 pub use spatial::{SpatialForce, SpatialInertia, SpatialMotion};
