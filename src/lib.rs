@@ -22,6 +22,7 @@ pub mod muscle;
 pub mod optimise;
 pub mod plot;
 pub mod skeleton;
+pub mod smoothing;
 
 pub use error::{Error, Location, Result};
 pub use model::Model;

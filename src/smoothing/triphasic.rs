@@ -1,0 +1,179 @@
+//! Fitting the triphasic movement model to measured positions (Happee 1994, Fig. 5): Gauss-
+//! Newton with a Levenberg-Marquardt term over q0, T1 and the blocks' heights, starts and
+//! widths, from start values read off the data.
+//!
+//! Start values: q_a and q_b are the means of the first and last 5 % of the samples, the
+//! amplitude A = q_b - q_a; the onset t_on is the first sample 5 % of A away from q_a and t_95
+//! the first 95 % of the way; D = t_95 - t_on. A bang-bang movement of duration D needs
+//! acceleration 4 A / D^2 for D/2 and the opposite for D/2: block 1 of height 4 A / D^2 from
+//! t_on - T1 for D/2, block 2 after it for D/2, block 3 after that for D/4 at a tenth of
+//! block 1's height (the final agonist burst), block 2's height set so the velocity ends at
+//! zero. T1 starts at D/16, D/8 and D/4; the best fit of the three is kept.
+
+use super::checks::require_samples;
+use super::report::{MethodReport, SmoothingReport};
+use super::triphasic_model::TriphasicParameters;
+use super::{Smoothed, Smoother};
+use crate::optimise::{minimise, LeastSquares, LevenbergMarquardt};
+use crate::{Error, Result};
+
+/// The triphasic movement model fitted to one DOF (a single goal-directed movement from rest
+/// to rest). Any sampling; q, q', q'' are the fitted model's exact response.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triphasic {
+    /// Most Levenberg-Marquardt iterations per start.
+    pub max_iterations: usize,
+}
+
+impl Default for Triphasic {
+    fn default() -> Self {
+        Self { max_iterations: 200 }
+    }
+}
+
+struct Fit<'a> {
+    time: &'a [f64],
+    data: &'a [f64],
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl LeastSquares for Fit<'_> {
+    fn parameters(&self) -> usize {
+        11
+    }
+    fn residuals(&self) -> usize {
+        self.time.len()
+    }
+    fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+    fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+    fn evaluate(&self, x: &[f64], r: &mut [f64]) -> Result<()> {
+        let p = TriphasicParameters::from_vector(x);
+        for ((ri, &t), &q) in r.iter_mut().zip(self.time).zip(self.data) {
+            *ri = p.evaluate(t)[0] - q;
+        }
+        Ok(())
+    }
+}
+
+/// Start values from the data (see the module's documentation), for T1 = `t1`.
+pub(crate) fn start_values(time: &[f64], q: &[f64], t1: f64) -> TriphasicParameters {
+    let n = q.len();
+    let edge = (n / 20).max(1);
+    let qa = q[..edge].iter().sum::<f64>() / edge as f64;
+    let qb = q[n - edge..].iter().sum::<f64>() / edge as f64;
+    let a = qb - qa;
+    let at = |fraction: f64| {
+        q.iter()
+            .position(|v| (v - qa).abs() >= fraction * a.abs())
+            .map_or(time[0], |j| time[j])
+    };
+    let (t_on, t_95) = (at(0.05), at(0.95));
+    let span = time[n - 1] - time[0];
+    let d = (t_95 - t_on).max(span / 20.0);
+    let h1 = 4.0 * a / (d * d);
+    let (w1, w2, w3) = (0.5 * d, 0.5 * d, 0.25 * d);
+    let h3 = 0.1 * h1;
+    let h2 = -(h1 * w1 + h3 * w3) / w2;
+    let s1 = t_on - t1;
+    let _ = span;
+    TriphasicParameters {
+        initial: qa,
+        t1,
+        blocks: [
+            super::Block {
+                height: h1,
+                start: s1,
+                width: w1,
+            },
+            super::Block {
+                height: h2,
+                start: s1 + w1,
+                width: w2,
+            },
+            super::Block {
+                height: h3,
+                start: s1 + w1 + w2,
+                width: w3,
+            },
+        ],
+    }
+}
+
+impl Triphasic {
+    /// The fitted parameters, the cost r.r and the iterations of the best of the three starts.
+    pub fn fit(&self, time: &[f64], position: &[f64]) -> Result<(TriphasicParameters, f64, usize)> {
+        require_samples(time, position, 22, "the triphasic model", "twice its 11 parameters")?;
+        let n = time.len();
+        let span = time[n - 1] - time[0];
+        let dt_min = (1..n).map(|j| time[j] - time[j - 1]).fold(f64::INFINITY, f64::min);
+        let mut lower = vec![f64::NEG_INFINITY, 0.1 * dt_min.min(1e-3)];
+        let mut upper = vec![f64::INFINITY, span];
+        for _ in 0..3 {
+            lower.extend([f64::NEG_INFINITY, time[0] - span, 1e-4 * span]);
+            upper.extend([f64::INFINITY, time[n - 1], 2.0 * span]);
+        }
+        let problem = Fit {
+            time,
+            data: position,
+            lower,
+            upper,
+        };
+        let settings = LevenbergMarquardt {
+            max_iterations: self.max_iterations,
+            difference_step: 1e-7,
+            cost_tolerance: 1e-12,
+            ..Default::default()
+        };
+        let guess = start_values(time, position, 1.0);
+        let d = guess.blocks[0].width * 2.0;
+        let mut best: Option<(Vec<f64>, f64, usize)> = None;
+        for t1 in [d / 16.0, d / 8.0, d / 4.0] {
+            let x0 = start_values(time, position, t1).to_vector();
+            let report = minimise(&problem, &x0, &settings, |_| true)?;
+            if best.as_ref().is_none_or(|b| report.cost < b.1) {
+                best = Some((report.x, report.cost, report.iterations));
+            }
+        }
+        let (x, cost, iterations) = best.ok_or_else(|| Error::invalid("the triphasic fit did not run"))?;
+        let mut p = TriphasicParameters::from_vector(&x);
+        p.blocks.sort_by(|a, b| a.start.total_cmp(&b.start));
+        Ok((p, cost, iterations))
+    }
+}
+
+impl Smoother for Triphasic {
+    fn name(&self) -> &'static str {
+        "triphasic"
+    }
+
+    fn smooth(&self, time: &[f64], position: &[f64]) -> Result<Smoothed> {
+        let (p, _, iterations) = self.fit(time, position)?;
+        let n = time.len();
+        let (mut q, mut qd, mut qdd) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        for &t in time {
+            let [a, b, c] = p.evaluate(t);
+            q.push(a);
+            qd.push(b);
+            qdd.push(c);
+        }
+        Ok(Smoothed {
+            report: SmoothingReport {
+                rms_residual: super::rms_difference(&q, position),
+                method: MethodReport::Triphasic {
+                    t1: p.t1,
+                    blocks: p.blocks,
+                    initial: p.initial,
+                    iterations,
+                },
+            },
+            position: q,
+            velocity: qd,
+            acceleration: qdd,
+        })
+    }
+}
