@@ -180,7 +180,9 @@ impl Motion {
                         message: format!(
                             "the motion has positions `{dof}` but no {what} `{name}`: inverse dynamics needs \
                              q, q' and q''. myoinverse does not differentiate positions silently (noise would be \
-                             amplified); give smooth derivatives, e.g. from a spline fit or from `myoinverse simulate`"
+                             amplified): smooth them in the solve with `--smooth spline` (or triphasic, lowpass, \
+                             fourier) or `--lowpass HZ`, or give smooth derivatives, e.g. from `myoinverse smooth` \
+                             or `myoinverse simulate`"
                         ),
                     });
                 }

@@ -3,6 +3,7 @@
 
 mod demo;
 mod optimise;
+mod smooth;
 
 use std::path::{Path, PathBuf};
 
@@ -60,7 +61,12 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+        #[command(flatten)]
+        smoothing: smooth::SolveSmoothing,
     },
+    /// Smooth measured positions: smooth q, q', q'' by a spline, the triphasic model, a
+    /// low-pass filter or a Fourier series.
+    Smooth(smooth::Args),
     /// Musculotendon lengths and moment arms of every muscle over a motion (coordinates only).
     Geometry {
         /// Model file (.ron), or `happee1994_arm` for the bundled arm.
@@ -142,12 +148,13 @@ fn execute(command: Command) -> Result<()> {
             dt,
             criterion,
             one_stage,
+            smoothing,
         } => {
             let mut model = Model::load(&model)?;
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }
-            let motion = read_motion(&motion, &model)?;
+            let motion = smooth::solve_motion(&motion, &model, &smoothing)?;
             let options = InverseOptions {
                 dt,
                 inversion: if one_stage {
@@ -199,14 +206,9 @@ fn execute(command: Command) -> Result<()> {
             Ok(())
         }
         Command::Optimise(args) => optimise::run(args),
+        Command::Smooth(args) => smooth::run(args),
         Command::Demo { out, dt } => demo::run(&out, dt),
     }
-}
-
-/// Reads a motion CSV for the model's DOFs.
-pub(crate) fn read_motion(path: &Path, model: &Model) -> Result<Motion> {
-    let table = Table::read(path)?;
-    Motion::from_table(&table, model.dof_names())
 }
 
 /// Creates a folder, with the path in the error.

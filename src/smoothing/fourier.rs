@@ -74,7 +74,7 @@ impl Smoother for FourierSeries {
             let (h, sine) = if mirrored {
                 (c, false)
             } else {
-                ((c + 1) / 2, c % 2 == 0)
+                (c.div_ceil(2), c % 2 == 0)
             };
             let hw = h as f64 * w;
             let (s, co) = (hw * x).sin_cos();

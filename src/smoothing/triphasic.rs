@@ -8,7 +8,9 @@
 //! acceleration 4 A / D^2 for D/2 and the opposite for D/2: block 1 of height 4 A / D^2 from
 //! t_on - T1 for D/2, block 2 after it for D/2, block 3 after that for D/4 at a tenth of
 //! block 1's height (the final agonist burst), block 2's height set so the velocity ends at
-//! zero. T1 starts at D/16, D/8 and D/4; the best fit of the three is kept.
+//! zero. T1 starts at D/16, D/8 and D/4; the best fit of the three is kept. The blocks follow
+//! each other: blocks 2 and 3 start a gap >= 0 after the previous block ends (the fitted
+//! gaps are usually zero: contiguous blocks, as in the paper's Fig. 5).
 
 use super::checks::require_samples;
 use super::report::{MethodReport, SmoothingReport};
@@ -52,12 +54,30 @@ impl LeastSquares for Fit<'_> {
         &self.upper
     }
     fn evaluate(&self, x: &[f64], r: &mut [f64]) -> Result<()> {
-        let p = TriphasicParameters::from_vector(x);
+        let p = from_ordered(x);
         for ((ri, &t), &q) in r.iter_mut().zip(self.time).zip(self.data) {
             *ri = p.evaluate(t)[0] - q;
         }
         Ok(())
     }
+}
+
+/// The parameters from the fit's vector [q0, T1, h1, s1, w1, h2, g1, w2, h3, g2, w3], where
+/// block k + 1 starts a gap g_k >= 0 after block k ends: the blocks follow each other and do
+/// not overlap (overlapping blocks would make a four-level input the model does not mean).
+fn from_ordered(x: &[f64]) -> TriphasicParameters {
+    let mut v = x.to_vec();
+    v[6] = x[3] + x[4] + x[6];
+    v[9] = v[6] + x[7] + x[9];
+    TriphasicParameters::from_vector(&v)
+}
+
+/// The fit's vector of `p` (blocks in order, without overlap).
+fn to_ordered(p: &TriphasicParameters) -> Vec<f64> {
+    let mut v = p.to_vector();
+    v[9] = (v[9] - v[6] - v[7]).max(0.0);
+    v[6] = (v[6] - v[3] - v[4]).max(0.0);
+    v
 }
 
 /// Start values from the data (see the module's documentation), for T1 = `t1`.
@@ -80,7 +100,6 @@ pub(crate) fn start_values(time: &[f64], q: &[f64], t1: f64) -> TriphasicParamet
     let h3 = 0.1 * h1;
     let h2 = -(h1 * w1 + h3 * w3) / w2;
     let s1 = t_on - t1;
-    let _ = span;
     TriphasicParameters {
         initial: qa,
         t1,
@@ -113,9 +132,12 @@ impl Triphasic {
         let dt_min = (1..n).map(|j| time[j] - time[j - 1]).fold(f64::INFINITY, f64::min);
         let mut lower = vec![f64::NEG_INFINITY, 0.1 * dt_min.min(1e-3)];
         let mut upper = vec![f64::INFINITY, span];
-        for _ in 0..3 {
-            lower.extend([f64::NEG_INFINITY, time[0] - span, 1e-4 * span]);
-            upper.extend([f64::INFINITY, time[n - 1], 2.0 * span]);
+        // block 1: start; blocks 2 and 3: the gap after the previous block
+        lower.extend([f64::NEG_INFINITY, time[0] - span, 1e-4 * span]);
+        upper.extend([f64::INFINITY, time[n - 1], 2.0 * span]);
+        for _ in 0..2 {
+            lower.extend([f64::NEG_INFINITY, 0.0, 1e-4 * span]);
+            upper.extend([f64::INFINITY, span, 2.0 * span]);
         }
         let problem = Fit {
             time,
@@ -133,16 +155,14 @@ impl Triphasic {
         let d = guess.blocks[0].width * 2.0;
         let mut best: Option<(Vec<f64>, f64, usize)> = None;
         for t1 in [d / 16.0, d / 8.0, d / 4.0] {
-            let x0 = start_values(time, position, t1).to_vector();
+            let x0 = to_ordered(&start_values(time, position, t1));
             let report = minimise(&problem, &x0, &settings, |_| true)?;
             if best.as_ref().is_none_or(|b| report.cost < b.1) {
                 best = Some((report.x, report.cost, report.iterations));
             }
         }
         let (x, cost, iterations) = best.ok_or_else(|| Error::invalid("the triphasic fit did not run"))?;
-        let mut p = TriphasicParameters::from_vector(&x);
-        p.blocks.sort_by(|a, b| a.start.total_cmp(&b.start));
-        Ok((p, cost, iterations))
+        Ok((from_ordered(&x), cost, iterations))
     }
 }
 
