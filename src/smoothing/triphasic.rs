@@ -25,11 +25,18 @@ use crate::{Error, Result};
 pub struct Triphasic {
     /// Most Levenberg-Marquardt iterations per start.
     pub max_iterations: usize,
+    /// Shortest block (s). A short, high final burst moves the arm almost like a longer, lower
+    /// one, so noise can drive the fit to a spike in the input; bursts of a triphasic EMG
+    /// pattern last tens of milliseconds. Default 0.02 s.
+    pub min_width: f64,
 }
 
 impl Default for Triphasic {
     fn default() -> Self {
-        Self { max_iterations: 200 }
+        Self {
+            max_iterations: 200,
+            min_width: 0.02,
+        }
     }
 }
 
@@ -133,10 +140,11 @@ impl Triphasic {
         let mut lower = vec![f64::NEG_INFINITY, 0.1 * dt_min.min(1e-3)];
         let mut upper = vec![f64::INFINITY, span];
         // block 1: start; blocks 2 and 3: the gap after the previous block
-        lower.extend([f64::NEG_INFINITY, time[0] - span, 1e-4 * span]);
+        let min_width = self.min_width.clamp(0.0, 0.1 * span);
+        lower.extend([f64::NEG_INFINITY, time[0] - span, min_width]);
         upper.extend([f64::INFINITY, time[n - 1], 2.0 * span]);
         for _ in 0..2 {
-            lower.extend([f64::NEG_INFINITY, 0.0, 1e-4 * span]);
+            lower.extend([f64::NEG_INFINITY, 0.0, min_width]);
             upper.extend([f64::INFINITY, span, 2.0 * span]);
         }
         let problem = Fit {
@@ -155,7 +163,10 @@ impl Triphasic {
         let d = guess.blocks[0].width * 2.0;
         let mut best: Option<(Vec<f64>, f64, usize)> = None;
         for t1 in [d / 16.0, d / 8.0, d / 4.0] {
-            let x0 = to_ordered(&start_values(time, position, t1));
+            let mut x0 = to_ordered(&start_values(time, position, t1));
+            for k in [4, 7, 10] {
+                x0[k] = x0[k].max(min_width);
+            }
             let report = minimise(&problem, &x0, &settings, |_| true)?;
             if best.as_ref().is_none_or(|b| report.cost < b.1) {
                 best = Some((report.x, report.cost, report.iterations));
