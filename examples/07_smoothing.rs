@@ -244,7 +244,7 @@ fn plot(clean: &Row, rows: &[Row], muscles: &[String], path: &Path) -> Result<()
         ("summed force (N)".into(), force),
     ];
     for (p, (panel, (label, get))) in panels.iter().zip(series.iter()).enumerate() {
-        let all: Vec<Vec<(f64, f64)>> = std::iter::once(clean).chain(rows).map(|r| get(r)).collect();
+        let all: Vec<Vec<(f64, f64)>> = std::iter::once(clean).chain(rows).map(&**get).collect();
         let (lo, hi) = all
             .iter()
             .flatten()
