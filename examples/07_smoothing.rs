@@ -23,16 +23,19 @@
 //!    wiggle of leftover acceleration noise in the hold is met by the antagonist, which then
 //!    has to be balanced by the agonist: co-contraction builds up and the summed force climbs
 //!    while the arm is at rest. The table's last column shows it (summed force over the hold,
-//!    against the clean motion's). Smoothing that knows the movement is over (the triphasic
-//!    model: zero acceleration once its filter has settled) or smooths more (the spline with
-//!    the known noise variance, or fewer degrees of freedom) avoids it; a low cutoff avoids
-//!    it too but distorts the fast movement itself (its position error).
+//!    against the clean motion's). Smoothing that knows the movement is over avoids it: the
+//!    triphasic model has zero acceleration once its filter has settled. Its T1 matters: fitted
+//!    freely it comes out at 6-9 ms, faster than the muscles' excitation (40 ms) and activation
+//!    (10 ms) dynamics can follow, which costs spikes in the inputs; bounded below at 20 ms
+//!    (`min_t1`, `--min-t1 0.02`) it fits as well, its inputs are as close as the spline's and its
+//!    hold is like the clean motion's. A spline that smooths more (fewer degrees of freedom) or a low cutoff
+//!    also calms the hold, but distorts the fast movement itself (their position errors).
 //! 5. **The figure** (like the paper's Fig. 6): acceleration, both estimated inputs and the
 //!    summed force per method, the clean motion's in black, in out/tutorial7/figure6.png.
 //!
 //! Run: `cargo run --release --example 07_smoothing -- [RATE_HZ] [OUT_DIR]` (default 100 and
 //! out/tutorial7). The command-line equivalent: `myoinverse solve happee1994_arm angles.csv
-//! --smooth triphasic -o solution.csv`. Details and measured figures: docs/smoothing.md.
+//! --smooth triphasic --min-t1 0.02 -o solution.csv`. Details and measured figures: docs/smoothing.md.
 
 use std::path::{Path, PathBuf};
 
@@ -129,6 +132,13 @@ fn main() -> Result<()> {
     // 2. ... and from each smoothed measurement
     let smoothers: Vec<(&str, Box<dyn Smoother>)> = vec![
         ("triphasic model", Box::new(Triphasic::default())),
+        (
+            "triphasic, T1 >= 20 ms",
+            Box::new(Triphasic {
+                min_t1: 0.02,
+                ..Default::default()
+            }),
+        ),
         ("spline, GCV", Box::new(QuinticSpline::default())),
         (
             "spline, noise variance",
@@ -215,6 +225,7 @@ fn plot(clean: &Row, rows: &[Row], muscles: &[String], path: &Path) -> Result<()
         RGBColor(148, 103, 189),
         RGBColor(140, 86, 75),
         RGBColor(23, 190, 207),
+        RGBColor(188, 189, 34),
     ];
     let n = muscles.len();
     type Series = dyn Fn(&Row) -> Vec<(f64, f64)>;

@@ -70,6 +70,13 @@ fn errors(smooth: &Motion, truth: &Motion) -> [f64; 3] {
 fn methods() -> Vec<(&'static str, Box<dyn Smoother>)> {
     vec![
         ("triphasic", Box::new(Triphasic::default())),
+        (
+            "triphasic T1 >= 20 ms",
+            Box::new(Triphasic {
+                min_t1: 0.02,
+                ..Default::default()
+            }),
+        ),
         ("spline (GCV)", Box::new(QuinticSpline::default())),
         ("lowpass 10 Hz", Box::new(Lowpass::new(10.0))),
         (
@@ -98,11 +105,12 @@ fn every_method_recovers_position_velocity_and_acceleration() {
     let model = Model::happee1994_arm();
     // bounds per method and rate: position (rad), velocity (rad/s), acceleration (rad/s^2) RMS
     // (measured: docs/smoothing.md; the bounds are about 1.5 times the measured errors)
-    let bounds: [(f64, [[f64; 3]; 4]); 2] = [
+    let bounds: [(f64, [[f64; 3]; 5]); 2] = [
         (
             0.01,
             [
                 [1.2e-3, 0.10, 11.0],
+                [1.4e-3, 0.085, 7.2],
                 [1.8e-3, 0.12, 9.0],
                 [2.7e-3, 0.15, 11.0],
                 [2.5e-3, 0.16, 12.0],
@@ -112,6 +120,7 @@ fn every_method_recovers_position_velocity_and_acceleration() {
             0.001,
             [
                 [9e-4, 0.085, 10.0],
+                [1.0e-3, 0.08, 7.6],
                 [7e-4, 0.055, 4.5],
                 [2.7e-3, 0.15, 11.0],
                 [2.1e-3, 0.16, 12.0],
@@ -241,12 +250,19 @@ fn the_inverse_from_smoothed_noisy_angles_recovers_the_inputs_of_the_clean_motio
         ..Default::default()
     };
     // bounds on the input RMS (-) against the clean motion's inputs, per method and rate
-    // measured 0.18 and 0.11 at 100 Hz, 0.15 and 0.07 at 1 kHz (docs/smoothing.md)
-    for (dt, limits) in [(0.01, [0.27, 0.17]), (0.001, [0.23, 0.11])] {
+    // measured 0.18, 0.086 and 0.11 at 100 Hz, 0.15, 0.087 and 0.07 at 1 kHz (docs/smoothing.md)
+    for (dt, limits) in [(0.01, [0.27, 0.13, 0.17]), (0.001, [0.23, 0.13, 0.11])] {
         let (sim, noisy) = truth_and_noisy(&model, dt);
         let clean = solve(&model, &sim.motion, &options).unwrap();
-        let smoothers: [(&str, Box<dyn Smoother>); 2] = [
+        let smoothers: [(&str, Box<dyn Smoother>); 3] = [
             ("triphasic", Box::new(Triphasic::default())),
+            (
+                "triphasic, T1 >= 20 ms",
+                Box::new(Triphasic {
+                    min_t1: 0.02,
+                    ..Default::default()
+                }),
+            ),
             ("spline", Box::new(QuinticSpline::default())),
         ];
         for ((name, smoother), limit) in smoothers.into_iter().zip(limits) {

@@ -34,6 +34,10 @@ pub struct MethodOptions {
     /// fourier: cosine series of the record mirrored about its end (rest-to-rest movements).
     #[arg(long)]
     mirrored: bool,
+    /// triphasic: smallest T1 (s); about the muscles' activation dynamics (e.g. 0.02) keeps the
+    /// fitted acceleration onset deliverable.
+    #[arg(long, value_name = "S")]
+    min_t1: Option<f64>,
     /// Fill gaps (empty or NaN cells) spanning at most MAX_S seconds by cubic interpolation.
     #[arg(long, value_name = "MAX_S")]
     fill_gaps: Option<f64>,
@@ -51,6 +55,7 @@ impl MethodOptions {
             harmonics: self.harmonics,
             period: self.period,
             mirrored: self.mirrored,
+            min_t1: self.min_t1,
         }
     }
 

@@ -25,6 +25,8 @@ pub struct SmoothingSpec {
     pub period: Option<f64>,
     /// fourier: cosine series of the mirrored record.
     pub mirrored: bool,
+    /// triphasic: smallest T1 (s).
+    pub min_t1: Option<f64>,
 }
 
 /// The method names, for messages.
@@ -52,6 +54,7 @@ impl SmoothingSpec {
         given("harmonics", self.harmonics.is_some(), &["fourier"])?;
         given("period", self.period.is_some(), &["fourier"])?;
         given("mirrored", self.mirrored, &["fourier"])?;
+        given("min-t1", self.min_t1.is_some(), &["triphasic"])?;
         Ok(match self.method.as_str() {
             "spline" => {
                 let chosen = [
@@ -73,7 +76,16 @@ impl SmoothingSpec {
                 };
                 Box::new(QuinticSpline { selection })
             }
-            "triphasic" => Box::new(Triphasic::default()),
+            "triphasic" => {
+                let min_t1 = self.min_t1.unwrap_or(0.0);
+                if !(min_t1.is_finite() && min_t1 >= 0.0) {
+                    return Err(Error::invalid(format!("--min-t1 must be >= 0 s, got {min_t1}")));
+                }
+                Box::new(Triphasic {
+                    min_t1,
+                    ..Triphasic::default()
+                })
+            }
             "lowpass" => {
                 let cutoff = self
                     .cutoff

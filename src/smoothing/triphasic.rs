@@ -29,6 +29,10 @@ pub struct Triphasic {
     /// one, so noise can drive the fit to a spike in the input; bursts of a triphasic EMG
     /// pattern last tens of milliseconds. Default 0.02 s.
     pub min_width: f64,
+    /// Smallest T1 (s). Default 0: any T1 the data support. A T1 shorter than the muscles'
+    /// excitation and activation time constants gives an acceleration onset the muscles
+    /// cannot deliver (infeasible samples in the inverse); see docs/smoothing.md.
+    pub min_t1: f64,
 }
 
 impl Default for Triphasic {
@@ -36,6 +40,7 @@ impl Default for Triphasic {
         Self {
             max_iterations: 200,
             min_width: 0.02,
+            min_t1: 0.0,
         }
     }
 }
@@ -137,7 +142,13 @@ impl Triphasic {
         let n = time.len();
         let span = time[n - 1] - time[0];
         let dt_min = (1..n).map(|j| time[j] - time[j - 1]).fold(f64::INFINITY, f64::min);
-        let mut lower = vec![f64::NEG_INFINITY, 0.1 * dt_min.min(1e-3)];
+        let min_t1 = self.min_t1.max(0.1 * dt_min.min(1e-3));
+        if !(min_t1 < 0.5 * span) {
+            return Err(Error::invalid(format!(
+                "the smallest T1 ({min_t1} s) must be below half the record ({span} s)"
+            )));
+        }
+        let mut lower = vec![f64::NEG_INFINITY, min_t1];
         let mut upper = vec![f64::INFINITY, span];
         // block 1: start; blocks 2 and 3: the gap after the previous block
         let min_width = self.min_width.clamp(0.0, 0.1 * span);
@@ -163,7 +174,7 @@ impl Triphasic {
         let d = guess.blocks[0].width * 2.0;
         let mut best: Option<(Vec<f64>, f64, usize)> = None;
         for t1 in [d / 16.0, d / 8.0, d / 4.0] {
-            let mut x0 = to_ordered(&start_values(time, position, t1));
+            let mut x0 = to_ordered(&start_values(time, position, t1.max(min_t1)));
             for k in [4, 7, 10] {
                 x0[k] = x0[k].max(min_width);
             }
