@@ -57,6 +57,11 @@ pub fn require_uniform(time: &[f64], method: &str) -> Result<f64> {
 /// than `max_gap` s (from the last sample before to the first after) or at either end is an
 /// error naming its first sample. Returns the number of values filled.
 pub fn fill_gaps(time: &[f64], values: &mut [f64], max_gap: f64) -> Result<usize> {
+    if !(max_gap.is_finite() && max_gap > 0.0) {
+        return Err(Error::invalid(format!(
+            "the longest gap to fill must be > 0 s, got {max_gap}"
+        )));
+    }
     let n = values.len();
     let mut filled = 0;
     let mut j = 0;
@@ -141,5 +146,9 @@ mod tests {
             .contains("longer than"));
         v[0] = f64::NAN;
         assert!(fill_gaps(&time, &mut v, 1.0).unwrap_err().to_string().contains("start"));
+        assert!(fill_gaps(&time, &mut v, f64::NAN)
+            .unwrap_err()
+            .to_string()
+            .contains("> 0 s"));
     }
 }
