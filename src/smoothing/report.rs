@@ -116,7 +116,8 @@ impl fmt::Display for SmoothingReport {
             } => write!(
                 f,
                 "Butterworth low-pass {cutoff} Hz, order {order} forward and backward, {padding} samples of \
-                 padding, then a quintic spline ({spline_degrees_of_freedom:.1} degrees of freedom)"
+                 padding at each end, then an interpolating quintic spline ({spline_degrees_of_freedom:.0} \
+                 degrees of freedom over the padded record)"
             )?,
             MethodReport::Fourier {
                 harmonics,
