@@ -240,3 +240,39 @@ fn the_command_line_criterion_overrides_the_model_and_a_bad_one_is_explained() {
     assert!(!concave.status.success());
     assert!(String::from_utf8_lossy(&concave.stderr).contains(">= 1"));
 }
+
+/// Parameters that would make the muscle's equations singular are refused when the model loads,
+/// at their own line, with what was expected: never a NaN at sample 731.
+#[test]
+fn parameters_that_make_a_muscle_singular_are_refused_at_load_time() {
+    for (from, to, expected) in [
+        (
+            "minimal_active_state: 0.005,  // A_min",
+            "minimal_active_state: 0.0,  // A_min",
+            "minimal_active_state must be > 0",
+        ),
+        ("p1: 0.54, p2: 1.38", "p1: 1.6, p2: 1.38", "expected p1 < pi/2"),
+        ("p1: 0.54, p2: 1.38", "p1: 0.54, p2: 0.5", "expected 1/p2 - p1 < 1.3"),
+    ] {
+        let text = ARM.replacen(from, to, 1);
+        assert_ne!(text, ARM, "{from}");
+        let e = model_error(&text);
+        let field = to.split(':').next().unwrap().trim();
+        let field = if expected.contains("1/p2") { "p2" } else { field };
+        let line = line_of(&text, to);
+        assert!(e.starts_with(&format!("arm.ron:{line}:")), "{to}: {e}");
+        assert!(
+            e.contains(expected) && e.contains("anteflexor") && e.contains(field),
+            "{e}"
+        );
+    }
+    // a force-length relation with a zero floor
+    let text = ARM.replacen(
+        "force_velocity: Tangent(max_shortening_velocity: 1.0, p1: 0.54, p2: 1.38), // MV_max m/s",
+        "force_velocity: Tangent(max_shortening_velocity: 1.0, p1: 0.54, p2: 1.38),\n                force_length: Some(Gaussian(optimal_length: 0.1, floor: 0.0)),",
+        1,
+    );
+    let e = model_error(&text);
+    assert!(e.contains("floor must be > 0"), "{e}");
+    assert!(e.starts_with(&format!("arm.ron:{}:", line_of(&text, "floor"))), "{e}");
+}

@@ -159,3 +159,50 @@ fn the_fast_active_set_path_agrees_with_clarabel_on_six_muscles() {
     assert!(fast.diagnostics.fast_path_solves > 0);
     common::assert_same_forces(&fast, &slow, 1e-7, "planar arm");
 }
+
+/// `solve --timings` reports each stage of the inverse; the library's diagnostics hold the same
+/// times, every stage that runs is timed, and their sum is the total.
+#[test]
+fn the_stages_of_the_inverse_are_timed() {
+    let model = Model::from_file(MODEL).unwrap();
+    let motion = reach(&model, 0.01);
+    let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let t = s.diagnostics.times;
+    for (name, d) in [
+        ("geometry", t.geometry),
+        ("bounds", t.bounds),
+        ("programme", t.programme),
+        ("inverse muscle", t.inverse_muscle),
+    ] {
+        assert!(d.as_nanos() > 0, "{name} was not timed");
+    }
+    let sum = t.geometry + t.inverse_dynamics + t.bounds + t.programme + t.inverse_muscle + t.bookkeeping;
+    assert_eq!(sum, t.total());
+    let dir = std::env::temp_dir().join(format!("myoinverse_timings_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (motion_file, out) = (dir.join("motion.csv"), dir.join("solution.csv"));
+    motion.to_table().write(&motion_file).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_myoinverse"))
+        .args(["solve", MODEL])
+        .arg(&motion_file)
+        .arg("-o")
+        .arg(&out)
+        .arg("--timings")
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    for stage in [
+        "geometry",
+        "inverse dynamics",
+        "bounds",
+        "programme",
+        "inverse muscle",
+        "total",
+    ] {
+        assert!(
+            stdout.lines().any(|l| l.starts_with(stage)),
+            "{stage} missing:\n{stdout}"
+        );
+    }
+}

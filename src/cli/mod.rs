@@ -61,6 +61,9 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+        /// Print the time spent in each stage of the inverse.
+        #[arg(long)]
+        timings: bool,
         #[command(flatten)]
         smoothing: smooth::SolveSmoothing,
     },
@@ -148,6 +151,7 @@ fn execute(command: Command) -> Result<()> {
             dt,
             criterion,
             one_stage,
+            timings,
             smoothing,
         } => {
             let mut model = Model::load(&model)?;
@@ -168,11 +172,21 @@ fn execute(command: Command) -> Result<()> {
             solution.to_table().write(&output)?;
             println!("{solution}");
             println!("wrote {}", output.display());
+            if timings {
+                print_timings(&solution.diagnostics.times, solution.samples());
+            }
             if !solution.diagnostics.infeasible.is_empty() {
                 eprintln!(
                     "warning: {} sample(s) are infeasible: the muscles' dynamic bounds cannot deliver the torque; \
                      see the `status` column",
                     solution.diagnostics.infeasible.len()
+                );
+            }
+            if !solution.diagnostics.faults.is_empty() {
+                eprintln!(
+                    "warning: {} muscle-sample(s) had a fault (a bound or an inversion failed and was recovered); \
+                     see the `status` column and the summary",
+                    solution.diagnostics.faults.len()
                 );
             }
             Ok(())
@@ -214,4 +228,27 @@ fn execute(command: Command) -> Result<()> {
 /// Creates a folder, with the path in the error.
 pub(crate) fn create_dir(path: &Path) -> Result<()> {
     std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))
+}
+
+/// The per-stage times of a solve, with their share and the cost per sample.
+fn print_timings(times: &myoinverse::inverse::StageTimes, samples: usize) {
+    let total = times.total().as_secs_f64();
+    println!("stage              time (ms)   share   per sample (us)");
+    for (name, t) in [
+        ("geometry", times.geometry),
+        ("inverse dynamics", times.inverse_dynamics),
+        ("bounds", times.bounds),
+        ("programme", times.programme),
+        ("inverse muscle", times.inverse_muscle),
+        ("bookkeeping", times.bookkeeping),
+    ] {
+        let t = t.as_secs_f64();
+        println!(
+            "{name:<18} {:>9.2}   {:>4.0} %   {:>10.2}",
+            t * 1e3,
+            100.0 * t / total.max(1e-12),
+            t * 1e6 / samples as f64
+        );
+    }
+    println!("{:<18} {:>9.2}", "total", total * 1e3);
 }
