@@ -79,7 +79,11 @@ fn a_hundred_and_thirty_eight_synergists_solve_both_motions() {
 fn two_hundred_and_seventy_six_synergists_solve_both_motions() {
     let model = planar_arm_copies(46, 0.003, 13);
     assert_eq!(model.muscles.len(), 276);
-    solve_clean(&model, &fast_reach(&model), "276 muscles, fast");
+    let fast = fast_reach(&model);
+    let s = solve_clean(&model, &fast, "276 muscles, fast");
+    let error = round_trip(&model, &s, &fast).unwrap().max_position_error;
+    println!("276 muscles, fast reach: round trip {error:.4} rad");
+    assert!(error < 0.05, "round trip {error} rad");
     solve_clean(&model, &slow_flexion_extension(&model), "276 muscles, slow");
 }
 
