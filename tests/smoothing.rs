@@ -376,7 +376,13 @@ fn the_command_line_smooths_and_solves_from_positions_only() {
         args.push("-o");
         let (ok, stdout, stderr) = run(&args, &[&out, &motion]);
         assert!(ok, "{options:?}: {stderr}");
-        assert!(stdout.contains("smoothed shoulder:"), "{stdout}");
+        // the smoother's report is in the solution's summary (Diagnostics::smoothing)
+        assert!(
+            stdout
+                .lines()
+                .any(|l| l.starts_with("smoothed") && l.contains("shoulder: ")),
+            "{stdout}"
+        );
         assert!(Table::read(&out).unwrap().column("anteflexor.input").is_some());
     }
 }

@@ -158,7 +158,7 @@ fn execute(command: Command) -> Result<()> {
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }
-            let motion = smooth::solve_motion(&motion, &model, &smoothing)?;
+            let (motion, smoothing) = smooth::solve_motion(&motion, &model, &smoothing)?;
             let options = InverseOptions {
                 dt,
                 inversion: if one_stage {
@@ -168,7 +168,8 @@ fn execute(command: Command) -> Result<()> {
                 },
                 ..Default::default()
             };
-            let solution = solve(&model, &motion, &options)?;
+            let mut solution = solve(&model, &motion, &options)?;
+            solution.diagnostics.smoothing = smoothing;
             solution.to_table().write(&output)?;
             println!("{solution}");
             println!("wrote {}", output.display());

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args as ClapArgs;
 use myoinverse::io::Table;
-use myoinverse::smoothing::{Positions, Smoothed, SmoothingSpec};
+use myoinverse::smoothing::{Positions, Smoothed, SmoothingReport, SmoothingSpec};
 use myoinverse::{Error, Model, Motion, Result};
 
 /// The options of the smoothing methods (each belongs to one method).
@@ -109,8 +109,12 @@ pub struct SolveSmoothing {
     options: MethodOptions,
 }
 
-/// The motion of `solve`: read as given, or its positions smoothed.
-pub fn solve_motion(path: &Path, model: &Model, s: &SolveSmoothing) -> Result<Motion> {
+/// The motion of `solve`: read as given, or its positions smoothed (with each DOF's report).
+pub fn solve_motion(
+    path: &Path,
+    model: &Model,
+    s: &SolveSmoothing,
+) -> Result<(Motion, Vec<(String, SmoothingReport)>)> {
     let method = match (&s.smooth, s.lowpass) {
         (Some(_), Some(_)) => return Err(Error::invalid("give --smooth NAME or --lowpass HZ, not both")),
         (Some(name), None) => Some((name.clone(), s.options.clone())),
@@ -131,13 +135,21 @@ pub fn solve_motion(path: &Path, model: &Model, s: &SolveSmoothing) -> Result<Mo
                 "smoothing options were given without --smooth NAME or --lowpass HZ",
             ));
         }
-        return Motion::from_table(&table, model.dof_names());
+        return Ok((Motion::from_table(&table, model.dof_names())?, Vec::new()));
     };
     let smoother = options.spec(&name).build()?;
     let positions = Positions::from_table(&table, model.dof_names(), options.fill_gaps)?;
     let smoothed = positions.smooth(smoother.as_ref())?;
-    print_reports(&positions, &smoothed);
-    positions.motion(&smoothed, &table)
+    if positions.filled > 0 {
+        println!("filled {} missing value(s) by cubic interpolation", positions.filled);
+    }
+    let reports = positions
+        .names
+        .iter()
+        .zip(&smoothed)
+        .map(|(name, s)| (name.clone(), s.report.clone()))
+        .collect();
+    Ok((positions.motion(&smoothed, &table)?, reports))
 }
 
 fn print_reports(positions: &Positions, smoothed: &[Smoothed]) {

@@ -82,6 +82,9 @@ pub struct Diagnostics {
     pub faults: Vec<Fault>,
     /// Wall-clock time per stage of the solve.
     pub times: StageTimes,
+    /// How the motion was smoothed before the solve, per DOF (name, report), when it was
+    /// (`myoinverse solve --smooth`; a library caller that smooths sets it).
+    pub smoothing: Vec<(String, crate::smoothing::SmoothingReport)>,
 }
 
 impl Diagnostics {
@@ -426,6 +429,9 @@ impl fmt::Display for Solution {
                 first.join(", "),
                 if d.infeasible.len() > 5 { ", ..." } else { "" }
             )?;
+        }
+        for (dof, report) in &d.smoothing {
+            writeln!(f, "smoothed           {dof}: {report}")?;
         }
         if d.faults.is_empty() {
             writeln!(f, "faults             none")?;
