@@ -6,7 +6,7 @@
 //! exactly as `solve --criterion '<RON>'` does on the command line. Writes a figure of the
 //! forces side by side and prints a table.
 //!
-//! Run: `cargo run --release --example 04_criteria -- [out_dir]` (default /tmp/criteria).
+//! Run: `cargo run --release --example 04_criteria -- [out_dir]` (default out/tutorial4).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -30,7 +30,7 @@ const CRITERIA: [(&str, &str); 5] = [
 ];
 
 fn main() -> Result<()> {
-    let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "/tmp/criteria".into()));
+    let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "out/tutorial4".into()));
     std::fs::create_dir_all(&out).map_err(|e| Error::io(&out, e))?;
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/four_synergists.ron");
     let model = Model::from_file(path)?;

@@ -18,7 +18,7 @@
 //! muscle dynamics; (3) see the load sharing recruit several synergists strictly inside their
 //! dynamic bounds; (4) check the round trip and draw the figure.
 //!
-//! Run: `cargo run --release --example 05_planar_arm` (writes out/tutorial5/).
+//! Run: `cargo run --release --example 05_planar_arm` (writes out/tutorial5/: motion, geometry, solution, figure).
 
 use std::path::PathBuf;
 
@@ -44,6 +44,7 @@ fn main() -> myoinverse::Result<()> {
     let motion = Motion::minimum_jerk(model.dof_names(), &[0.2, 0.5], &[0.9, 1.4], 0.2, 0.5, dt, 0.9)?;
 
     // (1) geometry along the reach: lengths and moment arms of every muscle about every DOF
+    motion.to_table().write(&out.join("motion.csv"))?;
     let geometry = geometry_table(&model, &motion);
     geometry.write(&out.join("geometry.csv"))?;
     let j = motion.samples() / 2;
@@ -94,6 +95,9 @@ fn main() -> myoinverse::Result<()> {
     let figure = out.join("planar_arm.png");
     let options = PlotOptions::default().with_title("planar arm: a two-joint reach");
     plot_solution(&solution.to_table(), Some(&motion.to_table()), &figure, &options)?;
-    println!("wrote {}/geometry.csv, solution.csv, planar_arm.png", out.display());
+    println!(
+        "wrote {}/motion.csv, geometry.csv, solution.csv, planar_arm.png",
+        out.display()
+    );
     Ok(())
 }

@@ -8,6 +8,7 @@
 
 pub mod compare;
 pub mod criterion;
+pub mod draw;
 pub mod error;
 pub mod forward;
 pub mod geometry;

@@ -2,6 +2,7 @@
 //! calls the library and writes files.
 
 mod demo;
+mod draw;
 mod optimise;
 
 use std::path::{Path, PathBuf};
@@ -84,7 +85,12 @@ enum Command {
         /// Figure title.
         #[arg(long)]
         title: Option<String>,
+        /// One curve per muscle even with many muscles (default: groups above 12 muscles).
+        #[arg(long)]
+        elements: bool,
     },
+    /// Draw the model at a pose: skeleton, muscle paths, wrap surfaces (SVG or PNG).
+    Draw(draw::Args),
     /// Dynamic optimisation of neural inputs towards target positions (the paper's test data).
     Optimise(optimise::Args),
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
@@ -187,6 +193,7 @@ fn execute(command: Command) -> Result<()> {
             reference,
             output,
             title,
+            elements,
         } => {
             let solution = Table::read(&solution)?;
             let reference = reference.map(|r| Table::read(&r)).transpose()?;
@@ -194,11 +201,15 @@ fn execute(command: Command) -> Result<()> {
             if let Some(title) = title {
                 options = options.with_title(title);
             }
+            if elements {
+                options = options.with_elements(true);
+            }
             plot_solution(&solution, reference.as_ref(), &output, &options)?;
             println!("wrote {}", output.display());
             Ok(())
         }
         Command::Optimise(args) => optimise::run(args),
+        Command::Draw(args) => draw::run(args),
         Command::Demo { out, dt } => demo::run(&out, dt),
     }
 }

@@ -107,30 +107,61 @@ impl Panel {
     }
 }
 
-/// The y range of a panel: all curves and markers, and the bands up to 1.5 times the curves'
-/// largest value (so that a wide upper bound does not flatten the forces).
-pub(crate) fn y_range(panel: &Panel) -> (f64, f64) {
-    let curves = style::finite_extent(
+/// The largest band value drawn in full: bounds up to 10 % above the curves' largest value
+/// (above that a wide upper bound, such as Fmax at rest, would squash the forces).
+fn band_cap(curves_high: f64) -> f64 {
+    if curves_high > 0.0 {
+        1.1 * curves_high
+    } else {
+        curves_high
+    }
+}
+
+/// The extent of the curves and markers of a panel.
+fn curve_extent(panel: &Panel) -> Option<(f64, f64)> {
+    style::finite_extent(
         panel
             .curves
             .iter()
             .flat_map(|c| c.points.iter().map(|p| p.1))
             .chain(panel.markers.iter().chain(&panel.flags).map(|p| p.1)),
-    );
-    let bands = style::finite_extent(
-        panel
-            .bands
-            .iter()
-            .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2])),
-    );
-    let extent = match (curves, bands) {
-        (Some((lo, hi)), Some((band_lo, band_hi))) => {
-            let cap = if hi > 0.0 { 1.5 * hi } else { hi };
-            Some((lo.min(band_lo), hi.max(band_hi.min(cap))))
+    )
+}
+
+/// The y range of a panel: set by its curves and markers; band values count only where they
+/// lie within 10 % above the curves' largest value (wider bounds are clipped, and the legend
+/// says so).
+pub(crate) fn y_range(panel: &Panel) -> (f64, f64) {
+    let curves = curve_extent(panel);
+    let extent = match curves {
+        Some((lo, hi)) => {
+            let cap = band_cap(hi);
+            let near = panel
+                .bands
+                .iter()
+                .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2]))
+                .filter(|v| v.is_finite() && *v <= cap);
+            let (band_lo, band_hi) = style::finite_extent(near).unwrap_or((lo, hi));
+            Some((lo.min(band_lo), hi.max(band_hi)))
         }
-        (one, None) | (None, one) => one,
+        None => style::finite_extent(
+            panel
+                .bands
+                .iter()
+                .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2])),
+        ),
     };
     style::padded_range(extent)
+}
+
+/// Whether some band of `panel` reaches beyond its y range (is drawn clipped).
+pub(crate) fn bands_clipped(panel: &Panel) -> bool {
+    let (lo, hi) = panel.y_range;
+    panel
+        .bands
+        .iter()
+        .flat_map(|b| b.points.iter().flat_map(|p| [p.1, p.2]))
+        .any(|v| v.is_finite() && (v > hi || v < lo))
 }
 
 /// The lines under the title: where the data come from, and the flagged samples, counted as

@@ -73,7 +73,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
     if figure.panels.is_empty() {
         return Ok(());
     }
-    let legend_width = px(230.0).min(0.3 * f64::from(width)).round() as u32;
+    let legend_width = legend::width(root, figure, text(17.0), scale)
+        .min(0.4 * f64::from(width))
+        .round() as u32;
     let areas = body.split_evenly((figure.panels.len(), 1));
     for (i, (panel, area)) in figure.panels.iter().zip(&areas).enumerate() {
         let (chart_area, legend_area) = area.split_horizontally(width.saturating_sub(legend_width));

@@ -30,6 +30,28 @@ fn fit<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, label: &str, style: &T
     text
 }
 
+/// The width (pixels) a legend beside the panels needs so that its longest label fits at
+/// `font` pixels in one column: at least 230 pixels at scale 1.
+pub(crate) fn width<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    figure: &super::data::Figure,
+    font: f64,
+    scale: f64,
+) -> f64 {
+    let style = TextStyle::from((FAMILY, font).into_font());
+    let widest = figure
+        .panels
+        .iter()
+        .flat_map(|p| p.legend.iter())
+        .filter_map(|e| area.estimate_text_size(&e.label, &style).ok())
+        .map(|(w, _)| f64::from(w))
+        .fold(0.0, f64::max);
+    let pad = (0.5 * font).round();
+    let swatch = 2.2 * font;
+    // box padding on both sides, the swatch and the gap after it, a little slack
+    (widest + swatch + 3.5 * pad + 4.0).max((230.0 * scale).round())
+}
+
 /// Draws `entries` in `area`, starting `top` pixels down, with text of `font` pixels.
 pub(crate) fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,

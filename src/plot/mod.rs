@@ -9,10 +9,11 @@
 
 mod data;
 mod figure;
-mod font;
+pub(crate) mod font;
 mod legend;
+pub mod palette;
 mod read;
-mod style;
+pub(crate) mod style;
 
 use std::path::Path;
 
@@ -30,7 +31,13 @@ pub struct PlotOptions {
     pub height: u32,
     /// The title at the top; empty for none.
     pub title: String,
+    /// One curve per muscle (`Some(true)`), one per muscle group, summed (`Some(false)`), or
+    /// groups when there are more than [`GROUP_ABOVE`] muscles (`None`).
+    pub elements: Option<bool>,
 }
+
+/// With more muscles than this, the figure draws muscle groups unless asked for elements.
+pub const GROUP_ABOVE: usize = 12;
 
 impl Default for PlotOptions {
     /// 1200 x 1400 pixels, titled "Muscle forces and neural inputs from movement".
@@ -39,6 +46,7 @@ impl Default for PlotOptions {
             width: 1200,
             height: 1400,
             title: "Muscle forces and neural inputs from movement".into(),
+            elements: None,
         }
     }
 }
@@ -54,6 +62,12 @@ impl PlotOptions {
     /// These options with another title (empty for none).
     pub fn with_title(mut self, title: impl Into<String>) -> Self {
         self.title = title.into();
+        self
+    }
+
+    /// These options drawing every muscle (`true`) or muscle groups (`false`).
+    pub fn with_elements(mut self, elements: bool) -> Self {
+        self.elements = Some(elements);
         self
     }
 
@@ -96,19 +110,32 @@ impl ImageFormat {
     }
 }
 
+/// The y-axis label and range of each panel of the figure of `solution` (for checks: the
+/// force panel's range follows the forces, not wide bounds).
+pub fn panel_ranges(
+    solution: &Table,
+    reference: Option<&Table>,
+    options: &PlotOptions,
+) -> Result<Vec<(String, (f64, f64))>> {
+    let figure = read::describe(solution, reference, options)?;
+    Ok(figure.panels.iter().map(|p| (p.y_label.clone(), p.y_range)).collect())
+}
+
 /// Draws the Fig. 4-style figure of a `solution` (with the `reference` motion or inputs dashed
 /// when given) to `out`, as SVG or PNG by its extension.
 ///
 /// The solution needs `time`, `input_time`, and per DOF `<dof>.torque` and `<dof>.residual`,
 /// per muscle `<muscle>.force`, `.force_lb`, `.force_ub` and `.input`; a missing one is an
-/// [`Error::Data`] naming it. A `status` column marks the samples whose text is not `ok`. The
+/// [`Error::Data`] naming it. With more than [`GROUP_ABOVE`] muscles the force and input
+/// panels show muscle groups (forces and bounds summed, inputs averaged) unless
+/// `options.elements` asks for every muscle. A `status` column marks the samples whose text is not `ok`. The
 /// reference may hold `<dof>` (angle, rad), `<muscle>.force` (N) and `<muscle>` or
 /// `<muscle>.input` (neural input); what it lacks is not drawn.
 pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, options: &PlotOptions) -> Result<()> {
     let format = ImageFormat::from_path(out)?;
     options.check()?;
     font::ensure_registered()?;
-    let figure = read::describe(solution, reference, &options.title)?;
+    let figure = read::describe(solution, reference, options)?;
     let size = (options.width, options.height);
     let scale = (f64::from(options.width) / 1200.0)
         .min(f64::from(options.height) / 1400.0)

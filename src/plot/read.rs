@@ -1,6 +1,8 @@
 //! Reading the figure from the tables: which DOFs and muscles there are, and the panels' data.
 
 use super::data::{Band, Figure, Key, Panel};
+use plotters::style::RGBColor;
+
 use super::style::{self, Stroke};
 use crate::io::Table;
 use crate::{Error, Location, Result};
@@ -175,41 +177,91 @@ impl Sources<'_> {
         Ok(panel)
     }
 
-    /// Panels 3 and 4: the force of each muscle in its bounds, and its neural input at
-    /// `input_time`, each with the reference dashed when the reference has it.
-    fn muscles(&self, muscles: &[String], input_time: &[f64]) -> Result<(Panel, Panel)> {
+    /// Panels 3 and 4: the force of each muscle (or group, summed) in its bounds, and its
+    /// neural input (or the group's mean) at `input_time`, each with the reference dashed
+    /// when the reference has it.
+    fn muscles(&self, muscles: &[String], input_time: &[f64], elements: bool) -> Result<(Panel, Panel)> {
         let (time, range) = (self.time, self.range);
-        let mut forces = Panel::new("muscle force (N)");
-        let mut inputs = Panel::new("neural input (–)");
+        let palette = super::palette::muscle_palette(muscles);
+        let colour = |c: super::palette::Rgb| RGBColor(c.0, c.1, c.2);
+        // (label, colour, members) per curve
+        let series: Vec<(String, RGBColor, Vec<usize>)> = if elements {
+            let each = muscles.iter().enumerate();
+            each.map(|(m, name)| (name.clone(), colour(palette.colours[m]), vec![m]))
+                .collect()
+        } else {
+            let groups = palette.groups.iter();
+            groups
+                .map(|g| {
+                    let label = match g.members.len() {
+                        1 => muscles[g.members[0]].clone(),
+                        n => format!("{} ({n})", g.name),
+                    };
+                    (label, colour(g.colour), g.members.clone())
+                })
+                .collect()
+        };
+        let (force_label, input_label) = if elements || series.len() == muscles.len() {
+            ("muscle force (N)", "neural input (–)")
+        } else {
+            ("force of each group (N)", "mean input of each group (–)")
+        };
+        let mut forces = Panel::new(force_label);
+        let mut inputs = Panel::new(input_label);
         let (mut reference_forces, mut reference_inputs) = (false, false);
-        for (m, muscle) in muscles.iter().enumerate() {
-            let column = |suffix: &str, why: &str| {
-                let why = format!("{why} of muscle `{muscle}`");
-                self.solution.require(&format!("{muscle}.{suffix}"), &why)
-            };
-            let force = column("force", "(N): the force")?;
-            let lower = column("force_lb", "(N): the lower force bound")?;
-            let upper = column("force_ub", "(N): the upper force bound")?;
-            let input = column("input", "(-): the neural input")?;
-            let colour = style::muscle_colour(m);
-            let band = time.iter().zip(lower).zip(upper);
+        let column = |m: usize, suffix: &str, why: &str| {
+            let muscle = &muscles[m];
+            let why = format!("{why} of muscle `{muscle}`");
+            self.solution.require(&format!("{muscle}.{suffix}"), &why)
+        };
+        // the sum (or mean) over `members` of a column per row; NaN where a member has none
+        let combine = |columns: &[&[f64]], mean: bool| -> Vec<f64> {
+            let rows = columns.iter().map(|c| c.len()).min().unwrap_or(0);
+            let scale = if mean { 1.0 / columns.len().max(1) as f64 } else { 1.0 };
+            (0..rows)
+                .map(|j| scale * columns.iter().map(|c| c[j]).sum::<f64>())
+                .collect()
+        };
+        for (label, colour, members) in &series {
+            let mut parts: [Vec<&[f64]>; 4] = Default::default();
+            for &m in members {
+                parts[0].push(column(m, "force", "(N): the force")?);
+                parts[1].push(column(m, "force_lb", "(N): the lower force bound")?);
+                parts[2].push(column(m, "force_ub", "(N): the upper force bound")?);
+                parts[3].push(column(m, "input", "(-): the neural input")?);
+            }
+            let [force, lower, upper, input] = [
+                combine(&parts[0], false),
+                combine(&parts[1], false),
+                combine(&parts[2], false),
+                combine(&parts[3], true),
+            ];
+            let band = time.iter().zip(&lower).zip(&upper);
             let points = band.map(|((&t, &l), &u)| (t, l, u)).collect();
-            forces.bands.push(Band { colour, points });
-            forces.curve(colour, Stroke::Solid, pair(time, force, range));
-            inputs.curve(colour, Stroke::Solid, pair(input_time, input, range));
+            forces.bands.push(Band {
+                colour: *colour,
+                points,
+            });
+            forces.curve(*colour, Stroke::Solid, pair(time, &force, range));
+            inputs.curve(*colour, Stroke::Solid, pair(input_time, &input, range));
             if let Some((r, t)) = self.reference {
-                if let Some(v) = r.column(&format!("{muscle}.force")) {
-                    forces.curve(colour, Stroke::Dashed, pair(t, v, range));
+                let found = |suffix: &str| -> Option<Vec<&[f64]>> {
+                    members
+                        .iter()
+                        .map(|&m| r.column(&format!("{}{suffix}", muscles[m])))
+                        .collect()
+                };
+                if let Some(v) = found(".force") {
+                    forces.curve(*colour, Stroke::Dashed, pair(t, &combine(&v, false), range));
                     reference_forces = true;
                 }
-                let as_input = || r.column(&format!("{muscle}.input"));
-                if let Some(v) = r.column(muscle).or_else(as_input) {
-                    inputs.curve(colour, Stroke::Dashed, pair(t, v, range));
+                if let Some(v) = found("").or_else(|| found(".input")) {
+                    inputs.curve(*colour, Stroke::Dashed, pair(t, &combine(&v, true), range));
                     reference_inputs = true;
                 }
             }
-            forces.entry(muscle.clone(), colour, Key::Line(Stroke::Solid));
-            inputs.entry(muscle.clone(), colour, Key::Line(Stroke::Solid));
+            forces.entry(label.clone(), *colour, Key::Line(Stroke::Solid));
+            inputs.entry(label.clone(), *colour, Key::Line(Stroke::Solid));
         }
         let reference = Key::Line(Stroke::Dashed);
         if reference_forces {
@@ -234,7 +286,7 @@ fn other_word(flags: &[Flagged]) -> String {
 }
 
 /// Reads the figure from a solution and, optionally, a reference (motion or inputs).
-pub(crate) fn describe(solution: &Table, reference: Option<&Table>, title: &str) -> Result<Figure> {
+pub(crate) fn describe(solution: &Table, reference: Option<&Table>, options: &super::PlotOptions) -> Result<Figure> {
     let time = solution.require_time()?;
     let dofs = prefixes(solution, ".torque");
     if dofs.is_empty() {
@@ -268,17 +320,23 @@ pub(crate) fn describe(solution: &Table, reference: Option<&Table>, title: &str)
 
     let mut panels: Vec<Panel> = sources.angle().into_iter().collect();
     panels.push(sources.torque(&flags)?);
-    let (forces, inputs) = sources.muscles(&muscles, input_time)?;
+    let elements = options.elements.unwrap_or(muscles.len() <= super::GROUP_ABOVE);
+    let (forces, inputs) = sources.muscles(&muscles, input_time, elements)?;
     panels.extend([forces, inputs]);
     for panel in &mut panels {
         panel.y_range = super::data::y_range(panel);
+        if super::data::bands_clipped(panel) {
+            for e in panel.legend.iter_mut().filter(|e| e.key == Key::Band) {
+                e.label.push_str(" (clipped)");
+            }
+        }
     }
     let infeasible = flags.iter().filter(|f| f.infeasible()).count();
     let counts = (infeasible, flags.len() - infeasible, time.len());
     let others = other_word(&flags);
     let notes = super::data::notes(solution, reference.map(|r| r.0), counts, &others);
     Ok(Figure {
-        title: title.to_string(),
+        title: options.title.clone(),
         notes,
         time: sources.range,
         panels,
@@ -325,7 +383,8 @@ mod tests {
                     0.02,0.035,1,0.5,2,0.5,5,0,9,0.1,infeasible(a+b)\n\
                     0.03,,1,0,2,0,5,0,9,,inaccurate(search)\n";
         let t = Table::parse(text, Path::new("s.csv")).expect("a table");
-        let figure = describe(&t, None, "").expect("a figure");
+        let options = crate::plot::PlotOptions::default().with_title("");
+        let figure = describe(&t, None, &options).expect("a figure");
         assert_eq!(figure.panels.len(), 3, "no angle without a reference or `<dof>` column");
         let torque = &figure.panels[0];
         assert_eq!(torque.markers, [(0.01, 1.0), (0.02, 1.0), (0.02, 2.0)]);

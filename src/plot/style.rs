@@ -2,30 +2,6 @@
 
 use plotters::style::RGBColor;
 
-/// Colours of the muscles, in model order (the Tableau 10 set, then its lighter partners).
-const MUSCLE_COLOURS: [RGBColor; 20] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-    RGBColor(188, 189, 34),
-    RGBColor(127, 127, 127),
-    RGBColor(214, 39, 40),
-    RGBColor(174, 199, 232),
-    RGBColor(255, 187, 120),
-    RGBColor(152, 223, 138),
-    RGBColor(197, 176, 213),
-    RGBColor(196, 156, 148),
-    RGBColor(247, 182, 210),
-    RGBColor(158, 218, 229),
-    RGBColor(219, 219, 141),
-    RGBColor(199, 199, 199),
-    RGBColor(255, 152, 150),
-];
-
 /// Colours of the degrees of freedom: dark, so that they stand apart from the muscles.
 const DOF_COLOURS: [RGBColor; 6] = [
     RGBColor(0, 0, 0),
@@ -44,11 +20,6 @@ pub(crate) const FLAGGED: RGBColor = RGBColor(230, 120, 0);
 
 /// The grey of legend keys that stand for every muscle (reference, bounds).
 pub(crate) const KEY_GREY: RGBColor = RGBColor(90, 90, 90);
-
-/// The colour of muscle number `index` (the same in every panel).
-pub(crate) fn muscle_colour(index: usize) -> RGBColor {
-    MUSCLE_COLOURS[index % MUSCLE_COLOURS.len()]
-}
 
 /// The colour of degree of freedom number `index`.
 pub(crate) fn dof_colour(index: usize) -> RGBColor {
