@@ -122,6 +122,22 @@ fn bar_length(scale: f64, panel: f64) -> f64 {
     best
 }
 
+/// The point a fraction `f` of the way along the polyline `points` (by length).
+fn along(points: &[(f64, f64)], f: f64) -> (f64, f64) {
+    let length = |w: &[(f64, f64)]| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
+    let total: f64 = points.windows(2).map(length).sum();
+    let mut left = f * total;
+    for w in points.windows(2) {
+        let l = length(w);
+        if l > 0.0 && left <= l {
+            let t = left / l;
+            return (w[0].0 + t * (w[1].0 - w[0].0), w[0].1 + t * (w[1].1 - w[0].1));
+        }
+        left -= l;
+    }
+    points.last().copied().unwrap_or((0.0, 0.0))
+}
+
 /// Draws `scenes` (one per frame) with `layout` on `root`.
 pub(crate) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<Tagging<DB>, Shift>,
@@ -261,6 +277,7 @@ fn draw_panel<DB: DrawingBackend>(
                     let mid = d.points[d.points.len() / 2];
                     let place = match d.layer {
                         Layer::Surface => d.points.iter().fold(mid, |a, b| if b.1 < a.1 { *b } else { a }),
+                        Layer::Muscle => along(&d.points, 0.35),
                         _ => mid,
                     };
                     labels.push((label, place, d.colour));
@@ -421,7 +438,19 @@ fn draw_legend<DB: DrawingBackend>(
             gap,
             dashed,
         ))?;
-        put("q = 0; moment arm circle", y)?;
+        put("limb at q = 0", y)?;
+        y += row;
+        let r = 0.45 * text;
+        let c = (x + 0.5 * swatch, y);
+        let ring: Vec<(i32, i32)> = (0..=24)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 24.0;
+                at((c.0 + r * a.cos(), c.1 + r * a.sin()))
+            })
+            .collect();
+        let short = (3.0 * s).round() as i32;
+        root.draw(&DashedPathElement::new(ring, short, short, dashed))?;
+        put("moment arm", y)?;
         y += row;
     }
     if keys.axes {

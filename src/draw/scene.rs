@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use super::anatomy::DrawModel;
 use super::projection::Projection;
 use super::surface::{outline, wrap_arc};
-use crate::geometry::wrap::WrapObstacle;
+use crate::geometry::wrap::{WrapObstacle, WrapShape};
 use crate::geometry::{PolylineKind, PolylinePoint};
 use crate::plot::palette::Rgb;
 use crate::skeleton::{KinematicTree, SkeletonData};
@@ -249,10 +249,17 @@ impl Scene {
                 label: Some(obstacle.name.clone()),
             });
         }
+        let unbounded = |o: &WrapObstacle| matches!(&o.shape, WrapShape::Cylinder(c) if c.length.is_infinite());
+        if model.obstacles.iter().any(unbounded) {
+            self.notes.push(format!(
+                "unbounded cylinders are drawn {} radii long",
+                super::surface::UNBOUNDED_CYLINDER_RADII
+            ));
+        }
         if model
             .obstacles
             .iter()
-            .any(|o| matches!(o.shape, crate::geometry::wrap::WrapShape::Ellipsoid(_)))
+            .any(|o| matches!(o.shape, WrapShape::Ellipsoid(_)))
         {
             self.notes.push(
                 "arcs on ellipsoids: the geometry's plane-section curve (an approximation of the geodesic)".into(),

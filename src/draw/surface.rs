@@ -207,5 +207,29 @@ mod tests {
             assert!(q.z > hit.first_contact.z && q.z < hit.last_contact.z);
         }
         assert_eq!(outline(&cylinder, &id, &Vector3::x()).len(), 4);
+
+        let radii = Vector3::new(0.3, 0.5, 0.2);
+        let ellipsoid = obstacle(WrapShape::Ellipsoid(crate::geometry::wrap::WrapEllipsoid { radii }));
+        let (p, s) = (Point3::new(-1.0, 0.2, 0.05), Point3::new(1.0, 0.1, -0.05));
+        let hit = ellipsoid.wrap_local(&p, &s).expect("wraps");
+        let arc = wrap_arc(&ellipsoid, &id, &p, &hit.first_contact, &hit.last_contact);
+        assert!(arc.len() > 3);
+        let mut length = (hit.first_contact - p).norm() + (s - hit.last_contact).norm();
+        let mut previous = hit.first_contact;
+        for q in arc.iter().chain([&hit.last_contact]) {
+            assert!(
+                (q.coords.component_div(&radii).norm() - 1.0).abs() < 1e-12,
+                "on the ellipsoid"
+            );
+            length += (q - previous).norm();
+            previous = *q;
+        }
+        assert!(
+            (length - hit.length).abs() < 2e-3 * hit.length,
+            "the geometry's own curve"
+        );
+        // a silhouette touches the outline of the view: here the x-z section seen from +y
+        let ring = &outline(&ellipsoid, &id, &Vector3::y())[0];
+        assert!(ring.iter().all(|q| q.y.abs() < 1e-12));
     }
 }

@@ -3,7 +3,7 @@
 //! A muscle's group is its name's prefix before the first `_` (`deltoid_anterior` ->
 //! `deltoid`), or the name without trailing digits (`m12` -> `m`), or the name itself. Each
 //! group has one hue (the Tableau 10 set for up to ten groups, the Tableau 20 set up to twenty,
-//! then hues evenly spaced round the OKLCH circle at two lightnesses); the members of a group
+//! then hues evenly spaced round the OKLCH circle at three lightnesses); the members of a group
 //! are shades of it, from dark to light in OKLab lightness. So colours stay distinct beyond
 //! twenty muscles and synergists read as one family.
 
@@ -116,15 +116,16 @@ fn group_colour(k: usize, count: usize) -> Rgb {
     if count <= 20 {
         return TABLEAU[k];
     }
-    // evenly spaced hues; neighbours in model order alternate in lightness and sit far apart
-    let hues = count.div_ceil(2);
+    // evenly spaced hues at three lightnesses; neighbours in model order differ in lightness,
+    // and the tiers' hues interleave
+    let hues = count.div_ceil(3);
     let stride = (1..hues)
         .rev()
         .find(|s| gcd(*s, hues) == 1 && *s <= hues / 2 + 1)
         .unwrap_or(1);
-    let hue = 360.0 * ((k / 2 * stride) % hues) as f64 / hues as f64 + 20.0 * (k % 2) as f64;
-    let lightness = if k % 2 == 0 { 0.55 } else { 0.74 };
-    from_oklch(lightness, 0.14, hue)
+    let (tier, step) = (k % 3, 360.0 / hues as f64);
+    let hue = 25.0 + step * ((k / 3 * stride) % hues) as f64 + step * tier as f64 / 3.0;
+    from_oklch([0.5, 0.64, 0.78][tier], 0.15, hue)
 }
 
 fn gcd(a: usize, b: usize) -> usize {
@@ -136,14 +137,15 @@ fn gcd(a: usize, b: usize) -> usize {
 }
 
 /// Shade `j` of `n` of `base`: the base itself for a group of one, else OKLab lightnesses
-/// spread over 0.3 around the base's (dark to light), hue and chroma kept where in gamut.
+/// 0.16 apart (at most 0.42 in all) around the base's, dark to light, hue and chroma kept
+/// where in gamut.
 pub(crate) fn shade(base: Rgb, j: usize, n: usize) -> Rgb {
     if n <= 1 {
         return base;
     }
     let (l, a, b) = to_oklab(base);
-    let spread = (0.08 * (n - 1) as f64).min(0.34);
-    let centre = l.clamp(0.3 + 0.5 * spread, 0.88 - 0.5 * spread);
+    let spread = (0.16 * (n - 1) as f64).min(0.42);
+    let centre = l.clamp(0.3 + 0.5 * spread, 0.86 - 0.5 * spread);
     let target = centre - 0.5 * spread + spread * j as f64 / (n - 1) as f64;
     from_oklab(target, a, b)
 }
