@@ -285,15 +285,25 @@ fn draw_panel<DB: DrawingBackend>(
             }
         }
     }
-    // labels beside their element, moved down a line while they overlap an earlier one
+    // labels to the right of their element (in a schematic, on the side away from the
+    // panel's centre), moved down a line while they overlap an earlier one
     let mut taken: Vec<(f64, f64, f64, f64)> = Vec::new();
+    let middle = origin.0 + 0.5 * p;
     for (label, (x, y), colour) in labels {
         let dark = rgb(super::colour::darker(colour));
         let style = font(13.0 * s).color(&dark).pos(Pos::new(HPos::Left, VPos::Bottom));
         let (w, h) = root
             .estimate_text_size(&label, &style)
             .map_or((80.0, 14.0), |(w, h)| (f64::from(w), f64::from(h)));
-        let (x, mut y) = (x + 7.0 * s, y - 5.0 * s);
+        let x = if scene.schematic && x < middle - 2.0 * s {
+            x - 7.0 * s - w
+        } else {
+            x + 7.0 * s
+        };
+        let (x, mut y) = (
+            x.clamp(origin.0 + 6.0 * s, (origin.0 + p - 6.0 * s - w).max(origin.0)),
+            y - 5.0 * s,
+        );
         for _ in 0..8 {
             let overlaps = |b: &(f64, f64, f64, f64)| x < b.2 && b.0 < x + w && y - h < b.3 && b.1 < y;
             if !taken.iter().any(overlaps) {
@@ -302,6 +312,12 @@ fn draw_panel<DB: DrawingBackend>(
             y += 1.15 * h;
         }
         taken.push((x, y - h, x + w, y));
+        // a white halo, so that a label stays legible over the lines it crosses
+        let halo = style.color(&WHITE);
+        let d = (1.5 * s).max(1.0);
+        for (dx, dy) in [(-d, 0.0), (d, 0.0), (0.0, -d), (0.0, d)] {
+            root.draw(&Text::new(label.clone(), at((x + dx, y + dy)), halo.clone()))?;
+        }
         root.draw(&Text::new(label, at((x, y)), style))?;
     }
     let length = bar_length(projection.scale, p);

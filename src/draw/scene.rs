@@ -316,7 +316,7 @@ impl Scene {
         let towards = projection.view.axes().2;
         let mut drawn = Vec::with_capacity(self.items.len());
         for (index, item) in self.items.iter().enumerate() {
-            let curves: Vec<(Vec<Point3<f64>>, f64, bool, Option<f64>)> = match &item.shape {
+            let curves: Vec<Curve> = match &item.shape {
                 Shape::Line { points, width, dashed } => vec![(points.clone(), *width, *dashed, None)],
                 Shape::Dot { at, radius } => vec![(vec![*at], 0.0, false, Some(*radius))],
                 Shape::Surface { obstacle, frame } => outline(obstacle, frame, &towards)
@@ -346,6 +346,9 @@ impl Scene {
         drawn
     }
 }
+
+/// A curve to project: world points (m), line width, dashed, dot radius.
+type Curve = (Vec<Point3<f64>>, f64, bool, Option<f64>);
 
 /// A primitive in figure coordinates.
 #[derive(Debug, Clone, PartialEq)]
