@@ -16,6 +16,7 @@
 
 mod anatomy;
 pub mod colour;
+mod legend;
 pub mod pose;
 pub mod projection;
 mod render;
