@@ -308,3 +308,45 @@ fn the_force_panel_range_follows_the_forces() {
     assert_eq!(ranges[1].0, "muscle force (N)");
     assert!(ranges[1].1 .1 < 240.0);
 }
+
+/// An overlay as a constraint element would add one: a line from each body's origin up 5 cm.
+struct Marker;
+
+impl myoinverse::draw::Overlay for Marker {
+    fn add(&self, _model: &DrawModel, data: &myoinverse::skeleton::SkeletonData, scene: &mut myoinverse::draw::Scene) {
+        for pose in &data.body_poses {
+            let at = nalgebra::Point3::from(pose.translation.vector);
+            scene.items.push(myoinverse::draw::Item {
+                shape: Shape::Line {
+                    points: vec![at, at + nalgebra::Vector3::z() * 0.05],
+                    width: 2.0,
+                    dashed: false,
+                },
+                colour: (0, 0, 0),
+                layer: Layer::Overlay,
+                muscle: None,
+                label: None,
+            });
+        }
+    }
+}
+
+#[test]
+fn overlays_add_their_items_at_the_pose() {
+    let model = planar();
+    let options = myoinverse::draw::SceneOptions {
+        selected: vec![true; 6],
+        colours: vec![(0, 0, 0); 6],
+        axis_length: 0.03,
+        overlays: vec![&Marker],
+    };
+    let scene = myoinverse::draw::Scene::build(&model, &FLEXED, &options);
+    let added: Vec<_> = scene.items.iter().filter(|i| i.layer == Layer::Overlay).collect();
+    assert_eq!(added.len(), 3, "one per body");
+    let Shape::Line { points, .. } = &added[2].shape else {
+        panic!()
+    };
+    // the forearm's origin is the elbow: 0.3 m down the humerus, turned by the shoulder angle
+    let elbow = nalgebra::Point3::new(-0.3 * (-FLEXED[0]).sin(), 0.0, -0.3 * FLEXED[0].cos());
+    assert!((points[0] - elbow).norm() < 1e-12, "{}", points[0]);
+}
