@@ -42,7 +42,11 @@ fn polyline(model: &DrawModel, m: usize, q: &[f64]) -> Vec<PolylinePoint> {
 #[test]
 fn drawn_paths_are_the_geometrys_points_projected() {
     let model = planar();
-    let (scenes, _) = scenes(&model, &[frame(&FLEXED)], &DrawOptions::default());
+    let (scenes, _) = scenes(&model, &[frame(&FLEXED)], &DrawOptions::default()).expect("scenes");
+    assert!(
+        myoinverse::draw::scenes(&model, &[frame(&[0.1])], &DrawOptions::default()).is_err(),
+        "one DOF short"
+    );
     let scene = &scenes[0];
     let mut wrapped = 0;
     for view in View::ALL {
@@ -340,7 +344,8 @@ fn overlays_add_their_items_at_the_pose() {
         axis_length: 0.03,
         overlays: vec![&Marker],
     };
-    let scene = myoinverse::draw::Scene::build(&model, &FLEXED, &options);
+    let scene = myoinverse::draw::Scene::build(&model, &FLEXED, &options).expect("a scene");
+    assert!(myoinverse::draw::Scene::build(&model, &[0.0, f64::NAN], &options).is_err());
     let added: Vec<_> = scene.items.iter().filter(|i| i.layer == Layer::Overlay).collect();
     assert_eq!(added.len(), 3, "one per body");
     let Shape::Line { points, .. } = &added[2].shape else {

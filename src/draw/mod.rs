@@ -83,8 +83,10 @@ impl Default for DrawOptions {
     }
 }
 
-/// The scenes of `frames` and the legend, with the frame axes sized to the model.
-pub fn scenes(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> (Vec<Scene>, Legend) {
+/// The scenes of `frames` and the legend, with the frame axes sized to the model; an error
+/// when a frame or the options do not fit the model.
+pub fn scenes(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> Result<(Vec<Scene>, Legend)> {
+    check(model, frames, options)?;
     let names = model.model.muscle_names();
     let selected = options.selected.clone().unwrap_or_else(|| vec![true; names.len()]);
     let (group_colours, group_legend) = colour::by_group(&names, &selected);
@@ -102,7 +104,7 @@ pub fn scenes(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> (Ve
         }
         None => (vec![group_colours; frames.len()], group_legend),
     };
-    let build = |axis_length: f64| -> Vec<Scene> {
+    let build = |axis_length: f64| -> Result<Vec<Scene>> {
         frames
             .iter()
             .zip(&per_frame)
@@ -118,13 +120,13 @@ pub fn scenes(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> (Ve
             .collect()
     };
     // axes a tenth of the model's size
-    let first = build(0.0);
+    let first = build(0.0)?;
     let points: Vec<_> = first.iter().flat_map(|s| s.points()).collect();
     let span = points
         .iter()
         .flat_map(|a| points.iter().map(move |b| (a - b).norm()))
         .fold(0.0f64, f64::max);
-    (build((0.1 * span).max(1e-3)), legend)
+    Ok((build((0.1 * span).max(1e-3))?, legend))
 }
 
 /// The caption of a frame: its time, or its coordinates.
@@ -183,7 +185,7 @@ fn check(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> Result<(
 fn render(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> Result<(Vec<Scene>, render::Layout)> {
     check(model, frames, options)?;
     crate::plot::font::ensure_registered()?;
-    let (scenes, legend) = scenes(model, frames, options);
+    let (scenes, legend) = scenes(model, frames, options)?;
     let mut notes: Vec<String> = Vec::new();
     for note in scenes.iter().flat_map(|s| s.notes.iter()) {
         if !notes.contains(note) {

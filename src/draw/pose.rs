@@ -48,9 +48,10 @@ pub fn frame_times(motion: &Motion, n: usize) -> Result<Vec<f64>> {
 pub fn parse_coordinates(text: &str, dofs: &[String]) -> Result<Vec<(usize, f64)>> {
     let mut out = Vec::new();
     for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let (name, value) = pair
-            .split_once('=')
-            .ok_or_else(|| Error::invalid(format!("`{pair}`: expected DOF=VALUE, e.g. {}=0.5", dofs[0])))?;
+        let (name, value) = pair.split_once('=').ok_or_else(|| {
+            let example = dofs.first().map_or("q", String::as_str);
+            Error::invalid(format!("`{pair}`: expected DOF=VALUE, e.g. {example}=0.5"))
+        })?;
         let name = name.trim();
         let k = dofs.iter().position(|d| d == name).ok_or_else(|| {
             Error::invalid(format!(
@@ -119,7 +120,12 @@ fn glob(pattern: &str, text: &str) -> bool {
 /// an error for a missing `<muscle>.force` column or a time outside the solution.
 pub fn forces_at(solution: &Table, muscles: &[String], t: f64) -> Result<Vec<f64>> {
     let time = solution.require_time()?;
-    let (first, last) = (time[0], time[time.len() - 1]);
+    let (Some(&first), Some(&last)) = (time.first(), time.last()) else {
+        return Err(Error::invalid(format!(
+            "{}: the solution has no rows",
+            solution.source.display()
+        )));
+    };
     if !(t >= first && t <= last) {
         return Err(Error::invalid(format!(
             "{}: time {t} s is outside the solution, which runs from {first} s to {last} s",

@@ -110,8 +110,16 @@ pub const SURFACE: Rgb = (120, 120, 120);
 pub const AXES: [Rgb; 3] = [(225, 30, 30), (20, 160, 40), (30, 70, 230)];
 
 impl Scene {
-    /// The scene of `model` at coordinates `q` (rad or m, the model's DOF order).
-    pub fn build(model: &DrawModel, q: &[f64], options: &SceneOptions) -> Scene {
+    /// The scene of `model` at coordinates `q` (rad or m, the model's DOF order); an error
+    /// when `q` does not have one finite value per DOF.
+    pub fn build(model: &DrawModel, q: &[f64], options: &SceneOptions) -> crate::Result<Scene> {
+        let n = model.model.dof_names().len();
+        if q.len() != n || !q.iter().all(|v| v.is_finite()) {
+            return Err(crate::Error::invalid(format!(
+                "a pose needs {n} finite coordinates (the model's DOFs: {}), got {q:?}",
+                model.model.dof_names().join(", ")
+            )));
+        }
         let skeleton = &model.model.skeleton;
         let mut data = skeleton.new_data();
         skeleton.kinematics(q, &mut data);
@@ -127,7 +135,7 @@ impl Scene {
         for overlay in &options.overlays {
             overlay.add(model, &data, &mut scene);
         }
-        scene
+        Ok(scene)
     }
 
     /// The muscle paths: the geometry's polyline with the arcs over wrap surfaces sampled.
