@@ -71,7 +71,12 @@ pub(crate) fn run(args: Args) -> Result<()> {
             ))
         }
         (Some(m), Some(n), None) => frame_times(m, n)?.into_iter().map(Some).collect(),
-        (Some(m), None, t) => vec![Some(t.unwrap_or(m.time[0]))],
+        (Some(m), None, t) => {
+            let first = m.time.first().copied();
+            vec![Some(
+                t.or(first).ok_or_else(|| Error::invalid("the motion has no samples"))?,
+            )]
+        }
         (None, None, None) => vec![None],
     };
     let solution = args.solution.as_ref().map(|p| Table::read(p)).transpose()?;

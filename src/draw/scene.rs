@@ -334,7 +334,7 @@ impl Scene {
             };
             let all: Vec<&Point3<f64>> = curves.iter().flat_map(|c| c.0.iter()).collect();
             let depth = all.iter().map(|p| projection.depth(p)).sum::<f64>() / all.len().max(1) as f64;
-            for (points, width, dashed, dot) in curves {
+            for (points, width, dashed, dot) in curves.into_iter().filter(|c| !c.0.is_empty()) {
                 drawn.push(Drawn {
                     points: points.iter().map(|p| projection.project(p)).collect(),
                     depth,
