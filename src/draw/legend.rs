@@ -86,7 +86,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 let f = f64::from(k) / 4.0;
                 let ty = y + height * (1.0 - f);
                 root.draw(&line((x + 22.0 * s, ty), (x + 28.0 * s, ty), (40, 40, 40), 1.5))?;
-                let value = crate::plot::style::tick_label(f * max, (0.0, *max), 5);
+                let value = bar_label(f * max);
                 let style = font(13.0 * s).pos(left);
                 root.draw(&Text::new(value, at((x + 32.0 * s, ty)), style))?;
             }
@@ -169,4 +169,10 @@ pub(crate) struct Keys {
     pub axes: bool,
     /// Wrap surfaces.
     pub surfaces: bool,
+}
+
+/// A colour-bar value: up to three decimals, without trailing zeros (0.25, 62.5, 1500).
+fn bar_label(v: f64) -> String {
+    let text = format!("{v:.3}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
