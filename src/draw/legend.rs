@@ -176,3 +176,17 @@ fn bar_label(v: f64) -> String {
     let text = format!("{v:.3}");
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::bar_label;
+
+    #[test]
+    fn colour_bar_values_keep_their_decimals() {
+        assert_eq!(bar_label(0.25), "0.25");
+        assert_eq!(bar_label(0.75), "0.75");
+        assert_eq!(bar_label(62.5), "62.5");
+        assert_eq!(bar_label(1500.0), "1500");
+        assert_eq!(bar_label(0.0), "0");
+    }
+}
