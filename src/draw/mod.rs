@@ -196,12 +196,17 @@ fn render(model: &DrawModel, frames: &[Frame], options: &DrawOptions) -> Result<
     let captions = frames.iter().map(|f| caption(model, f)).collect();
     let title = options.title.clone().unwrap_or_else(|| {
         let n = model.model.muscles.len();
-        format!(
-            "{}: {} DOF, {n} muscle{}",
-            model.model.name,
-            dofs.len(),
-            if n == 1 { "" } else { "s" }
-        )
+        let plural = if n == 1 { "" } else { "s" };
+        let drawn = options
+            .selected
+            .as_ref()
+            .map_or(n, |s| s.iter().filter(|&&x| x).count());
+        let muscles = if drawn < n {
+            format!("{drawn} of {n} muscle{plural} drawn")
+        } else {
+            format!("{n} muscle{plural}")
+        };
+        format!("{}: {} DOF, {muscles}", model.model.name, dofs.len())
     });
     let mut layout = render::Layout {
         title,
