@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod compare;
+pub mod constraint;
 pub mod criterion;
 pub mod error;
 pub mod forward;

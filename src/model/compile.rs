@@ -168,6 +168,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
         .criterion
         .build(&names, &dofs)
         .map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let constraints = super::constraints::compile(&spec.constraints, tree.as_ref(), text, source)?;
     let skeleton: Box<dyn Skeleton> = match (tree, single) {
         (Some(t), _) => Box::new(t),
         (_, Some(j)) => Box::new(j),
@@ -181,6 +182,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path) -> Result<Mode
         muscles,
         criterion,
         criterion_spec: spec.criterion,
+        constraints,
     })
 }
 

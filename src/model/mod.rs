@@ -5,6 +5,7 @@
 
 mod checked;
 mod compile;
+mod constraints;
 mod locate;
 pub mod spec;
 
@@ -54,6 +55,8 @@ pub struct Model {
     pub criterion: Box<dyn Criterion>,
     /// The criterion as written (to rebuild it, e.g. with other weights).
     pub criterion_spec: crate::criterion::CriterionSpec,
+    /// Constraint elements of the load sharing (contacts, ligaments, joint-reaction cones).
+    pub constraints: Vec<Box<dyn crate::constraint::ConstraintElement>>,
 }
 
 impl Model {

@@ -31,6 +31,9 @@ pub struct ModelSpec {
     /// The load-sharing criterion (default: `power(p: 2.0)`, the paper's sum of squared forces).
     #[serde(default)]
     pub criterion: CriterionSpec,
+    /// Constraint elements of the load sharing (docs/constraints.md); default none.
+    #[serde(default)]
+    pub constraints: Vec<crate::constraint::ConstraintSpec>,
 }
 
 /// The skeleton of a model.

@@ -88,3 +88,17 @@ pub(crate) fn rnea(
         s.forces[p] = s.forces[p].add(&fp);
     }
 }
+
+impl SkeletonData {
+    /// The spatial force (world frame, moment about the world origin; N m, N) that the joint of
+    /// body `body` transmits from its parent to the subtree of `body` at the last inverse
+    /// dynamics of a [`KinematicTree`]: everything the subtree needs besides gravity and the
+    /// external wrenches given to it, i.e. the joint's reaction plus the pulls of the muscles
+    /// and other forces acting on the subtree from outside. `None` for an index out of range or
+    /// memory that no tree has used.
+    pub fn transmitted_force(&self, body: usize) -> Option<SpatialForce> {
+        let f = self.tree.forces.get(body)?;
+        let pose = self.body_poses.get(body)?;
+        Some(f.to_parent(pose))
+    }
+}
