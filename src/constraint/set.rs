@@ -76,7 +76,7 @@ impl ConstraintLayout {
 }
 
 /// One sample's numbers of every element (allocated once by [`ConstraintSet::new_sample`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SampleConstraints {
     /// Every action of every element, in element order.
     pub actions: Vec<ActionSample>,

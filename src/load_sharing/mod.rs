@@ -24,6 +24,7 @@ use programme::Programme;
 use project::Projection;
 use smooth::Smooth;
 
+use crate::constraint::{ConstraintLayout, SampleConstraints};
 use crate::criterion::{ConicForm, Criterion, MuscleTerms};
 use crate::Result;
 
@@ -83,21 +84,34 @@ pub struct Sharing {
     pub fast: bool,
 }
 
-/// The per-sample programme with its solvers and buffers, sized for one model and criterion.
+/// The per-sample programme with its solvers and buffers, sized for one model, criterion and
+/// set of constraint elements.
 pub struct LoadSharing {
     settings: LoadSharingSettings,
     form: ConicForm,
+    layout: ConstraintLayout,
     strict: Programme,
     relaxed: Programme,
     polish: Polish,
     projection: Projection,
     smooth: Smooth,
+    /// The QP's view with the elements' unknowns as extra columns: [R C], bounds, costs of
+    /// [F; lambda] (dim muscles + unknowns); the right-hand side T - tau_known.
+    arms: MomentArms,
     lower: Vec<f64>,
     upper: Vec<f64>,
+    hessian: Vec<f64>,
+    gradient: Vec<f64>,
+    rhs: Vec<f64>,
+    x: Vec<f64>,
+    saved: Vec<f64>,
     delivered: Vec<f64>,
-    /// The forces of the last feasible sample, the fast path's start for smooth criteria.
+    reserve: Vec<f64>,
+    /// The variables of the last feasible sample, the fast path's start for smooth criteria.
     previous: Vec<f64>,
     has_previous: bool,
+    /// The numbers of "no elements", for [`LoadSharing::solve`].
+    empty: SampleConstraints,
     /// Solves run so far.
     pub solves: u64,
 }
@@ -106,6 +120,8 @@ impl std::fmt::Debug for LoadSharing {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("LoadSharing")
             .field("settings", &self.settings)
+            .field("unknowns", &self.layout.unknowns())
+            .field("cones", &self.layout.cone_dims.len())
             .field("solves", &self.solves)
             .finish()
     }
@@ -114,6 +130,23 @@ impl std::fmt::Debug for LoadSharing {
 impl LoadSharing {
     /// A load-sharing problem for the pattern of `arms` and the structure of `criterion`.
     pub fn new(arms: &MomentArms, criterion: &dyn Criterion, settings: LoadSharingSettings) -> Result<Self> {
+        Self::with_constraints(
+            arms,
+            criterion,
+            &ConstraintLayout::empty(arms.muscles(), arms.dofs()),
+            settings,
+        )
+    }
+
+    /// A load-sharing problem with constraint elements laid out as `layout`
+    /// ([`crate::constraint::ConstraintSet::layout`]): their unknowns join the muscle forces,
+    /// their cones the programme; solve it with [`LoadSharing::solve_constrained`].
+    pub fn with_constraints(
+        arms: &MomentArms,
+        criterion: &dyn Criterion,
+        layout: &ConstraintLayout,
+        settings: LoadSharingSettings,
+    ) -> Result<Self> {
         let (n, m) = (arms.muscles(), arms.dofs());
         let form = criterion.conic_form(n);
         if let Some(w) = &form.reserve_weights {
@@ -124,19 +157,33 @@ impl LoadSharing {
                 )));
             }
         }
+        let nv = n + layout.unknowns();
+        let starts = arms.column_starts();
+        let mut spans: Vec<&[usize]> = (0..n).map(|i| &arms.row_indices()[starts[i]..starts[i + 1]]).collect();
+        spans.extend(layout.spans.iter().map(Vec::as_slice));
+        let zeros = vec![0.0; nv];
         Ok(Self {
             settings,
-            strict: Programme::new(arms, &form, false)?,
-            relaxed: Programme::new(arms, &form, true)?,
+            strict: Programme::new(arms, &form, false, layout)?,
+            relaxed: Programme::new(arms, &form, true, layout)?,
             form,
-            polish: Polish::new(n, m),
-            projection: Projection::new(n, m),
-            smooth: Smooth::new(n),
-            lower: vec![0.0; n],
-            upper: vec![0.0; n],
+            layout: layout.clone(),
+            polish: Polish::new(nv, m),
+            projection: Projection::new(nv, m),
+            smooth: Smooth::new(nv),
+            arms: MomentArms::with_pattern(m, &spans),
+            lower: zeros.clone(),
+            upper: zeros.clone(),
+            hessian: zeros.clone(),
+            gradient: zeros.clone(),
+            rhs: vec![0.0; m],
+            x: zeros.clone(),
+            saved: zeros.clone(),
             delivered: vec![0.0; m],
-            previous: vec![0.0; n],
+            reserve: vec![0.0; m],
+            previous: zeros,
             has_previous: false,
+            empty: ConstraintLayout::empty(n, m).new_sample(0),
             solves: 0,
         })
     }
@@ -146,9 +193,9 @@ impl LoadSharing {
         &self.form
     }
 
-    /// Solves one sample: forces (N, dim muscles) and reserve torques (N m, dim DOFs) for the
-    /// net torques `torque` (N m, dim DOFs), with `muscles` (bounds and states, dim muscles)
-    /// and the `criterion` this problem was built for.
+    /// Solves one sample of a problem without constraint elements: forces (N, dim muscles) and
+    /// reserve torques (N m, dim DOFs) for the net torques `torque` (N m, dim DOFs), with
+    /// `muscles` (bounds and states, dim muscles) and the `criterion` this problem was built for.
     pub fn solve(
         &mut self,
         arms: &MomentArms,
@@ -158,37 +205,103 @@ impl LoadSharing {
         forces: &mut [f64],
         reserves: &mut [f64],
     ) -> Result<Sharing> {
+        let empty = std::mem::take(&mut self.empty);
+        let out = self.solve_constrained(arms, torque, muscles, criterion, &empty, forces, &mut [], reserves);
+        self.empty = empty;
+        out
+    }
+
+    /// Solves one sample with the constraint elements' numbers `sample` (filled by
+    /// [`crate::constraint::ConstraintSet::fill_sample`]): forces (N, dim muscles), the
+    /// elements' unknowns (N, dim unknowns) and reserve torques (N m, dim DOFs) for the net
+    /// torques `torque` (N m, dim DOFs).
+    ///
+    /// The fast path (exact QP or Newton from the previous sample) answers only when its
+    /// solution also lies in every cone (then it is the optimum of the programme with cones);
+    /// otherwise clarabel solves the whole programme.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_constrained(
+        &mut self,
+        arms: &MomentArms,
+        torque: &[f64],
+        muscles: &[MuscleTerms],
+        criterion: &dyn Criterion,
+        sample: &SampleConstraints,
+        forces: &mut [f64],
+        unknowns: &mut [f64],
+        reserves: &mut [f64],
+    ) -> Result<Sharing> {
+        let (n, u, m) = (forces.len(), self.layout.unknowns(), self.rhs.len());
+        if muscles.len() != n
+            || n != self.layout.muscles
+            || torque.len() != m
+            || reserves.len() != m
+            || unknowns.len() != u
+            || sample.lower.len() != u
+            || sample.upper.len() != u
+            || sample.hessian.len() != u
+            || sample.gradient.len() != u
+            || sample.known.len() != m
+            || sample.columns.len() != self.arms.values.len() - arms.values.len()
+            || sample.cones.len() != self.layout.cone_dims.len()
+        {
+            return Err(crate::Error::invalid(
+                "load sharing: forces, unknowns, torques or the constraints' numbers do not fit the problem",
+            ));
+        }
         self.solves += 1;
         criterion.fill_sample(muscles, &mut self.form);
-        for (i, m) in muscles.iter().enumerate() {
-            self.lower[i] = m.lower;
-            self.upper[i] = m.upper;
+        for (i, t) in muscles.iter().enumerate() {
+            self.lower[i] = t.lower;
+            self.upper[i] = t.upper;
         }
-        let (lower, upper) = (&self.lower, &self.upper);
-        reserves.iter_mut().for_each(|r| *r = 0.0);
+        self.hessian[..n].copy_from_slice(&self.form.hessian);
+        self.gradient[..n].copy_from_slice(&self.form.gradient);
+        self.lower[n..].copy_from_slice(&sample.lower);
+        self.upper[n..].copy_from_slice(&sample.upper);
+        self.hessian[n..].copy_from_slice(&sample.hessian);
+        self.gradient[n..].copy_from_slice(&sample.gradient);
+        for k in 0..m {
+            self.rhs[k] = torque[k] - sample.known[k];
+        }
+        let split = arms.values.len();
+        self.arms.values[..split].copy_from_slice(&arms.values);
+        self.arms.values[split..].copy_from_slice(&sample.columns);
+        let sharing = self.share(sample)?;
+        forces.copy_from_slice(&self.x[..n]);
+        unknowns.copy_from_slice(&self.x[n..]);
+        reserves.copy_from_slice(&self.reserve);
+        Ok(sharing)
+    }
+
+    /// The solve on the buffers written by [`LoadSharing::solve_constrained`]: the answer in
+    /// `self.x` ([F; lambda]) and `self.reserve`.
+    fn share(&mut self, sample: &SampleConstraints) -> Result<Sharing> {
+        let n = self.layout.muscles;
+        self.reserve.iter_mut().for_each(|r| *r = 0.0);
         let weight = self.settings.reserve_weight;
-        let quadratic = self.form.is_quadratic() && self.form.hessian.iter().all(|&h| h > 0.0);
+        let form = &self.form;
+        let quadratic = form.is_quadratic() && self.hessian.iter().all(|&h| h > 0.0);
         let problem = Quadratic {
-            arms,
-            torque,
-            lower,
-            upper,
-            hessian: &self.form.hessian,
-            gradient: &self.form.gradient,
+            arms: &self.arms,
+            torque: &self.rhs,
+            lower: &self.lower,
+            upper: &self.upper,
+            hessian: &self.hessian,
+            gradient: &self.gradient,
         };
-        let mut fast = self.settings.fast_path && quadratic && self.polish.run_warm(&problem, forces);
-        if self.settings.fast_path && !quadratic && self.has_previous && Smooth::applies(&self.form) {
+        let x = &mut self.x;
+        let mut fast = self.settings.fast_path && quadratic && self.polish.run_warm(&problem, x) && inside(sample, x);
+        if self.settings.fast_path && !quadratic && self.has_previous && Smooth::applies(form) {
             // smooth criteria: Newton on the KKT conditions from the previous sample's forces
-            for i in 0..forces.len() {
-                forces[i] = self.previous[i].clamp(lower[i], upper[i]);
+            for i in 0..x.len() {
+                x[i] = self.previous[i].clamp(self.lower[i], self.upper[i]);
             }
-            fast = self
-                .smooth
-                .run(&mut self.polish, arms, torque, lower, upper, &self.form, forces);
+            fast = self.smooth.run(&mut self.polish, &problem, &form.powers, x) && inside(sample, x);
         }
         if fast {
-            snap_to_bounds(forces, lower, upper);
-            self.previous.copy_from_slice(forces);
+            snap_to_bounds(x, &self.lower, &self.upper);
+            self.previous.copy_from_slice(x);
             self.has_previous = true;
             return Ok(Sharing {
                 status: SharingStatus::Solved,
@@ -197,22 +310,32 @@ impl LoadSharing {
                 fast: true,
             });
         }
-        let strict = self.strict.solve(arms, torque, lower, upper, &self.form, weight)?;
+        // the programmes read the muscles' columns of [R C] (the first n) and the bounds of F
+        let (lower, upper) = (&self.lower[..n], &self.upper[..n]);
+        let strict = self
+            .strict
+            .solve(&self.arms, &self.rhs, lower, upper, form, sample, weight)?;
         let mut iterations = strict.iterations;
         if strict.feasible {
-            forces.copy_from_slice(&self.strict.solution()[..forces.len()]);
-            let exact = self.settings.polish
+            let nv = x.len();
+            x.copy_from_slice(&self.strict.solution()[..nv]);
+            self.saved.copy_from_slice(x);
+            let mut exact = self.settings.polish
                 && if quadratic {
-                    self.polish.run(&problem, forces)
+                    self.polish.run(&problem, x)
                 } else {
-                    Smooth::applies(&self.form)
-                        && self
-                            .smooth
-                            .run(&mut self.polish, arms, torque, lower, upper, &self.form, forces)
+                    Smooth::applies(form) && self.smooth.run(&mut self.polish, &problem, &form.powers, x)
                 };
-            let projected = self.settings.polish && !exact && self.projection.run(arms, torque, lower, upper, forces);
-            snap_to_bounds(forces, lower, upper);
-            self.previous.copy_from_slice(forces);
+            if exact && !inside(sample, x) {
+                // the optimum without the cones leaves one: a cone is active, clarabel's answer stands
+                x.copy_from_slice(&self.saved);
+                exact = false;
+            }
+            let projected = self.settings.polish
+                && !exact
+                && self.projection.run(&self.arms, &self.rhs, &self.lower, &self.upper, x);
+            snap_to_bounds(x, &self.lower, &self.upper);
+            self.previous.copy_from_slice(x);
             self.has_previous = true;
             let status = if strict.accurate || exact {
                 SharingStatus::Solved
@@ -226,17 +349,19 @@ impl LoadSharing {
                 fast: false,
             });
         }
-        let relaxed = self.relaxed.solve(arms, torque, lower, upper, &self.form, weight)?;
+        let relaxed = self
+            .relaxed
+            .solve(&self.arms, &self.rhs, lower, upper, form, sample, weight)?;
         iterations += relaxed.iterations;
-        let x = self.relaxed.solution();
-        forces.copy_from_slice(&x[..forces.len()]);
-        snap_to_bounds(forces, lower, upper);
-        // the reserves take exactly what the muscles leave over
-        arms.torque(forces, &mut self.delivered);
+        let nv = x.len();
+        x.copy_from_slice(&self.relaxed.solution()[..nv]);
+        snap_to_bounds(x, &self.lower, &self.upper);
+        // the reserves take exactly what the muscles and the elements leave over
+        self.arms.torque(x, &mut self.delivered);
         let mut dofs = Vec::new();
-        for k in 0..torque.len() {
-            reserves[k] = torque[k] - self.delivered[k];
-            if reserves[k].abs() > self.settings.reserve_threshold {
+        for k in 0..self.rhs.len() {
+            self.reserve[k] = self.rhs[k] - self.delivered[k];
+            if self.reserve[k].abs() > self.settings.reserve_threshold {
                 dofs.push(k);
             }
         }
@@ -254,6 +379,14 @@ impl LoadSharing {
             fast: false,
         })
     }
+}
+
+/// True when `x` ([F; lambda]) lies in every cone of `sample` (to rounding: 1e-12 relative).
+fn inside(sample: &SampleConstraints, x: &[f64]) -> bool {
+    sample.cones.iter().all(|c| {
+        let (margin, scale) = c.margin(x);
+        margin >= -1e-12 * scale
+    })
 }
 
 /// A force within 1e-9 N of a bound, or past it by rounding, is that bound.

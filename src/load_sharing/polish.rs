@@ -58,7 +58,14 @@ impl Polish {
         let n = forces.len();
         self.warm = false;
         for i in 0..n {
-            let tol = 1e-9 * (upper[i] - lower[i]).max(1.0);
+            // an unbounded side (an element's unknown) has no range: scale by the value
+            let range = upper[i] - lower[i];
+            let tol = 1e-9
+                * if range.is_finite() {
+                    range.max(1.0)
+                } else {
+                    forces[i].abs().max(1.0)
+                };
             self.active[i] = if forces[i] - lower[i] <= tol {
                 -1
             } else if upper[i] - forces[i] <= tol {

@@ -1,17 +1,22 @@
 //! The per-sample conic programme in clarabel's form, built once and updated per sample.
 //!
-//! Variables x = [F (n muscles); reserves (m DOFs, relaxed form only); t_c (one per power term);
-//! t_e (one per maximum term)]. clarabel solves `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K`
-//! with the rows, in this order:
-//! - `[R I] x = T` (zero cone, m rows);
+//! Variables x = [F (n muscles); lambda (u element unknowns); reserves (m DOFs, relaxed form
+//! only); t_c (one per power term); t_e (one per maximum term)]. clarabel solves
+//! `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K` with the rows, in this order:
+//! - `[R C I] x = T - tau_known` (zero cone, m rows);
 //! - `-F + s = -F_lb` and `F + s = F_ub` (nonnegative cone, 2n rows);
+//! - `-lambda + s = -lambda_lb` and `lambda + s = lambda_ub` for the unknowns that have those
+//!   bounds (nonnegative cone);
 //! - per piece of a maximum term, `s = t_e - (a + b F)/z_e >= 0` (nonnegative cone);
 //! - per power term, `s = (t_c, 1, (a + b F)/z_c)` in the power cone of alpha = 1/p, i.e.
-//!   `t_c >= |a + b F|^p / z_c^p`.
+//!   `t_c >= |a + b F|^p / z_c^p`;
+//! - per element cone, `s = (b_c - A_c [F; lambda]) / z_c` in the second-order cone (dense in
+//!   F and lambda, so that its sparsity does not depend on the pose).
 //!
 //! z_c and z_e are per-sample scales (the largest |a + b F| over the bounds) that keep every
 //! epigraph variable of order one; the costs are multiplied by z^p and z to compensate, and the
 //! whole objective is divided by its largest term so that clarabel sees numbers of order one.
+//! An element cone's rows are divided by their largest entry (the cone is homogeneous).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -19,6 +24,7 @@ use clarabel::solver::{
 };
 
 use super::MomentArms;
+use crate::constraint::{ConstraintLayout, SampleConstraints};
 use crate::criterion::ConicForm;
 use crate::{Error, Result};
 
@@ -26,6 +32,11 @@ pub(crate) struct Programme {
     muscles: usize,
     dofs: usize,
     with_reserves: bool,
+    layout: ConstraintLayout,
+    /// Rows of the unknowns' bounds (nl lower, nu upper).
+    bound_rows: usize,
+    cone_rows: usize,
+    cone_scale: Vec<f64>,
     /// Per muscle: the rows of A below its bound rows that hold its force (pieces, cones), in
     /// storage order: `Entry::Piece(term, piece)` or `Entry::Power(term)`.
     entries: Vec<Vec<Entry>>,
@@ -66,8 +77,23 @@ fn settings() -> DefaultSettings<f64> {
 }
 
 impl Programme {
-    pub(crate) fn new(arms: &MomentArms, form: &ConicForm, with_reserves: bool) -> Result<Self> {
+    pub(crate) fn new(
+        arms: &MomentArms,
+        form: &ConicForm,
+        with_reserves: bool,
+        layout: &ConstraintLayout,
+    ) -> Result<Self> {
         let (n, m) = (arms.muscles(), arms.dofs());
+        if layout.muscles != n || layout.dofs != m {
+            return Err(Error::invalid(format!(
+                "load sharing: the constraints are laid out for {} muscles and {} DOFs, the moment arms have {n} and {m}",
+                layout.muscles, layout.dofs
+            )));
+        }
+        let u = layout.unknowns();
+        let lower_rows = layout.has_lower.iter().filter(|&&b| b).count();
+        let bound_rows = lower_rows + layout.has_upper.iter().filter(|&&b| b).count();
+        let cone_rows: usize = layout.cone_dims.iter().sum();
         if form.muscles() != n {
             return Err(Error::invalid(format!(
                 "load sharing: the criterion's form has {} muscles, the moment arms {n}",
@@ -87,10 +113,11 @@ impl Programme {
         let reserves = if with_reserves { m } else { 0 };
         let (np, ne) = (form.powers.len(), form.maxima.len());
         let pieces: usize = form.maxima.iter().map(|e| e.pieces.len()).sum();
-        let vars = n + reserves + np + ne;
-        let piece_row0 = m + 2 * n;
+        let vars = n + u + reserves + np + ne;
+        let piece_row0 = m + 2 * n + bound_rows;
         let power_row0 = piece_row0 + pieces;
-        let rows = power_row0 + 3 * np;
+        let cone_row0 = power_row0 + 3 * np;
+        let rows = cone_row0 + cone_rows;
         let mut entries = vec![Vec::new(); n];
         for (e, term) in form.maxima.iter().enumerate() {
             for (k, piece) in term.pieces.iter().enumerate() {
@@ -126,6 +153,21 @@ impl Programme {
                     Entry::Power(c) => power_row0 + 3 * c + 2,
                 });
             }
+            rowval.extend(cone_row0..rows);
+            colptr.push(rowval.len());
+        }
+        let (mut next_lower, mut next_upper) = (m + 2 * n, m + 2 * n + lower_rows);
+        for j in 0..u {
+            rowval.extend(layout.spans[j].iter().copied());
+            if layout.has_lower[j] {
+                rowval.push(next_lower);
+                next_lower += 1;
+            }
+            if layout.has_upper[j] {
+                rowval.push(next_upper);
+                next_upper += 1;
+            }
+            rowval.extend(cone_row0..rows);
             colptr.push(rowval.len());
         }
         for k in 0..reserves {
@@ -144,9 +186,10 @@ impl Programme {
         let a = CscMatrix::new(rows, vars, colptr, rowval, vec![0.0; nnz]);
         let mut cones = vec![
             SupportedConeT::ZeroConeT(m),
-            SupportedConeT::NonnegativeConeT(2 * n + pieces),
+            SupportedConeT::NonnegativeConeT(2 * n + bound_rows + pieces),
         ];
         cones.extend(form.powers.iter().map(|t| SupportedConeT::PowerConeT(1.0 / t.exponent)));
+        cones.extend(layout.cone_dims.iter().map(|&d| SupportedConeT::SecondOrderConeT(d)));
         let mut b = vec![0.0; rows];
         for c in 0..np {
             b[power_row0 + 3 * c + 1] = 1.0;
@@ -155,6 +198,10 @@ impl Programme {
             muscles: n,
             dofs: m,
             with_reserves,
+            layout: layout.clone(),
+            cone_scale: vec![1.0; layout.cone_dims.len()],
+            bound_rows,
+            cone_rows,
             entries,
             pieces,
             p,
@@ -166,22 +213,26 @@ impl Programme {
         })
     }
 
-    /// Writes this sample's numbers and solves.
+    /// Writes this sample's numbers and solves: `rhs` = T - tau_known (N m or N, dim DOFs),
+    /// the muscles' bounds (N, dim muscles), the criterion's form and the elements' numbers.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve(
         &mut self,
         arms: &MomentArms,
-        torque: &[f64],
+        rhs: &[f64],
         lower: &[f64],
         upper: &[f64],
         form: &ConicForm,
+        sample: &SampleConstraints,
         reserve_weight: f64,
     ) -> Result<Outcome> {
         let (n, m) = (self.muscles, self.dofs);
+        let u = self.layout.unknowns();
         let reserves = if self.with_reserves { m } else { 0 };
         let (np, ne) = (form.powers.len(), form.maxima.len());
-        let piece_row0 = m + 2 * n;
+        let piece_row0 = m + 2 * n + self.bound_rows;
         let power_row0 = piece_row0 + self.pieces;
+        let cone_row0 = power_row0 + 3 * np;
         let range = |i: usize, a: f64, b: f64| (a + b * lower[i]).abs().max((a + b * upper[i]).abs());
         let positive_or_one = |z: f64| if z > 0.0 && z.is_finite() { z } else { 1.0 };
         // scales of the epigraph variables and the costs they carry
@@ -199,9 +250,27 @@ impl Programme {
             )
         };
         let mut sigma = 0.0f64;
+        let mut force_scale = 1e-3f64;
         for i in 0..n {
             let f = lower[i].abs().max(upper[i].abs()).max(1e-3);
+            force_scale = force_scale.max(f);
             sigma = sigma.max(form.hessian[i] * f * f).max(form.gradient[i].abs() * f);
+        }
+        // an unknown's scale: its largest finite bound, else the muscles' largest force
+        let unknown_scale = |j: usize| {
+            let f = [sample.lower[j], sample.upper[j]]
+                .iter()
+                .filter(|b| b.is_finite())
+                .fold(0.0, |a: f64, b| a.max(b.abs()));
+            if f > 0.0 {
+                f
+            } else {
+                force_scale
+            }
+        };
+        for j in 0..u {
+            let f = unknown_scale(j);
+            sigma = sigma.max(sample.hessian[j] * f * f).max(sample.gradient[j].abs() * f);
         }
         for c in 0..np {
             sigma = sigma.max(form.powers[c].cost * power_scale(c).powf(form.powers[c].exponent));
@@ -214,21 +283,25 @@ impl Programme {
             self.p.nzval[i] = form.hessian[i] / sigma;
             self.q[i] = form.gradient[i] / sigma;
         }
+        for j in 0..u {
+            self.p.nzval[n + j] = sample.hessian[j] / sigma;
+            self.q[n + j] = sample.gradient[j] / sigma;
+        }
         for k in 0..reserves {
-            self.p.nzval[n + k] = match &form.reserve_weights {
+            self.p.nzval[n + u + k] = match &form.reserve_weights {
                 Some(w) => 2.0 * w[k] / sigma,
                 None => 2.0 * reserve_weight,
             };
-            self.q[n + k] = 0.0;
+            self.q[n + u + k] = 0.0;
         }
         for c in 0..np {
             let t = &form.powers[c];
-            self.q[n + reserves + c] = t.cost * power_scale(c).powf(t.exponent) / sigma;
+            self.q[n + u + reserves + c] = t.cost * power_scale(c).powf(t.exponent) / sigma;
             self.b[power_row0 + 3 * c + 2] = t.offset / power_scale(c);
         }
         for e in 0..ne {
             let z = max_scale(e);
-            self.q[n + reserves + np + e] = form.maxima[e].cost * z / sigma;
+            self.q[n + u + reserves + np + e] = form.maxima[e].cost * z / sigma;
         }
         let mut row = piece_row0;
         for term in &form.maxima {
@@ -243,6 +316,37 @@ impl Programme {
                 row += 1;
             }
         }
+        // element cones: each divided by its largest term over the variables' ranges
+        let nv = n + u;
+        let mut row = cone_row0;
+        for (c, cone) in sample.cones.iter().enumerate() {
+            let mut z = cone.offset.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
+            for r in 0..cone.dim {
+                for v in 0..nv {
+                    let scale = if v < n {
+                        lower[v].abs().max(upper[v].abs())
+                    } else {
+                        unknown_scale(v - n)
+                    };
+                    z = z.max(cone.matrix[r * nv + v].abs() * scale);
+                }
+            }
+            self.cone_scale[c] = positive_or_one(z);
+            for r in 0..cone.dim {
+                self.b[row + r] = cone.offset[r] / self.cone_scale[c];
+            }
+            row += cone.dim;
+        }
+        let cone_entries = |nz: &mut [f64], v: usize, scales: &[f64]| {
+            let mut j = 0;
+            for (c, cone) in sample.cones.iter().enumerate() {
+                for r in 0..cone.dim {
+                    nz[j] = cone.matrix[r * nv + v] / scales[c];
+                    j += 1;
+                }
+            }
+            j
+        };
         let mut j = 0;
         for i in 0..n {
             for (_, r) in arms.column(i) {
@@ -259,6 +363,23 @@ impl Programme {
                 };
                 j += 1;
             }
+            j += cone_entries(&mut self.a.nzval[j..j + self.cone_rows], i, &self.cone_scale);
+        }
+        let mut column = 0;
+        for v in 0..u {
+            let span = self.layout.spans[v].len();
+            self.a.nzval[j..j + span].copy_from_slice(&sample.columns[column..column + span]);
+            column += span;
+            j += span;
+            if self.layout.has_lower[v] {
+                self.a.nzval[j] = -1.0;
+                j += 1;
+            }
+            if self.layout.has_upper[v] {
+                self.a.nzval[j] = 1.0;
+                j += 1;
+            }
+            j += cone_entries(&mut self.a.nzval[j..j + self.cone_rows], n + v, &self.cone_scale);
         }
         for _ in 0..reserves {
             self.a.nzval[j] = 1.0;
@@ -266,10 +387,24 @@ impl Programme {
         }
         // epigraph columns: -1 in each of their rows
         self.a.nzval[j..].iter_mut().for_each(|v| *v = -1.0);
-        self.b[..m].copy_from_slice(torque);
+        self.b[..m].copy_from_slice(rhs);
         for i in 0..n {
             self.b[m + i] = -lower[i];
             self.b[m + n + i] = upper[i];
+        }
+        let (mut next_lower, mut next_upper) = (
+            m + 2 * n,
+            m + 2 * n + self.layout.has_lower.iter().filter(|&&b| b).count(),
+        );
+        for v in 0..u {
+            if self.layout.has_lower[v] {
+                self.b[next_lower] = -sample.lower[v];
+                next_lower += 1;
+            }
+            if self.layout.has_upper[v] {
+                self.b[next_upper] = sample.upper[v];
+                next_upper += 1;
+            }
         }
         let solver = match &mut self.solver {
             Some(s) => {

@@ -44,7 +44,13 @@ impl Projection {
         let (n, m) = (forces.len(), torque.len());
         self.saved.copy_from_slice(forces);
         for i in 0..n {
-            let tol = SNAP * (upper[i] - lower[i]).max(1e-3);
+            let range = upper[i] - lower[i];
+            let tol = SNAP
+                * if range.is_finite() {
+                    range.max(1e-3)
+                } else {
+                    forces[i].abs().max(1e-3)
+                };
             forces[i] = forces[i].clamp(lower[i], upper[i]);
             if forces[i] - lower[i] <= tol {
                 forces[i] = lower[i];

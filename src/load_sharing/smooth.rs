@@ -5,8 +5,7 @@
 //! fixed point they are the conditions of the criterion itself.
 
 use super::polish::{Polish, Quadratic};
-use super::MomentArms;
-use crate::criterion::ConicForm;
+use crate::criterion::{ConicForm, PowerTerm};
 
 /// Work memory for the Newton polish (sized for one problem).
 #[derive(Debug, Clone)]
@@ -33,32 +32,20 @@ impl Smooth {
         form.maxima.is_empty() && !form.powers.is_empty()
     }
 
-    /// Polishes `forces` in place; returns false (forces unchanged) when Newton does not reach
-    /// a point that passes the KKT checks within 30 steps.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn run(
-        &mut self,
-        polish: &mut Polish,
-        arms: &MomentArms,
-        torque: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        form: &ConicForm,
-        forces: &mut [f64],
-    ) -> bool {
+    /// Polishes `forces` in place for the criterion `p`'s quadratic part plus `powers`;
+    /// returns false (forces unchanged) when Newton does not reach a point that passes the KKT
+    /// checks within 30 steps.
+    pub(crate) fn run(&mut self, polish: &mut Polish, p: &Quadratic, powers: &[PowerTerm], forces: &mut [f64]) -> bool {
         self.saved.copy_from_slice(forces);
         for _ in 0..30 {
-            if !self.local_model(form, forces) {
+            if !self.local_model(p, powers, forces) {
                 break;
             }
             self.previous.copy_from_slice(forces);
             let local = Quadratic {
-                arms,
-                torque,
-                lower,
-                upper,
                 hessian: &self.hessian,
                 gradient: &self.gradient,
+                ..*p
             };
             if !polish.run(&local, forces) {
                 break;
@@ -78,12 +65,12 @@ impl Smooth {
 
     /// The quadratic model `1/2 h F^2 + g F` of the criterion around `forces`; false where the
     /// criterion has no finite positive curvature.
-    fn local_model(&mut self, form: &ConicForm, forces: &[f64]) -> bool {
-        self.hessian.copy_from_slice(&form.hessian);
+    fn local_model(&mut self, p: &Quadratic, powers: &[PowerTerm], forces: &[f64]) -> bool {
+        self.hessian.copy_from_slice(p.hessian);
         for (i, g) in self.gradient.iter_mut().enumerate() {
-            *g = form.gradient[i] + form.hessian[i] * forces[i];
+            *g = p.gradient[i] + p.hessian[i] * forces[i];
         }
-        for t in &form.powers {
+        for t in powers {
             let u = t.offset + t.slope * forces[t.muscle];
             let p = t.exponent;
             self.gradient[t.muscle] += t.cost * p * u.abs().powf(p - 1.0) * u.signum() * t.slope;
