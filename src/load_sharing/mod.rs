@@ -11,6 +11,7 @@
 //! projection onto the torque equality within the bounds for the others; both meet the torque
 //! to rounding error.
 
+mod element_rows;
 mod moment_arms;
 mod polish;
 mod programme;

@@ -23,6 +23,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+use super::element_rows::ElementRows;
 use super::MomentArms;
 use crate::constraint::{ConstraintLayout, SampleConstraints};
 use crate::criterion::ConicForm;
@@ -32,11 +33,7 @@ pub(crate) struct Programme {
     muscles: usize,
     dofs: usize,
     with_reserves: bool,
-    layout: ConstraintLayout,
-    /// Rows of the unknowns' bounds (nl lower, nu upper).
-    bound_rows: usize,
-    cone_rows: usize,
-    cone_scale: Vec<f64>,
+    elements: ElementRows,
     /// Per muscle: the rows of A below its bound rows that hold its force (pieces, cones), in
     /// storage order: `Entry::Piece(term, piece)` or `Entry::Power(term)`.
     entries: Vec<Vec<Entry>>,
@@ -91,9 +88,8 @@ impl Programme {
             )));
         }
         let u = layout.unknowns();
-        let lower_rows = layout.has_lower.iter().filter(|&&b| b).count();
-        let bound_rows = lower_rows + layout.has_upper.iter().filter(|&&b| b).count();
-        let cone_rows: usize = layout.cone_dims.iter().sum();
+        let elements = ElementRows::new(layout);
+        let (bound_rows, cone_rows) = (elements.bound_rows, elements.cone_rows);
         if form.muscles() != n {
             return Err(Error::invalid(format!(
                 "load sharing: the criterion's form has {} muscles, the moment arms {n}",
@@ -156,20 +152,7 @@ impl Programme {
             rowval.extend(cone_row0..rows);
             colptr.push(rowval.len());
         }
-        let (mut next_lower, mut next_upper) = (m + 2 * n, m + 2 * n + lower_rows);
-        for j in 0..u {
-            rowval.extend(layout.spans[j].iter().copied());
-            if layout.has_lower[j] {
-                rowval.push(next_lower);
-                next_lower += 1;
-            }
-            if layout.has_upper[j] {
-                rowval.push(next_upper);
-                next_upper += 1;
-            }
-            rowval.extend(cone_row0..rows);
-            colptr.push(rowval.len());
-        }
+        elements.columns(m + 2 * n, cone_row0..rows, &mut rowval, &mut colptr);
         for k in 0..reserves {
             rowval.push(k);
             colptr.push(rowval.len());
@@ -198,10 +181,7 @@ impl Programme {
             muscles: n,
             dofs: m,
             with_reserves,
-            layout: layout.clone(),
-            cone_scale: vec![1.0; layout.cone_dims.len()],
-            bound_rows,
-            cone_rows,
+            elements,
             entries,
             pieces,
             p,
@@ -227,10 +207,10 @@ impl Programme {
         reserve_weight: f64,
     ) -> Result<Outcome> {
         let (n, m) = (self.muscles, self.dofs);
-        let u = self.layout.unknowns();
+        let u = self.elements.layout.unknowns();
         let reserves = if self.with_reserves { m } else { 0 };
         let (np, ne) = (form.powers.len(), form.maxima.len());
-        let piece_row0 = m + 2 * n + self.bound_rows;
+        let piece_row0 = m + 2 * n + self.elements.bound_rows;
         let power_row0 = piece_row0 + self.pieces;
         let cone_row0 = power_row0 + 3 * np;
         let range = |i: usize, a: f64, b: f64| (a + b * lower[i]).abs().max((a + b * upper[i]).abs());
@@ -256,20 +236,8 @@ impl Programme {
             force_scale = force_scale.max(f);
             sigma = sigma.max(form.hessian[i] * f * f).max(form.gradient[i].abs() * f);
         }
-        // an unknown's scale: its largest finite bound, else the muscles' largest force
-        let unknown_scale = |j: usize| {
-            let f = [sample.lower[j], sample.upper[j]]
-                .iter()
-                .filter(|b| b.is_finite())
-                .fold(0.0, |a: f64, b| a.max(b.abs()));
-            if f > 0.0 {
-                f
-            } else {
-                force_scale
-            }
-        };
         for j in 0..u {
-            let f = unknown_scale(j);
+            let f = ElementRows::unknown_scale(sample, j, force_scale);
             sigma = sigma.max(sample.hessian[j] * f * f).max(sample.gradient[j].abs() * f);
         }
         for c in 0..np {
@@ -316,37 +284,15 @@ impl Programme {
                 row += 1;
             }
         }
-        // element cones: each divided by its largest term over the variables' ranges
-        let nv = n + u;
-        let mut row = cone_row0;
-        for (c, cone) in sample.cones.iter().enumerate() {
-            let mut z = cone.offset.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
-            for r in 0..cone.dim {
-                for v in 0..nv {
-                    let scale = if v < n {
-                        lower[v].abs().max(upper[v].abs())
-                    } else {
-                        unknown_scale(v - n)
-                    };
-                    z = z.max(cone.matrix[r * nv + v].abs() * scale);
-                }
-            }
-            self.cone_scale[c] = positive_or_one(z);
-            for r in 0..cone.dim {
-                self.b[row + r] = cone.offset[r] / self.cone_scale[c];
-            }
-            row += cone.dim;
-        }
-        let cone_entries = |nz: &mut [f64], v: usize, scales: &[f64]| {
-            let mut j = 0;
-            for (c, cone) in sample.cones.iter().enumerate() {
-                for r in 0..cone.dim {
-                    nz[j] = cone.matrix[r * nv + v] / scales[c];
-                    j += 1;
-                }
-            }
-            j
-        };
+        let (bounds, cones) = self.b[m + 2 * n..].split_at_mut(cone_row0 - m - 2 * n);
+        self.elements.write_b(
+            sample,
+            lower,
+            upper,
+            force_scale,
+            &mut bounds[..self.elements.bound_rows],
+            cones,
+        );
         let mut j = 0;
         for i in 0..n {
             for (_, r) in arms.column(i) {
@@ -363,24 +309,9 @@ impl Programme {
                 };
                 j += 1;
             }
-            j += cone_entries(&mut self.a.nzval[j..j + self.cone_rows], i, &self.cone_scale);
+            j += self.elements.cone_entries(sample, i, &mut self.a.nzval[j..]);
         }
-        let mut column = 0;
-        for v in 0..u {
-            let span = self.layout.spans[v].len();
-            self.a.nzval[j..j + span].copy_from_slice(&sample.columns[column..column + span]);
-            column += span;
-            j += span;
-            if self.layout.has_lower[v] {
-                self.a.nzval[j] = -1.0;
-                j += 1;
-            }
-            if self.layout.has_upper[v] {
-                self.a.nzval[j] = 1.0;
-                j += 1;
-            }
-            j += cone_entries(&mut self.a.nzval[j..j + self.cone_rows], n + v, &self.cone_scale);
-        }
+        j += self.elements.unknown_entries(sample, &mut self.a.nzval[j..]);
         for _ in 0..reserves {
             self.a.nzval[j] = 1.0;
             j += 1;
@@ -391,20 +322,6 @@ impl Programme {
         for i in 0..n {
             self.b[m + i] = -lower[i];
             self.b[m + n + i] = upper[i];
-        }
-        let (mut next_lower, mut next_upper) = (
-            m + 2 * n,
-            m + 2 * n + self.layout.has_lower.iter().filter(|&&b| b).count(),
-        );
-        for v in 0..u {
-            if self.layout.has_lower[v] {
-                self.b[next_lower] = -sample.lower[v];
-                next_lower += 1;
-            }
-            if self.layout.has_upper[v] {
-                self.b[next_upper] = sample.upper[v];
-                next_upper += 1;
-            }
         }
         let solver = match &mut self.solver {
             Some(s) => {
