@@ -494,3 +494,28 @@ fn constraints_in_the_model_file_and_their_errors() {
     let (message, _) = model_error("axis: (0.0, 0.0, -1.0)", "axis: (1.0, 0.0, 0.0)");
     assert!(message.contains("parallel to the axis"), "{message}");
 }
+
+#[test]
+fn constraints_need_a_kinematic_tree() {
+    let single = r#"(
+    name: "one_joint",
+    skeleton: SingleJoint(dof: "elbow", inertia: 0.1),
+    muscles: [(
+        name: "flexor",
+        path: ConstantMomentArms(length_at_zero: 0.3, moment_arms: {"elbow": 0.04}),
+        dynamics: WintersStark(
+            fmax: 1000.0,
+            force_velocity: Tangent(max_shortening_velocity: 1.0),
+            series_elastic: Exponential(stretch_at_fmax: 0.02),
+        ),
+    )],
+    constraints: [Ligament(name: "cord", from: (body: "a", position: (0.0, 0.0, 0.0)), to: (body: "b", position: (0.0, 0.0, 0.1)))],
+)"#;
+    match Model::from_ron(single, "one.ron") {
+        Err(Error::ModelSyntax { location, message }) => {
+            assert!(message.contains("needs a kinematic tree"), "{message}");
+            assert_eq!(location.line, 13, "the line of the constraint");
+        }
+        other => panic!("expected a located error, got {other:?}"),
+    }
+}

@@ -84,6 +84,9 @@ impl EllipsoidContact {
         let mut t = 0.0f64.clamp(lo, hi);
         for _ in 0..200 {
             let v = f(t);
+            if v.abs() <= 1e-15 {
+                break;
+            }
             if v > 0.0 {
                 lo = t;
             } else {
@@ -98,7 +101,7 @@ impl EllipsoidContact {
             } else {
                 0.5 * (lo + hi)
             };
-            if (hi - lo).abs() <= 1e-15 * (1.0 + t.abs()) || v.abs() < 1e-15 {
+            if (hi - lo).abs() <= 1e-15 * (1.0 + t.abs()) {
                 break;
             }
         }
@@ -134,5 +137,40 @@ impl ConstraintElement for EllipsoidContact {
             gradient: 0.0,
             value: 0.0,
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::skeleton::TreeSpec;
+
+    #[test]
+    fn the_nearest_point_is_on_the_surface_along_its_normal() {
+        let tree = ron::from_str::<TreeSpec>(
+            r#"(bodies: [(name: "a"), (name: "b", mass: 1.0, inertia: (0.1, 0.0, 0.0, 0.1, 0.0, 0.1))],
+                joints: [(name: "j", parent: "a", child: "b", kind: Revolute(axis: (0.0, 0.0, 1.0)))])"#,
+        )
+        .unwrap()
+        .build()
+        .unwrap();
+        let point = PathPoint::new(1, Point3::origin());
+        let radii = Vector3::new(0.3, 0.2, 0.1);
+        let c = EllipsoidContact::new(&tree, "c", point, 0, Isometry3::identity(), radii, 0.0).unwrap();
+        for x in [
+            Point3::new(0.5, 0.1, -0.2),
+            Point3::new(0.05, 0.02, 0.01),
+            Point3::new(0.0, 0.0, 0.3),
+            Point3::new(0.29, 0.0, 0.0),
+        ] {
+            let (y, n) = c.nearest_point(&x);
+            let on = (0..3).map(|i| (y[i] / radii[i]).powi(2)).sum::<f64>();
+            assert!((on - 1.0).abs() < 1e-12, "{x:?}: {on}");
+            // x - y is along the normal, outwards for an outside point
+            let d = x - y;
+            assert!(d.cross(&n).norm() < 1e-12 * (1.0 + d.norm()), "{x:?}");
+            assert!((n.norm() - 1.0).abs() < 1e-14);
+        }
+        assert!(EllipsoidContact::new(&tree, "c", point, 0, Isometry3::identity(), -radii, 0.0).is_err());
     }
 }

@@ -243,7 +243,7 @@ impl LoadSharing {
             || sample.hessian.len() != u
             || sample.gradient.len() != u
             || sample.known.len() != m
-            || sample.columns.len() != self.arms.values.len() - arms.values.len()
+            || arms.values.len() + sample.columns.len() != self.arms.values.len()
             || sample.cones.len() != self.layout.cone_dims.len()
         {
             return Err(crate::Error::invalid(
