@@ -519,3 +519,133 @@ fn constraints_need_a_kinematic_tree() {
         other => panic!("expected a located error, got {other:?}"),
     }
 }
+
+/// Forces and unknowns at each of `poses`, solved in sequence by one load sharing (so the fast
+/// path starts from the previous sample), with the number of fast answers.
+fn sweep(
+    tree: &KinematicTree,
+    muscles: &[ViaPointPath],
+    elements: &[Box<dyn ConstraintElement>],
+    poses: &[f64],
+    fast_path: bool,
+) -> (Vec<Vec<f64>>, usize, Vec<Vector3<f64>>) {
+    let (n, m) = (muscles.len(), tree.dof_count());
+    let set = ConstraintSet::new(elements, n, m).unwrap();
+    let mut sample = set.new_sample();
+    let spans: Vec<&[usize]> = muscles.iter().map(|p| p.spanned_dofs()).collect();
+    let mut arms = MomentArms::with_pattern(m, &spans);
+    let names: Vec<String> = (0..n).map(|i| format!("m{i}")).collect();
+    let c = CriterionSpec::parse("power(p: 2.0)")
+        .unwrap()
+        .build(&names, tree.dof_names())
+        .unwrap();
+    let settings = LoadSharingSettings {
+        fast_path,
+        ..Default::default()
+    };
+    let mut sharing = LoadSharing::with_constraints(&arms, c.as_ref(), set.layout(), settings).unwrap();
+    let terms: Vec<MuscleTerms> = (0..n)
+        .map(|_| MuscleTerms::stationary(1000.0, None, None, 0.0, 1000.0))
+        .collect();
+    let mut data = tree.new_data();
+    let (mut torque, mut column, mut polylines) = (vec![0.0; m], vec![0.0; m], vec![Vec::new(); n]);
+    let (mut forces, mut unknowns, mut reserves) = (vec![0.0; n], vec![0.0; set.unknowns()], vec![0.0; m]);
+    let (mut out, mut fast, mut reactions) = (Vec::new(), 0, Vec::new());
+    for &q in poses {
+        // a moving arm: q' = 1 rad/s, q'' = -2 rad/s^2
+        tree.inverse_dynamics(&[q], &[1.0], &[-2.0], &[0.0], &mut data, &mut torque);
+        for (i, p) in muscles.iter().enumerate() {
+            p.evaluate(&[q], &data, &mut column);
+            arms.set_column(i, &column);
+            p.polyline(&data, &mut polylines[i]);
+        }
+        set.fill_sample(&data, &polylines, &mut sample).unwrap();
+        let s = sharing
+            .solve_constrained(
+                &arms,
+                &torque,
+                &terms,
+                c.as_ref(),
+                &sample,
+                &mut forces,
+                &mut unknowns,
+                &mut reserves,
+            )
+            .unwrap();
+        assert_eq!(s.status, SharingStatus::Solved, "q = {q}");
+        for cone in &sample.cones {
+            let x: Vec<f64> = forces.iter().chain(&unknowns).copied().collect();
+            let (margin, scale) = cone.margin(&x);
+            assert!(margin >= -1e-9 * scale, "q = {q}: outside the cone by {margin}");
+        }
+        fast += usize::from(s.fast);
+        // the hinge's reaction on the ground, -(f_RNEA - muscle pulls - ligament pull), written
+        // out from RNEA's transmitted force and the paths (the ligament is the first action)
+        let in_arm = |b: usize| b == 1;
+        let mut f = data.transmitted_force(1).unwrap().force;
+        for i in 0..n {
+            f -= forces[i] * myoinverse::geometry::pull_on(&polylines[i], in_arm).0;
+        }
+        if let Some(&lambda) = unknowns.first() {
+            f -= lambda * sample.actions[0].direction;
+        }
+        reactions.push(-f);
+        out.push(forces.iter().chain(&unknowns).copied().collect());
+    }
+    (out, fast, reactions)
+}
+
+#[test]
+fn over_a_movement_the_fast_path_agrees_with_clarabel() {
+    // the arm of the ligament test moving through 0.6 rad, with a ligament that pulls and a
+    // reaction cone on the ground that binds over part of the movement
+    let t = arm(-G, 1.5, 0.4);
+    let muscles = vec![
+        muscle(&t, ("ground", [0.2, 0.0, 0.3]), ("arm", [0.2, 0.0, 0.0])),
+        muscle(&t, ("ground", [0.45, 0.0, 0.25]), ("arm", [0.1, 0.0, 0.0])),
+        muscle(&t, ("ground", [0.3, 0.0, -0.3]), ("arm", [0.3, 0.0, 0.0])),
+    ];
+    let ligament = || {
+        element(
+            &t,
+            "Ligament(name: \"lig\", from: (body: \"arm\", position: (0.6, 0.0, 0.0)), \
+             to: (body: \"ground\", position: (0.6, 0.0, 0.4)), tension: Unknown(weight: 1.0))",
+        )
+    };
+    let poses: Vec<f64> = (0..30).map(|k| -0.3 + 0.02 * k as f64).collect();
+    // without the cone: the reaction turns with the pose; the cone is put about the reaction
+    // at the middle of the movement, with the in-plane half-angle 0.3 of the reaction's turn,
+    // so that it binds at both ends
+    let (_, _, free) = sweep(&t, &muscles, &[ligament()], &poses, true);
+    let axis = free[15].normalize();
+    let turn = |g: &Vector3<f64>| axis.dot(&g.normalize()).acos();
+    let half = 0.3 * turn(&free[0]).max(turn(&free[29]));
+    let cone = format!(
+        "JointReaction(name: \"rim\", joint: \"hinge\", body: \"ground\", axis: ({}, {}, {}), \
+         reference: (0.0, 1.0, 0.0), half_angles: (0.3, {half}))",
+        axis.x, axis.y, axis.z
+    );
+    let elements = vec![ligament(), element(&t, &cone)];
+    let (fast, answered, reactions) = sweep(&t, &muscles, &elements, &poses, true);
+    let (slow, none, _) = sweep(&t, &muscles, &elements, &poses, false);
+    assert_eq!(none, 0);
+    assert!(
+        answered > 5 && answered < poses.len() - 5,
+        "the fast path answered {answered} of {}",
+        poses.len()
+    );
+    // the cone holds on the reaction written out, on its surface where the free one was outside
+    for (k, g) in reactions.iter().enumerate() {
+        let m = margin(&axis, (0.3, half), g);
+        assert!(m >= -1e-7 * g.norm(), "sample {k}: margin {m}");
+        if margin(&axis, (0.3, half), &free[k]) < 0.0 {
+            // on the surface to clarabel's tolerance (measured: below 1e-7 relative)
+            assert!(m.abs() < 1e-6 * g.norm(), "sample {k}: margin {m} of an active cone");
+        }
+    }
+    for (k, (a, b)) in fast.iter().zip(&slow).enumerate() {
+        for (x, y) in a.iter().zip(b) {
+            assert!(close(*x, *y, 1e-8), "sample {k}: fast {x} vs clarabel {y}");
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! The constraint elements' part of the clarabel programme: the unknowns' columns (their
 //! generalised forces, bound rows and cone entries), their bounds, and the element cones, dense
-//! in [F; lambda] and scaled per sample by their largest term.
+//! in [F; lambda] and scaled per sample by the size of their offset.
 
 use crate::constraint::{ConstraintLayout, SampleConstraints};
 
@@ -89,20 +89,23 @@ impl ElementRows {
                 up += 1;
             }
         }
-        // each cone divided by its largest term over the variables' ranges (it is homogeneous)
+        // each cone divided by the size of its offset, the reaction the skeleton needs (it is
+        // homogeneous); by its largest term over the variables' ranges where that is zero
         let n = lower.len();
         let nv = self.layout.variables();
         let mut row = 0;
         for (c, cone) in sample.cones.iter().enumerate() {
             let mut z = cone.offset.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
-            for r in 0..cone.dim {
-                for v in 0..nv {
-                    let scale = if v < n {
-                        lower[v].abs().max(upper[v].abs())
-                    } else {
-                        Self::unknown_scale(sample, v - n, force_scale)
-                    };
-                    z = z.max(cone.matrix[r * nv + v].abs() * scale);
+            if z == 0.0 {
+                for r in 0..cone.dim {
+                    for v in 0..nv {
+                        let scale = if v < n {
+                            lower[v].abs().max(upper[v].abs())
+                        } else {
+                            Self::unknown_scale(sample, v - n, force_scale)
+                        };
+                        z = z.max(cone.matrix[r * nv + v].abs() * scale);
+                    }
                 }
             }
             self.cone_scale[c] = if z > 0.0 && z.is_finite() { z } else { 1.0 };

@@ -16,7 +16,9 @@
 //! z_c and z_e are per-sample scales (the largest |a + b F| over the bounds) that keep every
 //! epigraph variable of order one; the costs are multiplied by z^p and z to compensate, and the
 //! whole objective is divided by its largest term so that clarabel sees numbers of order one.
-//! An element cone's rows are divided by their largest entry (the cone is homogeneous).
+//! An element cone's rows are divided by the size of their offset (the cone is homogeneous), and
+//! a programme with element cones is solved to tighter tolerances (1e-13): an active cone is not
+//! polished, so its accuracy is clarabel's.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -59,19 +61,24 @@ pub(crate) struct Outcome {
     pub iterations: u32,
 }
 
-fn settings() -> DefaultSettings<f64> {
+/// clarabel's settings; `tight` for programmes with element cones, whose answer is not
+/// polished on an active cone (their accuracy is clarabel's).
+fn settings(tight: bool) -> DefaultSettings<f64> {
+    let tol = if tight { TIGHT } else { 1e-10 };
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
-        .tol_gap_abs(1e-10)
-        .tol_gap_rel(1e-10)
-        .tol_feas(1e-10)
+        .tol_gap_abs(tol)
+        .tol_gap_rel(tol)
+        .tol_feas(tol)
         .tol_ktratio(1e-8)
         .max_iter(200)
         .build()
         .expect("clarabel settings are valid")
 }
+
+const TIGHT: f64 = 1e-13;
 
 impl Programme {
     pub(crate) fn new(
@@ -334,8 +341,15 @@ impl Programme {
                 s
             }
             None => {
-                let s = DefaultSolver::new(&self.p, &self.q, &self.a, &self.b, &self.cones, settings())
-                    .map_err(|e| Error::invalid(format!("load sharing: clarabel set-up failed: {e}")))?;
+                let s = DefaultSolver::new(
+                    &self.p,
+                    &self.q,
+                    &self.a,
+                    &self.b,
+                    &self.cones,
+                    settings(self.elements.cone_rows > 0),
+                )
+                .map_err(|e| Error::invalid(format!("load sharing: clarabel set-up failed: {e}")))?;
                 self.solver.insert(s)
             }
         };
