@@ -1,24 +1,33 @@
 //! The per-sample conic programme in clarabel's form, built once and updated per sample.
 //!
-//! Variables x = [F (n muscles); reserves (m DOFs, relaxed form only); t_c (one per power term);
-//! t_e (one per maximum term)]. clarabel solves `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K`
-//! with the rows, in this order:
-//! - `[R I] x = T` (zero cone, m rows);
+//! Variables x = [F (n muscles); lambda (u element unknowns); reserves (m DOFs, relaxed form
+//! only); t_c (one per power term); t_e (one per maximum term)]. clarabel solves
+//! `min 1/2 x'Px + q'x  s.t.  A x + s = b, s in K` with the rows, in this order:
+//! - `[R C I] x = T - tau_known` (zero cone, m rows);
 //! - `-F + s = -F_lb` and `F + s = F_ub` (nonnegative cone, 2n rows);
+//! - `-lambda + s = -lambda_lb` and `lambda + s = lambda_ub` for the unknowns that have those
+//!   bounds (nonnegative cone);
 //! - per piece of a maximum term, `s = t_e - (a + b F)/z_e >= 0` (nonnegative cone);
 //! - per power term, `s = (t_c, 1, (a + b F)/z_c)` in the power cone of alpha = 1/p, i.e.
-//!   `t_c >= |a + b F|^p / z_c^p`.
+//!   `t_c >= |a + b F|^p / z_c^p`;
+//! - per element cone, `s = (b_c - A_c [F; lambda]) / z_c` in the second-order cone (dense in
+//!   F and lambda, so that its sparsity does not depend on the pose).
 //!
 //! z_c and z_e are per-sample scales (the largest |a + b F| over the bounds) that keep every
 //! epigraph variable of order one; the costs are multiplied by z^p and z to compensate, and the
 //! whole objective is divided by its largest term so that clarabel sees numbers of order one.
+//! An element cone's rows are divided by the size of their offset (the cone is homogeneous), and
+//! a programme with element cones is solved to tighter tolerances (1e-13): an active cone is not
+//! polished, so its accuracy is clarabel's.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
+use super::element_rows::ElementRows;
 use super::MomentArms;
+use crate::constraint::{ConstraintLayout, SampleConstraints};
 use crate::criterion::ConicForm;
 use crate::{Error, Result};
 
@@ -26,6 +35,7 @@ pub(crate) struct Programme {
     muscles: usize,
     dofs: usize,
     with_reserves: bool,
+    elements: ElementRows,
     /// Per muscle: the rows of A below its bound rows that hold its force (pieces, cones), in
     /// storage order: `Entry::Piece(term, piece)` or `Entry::Power(term)`.
     entries: Vec<Vec<Entry>>,
@@ -51,23 +61,42 @@ pub(crate) struct Outcome {
     pub iterations: u32,
 }
 
-fn settings() -> DefaultSettings<f64> {
+/// clarabel's settings; `tight` for programmes with element cones, whose answer is not
+/// polished on an active cone (their accuracy is clarabel's).
+fn settings(tight: bool) -> DefaultSettings<f64> {
+    let tol = if tight { TIGHT } else { 1e-10 };
     DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
         .input_sparse_dropzeros(false)
-        .tol_gap_abs(1e-10)
-        .tol_gap_rel(1e-10)
-        .tol_feas(1e-10)
+        .tol_gap_abs(tol)
+        .tol_gap_rel(tol)
+        .tol_feas(tol)
         .tol_ktratio(1e-8)
         .max_iter(200)
         .build()
         .expect("clarabel settings are valid")
 }
 
+const TIGHT: f64 = 1e-13;
+
 impl Programme {
-    pub(crate) fn new(arms: &MomentArms, form: &ConicForm, with_reserves: bool) -> Result<Self> {
+    pub(crate) fn new(
+        arms: &MomentArms,
+        form: &ConicForm,
+        with_reserves: bool,
+        layout: &ConstraintLayout,
+    ) -> Result<Self> {
         let (n, m) = (arms.muscles(), arms.dofs());
+        if layout.muscles != n || layout.dofs != m {
+            return Err(Error::invalid(format!(
+                "load sharing: the constraints are laid out for {} muscles and {} DOFs, the moment arms have {n} and {m}",
+                layout.muscles, layout.dofs
+            )));
+        }
+        let u = layout.unknowns();
+        let elements = ElementRows::new(layout);
+        let (bound_rows, cone_rows) = (elements.bound_rows, elements.cone_rows);
         if form.muscles() != n {
             return Err(Error::invalid(format!(
                 "load sharing: the criterion's form has {} muscles, the moment arms {n}",
@@ -87,10 +116,11 @@ impl Programme {
         let reserves = if with_reserves { m } else { 0 };
         let (np, ne) = (form.powers.len(), form.maxima.len());
         let pieces: usize = form.maxima.iter().map(|e| e.pieces.len()).sum();
-        let vars = n + reserves + np + ne;
-        let piece_row0 = m + 2 * n;
+        let vars = n + u + reserves + np + ne;
+        let piece_row0 = m + 2 * n + bound_rows;
         let power_row0 = piece_row0 + pieces;
-        let rows = power_row0 + 3 * np;
+        let cone_row0 = power_row0 + 3 * np;
+        let rows = cone_row0 + cone_rows;
         let mut entries = vec![Vec::new(); n];
         for (e, term) in form.maxima.iter().enumerate() {
             for (k, piece) in term.pieces.iter().enumerate() {
@@ -126,8 +156,10 @@ impl Programme {
                     Entry::Power(c) => power_row0 + 3 * c + 2,
                 });
             }
+            rowval.extend(cone_row0..rows);
             colptr.push(rowval.len());
         }
+        elements.columns(m + 2 * n, cone_row0..rows, &mut rowval, &mut colptr);
         for k in 0..reserves {
             rowval.push(k);
             colptr.push(rowval.len());
@@ -144,9 +176,10 @@ impl Programme {
         let a = CscMatrix::new(rows, vars, colptr, rowval, vec![0.0; nnz]);
         let mut cones = vec![
             SupportedConeT::ZeroConeT(m),
-            SupportedConeT::NonnegativeConeT(2 * n + pieces),
+            SupportedConeT::NonnegativeConeT(2 * n + bound_rows + pieces),
         ];
         cones.extend(form.powers.iter().map(|t| SupportedConeT::PowerConeT(1.0 / t.exponent)));
+        cones.extend(layout.cone_dims.iter().map(|&d| SupportedConeT::SecondOrderConeT(d)));
         let mut b = vec![0.0; rows];
         for c in 0..np {
             b[power_row0 + 3 * c + 1] = 1.0;
@@ -155,6 +188,7 @@ impl Programme {
             muscles: n,
             dofs: m,
             with_reserves,
+            elements,
             entries,
             pieces,
             p,
@@ -166,22 +200,26 @@ impl Programme {
         })
     }
 
-    /// Writes this sample's numbers and solves.
+    /// Writes this sample's numbers and solves: `rhs` = T - tau_known (N m or N, dim DOFs),
+    /// the muscles' bounds (N, dim muscles), the criterion's form and the elements' numbers.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve(
         &mut self,
         arms: &MomentArms,
-        torque: &[f64],
+        rhs: &[f64],
         lower: &[f64],
         upper: &[f64],
         form: &ConicForm,
+        sample: &SampleConstraints,
         reserve_weight: f64,
     ) -> Result<Outcome> {
         let (n, m) = (self.muscles, self.dofs);
+        let u = self.elements.layout.unknowns();
         let reserves = if self.with_reserves { m } else { 0 };
         let (np, ne) = (form.powers.len(), form.maxima.len());
-        let piece_row0 = m + 2 * n;
+        let piece_row0 = m + 2 * n + self.elements.bound_rows;
         let power_row0 = piece_row0 + self.pieces;
+        let cone_row0 = power_row0 + 3 * np;
         let range = |i: usize, a: f64, b: f64| (a + b * lower[i]).abs().max((a + b * upper[i]).abs());
         let positive_or_one = |z: f64| if z > 0.0 && z.is_finite() { z } else { 1.0 };
         // scales of the epigraph variables and the costs they carry
@@ -199,9 +237,15 @@ impl Programme {
             )
         };
         let mut sigma = 0.0f64;
+        let mut force_scale = 1e-3f64;
         for i in 0..n {
             let f = lower[i].abs().max(upper[i].abs()).max(1e-3);
+            force_scale = force_scale.max(f);
             sigma = sigma.max(form.hessian[i] * f * f).max(form.gradient[i].abs() * f);
+        }
+        for j in 0..u {
+            let f = ElementRows::unknown_scale(sample, j, force_scale);
+            sigma = sigma.max(sample.hessian[j] * f * f).max(sample.gradient[j].abs() * f);
         }
         for c in 0..np {
             sigma = sigma.max(form.powers[c].cost * power_scale(c).powf(form.powers[c].exponent));
@@ -214,21 +258,25 @@ impl Programme {
             self.p.nzval[i] = form.hessian[i] / sigma;
             self.q[i] = form.gradient[i] / sigma;
         }
+        for j in 0..u {
+            self.p.nzval[n + j] = sample.hessian[j] / sigma;
+            self.q[n + j] = sample.gradient[j] / sigma;
+        }
         for k in 0..reserves {
-            self.p.nzval[n + k] = match &form.reserve_weights {
+            self.p.nzval[n + u + k] = match &form.reserve_weights {
                 Some(w) => 2.0 * w[k] / sigma,
                 None => 2.0 * reserve_weight,
             };
-            self.q[n + k] = 0.0;
+            self.q[n + u + k] = 0.0;
         }
         for c in 0..np {
             let t = &form.powers[c];
-            self.q[n + reserves + c] = t.cost * power_scale(c).powf(t.exponent) / sigma;
+            self.q[n + u + reserves + c] = t.cost * power_scale(c).powf(t.exponent) / sigma;
             self.b[power_row0 + 3 * c + 2] = t.offset / power_scale(c);
         }
         for e in 0..ne {
             let z = max_scale(e);
-            self.q[n + reserves + np + e] = form.maxima[e].cost * z / sigma;
+            self.q[n + u + reserves + np + e] = form.maxima[e].cost * z / sigma;
         }
         let mut row = piece_row0;
         for term in &form.maxima {
@@ -243,6 +291,15 @@ impl Programme {
                 row += 1;
             }
         }
+        let (bounds, cones) = self.b[m + 2 * n..].split_at_mut(cone_row0 - m - 2 * n);
+        self.elements.write_b(
+            sample,
+            lower,
+            upper,
+            force_scale,
+            &mut bounds[..self.elements.bound_rows],
+            cones,
+        );
         let mut j = 0;
         for i in 0..n {
             for (_, r) in arms.column(i) {
@@ -259,14 +316,16 @@ impl Programme {
                 };
                 j += 1;
             }
+            j += self.elements.cone_entries(sample, i, &mut self.a.nzval[j..]);
         }
+        j += self.elements.unknown_entries(sample, &mut self.a.nzval[j..]);
         for _ in 0..reserves {
             self.a.nzval[j] = 1.0;
             j += 1;
         }
         // epigraph columns: -1 in each of their rows
         self.a.nzval[j..].iter_mut().for_each(|v| *v = -1.0);
-        self.b[..m].copy_from_slice(torque);
+        self.b[..m].copy_from_slice(rhs);
         for i in 0..n {
             self.b[m + i] = -lower[i];
             self.b[m + n + i] = upper[i];
@@ -282,8 +341,15 @@ impl Programme {
                 s
             }
             None => {
-                let s = DefaultSolver::new(&self.p, &self.q, &self.a, &self.b, &self.cones, settings())
-                    .map_err(|e| Error::invalid(format!("load sharing: clarabel set-up failed: {e}")))?;
+                let s = DefaultSolver::new(
+                    &self.p,
+                    &self.q,
+                    &self.a,
+                    &self.b,
+                    &self.cones,
+                    settings(self.elements.cone_rows > 0),
+                )
+                .map_err(|e| Error::invalid(format!("load sharing: clarabel set-up failed: {e}")))?;
                 self.solver.insert(s)
             }
         };

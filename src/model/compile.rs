@@ -165,6 +165,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &Mus
         .criterion
         .build(&names, &dofs)
         .map_err(|e| at("criterion", "criterion", e.to_string()))?;
+    let constraints = super::constraints::compile(&spec.constraints, tree.as_ref(), text, source)?;
     let skeleton: Box<dyn Skeleton> = match (tree, single) {
         (Some(t), _) => Box::new(t),
         (_, Some(j)) => Box::new(j),
@@ -178,6 +179,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &Mus
         muscles,
         criterion,
         criterion_spec: spec.criterion,
+        constraints,
     })
 }
 
