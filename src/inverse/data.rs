@@ -3,6 +3,7 @@
 
 use std::time::Duration;
 
+use crate::constraint::ConstraintLayout;
 use crate::criterion::MuscleTerms;
 use crate::load_sharing::{LoadSharing, MomentArms};
 use crate::muscle::{ForceBounds, MuscleWork};
@@ -89,8 +90,14 @@ impl std::fmt::Debug for InverseData {
 }
 
 impl InverseData {
-    /// A workspace for `model` over the geometry `geometry`.
-    pub fn new(model: &Model, geometry: &GeometryPass, options: &InverseOptions) -> Result<Self> {
+    /// A workspace for `model` over the geometry `geometry`; `constraints` is the layout of the
+    /// model's constraint elements, if it has any.
+    pub fn new(
+        model: &Model,
+        geometry: &GeometryPass,
+        options: &InverseOptions,
+        constraints: Option<&ConstraintLayout>,
+    ) -> Result<Self> {
         let n = model.muscles.len();
         let m = model.dof_names().len();
         let mut offsets = vec![0];
@@ -112,7 +119,12 @@ impl InverseData {
             reserves: vec![0.0; m],
             inputs: vec![f64::NAN; n],
             iterations: vec![0; n],
-            sharing: LoadSharing::new(&arms, model.criterion.as_ref(), options.load_sharing)?,
+            sharing: match constraints {
+                Some(layout) => {
+                    LoadSharing::with_constraints(&arms, model.criterion.as_ref(), layout, options.load_sharing)?
+                }
+                None => LoadSharing::new(&arms, model.criterion.as_ref(), options.load_sharing)?,
+            },
             arms,
             held: vec![false; n],
             times: StageTimes::default(),

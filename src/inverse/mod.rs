@@ -1,6 +1,7 @@
 //! The inverse method of Happee (1994): motion -> net torques -> muscle lengths and moment arms
 //! -> per sample: dynamic bounds -> load sharing -> inverse muscle model -> states and inputs.
 
+mod constraints;
 mod data;
 mod geometry_pass;
 mod solution;
@@ -61,15 +62,19 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
         return Err(Error::invalid("the motion needs at least two samples"));
     }
     let geometry = GeometryPass::run(model, motion);
-    let mut data = InverseData::new(model, &geometry, options)?;
+    let mut elements = constraints::ConstraintStage::new(model)?;
+    let mut data = InverseData::new(model, &geometry, options, elements.as_ref().map(|e| e.set.layout()))?;
     data.times.geometry = geometry.path_time;
     data.times.inverse_dynamics = geometry.dynamics_time;
     let mut solution = Solution::new(model, motion, &geometry);
+    if let Some(e) = &elements {
+        solution.add_constraints(e.set.unknown_names());
+    }
     for j in 0..motion.samples() {
         stages::bounds(model, &geometry, motion, j, &mut data);
-        let sharing = stages::programme(model, &geometry, motion, j, &mut data)?;
+        let sharing = stages::programme(model, &geometry, motion, j, &mut data, elements.as_mut())?;
         stages::inverse_muscle(model, &geometry, motion, j, options.inversion, &mut data);
-        stages::bookkeeping(model, j, &sharing, &mut data, &mut solution);
+        stages::bookkeeping(model, j, &sharing, &mut data, elements.as_mut(), &mut solution);
     }
     solution.finish(&data.works, data.sharing.solves, data.times);
     Ok(solution)

@@ -131,6 +131,11 @@ pub struct Solution {
     /// The muscles' states by name, samples x muscles each (`excitation`, `active_state`, `lce`
     /// for the paper's muscle): `states.get("active_state")`.
     pub states: StateSeries,
+    /// Names of the constraint elements' unknowns (`element.action`), if the model has any.
+    pub constraint_names: Vec<String>,
+    /// The unknowns per sample (N), samples x unknowns: contact normal forces, ligament
+    /// tensions.
+    pub constraint_force: Vec<f64>,
     /// CE/SE simulations of the active-state search per sample and muscle.
     pub search_iterations: Vec<u32>,
     /// Diagnostics of the solve.
@@ -160,6 +165,8 @@ impl Solution {
                 &model.muscles.iter().map(|mu| mu.dynamics.layout()).collect::<Vec<_>>(),
                 s,
             ),
+            constraint_names: Vec::new(),
+            constraint_force: Vec::new(),
             search_iterations: vec![0; s * n],
             diagnostics: Diagnostics {
                 limb_evaluations: geometry.limb_evaluations,
@@ -186,6 +193,7 @@ impl Solution {
         lower: &[f64],
         upper: &[f64],
         arms: &MomentArms,
+        others: Option<&[f64]>,
         iterations: u32,
     ) {
         let (n, m) = (self.muscles(), self.dof_names.len());
@@ -195,6 +203,11 @@ impl Solution {
         // the muscles' torque goes straight into the residual row: no buffer per sample
         let residual = &mut self.residual[j * m..(j + 1) * m];
         arms.torque(forces, residual);
+        if let Some(others) = others {
+            for k in 0..m {
+                residual[k] += others[k];
+            }
+        }
         for k in 0..m {
             residual[k] = self.torque[j * m + k] - residual[k];
         }
@@ -214,6 +227,18 @@ impl Solution {
             SampleStatus::Fault { .. } => {}
         }
         self.status[j] = status;
+    }
+
+    /// Columns for the constraint elements' unknowns.
+    pub(crate) fn add_constraints(&mut self, names: Vec<String>) {
+        self.constraint_force = vec![f64::NAN; self.samples() * names.len()];
+        self.constraint_names = names;
+    }
+
+    /// The unknowns of sample j (N).
+    pub(crate) fn record_constraints(&mut self, j: usize, unknowns: &[f64]) {
+        let u = self.constraint_names.len();
+        self.constraint_force[j * u..(j + 1) * u].copy_from_slice(unknowns);
     }
 
     /// Counts an infeasible sample whose status says something else first (a fault).
@@ -336,6 +361,7 @@ impl Solution {
         for d in &self.dof_names {
             names.extend([format!("{d}.torque"), format!("{d}.residual")]);
         }
+        names.extend(self.constraint_names.iter().map(|c| format!("{c}.force")));
         let fields = ["force", "force_lb", "force_ub", "input"];
         for (i, mu) in self.muscle_names.iter().enumerate() {
             names.extend(fields.iter().map(|f| format!("{mu}.{f}")));
@@ -348,6 +374,8 @@ impl Solution {
             for k in 0..m {
                 row.extend([self.torque[j * m + k], self.residual[j * m + k]]);
             }
+            let u = self.constraint_names.len();
+            row.extend_from_slice(&self.constraint_force[j * u..(j + 1) * u]);
             for i in 0..n {
                 let ix = j * n + i;
                 row.extend([self.force[ix], self.force_lb[ix], self.force_ub[ix], self.input[ix]]);

@@ -11,6 +11,7 @@
 
 use std::time::Instant;
 
+use super::constraints::ConstraintStage;
 use super::data::PendingFault;
 use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, Solution};
 use crate::load_sharing::{Sharing, SharingStatus};
@@ -94,6 +95,7 @@ pub(crate) fn programme(
     motion: &Motion,
     j: usize,
     data: &mut InverseData,
+    elements: Option<&mut ConstraintStage>,
 ) -> Result<Sharing> {
     let start = Instant::now();
     let dt = interval_length(motion, j);
@@ -108,14 +110,28 @@ pub(crate) fn programme(
         });
     }
     geometry.fill_arms(j, &mut data.arms);
-    let outcome = data.sharing.solve(
-        &data.arms,
-        geometry.torque(j),
-        &data.terms,
-        model.criterion.as_ref(),
-        &mut data.forces,
-        &mut data.reserves,
-    );
+    let outcome = match elements {
+        None => data.sharing.solve(
+            &data.arms,
+            geometry.torque(j),
+            &data.terms,
+            model.criterion.as_ref(),
+            &mut data.forces,
+            &mut data.reserves,
+        ),
+        Some(e) => e.fill(model, motion, j).and_then(|()| {
+            data.sharing.solve_constrained(
+                &data.arms,
+                geometry.torque(j),
+                &data.terms,
+                model.criterion.as_ref(),
+                &e.sample,
+                &mut data.forces,
+                &mut e.unknowns,
+                &mut data.reserves,
+            )
+        }),
+    };
     data.times.programme += start.elapsed();
     outcome
 }
@@ -218,7 +234,14 @@ pub(crate) fn inverse_muscle(
 
 /// Stage 4: the sample into the solution: forces, bounds, residual, status, states at their
 /// lags, inputs, faults.
-pub(crate) fn bookkeeping(model: &Model, j: usize, sharing: &Sharing, data: &mut InverseData, solution: &mut Solution) {
+pub(crate) fn bookkeeping(
+    model: &Model,
+    j: usize,
+    sharing: &Sharing,
+    data: &mut InverseData,
+    elements: Option<&mut ConstraintStage>,
+    solution: &mut Solution,
+) {
     let start = Instant::now();
     let status = if data.faults.is_empty() {
         match &sharing.status {
@@ -236,6 +259,11 @@ pub(crate) fn bookkeeping(model: &Model, j: usize, sharing: &Sharing, data: &mut
             solution.note_infeasible(j, dofs);
         }
     }
+    let others = elements.map(|e| {
+        e.delivered();
+        solution.record_constraints(j, &e.unknowns);
+        &e.torque[..]
+    });
     solution.record_sharing(
         j,
         status,
@@ -243,6 +271,7 @@ pub(crate) fn bookkeeping(model: &Model, j: usize, sharing: &Sharing, data: &mut
         &data.lower,
         &data.upper,
         &data.arms,
+        others,
         sharing.iterations,
     );
     solution.diagnostics.fast_path_solves += u64::from(sharing.fast);
