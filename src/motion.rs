@@ -57,6 +57,19 @@ impl Motion {
         &self.external[j * n..(j + 1) * n]
     }
 
+    /// No samples yet, room for `samples` of `dofs` DOFs; external forces zero.
+    fn empty(dofs: &[String], samples: usize) -> Self {
+        let n = dofs.len();
+        Motion {
+            dof_names: dofs.to_vec(),
+            time: Vec::with_capacity(samples),
+            position: Vec::with_capacity(samples * n),
+            velocity: Vec::with_capacity(samples * n),
+            acceleration: Vec::with_capacity(samples * n),
+            external: vec![0.0; samples * n],
+        }
+    }
+
     /// A minimum-jerk movement (Flash and Hogan 1985) of every DOF from `from` to `to`
     /// (rad or m), starting at `start` and lasting `duration` (s), held still before and after,
     /// sampled every `dt` over [0, `end`] (s). Its velocities and accelerations are exact, so it
@@ -82,14 +95,7 @@ impl Motion {
             ));
         }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
-        let mut motion = Motion {
-            dof_names: dofs.to_vec(),
-            time: Vec::with_capacity(samples),
-            position: Vec::with_capacity(samples * n),
-            velocity: Vec::with_capacity(samples * n),
-            acceleration: Vec::with_capacity(samples * n),
-            external: vec![0.0; samples * n],
-        };
+        let mut motion = Self::empty(dofs, samples);
         for j in 0..samples {
             let t = j as f64 * dt;
             let s = ((t - start) / duration).clamp(0.0, 1.0);
@@ -142,14 +148,7 @@ impl Motion {
         }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let w = 2.0 * std::f64::consts::PI * frequency;
-        let mut motion = Motion {
-            dof_names: dofs.to_vec(),
-            time: Vec::with_capacity(samples),
-            position: Vec::with_capacity(samples * n),
-            velocity: Vec::with_capacity(samples * n),
-            acceleration: Vec::with_capacity(samples * n),
-            external: vec![0.0; samples * n],
-        };
+        let mut motion = Self::empty(dofs, samples);
         for j in 0..samples {
             let t = j as f64 * dt;
             let (sin, cos) = (w * t).sin_cos();
