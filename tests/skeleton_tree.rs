@@ -341,3 +341,25 @@ fn a_tree_spec_reads_from_ron() {
     let bad = text.replace("mass: 2.0", "mas: 2.0");
     assert!(ron::from_str::<TreeSpec>(&bad).is_err());
 }
+
+/// The Skeleton contract the inverse relies on: inverse dynamics leaves the kinematics of q in
+/// the data (body poses and DOF twists), so the paths need no second kinematics pass.
+#[test]
+fn inverse_dynamics_leaves_the_kinematics_of_q() {
+    let tree = chain();
+    let (q, qd, qdd) = motion(0.37);
+    let mut a = tree.new_data();
+    let mut b = tree.new_data();
+    // start b from another pose, so stale poses would show
+    tree.kinematics(&[0.9, -0.4, 0.2, 0.05], &mut b);
+    tree.kinematics(&q, &mut a);
+    let mut tau = [0.0; 4];
+    tree.inverse_dynamics(&q, &qd, &qdd, &[0.0; 4], &mut b, &mut tau);
+    for (pa, pb) in a.body_poses.iter().zip(&b.body_poses) {
+        assert!((pa.translation.vector - pb.translation.vector).norm() < 1e-15);
+        assert!(pa.rotation.angle_to(&pb.rotation) < 1e-15);
+    }
+    for (ta, tb) in a.dof_motions.iter().zip(&b.dof_motions) {
+        assert!((ta.angular - tb.angular).norm() < 1e-15 && (ta.linear - tb.linear).norm() < 1e-15);
+    }
+}

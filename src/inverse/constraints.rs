@@ -44,7 +44,6 @@ impl<'a> ConstraintStage<'a> {
     /// poses, the DOF twists and the transmitted forces), then each muscle's polyline.
     pub fn fill(&mut self, model: &Model, motion: &Motion, j: usize) -> Result<()> {
         let q = motion.q(j);
-        model.skeleton.kinematics(q, &mut self.data);
         model.skeleton.inverse_dynamics(
             q,
             motion.qd(j),

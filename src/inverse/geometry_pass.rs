@@ -37,7 +37,7 @@ impl GeometryPass {
         for j in 0..samples {
             let start = std::time::Instant::now();
             let q = motion.q(j);
-            model.skeleton.kinematics(q, &mut data);
+            // (inverse dynamics leaves the kinematics of q in `data`: the Skeleton contract)
             model.skeleton.inverse_dynamics(
                 q,
                 motion.qd(j),
@@ -46,7 +46,6 @@ impl GeometryPass {
                 &mut data,
                 &mut torques[j * m..(j + 1) * m],
             );
-            // the skeleton's inverse dynamics leaves the kinematics of q in `data`
             let paths = std::time::Instant::now();
             dynamics_time += paths - start;
             for (i, muscle) in model.muscles.iter().enumerate() {

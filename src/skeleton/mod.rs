@@ -59,6 +59,9 @@ pub trait Skeleton: Send + Sync + fmt::Debug {
 
     /// Inverse dynamics: the net generalised forces `tau` (dim n) that produce the accelerations
     /// `qdd` at `q`, `qd` with the external generalised forces `tau_ext` acting as well.
+    ///
+    /// Contract: it leaves in `data` the kinematics of `q`, as [`Skeleton::kinematics`] would
+    /// (the inverse computes the paths' geometry from them without a second kinematics pass).
     fn inverse_dynamics(
         &self,
         q: &[f64],

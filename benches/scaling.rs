@@ -1,0 +1,37 @@
+//! How the inverse's cost grows with the number of muscles: the planar arm with each muscle
+//! copied k times (6, 30, 138, 276 muscles; made by tests/common/synergists.rs), the fast reach
+//! at DT = 10 ms (91 samples), next to the same model's inverse dynamics and geometry alone
+//! (the `GeometryPass`, the baseline the method's cost is measured against).
+//!
+//! `cargo bench --bench scaling`; per muscle and sample = reported time / (91 x muscles).
+//! Figures in docs/performance.md.
+
+#[allow(dead_code)]
+#[path = "../tests/common/synergists.rs"]
+mod synergists;
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use myoinverse::inverse::{solve, GeometryPass, InverseOptions};
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("planar_arm_copies_fast_reach_91_samples");
+    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    for copies in [1, 5, 23, 46] {
+        let model = synergists::planar_arm_copies(copies, 0.003, 11);
+        let motion = synergists::fast_reach(&model);
+        let n = model.muscles.len();
+        group.bench_with_input(BenchmarkId::new("inverse_solve", n), &n, |b, _| {
+            b.iter(|| solve(black_box(&model), black_box(&motion), &InverseOptions::default()).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new("geometry_and_inverse_dynamics", n), &n, |b, _| {
+            b.iter(|| GeometryPass::run(black_box(&model), black_box(&motion)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
