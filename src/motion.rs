@@ -186,6 +186,25 @@ impl Motion {
         })
     }
 
+    /// The columns of `table` that a motion of `dofs` does not read and that are not a known
+    /// output column either (`status`, `input_time`, `<dof>.<anything>`, `<muscle>.<anything>`):
+    /// most likely a misspelt DOF. Reading ignores them; a program should warn of them.
+    pub fn ignored_columns(table: &Table, dofs: &[String], muscles: &[String]) -> Vec<String> {
+        let belongs = |name: &str, owner: &String| {
+            name == owner
+                || name
+                    .strip_prefix(owner.as_str())
+                    .is_some_and(|rest| rest.starts_with('.'))
+        };
+        table
+            .names
+            .iter()
+            .filter(|n| !matches!(n.as_str(), "time" | "status" | "input_time"))
+            .filter(|n| !dofs.iter().chain(muscles).any(|o| belongs(n, o)))
+            .cloned()
+            .collect()
+    }
+
     /// Reads a motion for DOFs `dofs` from a table with `time`, `<dof>`, `<dof>.vel`,
     /// `<dof>.acc` and optional `<dof>.torque_ext` columns. Other columns are ignored.
     pub fn from_table(table: &Table, dofs: &[String]) -> Result<Self> {

@@ -15,7 +15,8 @@ use super::create_dir;
 /// optimisation (`myoinverse optimise`, see models/README.md), as in the paper.
 const DEMO_INPUTS: &str = include_str!("../../models/happee1994_arm.reference_inputs.csv");
 
-pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
+/// Returns the solve's diagnostics (for the exit code).
+pub(crate) fn run(out: &Path, dt: f64) -> Result<myoinverse::inverse::Diagnostics> {
     create_dir(out)?;
     let model = Model::happee1994_arm();
     let table = Table::parse(DEMO_INPUTS, Path::new("<bundled happee1994_arm.reference_inputs.csv>"))?;
@@ -58,5 +59,5 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<()> {
         "wrote      {}/{{inputs,motion,solution,roundtrip}}.csv and figure4.{{png,svg}}",
         out.display()
     );
-    Ok(())
+    Ok(solution.diagnostics)
 }

@@ -107,19 +107,61 @@ enum Command {
     },
 }
 
-/// Runs the command line; returns the process exit code.
+/// Exit code: success.
+pub const EXIT_OK: i32 = 0;
+/// Exit code: an internal error (a panic: a bug in myoinverse, never the user's input).
+pub const EXIT_INTERNAL: i32 = 1;
+/// Exit code: a usage error (clap's own: unknown option, missing argument).
+pub const EXIT_USAGE: i32 = 2;
+/// Exit code: bad input, a file or a value the user must fix (every [`Error`]).
+pub const EXIT_BAD_INPUT: i32 = 3;
+/// Exit code: solved, but with infeasible samples (reserve torques) or recovered faults.
+pub const EXIT_DEGRADED: i32 = 4;
+
+/// How a command that ran to its end went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// Everything as asked.
+    Clean,
+    /// Results written, but some samples are infeasible or had faults (see the status column).
+    Degraded,
+}
+
+/// Runs the command line; returns the process exit code (see the `EXIT_*` constants).
 pub fn run() -> i32 {
-    let cli = Cli::parse();
-    match execute(cli.command) {
-        Ok(()) => 0,
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
         Err(e) => {
+            // clap's own message; --help and --version are not errors
+            let code = if e.use_stderr() { EXIT_USAGE } else { EXIT_OK };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| execute(cli.command))) {
+        Ok(Ok(Outcome::Clean)) => EXIT_OK,
+        Ok(Ok(Outcome::Degraded)) => EXIT_DEGRADED,
+        Ok(Err(e)) => {
             eprintln!("error: {e}");
-            1
+            EXIT_BAD_INPUT
+        }
+        Err(_) => {
+            eprintln!("internal error: myoinverse panicked (a bug; please report it with the input files)");
+            EXIT_INTERNAL
         }
     }
 }
 
-fn execute(command: Command) -> Result<()> {
+/// `Degraded` when a solve has infeasible samples or faults.
+fn outcome_of(diagnostics: &myoinverse::inverse::Diagnostics) -> Outcome {
+    if diagnostics.infeasible.is_empty() && diagnostics.faults.is_empty() {
+        Outcome::Clean
+    } else {
+        Outcome::Degraded
+    }
+}
+
+fn execute(command: Command) -> Result<Outcome> {
     match command {
         Command::Simulate {
             model,
@@ -142,7 +184,7 @@ fn execute(command: Command) -> Result<()> {
                 sim.motion.samples(),
                 sim.evaluations
             );
-            Ok(())
+            Ok(Outcome::Clean)
         }
         Command::Solve {
             model,
@@ -189,7 +231,7 @@ fn execute(command: Command) -> Result<()> {
                     solution.diagnostics.faults.len()
                 );
             }
-            Ok(())
+            Ok(outcome_of(&solution.diagnostics))
         }
         Command::Geometry { model, motion, output } => {
             let model = Model::load(&model)?;
@@ -201,7 +243,7 @@ fn execute(command: Command) -> Result<()> {
                 motion.samples(),
                 model.muscles.len()
             );
-            Ok(())
+            Ok(Outcome::Clean)
         }
         Command::Plot {
             solution,
@@ -217,11 +259,11 @@ fn execute(command: Command) -> Result<()> {
             }
             plot_solution(&solution, reference.as_ref(), &output, &options)?;
             println!("wrote {}", output.display());
-            Ok(())
+            Ok(Outcome::Clean)
         }
-        Command::Optimise(args) => optimise::run(args),
-        Command::Smooth(args) => smooth::run(args),
-        Command::Demo { out, dt } => demo::run(&out, dt),
+        Command::Optimise(args) => optimise::run(args).map(|()| Outcome::Clean),
+        Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
+        Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
     }
 }
 

@@ -125,6 +125,14 @@ pub fn solve_motion(path: &Path, model: &Model, s: &SolveSmoothing) -> Result<Mo
         (None, None) => None,
     };
     let table = Table::read(path)?;
+    let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
+    if !ignored.is_empty() {
+        eprintln!(
+            "warning: {}: column(s) {} name no DOF or muscle of the model and are ignored (a misspelt DOF?)",
+            path.display(),
+            ignored.join(", ")
+        );
+    }
     let Some((name, options)) = method else {
         if s.options.any() {
             return Err(Error::invalid(

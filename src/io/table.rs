@@ -87,6 +87,8 @@ impl Table {
             location: Location::new(source, line, column),
             message,
         };
+        // a byte-order mark (spreadsheets write one) is not part of the first column's name
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines
             .next()
@@ -108,10 +110,16 @@ impl Table {
         for (number, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
             if cells.len() != names.len() {
+                // reported at the first missing cell of a short row, the first extra cell of a long one
+                let column = cells.len().min(names.len()) + 1;
                 return Err(at(
                     number + 1,
-                    0,
-                    format!("{} cells where the header has {} columns", cells.len(), names.len()),
+                    column,
+                    format!(
+                        "{} cells where the header has {} columns: expected one cell per column on every row",
+                        cells.len(),
+                        names.len()
+                    ),
                 ));
             }
             for (c, cell) in cells.iter().enumerate() {
@@ -215,9 +223,10 @@ impl Table {
         s
     }
 
-    /// Writes the table as CSV.
+    /// Writes the table as CSV, atomically: to a temporary file beside `path`, renamed over it
+    /// (an existing file is replaced; a failed write leaves no partial file behind).
     pub fn write(&self, path: &Path) -> Result<()> {
-        std::fs::write(path, self.to_csv()).map_err(|e| Error::io(path, e))
+        super::write_atomic(path, self.to_csv().as_bytes())
     }
 }
 

@@ -37,6 +37,7 @@ impl KinematicTree {
 }
 
 fn from_urdf(text: &str, file: PathBuf) -> Result<KinematicTree> {
+    crate::io::check_well_formed(text, &file)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::ModelSyntax {
         location: Location::new(file.clone(), 0, 0),
         message: format!("not a readable URDF: {e}"),
@@ -75,7 +76,10 @@ fn from_urdf(text: &str, file: PathBuf) -> Result<KinematicTree> {
             return Err(invalid(where_, "mimic joints are not supported".into()));
         }
         let axis = Vector3::from(*j.axis.xyz);
-        let zero_axis = || invalid(where_.clone(), "the axis is the zero vector".into());
+        if !axis.iter().all(|v| v.is_finite()) {
+            return Err(invalid(where_, format!("the axis ({}, {}, {}) must be three finite numbers", axis[0], axis[1], axis[2])));
+        }
+        let zero_axis = || invalid(where_.clone(), "the axis is the zero vector: expected a direction".into());
         let kind = match j.joint_type {
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => revolute(axis).ok_or_else(zero_axis)?,
             urdf_rs::JointType::Prismatic => prismatic(axis).ok_or_else(zero_axis)?,

@@ -1,0 +1,59 @@
+//! Result files are written whole or not at all: to a temporary file in the target's folder,
+//! then renamed over the target (atomic on one file system), so an interrupted or failed write
+//! never leaves a truncated file that looks complete, and an existing file is replaced silently.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::{Error, Result};
+
+/// Writes `bytes` to `path` atomically: a temporary `.<name>.<pid>.<n>.tmp` beside it, flushed
+/// and synced, then renamed over `path`. On any failure the temporary file is removed and
+/// `path` is left as it was (absent, or its previous content).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let temp = temporary_beside(path)?;
+    let written = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&temp, path)
+    })();
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        Error::io(path, e)
+    })
+}
+
+/// A fresh temporary name in `path`'s folder (the same file system, so the rename is atomic).
+fn temporary_beside(path: &Path) -> Result<PathBuf> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path.file_name().ok_or_else(|| {
+        Error::io(
+            path,
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "the output path names no file"),
+        )
+    })?;
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let temp_name = format!(".{}.{}.{n}.tmp", name.to_string_lossy(), std::process::id());
+    Ok(path.with_file_name(temp_name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_is_replaced_whole_and_no_temporary_file_stays() {
+        let dir = std::env::temp_dir().join(format!("myoinverse-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.csv");
+        write_atomic(&path, b"old\n").unwrap();
+        write_atomic(&path, b"new\n").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new\n");
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names, [std::ffi::OsString::from("a.csv")]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
