@@ -58,13 +58,13 @@ fn main() -> myoinverse::Result<()> {
     for (name, (sum, peak)) in model
         .muscle_names()
         .iter()
-        .zip(force_ratios(&solution, &reference.force))
+        .zip(force_ratios(&solution, &reference.force)?)
     {
         println!("{name:12} inverse / true force: {sum:.3} summed over time, {peak:.3} at the peak");
     }
     println!(
         "inputs against the true inputs: RMS {:.4}",
-        input_rms(&solution, &inputs)
+        input_rms(&solution, &inputs)?
     );
     let trip = round_trip(&model, &solution, &reference.motion)?;
     println!(

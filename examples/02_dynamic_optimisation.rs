@@ -95,7 +95,7 @@ fn main() -> Result<()> {
     println!(
         "\ninverse method on the same movement: input RMS {:.4} against the optimised inputs, {:.1} ms \
          ({:.0} times less wall time)",
-        input_rms(&solution, &report.inputs),
+        input_rms(&solution, &report.inputs)?,
         inverse_wall * 1e3,
         wall / inverse_wall
     );

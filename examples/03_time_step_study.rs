@@ -118,7 +118,7 @@ fn measure(model: &Model, solution: &Solution, reference: &Inputs, fine: &myoinv
         Err(e) => format!("failed: {e}"),
     };
     Row {
-        rms: input_rms(solution, reference),
+        rms: input_rms(solution, reference).unwrap_or(f64::NAN),
         worst,
         trip,
         nan,

@@ -7,7 +7,8 @@ use crate::{Error, Model, Motion, Result};
 
 /// RMS (-) of the estimated inputs against `reference` inputs, each estimate compared with the
 /// reference at its `input_time` (t_k + 1.5 DT), over every determined input of every muscle.
-pub fn input_rms(solution: &Solution, reference: &Inputs) -> f64 {
+/// An error when the solution has no determined input (too few samples): there is no RMS.
+pub fn input_rms(solution: &Solution, reference: &Inputs) -> Result<f64> {
     let n = solution.muscle_names.len();
     let mut u = vec![0.0; n];
     let (mut sum, mut count) = (0.0, 0usize);
@@ -22,17 +23,27 @@ pub fn input_rms(solution: &Solution, reference: &Inputs) -> f64 {
         }
     }
     if count == 0 {
-        f64::NAN
-    } else {
-        (sum / count as f64).sqrt()
+        return Err(Error::invalid(format!(
+            "input RMS: the solution ({} samples) has no determined input to compare",
+            solution.samples()
+        )));
     }
+    Ok((sum / count as f64).sqrt())
 }
 
 /// Per muscle: (summed inverse force / summed reference force, peak inverse / peak reference),
 /// over the samples the solution and the reference share (the reference sampled at the same
-/// times: `reference_force[j * muscles + i]`).
-pub fn force_ratios(solution: &Solution, reference_force: &[f64]) -> Vec<(f64, f64)> {
+/// times: `reference_force[j * muscles + i]`, N). An error when the sizes differ or a muscle's
+/// reference force is nowhere positive (the ratios would be NaN or infinite).
+pub fn force_ratios(solution: &Solution, reference_force: &[f64]) -> Result<Vec<(f64, f64)>> {
     let n = solution.muscle_names.len();
+    if reference_force.len() != solution.samples() * n {
+        return Err(Error::invalid(format!(
+            "force ratios: {} reference forces for {} samples x {n} muscles",
+            reference_force.len(),
+            solution.samples()
+        )));
+    }
     (0..n)
         .map(|i| {
             let (mut s, mut r, mut ps, mut pr) = (0.0, 0.0, 0.0f64, 0.0f64);
@@ -43,7 +54,13 @@ pub fn force_ratios(solution: &Solution, reference_force: &[f64]) -> Vec<(f64, f
                 ps = ps.max(a);
                 pr = pr.max(b);
             }
-            (s / r, ps / pr)
+            if !(r > 0.0 && pr > 0.0 && r.is_finite()) {
+                return Err(Error::invalid(format!(
+                    "force ratios: the reference force of `{}` sums to {r} N, peaks at {pr} N: expected positive forces",
+                    solution.muscle_names[i]
+                )));
+            }
+            Ok((s / r, ps / pr))
         })
         .collect()
 }
@@ -57,9 +74,13 @@ pub struct RoundTrip {
     pub simulation: Simulation,
 }
 
-/// Simulates the solution's inputs (linear between their input times, held outside) at the
-/// motion's sample times, from the motion's first position and velocity and the muscle states
-/// the inverse found at the first sample, and compares the positions with the motion's.
+/// Simulates the solution's inputs (linear between their input times, held outside) from the
+/// motion's first position and velocity and the muscle states the inverse found at the first
+/// sample, and compares the positions with the motion's at the motion's own times: the
+/// simulation runs on a uniform grid at the motion's shortest sample interval, read at each
+/// motion time by cubic Hermite interpolation of its positions and velocities (exact at grid
+/// times, error O(h^4) between), so a non-uniformly sampled motion is compared where it was
+/// measured. The simulation returned is the grid one.
 pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
     // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
     // inputs in [0, 1] only
@@ -72,9 +93,15 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
         return Err(Error::invalid("the solution has no determined input to simulate"));
     }
     let s = motion.samples();
-    let dt = (motion.time[s - 1] - motion.time[0]) / (s - 1) as f64;
-    let mut options = SimulationOptions::new(motion.dofs(), dt, motion.time[s - 1] - motion.time[0]);
-    options.start = motion.time[0];
+    if s < 2 {
+        return Err(Error::invalid("the round trip needs a motion of at least 2 samples"));
+    }
+    let (t0, t1) = (motion.time[0], motion.time[s - 1]);
+    let dt = motion.time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+    let steps = ((t1 - t0) / dt - 1e-9).ceil().max(1.0);
+    let dt = (t1 - t0) / steps;
+    let mut options = SimulationOptions::new(motion.dofs(), dt, t1 - t0);
+    options.start = t0;
     options.initial_position = motion.q(0).to_vec();
     options.initial_velocity = motion.qd(0).to_vec();
     // start from the states the inverse found at the first sample, where all are determined
@@ -85,15 +112,42 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
         options.initial_muscle_states = Some(first);
     }
     let simulation = simulate(model, &inputs, &options)?;
+    let grid = &simulation.motion;
+    let mut q = vec![0.0; motion.dofs()];
     let mut worst = 0.0f64;
-    let rows = simulation.motion.samples().min(s);
-    for j in 0..rows {
-        for (a, b) in simulation.motion.q(j).iter().zip(motion.q(j)) {
+    for j in 0..s {
+        hermite_at(grid, motion.time[j], &mut q);
+        for (a, b) in q.iter().zip(motion.q(j)) {
             worst = worst.max((a - b).abs());
         }
+    }
+    if !worst.is_finite() {
+        return Err(Error::invalid(format!(
+            "the round trip's simulation left the finite numbers (largest angle error {worst})"
+        )));
     }
     Ok(RoundTrip {
         max_position_error: worst,
         simulation,
     })
+}
+
+/// q at time `t` (s) of a uniformly sampled `motion`, by cubic Hermite interpolation of its
+/// positions and velocities (held at the ends outside its times).
+fn hermite_at(motion: &Motion, t: f64, q: &mut [f64]) {
+    let last = motion.samples() - 1;
+    let (t0, tn) = (motion.time[0], motion.time[last]);
+    if last == 0 || t <= t0 || t >= tn {
+        q.copy_from_slice(motion.q(if t <= t0 { 0 } else { last }));
+        return;
+    }
+    let h = (tn - t0) / last as f64;
+    let j = (((t - t0) / h).floor() as usize).min(last - 1);
+    let (ta, tb) = (motion.time[j], motion.time[j + 1]);
+    let (h, x) = (tb - ta, (t - ta) / (tb - ta));
+    let (x2, x3) = (x * x, x * x * x);
+    let (h00, h10, h01, h11) = (2.0 * x3 - 3.0 * x2 + 1.0, x3 - 2.0 * x2 + x, -2.0 * x3 + 3.0 * x2, x3 - x2);
+    for k in 0..q.len() {
+        q[k] = h00 * motion.q(j)[k] + h10 * h * motion.qd(j)[k] + h01 * motion.q(j + 1)[k] + h11 * h * motion.qd(j + 1)[k];
+    }
 }

@@ -135,7 +135,7 @@ fn the_round_trip_reproduces_the_angle_at_10_ms_and_1_ms() {
             trip.max_position_error
         );
         let inputs = common::triphasic_inputs(&model);
-        let rms = input_rms(&s, &inputs);
+        let rms = input_rms(&s, &inputs).unwrap();
         assert!(rms < 0.05, "DT {dt}: input RMS {rms}");
     }
 }
@@ -156,8 +156,20 @@ fn the_solve_works_from_half_a_millisecond_to_twenty_without_nan() {
         .unwrap();
         assert!(s.force.iter().all(|f| f.is_finite()), "DT {dt}");
         assert!(s.state("lce").unwrap().iter().all(|f| f.is_finite()), "DT {dt}");
-        let inputs_ok = s.input.iter().filter(|u| !u.is_nan()).all(|u| u.is_finite());
-        assert!(inputs_ok, "DT {dt}");
+        // an input is NaN exactly where the method cannot determine it: the last input_lag
+        // rows (u_k is fixed by F_{k + input_lag}); everywhere else it is a finite number
+        let lag = model.muscles[0].dynamics.layout().input_lag;
+        let rows = s.samples();
+        for k in 0..rows {
+            for i in 0..model.muscles.len() {
+                let u = s.at(&s.input, k, i);
+                if k + lag >= rows {
+                    assert!(u.is_nan(), "DT {dt}: row {k} of {rows}, muscle {i}: an undeterminable input {u}");
+                } else {
+                    assert!(u.is_finite(), "DT {dt}: row {k}, muscle {i}: input {u}");
+                }
+            }
+        }
         // any infeasible sample is reported, with its DOF
         for (j, _, dofs) in &s.diagnostics.infeasible {
             assert_eq!(dofs, &["shoulder"]);
@@ -203,7 +215,7 @@ fn the_inverse_matches_an_independent_implementation_on_its_reference_movement()
     let (table, motion, inputs) = common::reference_movement();
     let model = Model::happee1994_arm();
     let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
-    let rms = input_rms(&s, &inputs);
+    let rms = input_rms(&s, &inputs).unwrap();
     assert!((rms - 0.045).abs() < 0.005, "input RMS {rms}");
     let (f1, f2) = (table.column("F1").unwrap(), table.column("F2").unwrap());
     let reference: f64 = f1.iter().chain(f2).sum();

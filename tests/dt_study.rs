@@ -49,7 +49,7 @@ fn input_precision_against_the_time_step_and_the_one_stage_inversion() {
             // ~1e-6 in u at 0.5 ms; the one-stage search stops at 1e-10 in u
             assert!((a - b).abs() < 2e-5, "DT = {dt}: three-stage {a}, one-stage {b}");
         }
-        rms.push(input_rms(&three, &reference));
+        rms.push(input_rms(&three, &reference).unwrap());
     }
     // 0.5, 2, 10, 20 ms: measured 0.0120, 0.0106, 0.0256, 0.0833
     assert!(rms[1] < rms[2] && rms[2] < rms[3], "RMS {rms:?}");

@@ -259,12 +259,21 @@ fn every_step_stays_in_the_box_and_the_solution_is_a_kkt_point_of_it() {
         }
     }
     assert!(on_bound >= 1, "the unconstrained optimum lies outside the box: {x:?}");
-    // a start outside the box is projected onto it, bounds that cross are an error
-    assert!(minimise(&toy, &[5.0, -3.0, 0.5], &settings, |it| it
-        .x
-        .iter()
-        .all(|v| (0.0..=1.0).contains(v)))
-    .is_ok());
+    // a start outside the box is projected onto it: every iterate the observer sees is inside
+    // (an observer returning false only stops the solver, which still returns Ok, so the
+    // iterates are recorded and checked, not the result)
+    let mut iterates: Vec<Vec<f64>> = Vec::new();
+    let report = minimise(&toy, &[5.0, -3.0, 0.5], &settings, |it| {
+        iterates.push(it.x.to_vec());
+        true
+    })
+    .unwrap();
+    assert!(iterates.len() >= 2, "the observer saw {} iterates", iterates.len());
+    assert_eq!(iterates[0], [1.0, 0.0, 0.5], "the start projected onto the box");
+    for (k, x) in iterates.iter().chain([&report.x]).enumerate() {
+        assert!(x.iter().all(|v| (0.0..=1.0).contains(v)), "iterate {k} {x:?} left [0, 1]^3");
+    }
+    // bounds that cross are an error
     let crossed = Toy {
         lower: vec![1.0; 3],
         upper: vec![0.0; 3],

@@ -37,8 +37,8 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<myoinverse::inverse::Diagnostic
     sim.to_table().write(&file("motion.csv"))?;
     let solution = solve(&model, &sim.motion, &InverseOptions::default())?;
     solution.to_table().write(&file("solution.csv"))?;
-    let rms = input_rms(&solution, &inputs);
-    let ratios = force_ratios(&solution, &sim.force);
+    let rms = input_rms(&solution, &inputs)?;
+    let ratios = force_ratios(&solution, &sim.force)?;
     let trip = round_trip(&model, &solution, &sim.motion)?;
     trip.simulation.to_table().write(&file("roundtrip.csv"))?;
     println!("{solution}");

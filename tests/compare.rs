@@ -1,0 +1,68 @@
+//! The checks of a solution against its data: the round trip compares at the motion's own
+//! times (also non-uniform ones), and a ratio or RMS that does not exist is an error, not NaN.
+
+mod common;
+
+use myoinverse::compare::{force_ratios, input_rms, round_trip};
+use myoinverse::inverse::{solve, InverseOptions};
+use myoinverse::{Model, Motion};
+
+/// The rows `keep` of `motion`.
+fn rows(motion: &Motion, keep: &[usize]) -> Motion {
+    let n = motion.dofs();
+    let pick = |v: &[f64]| keep.iter().flat_map(|&j| v[j * n..(j + 1) * n].to_vec()).collect();
+    Motion {
+        dof_names: motion.dof_names.clone(),
+        time: keep.iter().map(|&j| motion.time[j]).collect(),
+        position: pick(&motion.position),
+        velocity: pick(&motion.velocity),
+        acceleration: pick(&motion.acceleration),
+        external: pick(&motion.external),
+    }
+}
+
+#[test]
+fn the_round_trip_compares_a_non_uniform_motion_at_its_own_times() {
+    let model = Model::happee1994_arm();
+    let fine = common::demo_movement(&model, 0.001).motion;
+    let solution = solve(&model, &fine, &InverseOptions::default()).unwrap();
+    let uniform = round_trip(&model, &solution, &fine).unwrap().max_position_error;
+    // the same movement at uneven times: 1 ms steps, then 7 ms, then 23 ms (the mean interval
+    // and the row indices no longer give the times)
+    let mut keep: Vec<usize> = (0..20).collect();
+    keep.extend((20..300).step_by(7));
+    keep.extend((300..fine.samples()).step_by(23));
+    let uneven = rows(&fine, &keep);
+    let trip = round_trip(&model, &solution, &uneven).unwrap();
+    assert!(uniform < 1e-3, "uniform round trip {uniform} rad");
+    // the uneven samples are a subset of the fine ones: no larger an error (the grid differs)
+    assert!(
+        trip.max_position_error <= uniform + 1e-5,
+        "uneven {} rad against uniform {uniform} rad",
+        trip.max_position_error
+    );
+    assert!(trip.max_position_error > 0.0);
+}
+
+#[test]
+fn ratios_and_rms_that_do_not_exist_are_errors() {
+    let model = Model::happee1994_arm();
+    let sim = common::demo_movement(&model, 0.01);
+    let solution = solve(&model, &sim.motion, &InverseOptions::default()).unwrap();
+    // a reference of the wrong size (the old code indexed past it or paired the wrong rows)
+    let e = force_ratios(&solution, &sim.force[..sim.force.len() - 2]).unwrap_err().to_string();
+    assert!(e.contains("reference forces for"), "{e}");
+    // a reference that is nowhere positive: the ratio would be NaN or infinite
+    let zero = vec![0.0; sim.force.len()];
+    let e = force_ratios(&solution, &zero).unwrap_err().to_string();
+    assert!(e.contains("anteflexor") && e.contains("expected positive forces"), "{e}");
+    let ratios = force_ratios(&solution, &sim.force).unwrap();
+    assert!(ratios.iter().all(|(s, p)| s.is_finite() && p.is_finite()));
+    // three samples: the input lag is three, so no input is determined and there is no RMS
+    let short = rows(&sim.motion, &[0, 1, 2]);
+    let s = solve(&model, &short, &InverseOptions::default()).unwrap();
+    assert!(s.input.iter().all(|u| u.is_nan()));
+    let inputs = common::triphasic_inputs(&model);
+    let e = input_rms(&s, &inputs).unwrap_err().to_string();
+    assert!(e.contains("no determined input"), "{e}");
+}
