@@ -7,12 +7,15 @@
 //! takes seconds, too long for a criterion loop, so the loop times a short run of
 //! `SHORT_ITERATIONS` iterations from u = 0, and the ratio comes from two figures:
 //!
-//! * **measured**: the full run (62 iterations, 3170 whole-movement simulations), once, in this
-//!   process (skip it with `MYOINVERSE_BENCH_QUICK=1`);
+//! * **measured**: the full run, once, in this process (skip it with `MYOINVERSE_BENCH_QUICK=1`):
+//!   its iterations and whole-movement simulations are counted, not assumed (the bundled inputs
+//!   took 62 iterations, 3170 simulations when they were made, models/README.md; the integrator
+//!   has changed since, and the count with it);
 //! * **derived**: `wall(short) / simulations(short) * simulations(full)`, with simulations(full)
-//!   = 3170 (the reference run, models/README.md) or 2040 (the paper's eq. 6: 40 iterations x
-//!   (N NT + 1) = 40 x 51). An estimate: the cost of a simulation varies with the inputs
-//!   (stronger bursts need more integration steps) and with the machine's load.
+//!   the measured run's count and the paper's eq. 6, Iter (N NT + 1) with Iter = 40 and N, NT
+//!   from the model and the nodes (40 x 51 = 2040 for the bundled arm). An estimate: the cost of
+//!   a simulation varies with the inputs (stronger bursts need more integration steps) and with
+//!   the machine's load.
 //!
 //! `cargo bench --bench inverse_vs_dynamic_optimisation`; `RAYON_NUM_THREADS=1` for the ratio of
 //! CPU times (both methods on one core).
@@ -29,10 +32,8 @@ use myoinverse::optimise::{optimise, DynamicOptimisation};
 use myoinverse::Model;
 
 const SHORT_ITERATIONS: usize = 2;
-/// Whole-movement simulations of the reference run (models/README.md).
-const FULL_SIMULATIONS: f64 = 3170.0;
-/// The paper's eq. 6 with N = 2, NT = 25, Iter = 40.
-const PAPER_SIMULATIONS: f64 = 2040.0;
+/// The paper's iteration count in eq. 6.
+const PAPER_ITERATIONS: f64 = 40.0;
 
 fn median_seconds(runs: usize, mut f: impl FnMut()) -> f64 {
     let mut times: Vec<f64> = (0..runs)
@@ -104,10 +105,22 @@ fn main() {
         t_short,
         per_simulation * 1e3
     );
-    for (label, sims) in [
-        ("reference run (62 iterations)", FULL_SIMULATIONS),
-        ("paper eq. 6 (40 iterations)", PAPER_SIMULATIONS),
-    ] {
+    // eq. 6: Iter (N NT + 1) whole-movement simulations, N muscles, NT nodal inputs each
+    let paper_simulations = PAPER_ITERATIONS * (n * spec.nodes.len() as f64 + 1.0);
+    let mut runs = vec![(format!("paper eq. 6 ({PAPER_ITERATIONS} iterations)"), paper_simulations)];
+    let full = if std::env::var("MYOINVERSE_BENCH_QUICK").is_ok_and(|v| v == "1") {
+        None
+    } else {
+        let start = Instant::now();
+        let report = optimise(&model, &spec, |_| true).unwrap();
+        let wall = start.elapsed().as_secs_f64();
+        runs.insert(
+            0,
+            (format!("full run ({} iterations, counted)", report.iterations), report.simulations as f64),
+        );
+        Some((report, wall))
+    };
+    for (label, sims) in &runs {
         let t_full = per_simulation * sims;
         println!(
             "{label}: {sims} limb + {} muscle simulations, {:.2} s wall (derived) => wall ratio {:.0}, \
@@ -118,21 +131,18 @@ fn main() {
             sims * n / (d.muscle_simulations as f64 / intervals)
         );
     }
-    if !std::env::var("MYOINVERSE_BENCH_QUICK").is_ok_and(|v| v == "1") {
-        let start = Instant::now();
-        let full = optimise(&model, &spec, |_| true).unwrap();
-        let t_full = start.elapsed().as_secs_f64();
+    if let Some((full, t_full)) = full {
         let per_simulation = t_full / full.simulations as f64;
         println!(
             "full run (measured): {} iterations, {} simulations, {:.2} s wall = {:.3} ms per simulation => wall ratio {:.0}; \
-             at the paper's 2040 simulations {:.2} s => wall ratio {:.0}",
+             at the paper's {paper_simulations} simulations {:.2} s => wall ratio {:.0}",
             full.iterations,
             full.simulations,
             t_full,
             per_simulation * 1e3,
             t_full / t_inverse,
-            per_simulation * PAPER_SIMULATIONS,
-            per_simulation * PAPER_SIMULATIONS / t_inverse
+            per_simulation * paper_simulations,
+            per_simulation * paper_simulations / t_inverse
         );
     }
     c.final_summary();

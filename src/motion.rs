@@ -3,6 +3,10 @@
 use crate::io::Table;
 use crate::{Error, Location, Result};
 
+/// The most samples a generated or resampled motion may have (a guard against a time step
+/// or a span that would ask for more memory than exists).
+const MAX_SAMPLES: f64 = 1e8;
+
 /// A sampled movement of a model's DOFs (rad, rad/s, rad/s^2 or m, m/s, m/s^2; N m or N).
 ///
 /// Arrays are row-major by sample: the value of DOF k at sample j is `position[j * dofs + k]`.
@@ -81,6 +85,12 @@ impl Motion {
                 "minimum_jerk: duration, dt and end must be > 0 s, start >= 0 s",
             ));
         }
+        if !(end / dt < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "{} s at {dt} s steps is more than {MAX_SAMPLES:e} samples",
+                end
+            )));
+        }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let mut motion = Motion {
             dof_names: dofs.to_vec(),
@@ -139,6 +149,12 @@ impl Motion {
             return Err(Error::invalid(
                 "sinusoid: frequency (Hz), dt and end (s) must be finite and > 0",
             ));
+        }
+        if !(end / dt < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "{} s at {dt} s steps is more than {MAX_SAMPLES:e} samples",
+                end
+            )));
         }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let w = 2.0 * std::f64::consts::PI * frequency;
@@ -279,7 +295,14 @@ impl Motion {
             return Err(Error::invalid(format!("the time step must be > 0 s, got {dt}")));
         }
         let (t0, t1) = (self.time[0], self.time[self.samples() - 1]);
-        let count = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
+        let steps = (t1 - t0) / dt;
+        if !(steps.is_finite() && steps < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "a time step of {dt} s over the motion's {} s gives {steps:e} samples: expected at most {MAX_SAMPLES:e}",
+                t1 - t0
+            )));
+        }
+        let count = (steps + 1e-9).floor() as usize + 1;
         if count < 2 {
             return Err(Error::invalid(format!(
                 "a time step of {dt} s leaves fewer than 2 samples of the motion"

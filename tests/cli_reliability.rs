@@ -176,3 +176,22 @@ fn a_failed_write_leaves_no_partial_file_and_no_temporary_file() {
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     assert_eq!(listing(&dir), ["m.csv", "slow.csv", "solution.csv"]);
 }
+
+#[test]
+fn time_steps_that_ask_for_more_samples_than_memory_holds_are_bad_input() {
+    let dir = folder("huge");
+    let inputs = dir.join("u.csv");
+    std::fs::write(&inputs, "time,anteflexor,retroflexor\n0,0,0\n0.1,0.5,0\n").unwrap();
+    // 1e-300 s steps: once a usize overflow or an allocation abort, now an error
+    let out = run(binary().args(["simulate", "happee1994_arm", "--inputs"]).arg(&inputs).args(["--dt", "1e-300", "-o"]).arg(dir.join("m.csv")));
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("more than 1e8 output samples"), "{}", text(&out.stderr));
+    let out = run(binary().args(["optimise", "happee1994_arm", "--target", "shoulder=1", "--nodes", "0:1:1e-300", "-o"]).arg(dir.join("x.csv")));
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("at most 1e5 nodes"), "{}", text(&out.stderr));
+    // a motion spanning 2e308 s (infinite) resampled: an error, not a wrapped count
+    let motion = dir.join("wide.csv");
+    std::fs::write(&motion, "time,shoulder,shoulder.vel,shoulder.acc\n-1e308,0,0,0\n1e308,0,0,0\n").unwrap();
+    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).args(["--dt", "0.01", "-o"]).arg(dir.join("s.csv")));
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+}

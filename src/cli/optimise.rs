@@ -74,8 +74,8 @@ fn parse_nodes(text: &str) -> std::result::Result<Nodes, String> {
             "`{text}`: expected FIRST:LAST:STEP in seconds, e.g. 0.21:0.45:0.01"
         ));
     };
-    if !(step > 0.0 && last > first) {
-        return Err(format!("`{text}`: need FIRST < LAST and STEP > 0"));
+    if !(step > 0.0 && last > first && (last - first) / step < 1e5) {
+        return Err(format!("`{text}`: need FIRST < LAST, STEP > 0 and at most 1e5 nodes"));
     }
     let count = ((last - first) / step + 1e-9).floor() as usize + 1;
     Ok(Nodes((0..count).map(|k| first + k as f64 * step).collect()))

@@ -164,6 +164,12 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
             "the initial position and velocity need {m} values each"
         )));
     }
+    if !(options.duration / options.dt < 1e8) {
+        return Err(Error::invalid(format!(
+            "a duration of {} s at {} s steps is more than 1e8 output samples: expected a longer time step",
+            options.duration, options.dt
+        )));
+    }
     let samples = (options.duration / options.dt + 1e-9).floor() as usize + 1;
     let mut offsets = vec![2 * m];
     for muscle in &model.muscles {

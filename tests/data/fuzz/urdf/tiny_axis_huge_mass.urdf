@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1e308"/><inertia ixx="1e308" ixy="0" ixz="0" iyy="1e308" iyz="0" izz="1e308"/></inertial></link><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1e-320 0 0"/></joint></robot>
