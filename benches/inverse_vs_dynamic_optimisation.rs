@@ -107,7 +107,10 @@ fn main() {
     );
     // eq. 6: Iter (N NT + 1) whole-movement simulations, N muscles, NT nodal inputs each
     let paper_simulations = PAPER_ITERATIONS * (n * spec.nodes.len() as f64 + 1.0);
-    let mut runs = vec![(format!("paper eq. 6 ({PAPER_ITERATIONS} iterations)"), paper_simulations)];
+    let mut runs = vec![(
+        format!("paper eq. 6 ({PAPER_ITERATIONS} iterations)"),
+        paper_simulations,
+    )];
     let full = if std::env::var("MYOINVERSE_BENCH_QUICK").is_ok_and(|v| v == "1") {
         None
     } else {
@@ -116,7 +119,10 @@ fn main() {
         let wall = start.elapsed().as_secs_f64();
         runs.insert(
             0,
-            (format!("full run ({} iterations, counted)", report.iterations), report.simulations as f64),
+            (
+                format!("full run ({} iterations, counted)", report.iterations),
+                report.simulations as f64,
+            ),
         );
         Some((report, wall))
     };

@@ -97,7 +97,11 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
         return Err(Error::invalid("the round trip needs a motion of at least 2 samples"));
     }
     let (t0, t1) = (motion.time[0], motion.time[s - 1]);
-    let dt = motion.time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+    let dt = motion
+        .time
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
     let steps = ((t1 - t0) / dt - 1e-9).ceil().max(1.0);
     let dt = (t1 - t0) / steps;
     let mut options = SimulationOptions::new(motion.dofs(), dt, t1 - t0);
@@ -146,8 +150,14 @@ fn hermite_at(motion: &Motion, t: f64, q: &mut [f64]) {
     let (ta, tb) = (motion.time[j], motion.time[j + 1]);
     let (h, x) = (tb - ta, (t - ta) / (tb - ta));
     let (x2, x3) = (x * x, x * x * x);
-    let (h00, h10, h01, h11) = (2.0 * x3 - 3.0 * x2 + 1.0, x3 - 2.0 * x2 + x, -2.0 * x3 + 3.0 * x2, x3 - x2);
+    let (h00, h10, h01, h11) = (
+        2.0 * x3 - 3.0 * x2 + 1.0,
+        x3 - 2.0 * x2 + x,
+        -2.0 * x3 + 3.0 * x2,
+        x3 - x2,
+    );
     for k in 0..q.len() {
-        q[k] = h00 * motion.q(j)[k] + h10 * h * motion.qd(j)[k] + h01 * motion.q(j + 1)[k] + h11 * h * motion.qd(j + 1)[k];
+        q[k] =
+            h00 * motion.q(j)[k] + h10 * h * motion.qd(j)[k] + h01 * motion.q(j + 1)[k] + h11 * h * motion.qd(j + 1)[k];
     }
 }

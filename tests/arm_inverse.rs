@@ -164,7 +164,10 @@ fn the_solve_works_from_half_a_millisecond_to_twenty_without_nan() {
             for i in 0..model.muscles.len() {
                 let u = s.at(&s.input, k, i);
                 if k + lag >= rows {
-                    assert!(u.is_nan(), "DT {dt}: row {k} of {rows}, muscle {i}: an undeterminable input {u}");
+                    assert!(
+                        u.is_nan(),
+                        "DT {dt}: row {k} of {rows}, muscle {i}: an undeterminable input {u}"
+                    );
                 } else {
                     assert!(u.is_finite(), "DT {dt}: row {k}, muscle {i}: input {u}");
                 }

@@ -50,21 +50,32 @@ fn with(base: &str, from: &str, to: &str) -> String {
 
 /// The 1-based line and column of the first `needle` in `text`.
 fn place(text: &str, needle: &str) -> (usize, usize) {
-    let at = text.find(needle).unwrap_or_else(|| panic!("`{needle}` not in the text"));
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("`{needle}` not in the text"));
     let line_start = text[..at].rfind('\n').map_or(0, |p| p + 1);
-    (text[..at].matches('\n').count() + 1, text[line_start..at].chars().count() + 1)
+    (
+        text[..at].matches('\n').count() + 1,
+        text[line_start..at].chars().count() + 1,
+    )
 }
 
 /// The 1-based line and column of byte `offset` of `text`.
 fn offset_place(text: &str, offset: usize) -> (usize, usize) {
     let line_start = text[..offset].rfind('\n').map_or(0, |p| p + 1);
-    (text[..offset].matches('\n').count() + 1, text[line_start..offset].chars().count() + 1)
+    (
+        text[..offset].matches('\n').count() + 1,
+        text[line_start..offset].chars().count() + 1,
+    )
 }
 
 /// Asserts that the error starts with `arm.ron:LINE:COL:` and contains each fragment.
 fn expect(text: &str, line: usize, column: usize, fragments: &[&str]) {
     let e = error_of(text);
-    assert!(e.starts_with(&format!("arm.ron:{line}:{column}: ")), "expected at {line}:{column}: {e}");
+    assert!(
+        e.starts_with(&format!("arm.ron:{line}:{column}: ")),
+        "expected at {line}:{column}: {e}"
+    );
     for f in fragments {
         assert!(e.contains(f), "expected `{f}` in: {e}");
     }
@@ -93,7 +104,10 @@ fn syntax_errors_name_what_was_expected_at_their_place() {
     let unclosed = ARM.trim_end().trim_end_matches(')');
     let last = unclosed.lines().count();
     let e = error_of(unclosed);
-    assert!(e.starts_with(&format!("arm.ron:{last}:")) && e.contains("Unexpected end of RON"), "{e}");
+    assert!(
+        e.starts_with(&format!("arm.ron:{last}:")) && e.contains("Unexpected end of RON"),
+        "{e}"
+    );
     expect("(name: @)", 1, 7, &["Expected string"]);
     expect("", 1, 1, &["Expected opening `(` for struct `ModelSpec`"]);
     arm_case("fmax: 2500.0", "fmax: 25x00.0", "x00", &["Expected comma"]);
@@ -105,11 +119,24 @@ fn unknown_and_missing_fields_name_the_fields_expected() {
         "activation_time",
         "activaton_time",
         "activaton_time",
-        &["unknown field `activaton_time` in `WintersStark`", "expected one of", "activation_time"],
+        &[
+            "unknown field `activaton_time` in `WintersStark`",
+            "expected one of",
+            "activation_time",
+        ],
     );
-    arm_case("WintersStark(", "WinterStark(", "WinterStark", &["`WinterStark`", "expected either `WintersStark` or `Custom`"]);
+    arm_case(
+        "WintersStark(",
+        "WinterStark(",
+        "WinterStark",
+        &["`WinterStark`", "expected either `WintersStark` or `Custom`"],
+    );
     // fmax has no default: the error is at the end of the struct that lacks it
-    let text = with(ARM, "                fmax: 2500.0,                 // N (100 N m at the joint)\n", "");
+    let text = with(
+        ARM,
+        "                fmax: 2500.0,                 // N (100 N m at the joint)\n",
+        "",
+    );
     let e = error_of(&text);
     assert!(e.contains("missing field `fmax` in `WintersStark`"), "{e}");
     let (line, _) = place(&text, "            ),\n        ),");
@@ -152,15 +179,29 @@ fn zero_negative_and_non_finite_parameters_are_rejected_at_their_value() {
         let (line, column) = offset_place(&text, value_at);
         expect(&text, line, column, &[POSITIVE, "got"]);
     }
-    arm_case("damping: 0.2", "damping: -0.2", "-0.2", &["expected a finite number not below zero, got -0.2"]);
+    arm_case(
+        "damping: 0.2",
+        "damping: -0.2",
+        "-0.2",
+        &["expected a finite number not below zero, got -0.2"],
+    );
 }
 
 #[test]
 fn the_minimal_active_state_must_lie_in_zero_one() {
     for to in ["1.0", "1.5", "-0.1"] {
-        let text = with(ARM, "minimal_active_state: 0.005", &format!("minimal_active_state: {to}"));
+        let text = with(
+            ARM,
+            "minimal_active_state: 0.005",
+            &format!("minimal_active_state: {to}"),
+        );
         let (line, column) = place(&text, to);
-        expect(&text, line, column, &["expected a number from 0 up to (not including) 1"]);
+        expect(
+            &text,
+            line,
+            column,
+            &["expected a number from 0 up to (not including) 1"],
+        );
     }
     arm_case(
         "minimal_active_state: 0.005",
@@ -174,7 +215,12 @@ fn the_minimal_active_state_must_lie_in_zero_one() {
 fn force_velocity_constants_with_a_pole_in_range_are_rejected() {
     arm_case("p1: 0.54", "p1: 1.6", "p1: 1.6", &["pole", "expected p1 < pi/2"]);
     for p2 in ["0.5", "0.3"] {
-        arm_case("p2: 1.38", &format!("p2: {p2}"), &format!("p2: {p2}"), &["pole", "expected 1/p2 - p1 < 1.3"]);
+        arm_case(
+            "p2: 1.38",
+            &format!("p2: {p2}"),
+            &format!("p2: {p2}"),
+            &["pole", "expected 1/p2 - p1 < 1.3"],
+        );
     }
 }
 
@@ -187,7 +233,11 @@ fn repeated_names_are_errors_at_the_second() {
         hinge,
         &format!("{hinge}\n            (name: \"elbow\", parent: \"lower\", child: \"hand\", kind: Revolute(axis: (1.0, 0.0, 0.0))),"),
     );
-    let text = with(&text, "(name: \"upper\"),", "(name: \"upper\"), (name: \"hand\", mass: 0.5, inertia: (0.001, 0.0, 0.0, 0.001, 0.0, 0.001)),");
+    let text = with(
+        &text,
+        "(name: \"upper\"),",
+        "(name: \"upper\"), (name: \"hand\", mass: 0.5, inertia: (0.001, 0.0, 0.0, 0.001, 0.0, 0.001)),",
+    );
     let (line, column) = place(&text, "Tree(");
     expect(&text, line, column, &["skeleton: joint 'elbow' is defined twice"]);
     let text = with(TREE, "(name: \"upper\"),", "(name: \"upper\"), (name: \"upper\"),");
@@ -206,7 +256,10 @@ fn paths_naming_a_dof_body_or_obstacle_that_does_not_exist_name_what_exists() {
     let e = error_of(&text);
     let (line, _) = place(&text, "ViaPoints");
     assert!(e.starts_with(&format!("arm.ron:{line}:")), "{e}");
-    assert!(e.contains("body 'femur' is not in the skeleton (its bodies: upper, lower)"), "{e}");
+    assert!(
+        e.contains("body 'femur' is not in the skeleton (its bodies: upper, lower)"),
+        "{e}"
+    );
     let wrapped = with(
         TREE,
         "path: ViaPoints(points: [\n                (body: \"upper\", position: (0.02, 0.0, -0.05)),\n                (body: \"lower\", position: (0.02, 0.0, -0.05)),\n            ]),",
@@ -231,11 +284,25 @@ fn paths_naming_a_dof_body_or_obstacle_that_does_not_exist_name_what_exists() {
 fn tree_bodies_with_impossible_mass_or_inertia_are_rejected() {
     let (line, column) = place(TREE, "Tree(");
     let text = with(TREE, "mass: 1.0", "mass: -1.0");
-    expect(&text, line, column, &["body 'lower': mass -1 kg must be finite and >= 0"]);
+    expect(
+        &text,
+        line,
+        column,
+        &["body 'lower': mass -1 kg must be finite and >= 0"],
+    );
     let text = with(TREE, "inertia: (0.01,", "inertia: (-0.01,");
     expect(&text, line, column, &["inertia principal moments", "are not physical"]);
-    let text = with(TREE, ", mass: 1.0, com: (0.0, 0.0, -0.1), inertia: (0.01, 0.0, 0.0, 0.01, 0.0, 0.001)", "");
-    expect(&text, line, column, &["moves only massless bodies", "give link 'lower'"]);
+    let text = with(
+        TREE,
+        ", mass: 1.0, com: (0.0, 0.0, -0.1), inertia: (0.01, 0.0, 0.0, 0.01, 0.0, 0.001)",
+        "",
+    );
+    expect(
+        &text,
+        line,
+        column,
+        &["moves only massless bodies", "give link 'lower'"],
+    );
     let text = with(TREE, "axis: (0.0, 1.0, 0.0)", "axis: (0.0, 0.0, 0.0)");
     expect(&text, line, column, &["the axis is the zero vector"]);
 }
@@ -247,5 +314,10 @@ fn a_model_without_muscles_or_with_a_bad_criterion_is_rejected() {
     let text = format!("{}    muscles: [],\n{}", &ARM[..start], &ARM[end..]);
     assert!(error_of(&text).contains("a model needs at least one muscle"));
     // at the field, not at the word in the comment above it
-    arm_case("power(p: 2.0", "power(p: -2.0", "criterion: power", &["p must be a number >= 1"]);
+    arm_case(
+        "power(p: 2.0",
+        "power(p: -2.0",
+        "criterion: power",
+        &["p must be a number >= 1"],
+    );
 }

@@ -31,24 +31,56 @@ fn a_motion_without_a_time_column_says_the_file_needs_one() {
     expect(
         "shoulder,shoulder.vel,shoulder.acc\n0,0,0\n",
         "1",
-        &["no column `time`", "every data file starts with a time column", "the header has: shoulder"],
+        &[
+            "no column `time`",
+            "every data file starts with a time column",
+            "the header has: shoulder",
+        ],
     );
 }
 
 #[test]
 fn unsorted_and_repeated_times_are_errors_at_the_later_time() {
-    expect(&format!("{HEADER}\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n"), "4:1", &["time not increasing", "strictly increasing"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0,0,0,0\n"), "3:1", &["time repeated", "strictly increasing"]);
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n"),
+        "4:1",
+        &["time not increasing", "strictly increasing"],
+    );
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0,0,0,0\n"),
+        "3:1",
+        &["time repeated", "strictly increasing"],
+    );
 }
 
 #[test]
 fn nan_infinite_empty_and_non_numeric_cells_are_errors_at_their_cell() {
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,NaN,0,0\n"), "3:2", &["`shoulder`", "non-finite value (NaN)"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,inf,0\n"), "3:3", &["`shoulder.vel`", "non-finite value (inf)"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,0,-inf\n"), "3:4", &["`shoulder.acc`", "(-inf)"]);
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,NaN,0,0\n"),
+        "3:2",
+        &["`shoulder`", "non-finite value (NaN)"],
+    );
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,inf,0\n"),
+        "3:3",
+        &["`shoulder.vel`", "non-finite value (inf)"],
+    );
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,0,-inf\n"),
+        "3:4",
+        &["`shoulder.acc`", "(-inf)"],
+    );
     expect(&format!("{HEADER}\n0,0,0,0\nnan,0,0,0\n"), "3:1", &["`time`", "(NaN)"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,,0\n"), "3:3", &["`shoulder.vel` has a missing"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,abc,0\n"), "3:3", &["`abc` in column `shoulder.vel` is not a number"]);
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,,0\n"),
+        "3:3",
+        &["`shoulder.vel` has a missing"],
+    );
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,abc,0\n"),
+        "3:3",
+        &["`abc` in column `shoulder.vel` is not a number"],
+    );
     expect(
         &format!("{HEADER},shoulder.torque_ext\n0,0,0,0,\n0.01,0,0,0,1\n"),
         "2:5",
@@ -58,8 +90,16 @@ fn nan_infinite_empty_and_non_numeric_cells_are_errors_at_their_cell() {
 
 #[test]
 fn ragged_rows_are_errors_at_the_first_missing_or_extra_cell() {
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,0\n"), "3:4", &["3 cells where the header has 4 columns", "expected one cell per column"]);
-    expect(&format!("{HEADER}\n0,0,0,0\n0.01,0,0,0,5\n"), "3:5", &["5 cells where the header has 4 columns"]);
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,0\n"),
+        "3:4",
+        &["3 cells where the header has 4 columns", "expected one cell per column"],
+    );
+    expect(
+        &format!("{HEADER}\n0,0,0,0\n0.01,0,0,0,5\n"),
+        "3:5",
+        &["5 cells where the header has 4 columns"],
+    );
 }
 
 #[test]
@@ -67,9 +107,17 @@ fn missing_dof_and_derivative_columns_name_what_is_needed() {
     expect(
         "time,elbow,elbow.vel,elbow.acc\n0,0,0,0\n",
         "1",
-        &["no column for the model's DOF(s) shoulder", "model DOFs: shoulder", "the header has: time, elbow"],
+        &[
+            "no column for the model's DOF(s) shoulder",
+            "model DOFs: shoulder",
+            "the header has: time, elbow",
+        ],
     );
-    expect("time,shoulder,shoulder.vel\n0,0,0\n", "1", &["no accelerations `shoulder.acc`", "--smooth"]);
+    expect(
+        "time,shoulder,shoulder.vel\n0,0,0\n",
+        "1",
+        &["no accelerations `shoulder.acc`", "--smooth"],
+    );
     expect("time,shoulder\n0,0\n", "1", &["no velocities `shoulder.vel`"]);
 }
 
@@ -78,14 +126,19 @@ fn empty_files_a_header_only_and_bad_headers_are_errors() {
     expect("", "1", &["the file is empty: expected a header line"]);
     expect("\n  \n\n", "1", &["the file is empty"]);
     expect(&format!("{HEADER}\n"), "2", &["no data rows"]);
-    expect("time,shoulder,shoulder\n0,0,0\n", "1:3", &["the column `shoulder` appears twice"]);
+    expect(
+        "time,shoulder,shoulder\n0,0,0\n",
+        "1:3",
+        &["the column `shoulder` appears twice"],
+    );
     expect("time,,shoulder\n0,0,0\n", "1:2", &["an empty column name"]);
 }
 
 #[test]
 fn extra_unknown_columns_are_read_past_and_named_as_a_warning() {
     let model = Model::happee1994_arm();
-    let text = format!("{HEADER},shoulderr.torque_ext,anteflexor.force,foo,status\n0,0,0,0,1,2,3,ok\n0.01,0,0,0,1,2,3,ok\n");
+    let text =
+        format!("{HEADER},shoulderr.torque_ext,anteflexor.force,foo,status\n0,0,0,0,1,2,3,ok\n0.01,0,0,0,1,2,3,ok\n");
     let table = Table::parse(&text, Path::new("m.csv")).unwrap();
     let motion = Motion::from_table(&table, model.dof_names()).unwrap();
     assert_eq!(motion.samples(), 2);

@@ -50,17 +50,34 @@ fn usage_errors_exit_2_bad_input_3_and_a_clean_solve_0() {
 
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, "time,shoulder,shoulder.vel,shoulder.acc\n0,0,0,0\n0.01,NaN,0,0\n").unwrap();
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&bad).arg("-o").arg(dir.join("s.csv")));
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.join("s.csv")));
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("bad.csv:3:2:"), "{}", text(&out.stderr));
-    let out = run(binary().args(["solve", "no/such/model.ron"]).arg(&bad).arg("-o").arg(dir.join("s.csv")));
+    let out = run(binary()
+        .args(["solve", "no/such/model.ron"])
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.join("s.csv")));
     assert_eq!(out.status.code(), Some(3));
     // a value the user must fix (a negative time step): also bad input
     let motion = slow_motion(&dir);
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).arg("-o").arg(dir.join("s.csv")).arg("--dt=-1"));
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .arg("-o")
+        .arg(dir.join("s.csv"))
+        .arg("--dt=-1"));
     assert_eq!(out.status.code(), Some(3));
 
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).arg("-o").arg(dir.join("s.csv")));
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .arg("-o")
+        .arg(dir.join("s.csv")));
     assert_eq!(out.status.code(), Some(0), "{}{}", text(&out.stdout), text(&out.stderr));
 }
 
@@ -73,7 +90,11 @@ fn a_movement_faster_than_the_muscles_completes_marked_with_exit_code_4() {
     let motion = dir.join("fast.csv");
     m.to_table().write(&motion).unwrap();
     let solution = dir.join("solution.csv");
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).arg("-o").arg(&solution));
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .arg("-o")
+        .arg(&solution));
     let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
     assert_eq!(out.status.code(), Some(4), "{stdout}{stderr}");
     let table = Table::read(&solution).unwrap();
@@ -87,16 +108,32 @@ fn a_movement_faster_than_the_muscles_completes_marked_with_exit_code_4() {
         assert!(residual[j].abs() > 1e-6, "row {j}: the reserve torque is reported");
     }
     for j in (0..status.len()).filter(|j| !infeasible.contains(j)) {
-        assert!(residual[j].abs() < 1e-6, "row {j}: feasible with residual {}", residual[j]);
+        assert!(
+            residual[j].abs() < 1e-6,
+            "row {j}: feasible with residual {}",
+            residual[j]
+        );
     }
     // no NaN where the method determines a value
-    for name in ["time", "shoulder.torque", "shoulder.residual", "anteflexor.force", "retroflexor.force_ub"] {
+    for name in [
+        "time",
+        "shoulder.torque",
+        "shoulder.residual",
+        "anteflexor.force",
+        "retroflexor.force_ub",
+    ] {
         assert!(table.column(name).unwrap().iter().all(|v| v.is_finite()), "{name}");
     }
     // the summary: how many, when, at which DOFs
-    assert!(stdout.contains(&format!("INFEASIBLE         {} sample(s)", infeasible.len())), "{stdout}");
+    assert!(
+        stdout.contains(&format!("INFEASIBLE         {} sample(s)", infeasible.len())),
+        "{stdout}"
+    );
     let first = infeasible[0];
-    assert!(stdout.contains(&format!("#{first} t={:.3}s (shoulder)", m.time[first])), "{stdout}");
+    assert!(
+        stdout.contains(&format!("#{first} t={:.3}s (shoulder)", m.time[first])),
+        "{stdout}"
+    );
     assert!(stderr.contains("infeasible"), "{stderr}");
 }
 
@@ -110,7 +147,11 @@ fn solve_gives_byte_identical_files_twice() {
     let files: Vec<Vec<u8>> = (0..2)
         .map(|k| {
             let path = dir.join(format!("s{k}.csv"));
-            let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).arg("-o").arg(&path));
+            let out = run(binary()
+                .args(["solve", "happee1994_arm"])
+                .arg(&motion)
+                .arg("-o")
+                .arg(&path));
             assert!(out.status.code() == Some(0) || out.status.code() == Some(4));
             std::fs::read(&path).unwrap()
         })
@@ -128,7 +169,14 @@ fn optimise_gives_byte_identical_files_on_one_and_two_threads() {
             let motion = dir.join(format!("m{threads}.csv"));
             let out = run(binary()
                 .env("RAYON_NUM_THREADS", threads)
-                .args(["optimise", "happee1994_arm", "--target", "shoulder=1.0", "--nodes", "0.21:0.33:0.04"])
+                .args([
+                    "optimise",
+                    "happee1994_arm",
+                    "--target",
+                    "shoulder=1.0",
+                    "--nodes",
+                    "0.21:0.33:0.04",
+                ])
                 .args(["--max-iterations", "4", "--quiet", "-o"])
                 .arg(&inputs)
                 .arg("--motion")
@@ -157,7 +205,9 @@ fn a_failed_write_leaves_no_partial_file_and_no_temporary_file() {
     // the target is a folder: the temporary file is written, the rename fails
     let target = dir.join("solution.csv");
     std::fs::create_dir(&target).unwrap();
-    let table = Motion::sinusoid(&["q".into()], &[0.0], &[0.1], 1.0, 0.01, 0.1).unwrap().to_table();
+    let table = Motion::sinusoid(&["q".into()], &[0.0], &[0.1], 1.0, 0.01, 0.1)
+        .unwrap()
+        .to_table();
     assert!(table.write(&target).is_err());
     assert_eq!(listing(&dir), ["solution.csv"]);
     assert!(std::fs::read_dir(&target).unwrap().next().is_none());
@@ -172,7 +222,11 @@ fn a_failed_write_leaves_no_partial_file_and_no_temporary_file() {
     assert_eq!(listing(&dir), ["m.csv", "solution.csv"]);
     // through the command line: exit code 3, the folder as it was
     let motion = slow_motion(&dir);
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).arg("-o").arg(&target));
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .arg("-o")
+        .arg(&target));
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     assert_eq!(listing(&dir), ["m.csv", "slow.csv", "solution.csv"]);
 }
@@ -183,15 +237,41 @@ fn time_steps_that_ask_for_more_samples_than_memory_holds_are_bad_input() {
     let inputs = dir.join("u.csv");
     std::fs::write(&inputs, "time,anteflexor,retroflexor\n0,0,0\n0.1,0.5,0\n").unwrap();
     // 1e-300 s steps: once a usize overflow or an allocation abort, now an error
-    let out = run(binary().args(["simulate", "happee1994_arm", "--inputs"]).arg(&inputs).args(["--dt", "1e-300", "-o"]).arg(dir.join("m.csv")));
+    let out = run(binary()
+        .args(["simulate", "happee1994_arm", "--inputs"])
+        .arg(&inputs)
+        .args(["--dt", "1e-300", "-o"])
+        .arg(dir.join("m.csv")));
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
-    assert!(text(&out.stderr).contains("more than 1e8 output samples"), "{}", text(&out.stderr));
-    let out = run(binary().args(["optimise", "happee1994_arm", "--target", "shoulder=1", "--nodes", "0:1:1e-300", "-o"]).arg(dir.join("x.csv")));
+    assert!(
+        text(&out.stderr).contains("more than 1e8 output samples"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = run(binary()
+        .args([
+            "optimise",
+            "happee1994_arm",
+            "--target",
+            "shoulder=1",
+            "--nodes",
+            "0:1:1e-300",
+            "-o",
+        ])
+        .arg(dir.join("x.csv")));
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("at most 1e5 nodes"), "{}", text(&out.stderr));
     // a motion spanning 2e308 s (infinite) resampled: an error, not a wrapped count
     let motion = dir.join("wide.csv");
-    std::fs::write(&motion, "time,shoulder,shoulder.vel,shoulder.acc\n-1e308,0,0,0\n1e308,0,0,0\n").unwrap();
-    let out = run(binary().args(["solve", "happee1994_arm"]).arg(&motion).args(["--dt", "0.01", "-o"]).arg(dir.join("s.csv")));
+    std::fs::write(
+        &motion,
+        "time,shoulder,shoulder.vel,shoulder.acc\n-1e308,0,0,0\n1e308,0,0,0\n",
+    )
+    .unwrap();
+    let out = run(binary()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .args(["--dt", "0.01", "-o"])
+        .arg(dir.join("s.csv")));
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
 }

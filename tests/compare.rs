@@ -50,12 +50,17 @@ fn ratios_and_rms_that_do_not_exist_are_errors() {
     let sim = common::demo_movement(&model, 0.01);
     let solution = solve(&model, &sim.motion, &InverseOptions::default()).unwrap();
     // a reference of the wrong size (the old code indexed past it or paired the wrong rows)
-    let e = force_ratios(&solution, &sim.force[..sim.force.len() - 2]).unwrap_err().to_string();
+    let e = force_ratios(&solution, &sim.force[..sim.force.len() - 2])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("reference forces for"), "{e}");
     // a reference that is nowhere positive: the ratio would be NaN or infinite
     let zero = vec![0.0; sim.force.len()];
     let e = force_ratios(&solution, &zero).unwrap_err().to_string();
-    assert!(e.contains("anteflexor") && e.contains("expected positive forces"), "{e}");
+    assert!(
+        e.contains("anteflexor") && e.contains("expected positive forces"),
+        "{e}"
+    );
     let ratios = force_ratios(&solution, &sim.force).unwrap();
     assert!(ratios.iter().all(|(s, p)| s.is_finite() && p.is_finite()));
     // three samples: the input lag is three, so no input is determined and there is no RMS

@@ -9,7 +9,9 @@ use myoinverse::skeleton::KinematicTree;
 use myoinverse::{Model, Motion};
 
 fn inputs(target: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz").join(target);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/fuzz")
+        .join(target);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
@@ -23,7 +25,9 @@ fn inputs(target: &str) -> Vec<PathBuf> {
 fn each(target: &str, f: impl Fn(&str)) {
     for path in inputs(target) {
         let bytes = std::fs::read(&path).unwrap();
-        let Ok(text) = std::str::from_utf8(&bytes) else { continue };
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(text)));
         assert!(outcome.is_ok(), "{} panicked", path.display());
     }

@@ -271,7 +271,10 @@ fn every_step_stays_in_the_box_and_the_solution_is_a_kkt_point_of_it() {
     assert!(iterates.len() >= 2, "the observer saw {} iterates", iterates.len());
     assert_eq!(iterates[0], [1.0, 0.0, 0.5], "the start projected onto the box");
     for (k, x) in iterates.iter().chain([&report.x]).enumerate() {
-        assert!(x.iter().all(|v| (0.0..=1.0).contains(v)), "iterate {k} {x:?} left [0, 1]^3");
+        assert!(
+            x.iter().all(|v| (0.0..=1.0).contains(v)),
+            "iterate {k} {x:?} left [0, 1]^3"
+        );
     }
     // bounds that cross are an error
     let crossed = Toy {

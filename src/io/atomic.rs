@@ -52,7 +52,10 @@ mod tests {
         write_atomic(&path, b"old\n").unwrap();
         write_atomic(&path, b"new\n").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new\n");
-        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, [std::ffi::OsString::from("a.csv")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -127,7 +127,10 @@ pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, op
         ImageFormat::Png => {
             // drawn into a temporary .png beside the output (the encoder goes by the extension),
             // then renamed over it: a failed drawing leaves no partial figure
-            let name = out.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let name = out
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             let temp = out.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
             // open the file first, so that a bad path is an I/O error with the system's reason
             std::fs::File::create(&temp).map_err(|e| Error::io(out, e))?;

@@ -77,9 +77,20 @@ fn from_urdf(text: &str, file: PathBuf) -> Result<KinematicTree> {
         }
         let axis = Vector3::from(*j.axis.xyz);
         if !axis.iter().all(|v| v.is_finite()) {
-            return Err(invalid(where_, format!("the axis ({}, {}, {}) must be three finite numbers", axis[0], axis[1], axis[2])));
+            return Err(invalid(
+                where_,
+                format!(
+                    "the axis ({}, {}, {}) must be three finite numbers",
+                    axis[0], axis[1], axis[2]
+                ),
+            ));
         }
-        let zero_axis = || invalid(where_.clone(), "the axis is the zero vector: expected a direction".into());
+        let zero_axis = || {
+            invalid(
+                where_.clone(),
+                "the axis is the zero vector: expected a direction".into(),
+            )
+        };
         let kind = match j.joint_type {
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => revolute(axis).ok_or_else(zero_axis)?,
             urdf_rs::JointType::Prismatic => prismatic(axis).ok_or_else(zero_axis)?,
