@@ -125,7 +125,7 @@ fn the_command_line_exits_non_zero_with_the_message() {
         .arg(temp("s.csv", ""))
         .output()
         .unwrap();
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(3), "bad input exits 3");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains("bad.ron:") && stderr.contains("greater than zero"),
@@ -143,7 +143,7 @@ fn the_command_line_exits_non_zero_with_the_message() {
         .arg(temp("s.csv", ""))
         .output()
         .unwrap();
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(3), "bad input exits 3");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("u.csv:4:1:"), "{stderr}");
 
@@ -151,7 +151,7 @@ fn the_command_line_exits_non_zero_with_the_message() {
         .args(["solve", "no/such/model.ron", "m.csv", "-o", "x.csv"])
         .output()
         .unwrap();
-    assert!(!missing.status.success());
+    assert_eq!(missing.status.code(), Some(3), "a missing file is bad input");
     assert!(String::from_utf8_lossy(&missing.stderr).contains("no/such/model.ron"));
 }
 

@@ -134,7 +134,15 @@ fn a_movement_faster_than_the_muscles_completes_marked_with_exit_code_4() {
         stdout.contains(&format!("#{first} t={:.3}s (shoulder)", m.time[first])),
         "{stdout}"
     );
-    assert!(stderr.contains("infeasible"), "{stderr}");
+    let last = infeasible[infeasible.len() - 1];
+    let span = format!(
+        "{} sample(s) are infeasible, from t = {:.3} s to {:.3} s, at shoulder ({})",
+        infeasible.len(),
+        m.time[first],
+        m.time[last],
+        infeasible.len()
+    );
+    assert!(stderr.contains(&span), "{stderr}");
 }
 
 #[test]

@@ -219,9 +219,9 @@ fn execute(command: Command) -> Result<Outcome> {
             }
             if !solution.diagnostics.infeasible.is_empty() {
                 eprintln!(
-                    "warning: {} sample(s) are infeasible: the muscles' dynamic bounds cannot deliver the torque; \
-                     see the `status` column",
-                    solution.diagnostics.infeasible.len()
+                    "warning: {}: the muscles' dynamic bounds cannot deliver the torque there; reserve torques \
+                     are in `<dof>.residual`, the samples marked in the `status` column",
+                    infeasible_summary(&solution.diagnostics.infeasible)
                 );
             }
             if !solution.diagnostics.faults.is_empty() {
@@ -265,6 +265,25 @@ fn execute(command: Command) -> Result<Outcome> {
         Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
         Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
     }
+}
+
+/// "13 sample(s) are infeasible, from t = 0.110 s to 0.290 s, at shoulder (13)": how many,
+/// when and at which DOFs.
+fn infeasible_summary(infeasible: &[(usize, f64, Vec<String>)]) -> String {
+    let mut per_dof: Vec<(&str, usize)> = Vec::new();
+    for dof in infeasible.iter().flat_map(|(_, _, dofs)| dofs) {
+        match per_dof.iter_mut().find(|(d, _)| d == dof) {
+            Some((_, count)) => *count += 1,
+            None => per_dof.push((dof, 1)),
+        }
+    }
+    let dofs: Vec<String> = per_dof.iter().map(|(d, c)| format!("{d} ({c})")).collect();
+    let (first, last) = (infeasible[0].1, infeasible[infeasible.len() - 1].1);
+    format!(
+        "{} sample(s) are infeasible, from t = {first:.3} s to {last:.3} s, at {}",
+        infeasible.len(),
+        dofs.join(", ")
+    )
 }
 
 /// Creates a folder, with the path in the error.
