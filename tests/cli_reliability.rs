@@ -283,3 +283,26 @@ fn time_steps_that_ask_for_more_samples_than_memory_holds_are_bad_input() {
         .arg(dir.join("s.csv")));
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
 }
+
+#[test]
+fn unknown_motion_columns_are_named_in_a_warning_and_the_solve_goes_on() {
+    let dir = folder("extra");
+    let motion = dir.join("m.csv");
+    let slow = Motion::sinusoid(&["shoulder".into()], &[0.2], &[0.2], 0.5, 0.01, 0.3).unwrap();
+    let mut table = slow.to_table();
+    table.names[4] = "shoulderr.torque_ext".into();
+    table.write(&motion).unwrap();
+    for command in ["solve", "geometry"] {
+        let out = run(binary()
+            .args([command, "happee1994_arm"])
+            .arg(&motion)
+            .arg("-o")
+            .arg(dir.join("out.csv")));
+        assert_eq!(out.status.code(), Some(0), "{command}: {}", text(&out.stderr));
+        let stderr = text(&out.stderr);
+        assert!(
+            stderr.contains("warning:") && stderr.contains("shoulderr.torque_ext"),
+            "{command}: {stderr}"
+        );
+    }
+}

@@ -235,7 +235,16 @@ fn execute(command: Command) -> Result<Outcome> {
         }
         Command::Geometry { model, motion, output } => {
             let model = Model::load(&model)?;
-            let motion = Motion::coordinates_from_table(&Table::read(&motion)?, model.dof_names())?;
+            let table = Table::read(&motion)?;
+            let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
+            if !ignored.is_empty() {
+                eprintln!(
+                    "warning: {}: column(s) {} name no DOF or muscle of the model and are ignored (a misspelt DOF?)",
+                    motion.display(),
+                    ignored.join(", ")
+                );
+            }
+            let motion = Motion::coordinates_from_table(&table, model.dof_names())?;
             geometry_table(&model, &motion).write(&output)?;
             println!(
                 "wrote {} ({} frames, {} muscles)",
