@@ -58,7 +58,7 @@ fn nan_infinite_empty_and_non_numeric_cells_are_errors_at_their_cell() {
     expect(
         &format!("{HEADER}\n0,0,0,0\n0.01,NaN,0,0\n"),
         "3:2",
-        &["`shoulder`", "non-finite value (NaN)"],
+        &["`shoulder`", "non-finite value (NaN): expected a finite number"],
     );
     expect(
         &format!("{HEADER}\n0,0,0,0\n0.01,0,inf,0\n"),
@@ -79,7 +79,7 @@ fn nan_infinite_empty_and_non_numeric_cells_are_errors_at_their_cell() {
     expect(
         &format!("{HEADER}\n0,0,0,0\n0.01,0,abc,0\n"),
         "3:3",
-        &["`abc` in column `shoulder.vel` is not a number"],
+        &["`abc` in column `shoulder.vel` is not a number: expected a number"],
     );
     expect(
         &format!("{HEADER},shoulder.torque_ext\n0,0,0,0,\n0.01,0,0,0,1\n"),
@@ -125,7 +125,7 @@ fn missing_dof_and_derivative_columns_name_what_is_needed() {
 fn empty_files_a_header_only_and_bad_headers_are_errors() {
     expect("", "1", &["the file is empty: expected a header line"]);
     expect("\n  \n\n", "1", &["the file is empty"]);
-    expect(&format!("{HEADER}\n"), "2", &["no data rows"]);
+    expect(&format!("{HEADER}\n"), "2", &["no data rows: expected at least one row"]);
     expect(
         "time,shoulder,shoulder\n0,0,0\n",
         "1:3",

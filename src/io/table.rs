@@ -96,10 +96,18 @@ impl Table {
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         for (i, n) in names.iter().enumerate() {
             if n.is_empty() {
-                return Err(at(1, i + 1, "an empty column name in the header".into()));
+                return Err(at(
+                    1,
+                    i + 1,
+                    "an empty column name in the header: expected a name for every column".into(),
+                ));
             }
             if names[..i].contains(n) {
-                return Err(at(1, i + 1, format!("the column `{n}` appears twice in the header")));
+                return Err(at(
+                    1,
+                    i + 1,
+                    format!("the column `{n}` appears twice in the header: expected each name once"),
+                ));
             }
         }
         let mut table = Table {
@@ -161,13 +169,16 @@ impl Table {
             let row = values.iter().position(|v| v.is_nan()).unwrap_or(0);
             return Err(Error::Data {
                 location: self.location(row, c),
-                message: format!("`{}` in column `{name}` is not a number", text[row]),
+                message: format!("`{}` in column `{name}` is not a number: expected a number", text[row]),
             });
         }
         if let Some(row) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::Data {
                 location: self.location(row, c),
-                message: format!("column `{name}` has a missing or non-finite value ({})", values[row]),
+                message: format!(
+                    "column `{name}` has a missing or non-finite value ({}): expected a finite number",
+                    values[row]
+                ),
             });
         }
         Ok(values)
@@ -180,7 +191,7 @@ impl Table {
         if t.is_empty() {
             return Err(Error::Data {
                 location: Location::new(&self.source, 2, 0),
-                message: "no data rows".into(),
+                message: "no data rows: expected at least one row of numbers after the header".into(),
             });
         }
         for k in 1..t.len() {
