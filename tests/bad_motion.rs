@@ -125,7 +125,11 @@ fn missing_dof_and_derivative_columns_name_what_is_needed() {
 fn empty_files_a_header_only_and_bad_headers_are_errors() {
     expect("", "1", &["the file is empty: expected a header line"]);
     expect("\n  \n\n", "1", &["the file is empty"]);
-    expect(&format!("{HEADER}\n"), "2", &["no data rows: expected at least one row"]);
+    expect(
+        &format!("{HEADER}\n"),
+        "2",
+        &["no data rows: expected at least one row"],
+    );
     expect(
         "time,shoulder,shoulder\n0,0,0\n",
         "1:3",

@@ -138,7 +138,14 @@ pub fn run() -> i32 {
             return code;
         }
     };
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| execute(cli.command))) {
+    exit_code(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        execute(cli.command)
+    })))
+}
+
+/// The exit code of a command's end: its outcome, its error (printed) or its panic.
+fn exit_code(ended: std::thread::Result<Result<Outcome>>) -> i32 {
+    match ended {
         Ok(Ok(Outcome::Clean)) => EXIT_OK,
         Ok(Ok(Outcome::Degraded)) => EXIT_DEGRADED,
         Ok(Err(e)) => {
@@ -321,4 +328,18 @@ fn print_timings(times: &myoinverse::inverse::StageTimes, samples: usize) {
         );
     }
     println!("{:<18} {:>9.2}", "total", total * 1e3);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outcomes_errors_and_panics_have_their_exit_codes() {
+        let run = |f: fn() -> Result<Outcome>| exit_code(std::panic::catch_unwind(f));
+        assert_eq!(run(|| Ok(Outcome::Clean)), EXIT_OK);
+        assert_eq!(run(|| Ok(Outcome::Degraded)), EXIT_DEGRADED);
+        assert_eq!(run(|| Err(Error::invalid("a value to fix"))), EXIT_BAD_INPUT);
+        assert_eq!(run(|| panic!("a bug")), EXIT_INTERNAL);
+    }
 }
