@@ -87,7 +87,7 @@ impl Motion {
         }
         if !(end / dt < MAX_SAMPLES) {
             return Err(Error::invalid(format!(
-                "{} s at {dt} s steps is more than {MAX_SAMPLES:e} samples",
+                "{:e} s at {dt:e} s steps is more than {MAX_SAMPLES:e} samples",
                 end
             )));
         }
@@ -152,7 +152,7 @@ impl Motion {
         }
         if !(end / dt < MAX_SAMPLES) {
             return Err(Error::invalid(format!(
-                "{} s at {dt} s steps is more than {MAX_SAMPLES:e} samples",
+                "{:e} s at {dt:e} s steps is more than {MAX_SAMPLES:e} samples",
                 end
             )));
         }
@@ -298,7 +298,7 @@ impl Motion {
         let steps = (t1 - t0) / dt;
         if !(steps.is_finite() && steps < MAX_SAMPLES) {
             return Err(Error::invalid(format!(
-                "a time step of {dt} s over the motion's {} s gives {steps:e} samples: expected at most {MAX_SAMPLES:e}",
+                "a time step of {dt:e} s over the motion's {:e} s gives {steps:e} samples: expected at most {MAX_SAMPLES:e}",
                 t1 - t0
             )));
         }

@@ -166,7 +166,7 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
     }
     if !(options.duration / options.dt < 1e8) {
         return Err(Error::invalid(format!(
-            "a duration of {} s at {} s steps is more than 1e8 output samples: expected a longer time step",
+            "a duration of {:e} s at {:e} s steps is more than 1e8 output samples: expected a longer time step",
             options.duration, options.dt
         )));
     }
