@@ -3,6 +3,10 @@
 use crate::io::Table;
 use crate::{Error, Location, Result};
 
+/// The most samples a generated or resampled motion may have (a guard against a time step
+/// or a span that would ask for more memory than exists).
+const MAX_SAMPLES: f64 = 1e8;
+
 /// A sampled movement of a model's DOFs (rad, rad/s, rad/s^2 or m, m/s, m/s^2; N m or N).
 ///
 /// Arrays are row-major by sample: the value of DOF k at sample j is `position[j * dofs + k]`.
@@ -94,6 +98,12 @@ impl Motion {
                 "minimum_jerk: duration, dt and end must be > 0 s, start >= 0 s",
             ));
         }
+        if !(end / dt < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "{:e} s at {dt:e} s steps is more than {MAX_SAMPLES:e} samples",
+                end
+            )));
+        }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let mut motion = Self::empty(dofs, samples);
         for j in 0..samples {
@@ -146,6 +156,12 @@ impl Motion {
                 "sinusoid: frequency (Hz), dt and end (s) must be finite and > 0",
             ));
         }
+        if !(end / dt < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "{:e} s at {dt:e} s steps is more than {MAX_SAMPLES:e} samples",
+                end
+            )));
+        }
         let samples = (end / dt + 1e-9).floor() as usize + 1;
         let w = 2.0 * std::f64::consts::PI * frequency;
         let mut motion = Self::empty(dofs, samples);
@@ -183,6 +199,25 @@ impl Motion {
             acceleration: vec![0.0; rows * n],
             external: vec![0.0; rows * n],
         })
+    }
+
+    /// The columns of `table` that a motion of `dofs` does not read and that are not a known
+    /// output column either (`status`, `input_time`, `<dof>.<anything>`, `<muscle>.<anything>`):
+    /// most likely a misspelt DOF. Reading ignores them; a program should warn of them.
+    pub fn ignored_columns(table: &Table, dofs: &[String], muscles: &[String]) -> Vec<String> {
+        let belongs = |name: &str, owner: &String| {
+            name == owner
+                || name
+                    .strip_prefix(owner.as_str())
+                    .is_some_and(|rest| rest.starts_with('.'))
+        };
+        table
+            .names
+            .iter()
+            .filter(|n| !matches!(n.as_str(), "time" | "status" | "input_time"))
+            .filter(|n| !dofs.iter().chain(muscles).any(|o| belongs(n, o)))
+            .cloned()
+            .collect()
     }
 
     /// Reads a motion for DOFs `dofs` from a table with `time`, `<dof>`, `<dof>.vel`,
@@ -259,7 +294,14 @@ impl Motion {
             return Err(Error::invalid(format!("the time step must be > 0 s, got {dt}")));
         }
         let (t0, t1) = (self.time[0], self.time[self.samples() - 1]);
-        let count = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
+        let steps = (t1 - t0) / dt;
+        if !(steps.is_finite() && steps < MAX_SAMPLES) {
+            return Err(Error::invalid(format!(
+                "a time step of {dt:e} s over the motion's {:e} s gives {steps:e} samples: expected at most {MAX_SAMPLES:e}",
+                t1 - t0
+            )));
+        }
+        let count = (steps + 1e-9).floor() as usize + 1;
         if count < 2 {
             return Err(Error::invalid(format!(
                 "a time step of {dt} s leaves fewer than 2 samples of the motion"

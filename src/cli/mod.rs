@@ -113,19 +113,68 @@ enum Command {
     },
 }
 
-/// Runs the command line; returns the process exit code.
+/// Exit code: success.
+pub const EXIT_OK: i32 = 0;
+/// Exit code: an internal error (a panic: a bug in myoinverse, never the user's input).
+pub const EXIT_INTERNAL: i32 = 1;
+/// Exit code: a usage error (clap's own: unknown option, missing argument).
+pub const EXIT_USAGE: i32 = 2;
+/// Exit code: bad input, a file or a value the user must fix (every [`Error`]).
+pub const EXIT_BAD_INPUT: i32 = 3;
+/// Exit code: solved, but with infeasible samples (reserve torques) or recovered faults.
+pub const EXIT_DEGRADED: i32 = 4;
+
+/// How a command that ran to its end went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// Everything as asked.
+    Clean,
+    /// Results written, but some samples are infeasible or had faults (see the status column).
+    Degraded,
+}
+
+/// Runs the command line; returns the process exit code (see the `EXIT_*` constants).
 pub fn run() -> i32 {
-    let cli = Cli::parse();
-    match execute(cli.command) {
-        Ok(()) => 0,
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
         Err(e) => {
+            // clap's own message; --help and --version are not errors
+            let code = if e.use_stderr() { EXIT_USAGE } else { EXIT_OK };
+            let _ = e.print();
+            return code;
+        }
+    };
+    exit_code(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        execute(cli.command)
+    })))
+}
+
+/// The exit code of a command's end: its outcome, its error (printed) or its panic.
+fn exit_code(ended: std::thread::Result<Result<Outcome>>) -> i32 {
+    match ended {
+        Ok(Ok(Outcome::Clean)) => EXIT_OK,
+        Ok(Ok(Outcome::Degraded)) => EXIT_DEGRADED,
+        Ok(Err(e)) => {
             eprintln!("error: {e}");
-            1
+            EXIT_BAD_INPUT
+        }
+        Err(_) => {
+            eprintln!("internal error: myoinverse panicked (a bug; please report it with the input files)");
+            EXIT_INTERNAL
         }
     }
 }
 
-fn execute(command: Command) -> Result<()> {
+/// `Degraded` when a solve has infeasible samples or faults.
+fn outcome_of(diagnostics: &myoinverse::inverse::Diagnostics) -> Outcome {
+    if diagnostics.infeasible.is_empty() && diagnostics.faults.is_empty() {
+        Outcome::Clean
+    } else {
+        Outcome::Degraded
+    }
+}
+
+fn execute(command: Command) -> Result<Outcome> {
     match command {
         Command::Simulate {
             model,
@@ -148,7 +197,7 @@ fn execute(command: Command) -> Result<()> {
                 sim.motion.samples(),
                 sim.evaluations
             );
-            Ok(())
+            Ok(Outcome::Clean)
         }
         Command::Solve {
             model,
@@ -184,9 +233,9 @@ fn execute(command: Command) -> Result<()> {
             }
             if !solution.diagnostics.infeasible.is_empty() {
                 eprintln!(
-                    "warning: {} sample(s) are infeasible: the muscles' dynamic bounds cannot deliver the torque; \
-                     see the `status` column",
-                    solution.diagnostics.infeasible.len()
+                    "warning: {}: the muscles' dynamic bounds cannot deliver the torque there; reserve torques \
+                     are in `<dof>.residual`, the samples marked in the `status` column",
+                    infeasible_summary(&solution.diagnostics.infeasible)
                 );
             }
             if !solution.diagnostics.faults.is_empty() {
@@ -196,11 +245,20 @@ fn execute(command: Command) -> Result<()> {
                     solution.diagnostics.faults.len()
                 );
             }
-            Ok(())
+            Ok(outcome_of(&solution.diagnostics))
         }
         Command::Geometry { model, motion, output } => {
             let model = Model::load(&model)?;
-            let motion = Motion::coordinates_from_table(&Table::read(&motion)?, model.dof_names())?;
+            let table = Table::read(&motion)?;
+            let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
+            if !ignored.is_empty() {
+                eprintln!(
+                    "warning: {}: column(s) {} name no DOF or muscle of the model and are ignored (a misspelt DOF?)",
+                    motion.display(),
+                    ignored.join(", ")
+                );
+            }
+            let motion = Motion::coordinates_from_table(&table, model.dof_names())?;
             geometry_table(&model, &motion).write(&output)?;
             println!(
                 "wrote {} ({} frames, {} muscles)",
@@ -208,7 +266,7 @@ fn execute(command: Command) -> Result<()> {
                 motion.samples(),
                 model.muscles.len()
             );
-            Ok(())
+            Ok(Outcome::Clean)
         }
         Command::Plot {
             solution,
@@ -228,13 +286,32 @@ fn execute(command: Command) -> Result<()> {
             }
             plot_solution(&solution, reference.as_ref(), &output, &options)?;
             println!("wrote {}", output.display());
-            Ok(())
+            Ok(Outcome::Clean)
         }
-        Command::Optimise(args) => optimise::run(args),
-        Command::Smooth(args) => smooth::run(args),
-        Command::Draw(args) => draw::run(args),
-        Command::Demo { out, dt } => demo::run(&out, dt),
+        Command::Optimise(args) => optimise::run(args).map(|()| Outcome::Clean),
+        Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
+        Command::Draw(args) => draw::run(args).map(|()| Outcome::Clean),
+        Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
     }
+}
+
+/// "13 sample(s) are infeasible, from t = 0.110 s to 0.290 s, at shoulder (13)": how many,
+/// when and at which DOFs.
+fn infeasible_summary(infeasible: &[(usize, f64, Vec<String>)]) -> String {
+    let mut per_dof: Vec<(&str, usize)> = Vec::new();
+    for dof in infeasible.iter().flat_map(|(_, _, dofs)| dofs) {
+        match per_dof.iter_mut().find(|(d, _)| d == dof) {
+            Some((_, count)) => *count += 1,
+            None => per_dof.push((dof, 1)),
+        }
+    }
+    let dofs: Vec<String> = per_dof.iter().map(|(d, c)| format!("{d} ({c})")).collect();
+    let (first, last) = (infeasible[0].1, infeasible[infeasible.len() - 1].1);
+    format!(
+        "{} sample(s) are infeasible, from t = {first:.3} s to {last:.3} s, at {}",
+        infeasible.len(),
+        dofs.join(", ")
+    )
 }
 
 /// Creates a folder, with the path in the error.
@@ -263,4 +340,18 @@ fn print_timings(times: &myoinverse::inverse::StageTimes, samples: usize) {
         );
     }
     println!("{:<18} {:>9.2}", "total", total * 1e3);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outcomes_errors_and_panics_have_their_exit_codes() {
+        let run = |f: fn() -> Result<Outcome>| exit_code(std::panic::catch_unwind(f));
+        assert_eq!(run(|| Ok(Outcome::Clean)), EXIT_OK);
+        assert_eq!(run(|| Ok(Outcome::Degraded)), EXIT_DEGRADED);
+        assert_eq!(run(|| Err(Error::invalid("a value to fix"))), EXIT_BAD_INPUT);
+        assert_eq!(run(|| panic!("a bug")), EXIT_INTERNAL);
+    }
 }

@@ -87,6 +87,8 @@ impl Table {
             location: Location::new(source, line, column),
             message,
         };
+        // a byte-order mark (spreadsheets write one) is not part of the first column's name
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines
             .next()
@@ -94,10 +96,18 @@ impl Table {
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         for (i, n) in names.iter().enumerate() {
             if n.is_empty() {
-                return Err(at(1, i + 1, "an empty column name in the header".into()));
+                return Err(at(
+                    1,
+                    i + 1,
+                    "an empty column name in the header: expected a name for every column".into(),
+                ));
             }
             if names[..i].contains(n) {
-                return Err(at(1, i + 1, format!("the column `{n}` appears twice in the header")));
+                return Err(at(
+                    1,
+                    i + 1,
+                    format!("the column `{n}` appears twice in the header: expected each name once"),
+                ));
             }
         }
         let mut table = Table {
@@ -108,10 +118,16 @@ impl Table {
         for (number, line) in lines {
             let cells: Vec<&str> = line.split(',').map(str::trim).collect();
             if cells.len() != names.len() {
+                // reported at the first missing cell of a short row, the first extra cell of a long one
+                let column = cells.len().min(names.len()) + 1;
                 return Err(at(
                     number + 1,
-                    0,
-                    format!("{} cells where the header has {} columns", cells.len(), names.len()),
+                    column,
+                    format!(
+                        "{} cells where the header has {} columns: expected one cell per column on every row",
+                        cells.len(),
+                        names.len()
+                    ),
                 ));
             }
             for (c, cell) in cells.iter().enumerate() {
@@ -153,13 +169,16 @@ impl Table {
             let row = values.iter().position(|v| v.is_nan()).unwrap_or(0);
             return Err(Error::Data {
                 location: self.location(row, c),
-                message: format!("`{}` in column `{name}` is not a number", text[row]),
+                message: format!("`{}` in column `{name}` is not a number: expected a number", text[row]),
             });
         }
         if let Some(row) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::Data {
                 location: self.location(row, c),
-                message: format!("column `{name}` has a missing or non-finite value ({})", values[row]),
+                message: format!(
+                    "column `{name}` has a missing or non-finite value ({}): expected a finite number",
+                    values[row]
+                ),
             });
         }
         Ok(values)
@@ -172,7 +191,7 @@ impl Table {
         if t.is_empty() {
             return Err(Error::Data {
                 location: Location::new(&self.source, 2, 0),
-                message: "no data rows".into(),
+                message: "no data rows: expected at least one row of numbers after the header".into(),
             });
         }
         for k in 1..t.len() {
@@ -215,9 +234,10 @@ impl Table {
         s
     }
 
-    /// Writes the table as CSV.
+    /// Writes the table as CSV, atomically: to a temporary file beside `path`, renamed over it
+    /// (an existing file is replaced; a failed write leaves no partial file behind).
     pub fn write(&self, path: &Path) -> Result<()> {
-        std::fs::write(path, self.to_csv()).map_err(|e| Error::io(path, e))
+        super::write_atomic(path, self.to_csv().as_bytes())
     }
 }
 
