@@ -355,3 +355,37 @@ fn overlays_add_their_items_at_the_pose() {
     let elbow = nalgebra::Point3::new(-0.3 * (-FLEXED[0]).sin(), 0.0, -0.3 * FLEXED[0].cos());
     assert!((points[0] - elbow).norm() < 1e-12, "{}", points[0]);
 }
+
+/// A drawing that cannot be written leaves neither a partial figure nor a temporary file, and
+/// one that can replaces the old figure whole (the same policy as every result file).
+#[test]
+fn a_failed_drawing_leaves_nothing_behind() {
+    let model = planar();
+    let dir = temp("atomic");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let listing = || {
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    for name in ["model.png", "model.svg"] {
+        // the target is a folder: the drawing is made, the rename fails
+        let target = dir.join(name);
+        std::fs::create_dir(&target).unwrap();
+        let drawn = myoinverse::draw::draw_model(&model, &[frame(&FLEXED)], &target, &DrawOptions::default());
+        assert!(drawn.is_err(), "{name}");
+        assert!(std::fs::read_dir(&target).unwrap().next().is_none());
+        std::fs::remove_dir(&target).unwrap();
+        assert!(listing().is_empty(), "{name}: {:?}", listing());
+        // an old file is replaced whole
+        std::fs::write(&target, "old").unwrap();
+        myoinverse::draw::draw_model(&model, &[frame(&FLEXED)], &target, &DrawOptions::default()).unwrap();
+        assert!(std::fs::metadata(&target).unwrap().len() > 1000);
+        assert_eq!(listing(), [name]);
+        std::fs::remove_file(&target).unwrap();
+    }
+}

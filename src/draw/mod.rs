@@ -247,22 +247,24 @@ pub fn draw_model(model: &DrawModel, frames: &[Frame], out: &Path, options: &Dra
     match ImageFormat::from_path(out)? {
         ImageFormat::Svg => {
             let text = svg(model, frames, options)?;
-            std::fs::write(out, text).map_err(|e| Error::io(out, e))
+            crate::io::write_atomic(out, text.as_bytes())
         }
         ImageFormat::Png => {
             let (scenes, layout) = render(model, frames, options)?;
             let size = render::size(&layout, scenes.len());
-            std::fs::File::create(out).map_err(|e| Error::io(out, e))?;
             let failed =
                 |e: &dyn std::fmt::Display| Error::invalid(format!("{}: drawing the model: {e}", out.display()));
-            let tags = Rc::new(RefCell::new(tagging::Tags::default()));
-            let backend = tagging::Tagging {
-                inner: BitMapBackend::new(out, size),
-                tags: Rc::clone(&tags),
-            };
-            let root = backend.into_drawing_area();
-            render::draw(&root, &tags, &scenes, &layout).map_err(|e| failed(&e))?;
-            root.present().map_err(|e| failed(&e))
+            // into a temporary file renamed over the output: a failed drawing leaves nothing
+            crate::io::write_through_temporary(out, |temp| {
+                let tags = Rc::new(RefCell::new(tagging::Tags::default()));
+                let backend = tagging::Tagging {
+                    inner: BitMapBackend::new(temp, size),
+                    tags: Rc::clone(&tags),
+                };
+                let root = backend.into_drawing_area();
+                render::draw(&root, &tags, &scenes, &layout).map_err(|e| failed(&e))?;
+                root.present().map_err(|e| failed(&e))
+            })
         }
     }
 }

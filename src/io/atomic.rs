@@ -25,6 +25,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
+/// Writes `path` atomically through `write`, which creates a file at the temporary path it is
+/// given (with `path`'s extension kept last, for writers that choose the format by it, such as
+/// an image encoder): renamed over `path` when `write` succeeds, removed when it fails.
+pub fn write_through_temporary(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let mut temp = temporary_beside(path)?.into_os_string();
+    if let Some(extension) = path.extension() {
+        temp.push(".");
+        temp.push(extension);
+    }
+    let temp = PathBuf::from(temp);
+    // open it first, so that a bad folder is an I/O error with the system's reason
+    let written = std::fs::File::create(&temp)
+        .map_err(|e| Error::io(path, e))
+        .and_then(|_| write(&temp))
+        .and_then(|()| std::fs::rename(&temp, path).map_err(|e| Error::io(path, e)));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    written
+}
+
 /// A fresh temporary name in `path`'s folder (the same file system, so the rename is atomic).
 fn temporary_beside(path: &Path) -> Result<PathBuf> {
     use std::sync::atomic::{AtomicU64, Ordering};

@@ -4,6 +4,6 @@ mod atomic;
 mod table;
 mod xml;
 
-pub use atomic::write_atomic;
+pub use atomic::{write_atomic, write_through_temporary};
 pub use table::Table;
 pub use xml::check_well_formed;

@@ -154,24 +154,11 @@ pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, op
         ImageFormat::Png => {
             // drawn into a temporary .png beside the output (the encoder goes by the extension),
             // then renamed over it: a failed drawing leaves no partial figure
-            let name = out
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let temp = out.with_file_name(format!(".{name}.{}.tmp.png", std::process::id()));
-            // open the file first, so that a bad path is an I/O error with the system's reason
-            std::fs::File::create(&temp).map_err(|e| Error::io(out, e))?;
-            let drawn = (|| {
-                let root = BitMapBackend::new(&temp, size).into_drawing_area();
+            crate::io::write_through_temporary(out, |temp| {
+                let root = BitMapBackend::new(temp, size).into_drawing_area();
                 figure::draw(&root, &figure, scale).map_err(|e| drawing(&e))?;
-                root.present().map_err(|e| drawing(&e))?;
-                drop(root);
-                std::fs::rename(&temp, out).map_err(|e| Error::io(out, e))
-            })();
-            if drawn.is_err() {
-                let _ = std::fs::remove_file(&temp);
-            }
-            drawn
+                root.present().map_err(|e| drawing(&e))
+            })
         }
     }
 }
