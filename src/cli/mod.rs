@@ -1,6 +1,7 @@
 //! Command-line parsing and the subcommands. No method logic here: each command reads files,
 //! calls the library and writes files.
 
+mod batch;
 mod demo;
 mod draw;
 mod optimise;
@@ -48,9 +49,11 @@ enum Command {
     Solve {
         /// Model file (.ron), or `happee1994_arm` for the bundled arm.
         model: String,
-        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext].
-        motion: PathBuf,
-        /// Output solution CSV.
+        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext]. Several motions
+        /// (trials of one model) are solved in parallel, each into `DIR/<name>.solution.csv`.
+        #[arg(required = true, num_args = 1..)]
+        motion: Vec<PathBuf>,
+        /// Output solution CSV; with several motions, or an existing folder, the folder.
         #[arg(short, long)]
         output: PathBuf,
         /// Resample the motion at this interval (s) first.
@@ -213,7 +216,6 @@ fn execute(command: Command) -> Result<Outcome> {
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }
-            let (motion, smoothing) = smooth::solve_motion(&motion, &model, &smoothing)?;
             let options = InverseOptions {
                 dt,
                 inversion: if one_stage {
@@ -223,6 +225,10 @@ fn execute(command: Command) -> Result<Outcome> {
                 },
                 ..Default::default()
             };
+            if motion.len() > 1 || output.is_dir() {
+                return batch::run(&model, &motion, &output, &options, &smoothing);
+            }
+            let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
             let mut solution = solve(&model, &motion, &options)?;
             solution.diagnostics.smoothing = smoothing;
             solution.to_table().write(&output)?;
