@@ -1,7 +1,7 @@
 //! How the inverse's cost grows with the number of muscles: the planar arm with each muscle
 //! copied k times (6, 30, 138, 276 muscles; made by tests/common/synergists.rs), the fast reach
-//! at DT = 10 ms (91 samples), next to the same model's inverse dynamics and geometry alone
-//! (the `GeometryPass`, the baseline the method's cost is measured against).
+//! at DT = 10 ms (91 samples), next to static mode (no muscle dynamics) and the same model's
+//! inverse dynamics and geometry alone (the `GeometryPass`).
 //!
 //! `cargo bench --bench scaling`; per muscle and sample = reported time / (91 x muscles).
 //! Figures in docs/performance.md.
@@ -25,6 +25,13 @@ fn bench(c: &mut Criterion) {
         let n = model.muscles.len();
         group.bench_with_input(BenchmarkId::new("inverse_solve", n), &n, |b, _| {
             b.iter(|| solve(black_box(&model), black_box(&motion), &InverseOptions::default()).unwrap())
+        });
+        let static_mode = InverseOptions {
+            static_mode: true,
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::new("static_solve", n), &n, |b, _| {
+            b.iter(|| solve(black_box(&model), black_box(&motion), &static_mode).unwrap())
         });
         group.bench_with_input(BenchmarkId::new("geometry_and_inverse_dynamics", n), &n, |b, _| {
             b.iter(|| GeometryPass::run(black_box(&model), black_box(&motion)))

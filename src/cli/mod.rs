@@ -68,6 +68,10 @@ enum Command {
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
+        /// Static mode: no muscle dynamics, every sample shared over the stationary bounds
+        /// (classic static optimisation, the baseline of the method).
+        #[arg(long = "static")]
+        static_mode: bool,
         #[command(flatten)]
         smoothing: smooth::SolveSmoothing,
     },
@@ -210,6 +214,7 @@ fn execute(command: Command) -> Result<Outcome> {
             criterion,
             one_stage,
             timings,
+            static_mode,
             smoothing,
         } => {
             let mut model = Model::load(&model)?;
@@ -223,6 +228,7 @@ fn execute(command: Command) -> Result<Outcome> {
                 } else {
                     Inversion::ThreeStage
                 },
+                static_mode,
                 ..Default::default()
             };
             if motion.len() > 1 || output.is_dir() {

@@ -35,6 +35,11 @@ pub struct InverseOptions {
     pub load_sharing: LoadSharingSettings,
     /// Inversion scheme.
     pub inversion: Inversion,
+    /// Static mode: every sample shared as the first one, over the bounds of a stationary
+    /// isometric muscle at u = 0 and 1 (classic static optimisation: no activation or
+    /// contraction dynamics; the input is the stationary activation of the chosen force, at
+    /// the sample itself). The baseline that muscle dynamics are compared with.
+    pub static_mode: bool,
 }
 
 /// Solves the inverse problem for `motion` on `model`.
@@ -66,14 +71,16 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
     let mut data = InverseData::new(model, &geometry, options, elements.as_ref().map(|e| e.set.layout()))?;
     data.times.geometry = geometry.path_time;
     data.times.inverse_dynamics = geometry.dynamics_time;
-    let mut solution = Solution::new(model, motion, &geometry);
+    let mut solution = Solution::new(model, motion, &geometry, options.static_mode);
     if let Some(e) = &elements {
         solution.add_constraints(e.set.unknown_names());
     }
     for j in 0..motion.samples() {
-        stages::bounds(model, &geometry, motion, j, &mut data);
-        let sharing = stages::programme(model, &geometry, motion, j, &mut data, elements.as_mut())?;
-        stages::inverse_muscle(model, &geometry, motion, j, options.inversion, &mut data);
+        // in static mode every sample is shared as the first: stationary bounds and states
+        let static_mode = options.static_mode;
+        stages::bounds(model, &geometry, motion, j, static_mode, &mut data);
+        let sharing = stages::programme(model, &geometry, motion, j, static_mode, &mut data, elements.as_mut())?;
+        stages::inverse_muscle(model, &geometry, motion, j, static_mode, options.inversion, &mut data);
         stages::bookkeeping(model, j, &sharing, &mut data, elements.as_mut(), &mut solution);
     }
     solution.finish(&data.works, data.sharing.solves, data.times);

@@ -131,6 +131,8 @@ pub struct Solution {
     /// The muscles' states by name, samples x muscles each (`excitation`, `active_state`, `lce`
     /// for the paper's muscle): `states.get("active_state")`.
     pub states: StateSeries,
+    /// True for a static-mode solve (every state and input at its own sample, no lags).
+    pub static_mode: bool,
     /// Names of the constraint elements' unknowns (`element.action`), if the model has any.
     pub constraint_names: Vec<String>,
     /// The unknowns per sample (N), samples x unknowns: contact normal forces, ligament
@@ -143,9 +145,20 @@ pub struct Solution {
 }
 
 impl Solution {
-    pub(crate) fn new(model: &Model, motion: &Motion, geometry: &GeometryPass) -> Self {
+    pub(crate) fn new(model: &Model, motion: &Motion, geometry: &GeometryPass, static_mode: bool) -> Self {
         let (s, n, m) = (motion.samples(), model.muscles.len(), model.dof_names().len());
-        let input_offsets: Vec<f64> = model.muscles.iter().map(|mu| mu.dynamics.layout().input_time).collect();
+        // in static mode each input belongs to its own sample
+        let input_offsets: Vec<f64> = model
+            .muscles
+            .iter()
+            .map(|mu| {
+                if static_mode {
+                    0.0
+                } else {
+                    mu.dynamics.layout().input_time
+                }
+            })
+            .collect();
         let input_time = input_times(&motion.time, input_offsets[0]);
         let nan = vec![f64::NAN; s * n];
         Self {
@@ -165,6 +178,7 @@ impl Solution {
                 &model.muscles.iter().map(|mu| mu.dynamics.layout()).collect::<Vec<_>>(),
                 s,
             ),
+            static_mode,
             constraint_names: Vec::new(),
             constraint_force: Vec::new(),
             search_iterations: vec![0; s * n],
@@ -259,6 +273,12 @@ impl Solution {
         iterations: usize,
     ) {
         let n = self.muscles();
+        if self.static_mode {
+            self.states.set_all(j, i, next);
+            self.input[j * n + i] = input;
+            self.search_iterations[j * n + i] = iterations as u32;
+            return;
+        }
         for (s, info) in layout.states.iter().enumerate() {
             if let Some(row) = j.checked_sub(info.lag) {
                 self.states.set(row, i, s, next[s]);

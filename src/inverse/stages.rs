@@ -29,13 +29,22 @@ fn interval_length(motion: &Motion, j: usize) -> f64 {
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
 /// isometric muscle at u = 0 and u = 1).
-pub(crate) fn bounds(model: &Model, geometry: &GeometryPass, motion: &Motion, j: usize, data: &mut InverseData) {
+pub(crate) fn bounds(
+    model: &Model,
+    geometry: &GeometryPass,
+    motion: &Motion,
+    j: usize,
+    static_mode: bool,
+    data: &mut InverseData,
+) {
     let start = Instant::now();
+    // the first sample, and every sample in static mode, are stationary
+    let stationary = j == 0 || static_mode;
     let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
-        if j == 0 {
-            let l = geometry.length(0, i);
+        if stationary {
+            let l = geometry.length(j, i);
             let scratch = &mut data.next[range];
             data.lower[i] = muscle.dynamics.stationary_force(0.0, l, scratch);
             data.upper[i] = muscle.dynamics.stationary_force(1.0, l, scratch);
@@ -94,19 +103,22 @@ pub(crate) fn programme(
     geometry: &GeometryPass,
     motion: &Motion,
     j: usize,
+    static_mode: bool,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
 ) -> Result<Sharing> {
     let start = Instant::now();
+    // the first sample, and every sample in static mode, are stationary
+    let stationary = j == 0 || static_mode;
     let dt = interval_length(motion, j);
     data.terms.clear();
     for i in 0..model.muscles.len() {
-        let stationary = model.criterion_terms(i, data.lower[i], data.upper[i]);
-        data.terms.push(if j == 0 {
-            stationary
+        let terms = model.criterion_terms(i, data.lower[i], data.upper[i]);
+        data.terms.push(if stationary {
+            terms
         } else {
             let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
-            stationary.with_dynamics(&data.bounds[i], data.forces[i], lengths, dt)
+            terms.with_dynamics(&data.bounds[i], data.forces[i], lengths, dt)
         });
     }
     geometry.fill_arms(j, &mut data.arms);
@@ -143,19 +155,27 @@ pub(crate) fn inverse_muscle(
     geometry: &GeometryPass,
     motion: &Motion,
     j: usize,
+    static_mode: bool,
     inversion: Inversion,
     data: &mut InverseData,
 ) {
     let start = Instant::now();
+    // the first sample, and every sample in static mode, are stationary
+    let stationary = j == 0 || static_mode;
     let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
         data.inputs[i] = f64::NAN;
         data.iterations[i] = 0;
-        if j == 0 {
-            let l = geometry.length(0, i);
+        if stationary {
+            // the first sample, or every sample in static mode: the stationary state that holds
+            // the chosen force; in static mode its activation is the sample's input
+            let l = geometry.length(j, i);
             let a = muscle.dynamics.stationary_activation(data.forces[i], l).clamp(0.0, 1.0);
             muscle.dynamics.stationary_state(a, l, &mut data.next[range]);
+            if static_mode {
+                data.inputs[i] = a;
+            }
             continue;
         }
         if data.held[i] {
