@@ -53,7 +53,7 @@ enum Command {
         /// (trials of one model) are solved in parallel, each into `DIR/<name>.solution.csv`.
         #[arg(required = true, num_args = 1..)]
         motion: Vec<PathBuf>,
-        /// Output solution CSV; with several motions, or an existing folder, the folder.
+        /// Output solution CSV; with several motions, the folder for their solutions.
         #[arg(short, long)]
         output: PathBuf,
         /// Resample the motion at this interval (s) first.
@@ -231,7 +231,7 @@ fn execute(command: Command) -> Result<Outcome> {
                 static_mode,
                 ..Default::default()
             };
-            if motion.len() > 1 || output.is_dir() {
+            if motion.len() > 1 {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
             let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
