@@ -43,7 +43,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
 use myoinverse::smoothing::{
-    smooth_motion, FourierSeries, Lowpass, Period, QuinticSpline, Selection, Smoother, Triphasic,
+    gaussian_noise, smooth_motion, FourierSeries, Lowpass, Period, QuinticSpline, Selection, Smoother, Triphasic,
 };
 use myoinverse::{Error, Model, Motion, Result};
 use plotters::prelude::*;
@@ -52,22 +52,6 @@ use plotters::style::register_font;
 const NOISE: f64 = 0.002;
 /// The final hold: after the movement has come to rest (s).
 const HOLD: f64 = 0.5;
-
-/// Gaussian noise from a seeded generator (splitmix64 and Box-Muller): reproducible runs.
-fn gaussian(seed: u64, count: usize, sd: f64) -> Vec<f64> {
-    let mut state = seed;
-    let mut uniform = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    (0..count)
-        .map(|_| sd * (-2.0 * uniform().ln()).sqrt() * (2.0 * std::f64::consts::PI * uniform()).cos())
-        .collect()
-}
 
 fn rms(a: &[f64], b: &[f64]) -> f64 {
     let pairs: Vec<f64> = a
@@ -106,7 +90,11 @@ fn main() -> Result<()> {
     )?;
     let truth = simulate(&model, &inputs, &SimulationOptions::new(1, 1.0 / rate, 0.7))?.motion;
     let mut measured = truth.clone();
-    for (q, e) in measured.position.iter_mut().zip(gaussian(2026, truth.samples(), NOISE)) {
+    for (q, e) in measured
+        .position
+        .iter_mut()
+        .zip(gaussian_noise(2026, truth.samples(), NOISE))
+    {
         *q += e;
     }
 

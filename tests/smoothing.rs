@@ -10,30 +10,12 @@ use myoinverse::forward::{simulate, Inputs, Simulation, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
 use myoinverse::smoothing::{
-    smooth_motion, Block, FourierSeries, Lowpass, Period, QuinticSpline, Smoother, Triphasic, TriphasicParameters,
+    gaussian_noise, smooth_motion, Block, FourierSeries, Lowpass, Period, QuinticSpline, Smoother, Triphasic,
+    TriphasicParameters,
 };
 use myoinverse::{Model, Motion};
 
 const NOISE: f64 = 0.002;
-
-/// Gaussian noise of standard deviation `sd` from a seeded generator (splitmix64, Box-Muller).
-fn gaussian(seed: u64, count: usize, sd: f64) -> Vec<f64> {
-    let mut state = seed;
-    let mut uniform = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    };
-    (0..count)
-        .map(|_| {
-            let (u, v) = (uniform(), uniform());
-            sd * (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-        })
-        .collect()
-}
 
 fn reference_inputs(model: &Model) -> Inputs {
     let table = Table::read(Path::new("models/happee1994_arm.reference_inputs.csv")).unwrap();
@@ -47,7 +29,7 @@ fn truth_and_noisy(model: &Model, dt: f64) -> (Simulation, Motion) {
     for (q, e) in noisy
         .position
         .iter_mut()
-        .zip(gaussian(42 + (1.0 / dt) as u64, sim.motion.samples(), NOISE))
+        .zip(gaussian_noise(42 + (1.0 / dt) as u64, sim.motion.samples(), NOISE))
     {
         *q += e;
     }
@@ -170,7 +152,7 @@ fn the_triphasic_fit_recovers_t1_and_the_block_timing() {
     let truth = triphasic_truth();
     for dt in [0.01f64, 0.001] {
         let time: Vec<f64> = (0..=(0.8 / dt).round() as usize).map(|j| j as f64 * dt).collect();
-        let noise = gaussian(7, time.len(), NOISE);
+        let noise = gaussian_noise(7, time.len(), NOISE);
         let q: Vec<f64> = time
             .iter()
             .zip(&noise)
