@@ -22,6 +22,7 @@ pub mod model;
 pub mod motion;
 pub mod muscle;
 pub mod optimise;
+pub mod osim;
 pub mod plot;
 pub mod skeleton;
 pub mod smoothing;

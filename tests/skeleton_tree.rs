@@ -44,6 +44,7 @@ fn double_pendulum_matches_lagrange_equations() {
             joint("q1", "ground", "upper", [0.0; 3], [0.0; 3], rev([0.0, 0.0, 1.0])),
             joint("q2", "upper", "lower", [l1, 0.0, 0.0], [0.0; 3], rev([0.0, 0.0, 1.0])),
         ],
+        inertia_as_given: Vec::new(),
     };
     let tree = spec.build().unwrap();
     let mut data = tree.new_data();
@@ -108,6 +109,7 @@ fn chain() -> KinematicTree {
             ),
             joint("j3", "a", "e", [0.1, 0.0, 0.0], [-0.3, 0.0, 0.0], rev([0.3, -1.0, 0.4])),
         ],
+        inertia_as_given: Vec::new(),
     }
     .build()
     .unwrap()

@@ -10,7 +10,7 @@ use myoinverse::{Error, Motion, Result};
 /// Arguments of `myoinverse draw`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct Args {
-    /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+    /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
     model: String,
     /// Motion CSV (time and one column per DOF) to take the pose from.
     #[arg(long, value_name = "MOTION.csv")]
@@ -51,7 +51,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: Args) -> Result<()> {
-    let model = DrawModel::load(&args.model)?;
+    let model = DrawModel::load_with(&args.model, &super::import_options())?;
     let dofs = model.model.dof_names().to_vec();
     let views = View::parse_list(&args.view)?;
     let motion = match &args.pose {

@@ -4,6 +4,7 @@
 mod batch;
 mod demo;
 mod draw;
+mod import;
 mod optimise;
 mod smooth;
 
@@ -22,15 +23,32 @@ use myoinverse::{Error, Model, Motion, Result};
 #[derive(Debug, Parser)]
 #[command(name = "myoinverse", version, about, long_about = None)]
 struct Cli {
+    /// For an OpenSim model (.osim): go on past parts the importer does not support, with a
+    /// warning each (default: an error that lists them).
+    #[arg(long, global = true)]
+    skip_unsupported: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// How `.osim` models are read in this run (set once from the command line).
+static IMPORT_OPTIONS: std::sync::OnceLock<myoinverse::osim::ImportOptions> = std::sync::OnceLock::new();
+
+/// The import options of this run.
+fn import_options() -> myoinverse::osim::ImportOptions {
+    IMPORT_OPTIONS.get().copied().unwrap_or_default()
+}
+
+/// A bundled model by name or a model file (RON or .osim), with this run's import options.
+pub(crate) fn load_model(name_or_path: &str) -> Result<Model> {
+    Model::load_with(name_or_path, &import_options())
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Forward-simulate a model from neural inputs (INPUTS.csv: time + one column per muscle).
     Simulate {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
         /// Neural inputs, linear between rows.
         #[arg(long)]
@@ -47,7 +65,7 @@ enum Command {
     },
     /// Solve the inverse problem: forces, states and neural inputs from a motion.
     Solve {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
         /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext]. Several motions
         /// (trials of one model) are solved in parallel, each into `DIR/<name>.solution.csv`.
@@ -80,7 +98,7 @@ enum Command {
     Smooth(smooth::Args),
     /// Musculotendon lengths and moment arms of every muscle over a motion (coordinates only).
     Geometry {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
         /// Motion CSV: time and one column per DOF (rad or m); other columns are ignored.
         motion: PathBuf,
@@ -109,6 +127,8 @@ enum Command {
     Draw(draw::Args),
     /// Dynamic optimisation of neural inputs towards target positions (the paper's test data).
     Optimise(optimise::Args),
+    /// Convert an OpenSim model (.osim) into a RON model file, commented with its source.
+    Import(import::Args),
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
     Demo {
         /// Output folder.
@@ -151,6 +171,9 @@ pub fn run() -> i32 {
             return code;
         }
     };
+    let _ = IMPORT_OPTIONS.set(myoinverse::osim::ImportOptions {
+        skip_unsupported: cli.skip_unsupported,
+    });
     exit_code(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         execute(cli.command)
     })))
@@ -190,7 +213,7 @@ fn execute(command: Command) -> Result<Outcome> {
             dt,
             duration,
         } => {
-            let model = Model::load(&model)?;
+            let model = load_model(&model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
@@ -217,7 +240,7 @@ fn execute(command: Command) -> Result<Outcome> {
             static_mode,
             smoothing,
         } => {
-            let mut model = Model::load(&model)?;
+            let mut model = load_model(&model)?;
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }
@@ -260,7 +283,7 @@ fn execute(command: Command) -> Result<Outcome> {
             Ok(outcome_of(&solution.diagnostics))
         }
         Command::Geometry { model, motion, output } => {
-            let model = Model::load(&model)?;
+            let model = load_model(&model)?;
             let table = Table::read(&motion)?;
             let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
             if !ignored.is_empty() {
@@ -303,6 +326,7 @@ fn execute(command: Command) -> Result<Outcome> {
         Command::Optimise(args) => optimise::run(args).map(|()| Outcome::Clean),
         Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
         Command::Draw(args) => draw::run(args).map(|()| Outcome::Clean),
+        Command::Import(args) => import::run(args, &import_options()).map(|()| Outcome::Clean),
         Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
     }
 }

@@ -5,12 +5,12 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use myoinverse::optimise::{optimise, DynamicOptimisation};
-use myoinverse::{Error, Model, Result};
+use myoinverse::{Error, Result};
 
 /// Arguments of `myoinverse optimise`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct Args {
-    /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+    /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
     model: String,
     /// Target position DOF=VALUE (rad or m) held over the error window; repeat for several DOFs.
     #[arg(long = "target", value_name = "DOF=VALUE", required = true, value_parser = parse_target)]
@@ -82,7 +82,7 @@ fn parse_nodes(text: &str) -> std::result::Result<Nodes, String> {
 }
 
 pub(crate) fn run(args: Args) -> Result<()> {
-    let model = Model::load(&args.model)?;
+    let model = super::load_model(&args.model)?;
     let mut spec = DynamicOptimisation::paper("", 0.0);
     spec.nodes = args.nodes.0;
     spec.targets = args.targets;

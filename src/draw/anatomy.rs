@@ -28,10 +28,20 @@ pub struct DrawModel {
 }
 
 impl DrawModel {
-    /// A bundled model by name (`happee1994_arm`), or a model file.
+    /// A bundled model by name (`happee1994_arm`), or a model file (RON or `.osim`).
     pub fn load(name_or_path: &str) -> Result<Self> {
+        Self::load_with(name_or_path, &crate::osim::ImportOptions::default())
+    }
+
+    /// [`DrawModel::load`], with the options for an `.osim` file.
+    pub fn load_with(name_or_path: &str, options: &crate::osim::ImportOptions) -> Result<Self> {
         match name_or_path {
             "happee1994_arm" | "bundled" => Self::from_ron(HAPPEE1994_ARM, "<bundled happee1994_arm.ron>"),
+            path if path.to_ascii_lowercase().ends_with(".osim") => {
+                let import = crate::osim::import_file(path, options)?;
+                let model = Model::from_spec(import.spec.clone(), path)?;
+                Self::from_parts(model, import.spec, Path::new(path))
+            }
             path => {
                 let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
                 Self::from_ron(&text, path)
@@ -50,6 +60,11 @@ impl DrawModel {
         let spec: ModelSpec = options
             .from_str(text)
             .map_err(|e| Error::invalid(format!("{}: {e}", source.display())))?;
+        Self::from_parts(model, spec, source)
+    }
+
+    /// The drawing of `model`, whose spec is `spec`.
+    fn from_parts(model: Model, spec: ModelSpec, source: &Path) -> Result<Self> {
         let tree = match &spec.skeleton {
             SkeletonSpec::SingleJoint { .. } => None,
             SkeletonSpec::Tree(t) => Some(t.build()?),

@@ -71,13 +71,26 @@ pub struct PathWrapSpec {
     /// Name of the obstacle.
     pub obstacle: String,
     /// First and last point (0-based, inclusive) of the segments it may wrap; default all.
-    #[serde(default, deserialize_with = "some_range", skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        deserialize_with = "some_range",
+        serialize_with = "plain_range",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub range: Option<(usize, usize)>,
 }
 
 /// `range: (first, last)` in the file, without `Some(...)`.
 fn some_range<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<(usize, usize)>, D::Error> {
     <(usize, usize)>::deserialize(d).map(Some)
+}
+
+/// `range: (first, last)` written without `Some(...)` (only called for `Some`).
+fn plain_range<S: serde::Serializer>(range: &Option<(usize, usize)>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    match range {
+        Some(r) => r.serialize(s),
+        None => s.serialize_none(),
+    }
 }
 
 /// A muscle path.

@@ -23,6 +23,11 @@ pub use checked::{Finite, Fraction, NonNegative, Positive};
 pub use registry::MuscleRegistry;
 pub use spec::ModelSpec;
 
+/// True for a file named `*.osim` (any case).
+fn is_osim(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"))
+}
+
 /// The paper's two-muscle arm (Happee 1994, Table 2), embedded in the crate.
 pub const HAPPEE1994_ARM: &str = include_str!("../../models/happee1994_arm.ron");
 
@@ -63,16 +68,28 @@ pub struct Model {
 }
 
 impl Model {
-    /// Reads and validates a RON model file.
+    /// Reads and validates a model file: RON, or an OpenSim model (`.osim`, read by
+    /// [`crate::osim`], an error if it holds parts the importer does not support).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         Self::from_file_with(path, &MuscleRegistry::new())
     }
 
-    /// Reads and validates a RON model file whose `Custom` muscles name kinds of `registry`.
+    /// Reads and validates a model file (RON or `.osim`) whose `Custom` muscles name kinds of
+    /// `registry`.
     pub fn from_file_with(path: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let path = path.as_ref();
+        if is_osim(path) {
+            return Self::from_osim(path, &crate::osim::ImportOptions::default());
+        }
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         Self::from_ron_with(&text, path, registry)
+    }
+
+    /// Reads an OpenSim model (`.osim`) and validates it (docs/opensim.md).
+    pub fn from_osim(path: impl AsRef<Path>, options: &crate::osim::ImportOptions) -> Result<Self> {
+        let path = path.as_ref();
+        let import = crate::osim::import_file(path, options)?;
+        Self::from_spec(import.spec, path)
     }
 
     /// Parses and validates RON text; `source` names it in messages.
@@ -103,10 +120,16 @@ impl Model {
         Self::from_ron(HAPPEE1994_ARM, "<bundled happee1994_arm.ron>").expect("the bundled model is valid")
     }
 
-    /// A bundled model by name (`happee1994_arm`), or a model file.
+    /// A bundled model by name (`happee1994_arm`), or a model file (RON or `.osim`).
     pub fn load(name_or_path: &str) -> Result<Self> {
+        Self::load_with(name_or_path, &crate::osim::ImportOptions::default())
+    }
+
+    /// [`Model::load`], with the options for an `.osim` file.
+    pub fn load_with(name_or_path: &str, options: &crate::osim::ImportOptions) -> Result<Self> {
         match name_or_path {
             "happee1994_arm" | "bundled" => Ok(Self::happee1994_arm()),
+            path if is_osim(Path::new(path)) => Self::from_osim(path, options),
             path => Self::from_file(path),
         }
     }

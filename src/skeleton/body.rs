@@ -17,6 +17,9 @@ pub struct Body {
     pub com: Vector3<f64>,
     /// Inertia tensor about the centre of mass, in body frame axes (kg m^2), symmetric.
     pub inertia: Matrix3<f64>,
+    /// Accept an inertia whose principal moments break the triangle inequality, as given (an
+    /// imported model that its own tool accepts; default false).
+    pub inertia_as_given: bool,
 }
 
 impl Body {
@@ -27,6 +30,7 @@ impl Body {
             mass,
             com,
             inertia,
+            inertia_as_given: false,
         }
     }
 
@@ -74,7 +78,8 @@ impl Body {
         let eig = self.inertia.symmetric_eigenvalues();
         let tol = 1e-9 * scale;
         let (a, b, c) = (eig[0], eig[1], eig[2]);
-        if a < -tol || b < -tol || c < -tol || a + b < c - tol || b + c < a - tol || a + c < b - tol {
+        let triangle = a + b < c - tol || b + c < a - tol || a + c < b - tol;
+        if a < -tol || b < -tol || c < -tol || (triangle && !self.inertia_as_given) {
             return Err(Error::invalid(format!(
                 "body '{name}': inertia principal moments ({a:.3e}, {b:.3e}, {c:.3e}) kg m^2 are \
                  not physical (must be >= 0 and satisfy the triangle inequality)"

@@ -27,6 +27,11 @@ pub struct TreeSpec {
     /// The joints, one per non-root body.
     #[serde(default)]
     pub joints: Vec<JointSpec>,
+    /// Bodies whose inertia is taken as given although its principal moments break the
+    /// triangle inequality (as OpenSim accepts it; set by the `.osim` importer, which notes
+    /// why); default none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inertia_as_given: Vec<String>,
 }
 
 /// One body of a [`TreeSpec`].
@@ -110,12 +115,14 @@ impl TreeSpec {
             .iter()
             .map(|b| {
                 let [xx, xy, xz, yy, yz, zz] = b.inertia;
-                Body::new(
+                let mut body = Body::new(
                     b.name.clone(),
                     b.mass,
                     Vector3::from(b.com),
                     Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
-                )
+                );
+                body.inertia_as_given = self.inertia_as_given.contains(&b.name);
+                body
             })
             .collect();
         let mut joints = Vec::with_capacity(self.joints.len());

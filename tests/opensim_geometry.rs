@@ -1,0 +1,97 @@
+//! OpenSim models imported: geometry against OpenSim 4.6's own numbers.
+
+use std::path::Path;
+
+use myoinverse::osim::{import_file, ImportOptions};
+use myoinverse::Model;
+
+fn data(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim").join(name)
+}
+
+#[test]
+fn arm26_lengths_and_moment_arms_match_opensim_on_every_frame() {
+    let import = import_file(data("arm26.osim"), &ImportOptions::default()).unwrap();
+    let model = Model::from_spec(import.spec, data("arm26.osim")).unwrap();
+    let text = std::fs::read_to_string(data("arm26_opensim_lengths_moment_arms.csv")).unwrap();
+    let dofs = model.dof_names().to_vec();
+    assert_eq!(dofs, ["r_shoulder_elev", "r_elbow_flex"]);
+    let mut sk = model.skeleton.new_data();
+    let mut worst = vec![(0.0f64, 0.0f64); model.muscles.len()];
+    let mut arms = vec![0.0; 2];
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let q = [f[1].parse::<f64>().unwrap(), f[2].parse::<f64>().unwrap()];
+        let i = model.muscle_index(f[3]).unwrap();
+        let want: Vec<f64> = f[4..7].iter().map(|x| x.parse().unwrap()).collect();
+        model.skeleton.kinematics(&q, &mut sk);
+        arms.iter_mut().for_each(|a| *a = 0.0);
+        let l = model.muscles[i].path.evaluate(&q, &sk, &mut arms);
+        worst[i].0 = worst[i].0.max((l - want[0]).abs());
+        worst[i].1 = worst[i].1.max((arms[0] - want[1]).abs()).max((arms[1] - want[2]).abs());
+    }
+    for (m, w) in model.muscles.iter().zip(&worst) {
+        eprintln!("{:10} length {:.2e} m, moment arm {:.2e} m", m.name, w.0, w.1);
+    }
+    for (m, w) in model.muscles.iter().zip(&worst) {
+        assert!(w.0 < 5e-4 && w.1 < 5e-4, "{}: worst length error {:.2e} m, moment arm {:.2e} m", m.name, w.0, w.1);
+    }
+}
+
+/// Rows of a CSV of numbers after its header, by the first column's text.
+fn rows(text: &str) -> (Vec<String>, Vec<(String, Vec<f64>)>) {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0].to_string(), f[1..].iter().map(|x| x.parse().unwrap()).collect())
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
+    let path = data("das3_mechanics.osim");
+    let import = import_file(&path, &ImportOptions::default()).unwrap();
+    let model = Model::from_spec(import.spec.clone(), &path).unwrap();
+    assert_eq!(model.muscles.len(), 138);
+    assert_eq!(model.dof_names().len(), 11);
+    let q = import.default_pose_of(model.dof_names());
+    let mut sk = model.skeleton.new_data();
+    model.skeleton.kinematics(&q, &mut sk);
+    let lengths_text = std::fs::read_to_string(data("das3_default_pose_lengths.csv")).unwrap();
+    let mut lines = lengths_text.lines();
+    let names: Vec<String> = lines.next().unwrap().trim_start_matches("# ").split(',').map(str::to_string).collect();
+    let lengths: Vec<f64> = lines.map(|l| l.trim().parse().unwrap()).collect();
+    assert_eq!(names.len(), lengths.len());
+    let (header, arms_rows) = rows(&std::fs::read_to_string(data("das3_default_pose_moment_arms.csv")).unwrap());
+    let mut arms = vec![0.0; 11];
+    let (mut worst_l, mut worst_r) = ((0.0f64, String::new()), (0.0f64, String::new()));
+    for (name, want) in names.iter().zip(&lengths) {
+        let i = model.muscle_index(name).unwrap_or_else(|| panic!("muscle {name}"));
+        arms.iter_mut().for_each(|a| *a = 0.0);
+        let l = model.muscles[i].path.evaluate(&q, &sk, &mut arms);
+        let e = (l - want).abs();
+        if e > 5e-4 {
+            eprintln!("  {name}: length {l:.6} m, OpenSim {want:.6} m");
+        }
+        if e > worst_l.0 {
+            worst_l = (e, name.clone());
+        }
+        let (_, r) = arms_rows.iter().find(|(n, _)| n == name).unwrap();
+        for (k, dof) in header[1..12].iter().enumerate() {
+            let d = model.dof_names().iter().position(|x| x == dof).unwrap();
+            let e = (arms[d] - r[k]).abs();
+            if e > 5e-4 {
+                eprintln!("  {name} about {dof}: moment arm {:.6} m, OpenSim {:.6} m", arms[d], r[k]);
+            }
+            if e > worst_r.0 {
+                worst_r = (e, format!("{name} about {dof}"));
+            }
+        }
+    }
+    eprintln!("worst length {:.2e} m ({}), worst moment arm {:.2e} m ({})", worst_l.0, worst_l.1, worst_r.0, worst_r.1);
+    assert!(worst_l.0 < 5e-4 && worst_r.0 < 5e-4);
+}
