@@ -24,6 +24,10 @@ pub(crate) fn compile_dynamics(
 ) -> Result<Box<dyn MuscleDynamics>> {
     match spec {
         DynamicsSpec::WintersStark(ws) => Ok(Box::new(winters_stark(ws, name, at)?)),
+        DynamicsSpec::Thelen2003(_) | DynamicsSpec::Thelen2003Deprecated(_) | DynamicsSpec::Schutte1993(_) => Err(at(
+            "dynamics",
+            format!("muscle `{name}`: the OpenSim muscle kinds are read but not built yet"),
+        )),
         DynamicsSpec::Custom { kind, parameters } => registry
             .build(kind, parameters.clone())
             .map_err(|e| at("Custom", format!("muscle `{name}` of kind `{kind}`: {e}"))),

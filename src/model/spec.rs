@@ -12,6 +12,8 @@ use crate::criterion::CriterionSpec;
 use crate::geometry::{ObstacleSpec, PathWrapSpec, PointSpec};
 use crate::skeleton::TreeSpec;
 
+pub use super::opensim_spec::{SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
+
 /// A whole model file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -111,6 +113,12 @@ pub enum PathSpec {
 pub enum DynamicsSpec {
     /// The Winters-Stark muscle of Happee (1994): excitation, active state, CE + SE (+ PE).
     WintersStark(WintersStarkSpec),
+    /// OpenSim's `Thelen2003Muscle`, its properties by OpenSim's names (docs/muscles.md).
+    Thelen2003(ThelenSpec),
+    /// OpenSim's `Thelen2003Muscle_Deprecated`, with that class's own defaults.
+    Thelen2003Deprecated(ThelenDeprecatedSpec),
+    /// OpenSim's `Schutte1993Muscle_Deprecated` (the muscle of DAS3).
+    Schutte1993(SchutteSpec),
     /// A muscle kind registered by the program that loads the model
     /// ([`crate::model::MuscleRegistry`]), with its own parameters.
     Custom {
