@@ -2,8 +2,45 @@
 
 use std::path::Path;
 
-use myoinverse::osim::{import_file, ImportOptions};
-use myoinverse::Model;
+use myoinverse::geometry::{MusclePath, PathSpec as GeometricPath};
+use myoinverse::model::spec::{PathSpec, SkeletonSpec};
+use myoinverse::osim::{import_file, Import, ImportOptions};
+use myoinverse::skeleton::{KinematicTree, Skeleton};
+
+/// The skeleton and the muscle paths of an import (the geometry alone, without the muscles'
+/// dynamics).
+struct Geometry {
+    tree: KinematicTree,
+    names: Vec<String>,
+    paths: Vec<Box<dyn MusclePath>>,
+}
+
+impl Geometry {
+    fn of(import: &Import) -> Self {
+        let SkeletonSpec::Tree(t) = &import.spec.skeleton else { panic!("a tree") };
+        let tree = t.build().unwrap();
+        let obstacles: Vec<_> = import.spec.obstacles.iter().map(|o| o.build(&tree).unwrap()).collect();
+        let mut names = Vec::new();
+        let mut paths = Vec::new();
+        for m in &import.spec.muscles {
+            let g = match &m.path {
+                PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
+                PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
+                    points: points.clone(),
+                    wraps: wraps.clone(),
+                },
+                PathSpec::ConstantMomentArms { .. } => panic!("an .osim path has points"),
+            };
+            names.push(m.name.clone());
+            paths.push(g.build(&tree, &obstacles).unwrap());
+        }
+        Self { tree, names, paths }
+    }
+
+    fn index(&self, name: &str) -> usize {
+        self.names.iter().position(|n| n == name).unwrap_or_else(|| panic!("muscle {name}"))
+    }
+}
 
 fn data(name: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim").join(name)
@@ -12,29 +49,28 @@ fn data(name: &str) -> std::path::PathBuf {
 #[test]
 fn arm26_lengths_and_moment_arms_match_opensim_on_every_frame() {
     let import = import_file(data("arm26.osim"), &ImportOptions::default()).unwrap();
-    let model = Model::from_spec(import.spec, data("arm26.osim")).unwrap();
+    let g = Geometry::of(&import);
     let text = std::fs::read_to_string(data("arm26_opensim_lengths_moment_arms.csv")).unwrap();
-    let dofs = model.dof_names().to_vec();
-    assert_eq!(dofs, ["r_shoulder_elev", "r_elbow_flex"]);
-    let mut sk = model.skeleton.new_data();
-    let mut worst = vec![(0.0f64, 0.0f64); model.muscles.len()];
+    assert_eq!(g.tree.dof_names(), ["r_shoulder_elev", "r_elbow_flex"]);
+    let mut sk = g.tree.new_data();
+    let mut worst = vec![(0.0f64, 0.0f64); g.paths.len()];
     let mut arms = vec![0.0; 2];
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let q = [f[1].parse::<f64>().unwrap(), f[2].parse::<f64>().unwrap()];
-        let i = model.muscle_index(f[3]).unwrap();
+        let i = g.index(f[3]);
         let want: Vec<f64> = f[4..7].iter().map(|x| x.parse().unwrap()).collect();
-        model.skeleton.kinematics(&q, &mut sk);
+        g.tree.kinematics(&q, &mut sk);
         arms.iter_mut().for_each(|a| *a = 0.0);
-        let l = model.muscles[i].path.evaluate(&q, &sk, &mut arms);
+        let l = g.paths[i].evaluate(&q, &sk, &mut arms);
         worst[i].0 = worst[i].0.max((l - want[0]).abs());
         worst[i].1 = worst[i].1.max((arms[0] - want[1]).abs()).max((arms[1] - want[2]).abs());
     }
-    for (m, w) in model.muscles.iter().zip(&worst) {
-        eprintln!("{:10} length {:.2e} m, moment arm {:.2e} m", m.name, w.0, w.1);
+    for (m, w) in g.names.iter().zip(&worst) {
+        eprintln!("{m:10} length {:.2e} m, moment arm {:.2e} m", w.0, w.1);
     }
-    for (m, w) in model.muscles.iter().zip(&worst) {
-        assert!(w.0 < 5e-4 && w.1 < 5e-4, "{}: worst length error {:.2e} m, moment arm {:.2e} m", m.name, w.0, w.1);
+    for (m, w) in g.names.iter().zip(&worst) {
+        assert!(w.0 < 5e-4 && w.1 < 5e-4, "{m}: worst length error {:.2e} m, moment arm {:.2e} m", w.0, w.1);
     }
 }
 
@@ -55,12 +91,12 @@ fn rows(text: &str) -> (Vec<String>, Vec<(String, Vec<f64>)>) {
 fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
     let path = data("das3_mechanics.osim");
     let import = import_file(&path, &ImportOptions::default()).unwrap();
-    let model = Model::from_spec(import.spec.clone(), &path).unwrap();
-    assert_eq!(model.muscles.len(), 138);
-    assert_eq!(model.dof_names().len(), 11);
-    let q = import.default_pose_of(model.dof_names());
-    let mut sk = model.skeleton.new_data();
-    model.skeleton.kinematics(&q, &mut sk);
+    let g = Geometry::of(&import);
+    assert_eq!(g.paths.len(), 138);
+    assert_eq!(g.tree.dof_names().len(), 11);
+    let q = import.default_pose_of(g.tree.dof_names());
+    let mut sk = g.tree.new_data();
+    g.tree.kinematics(&q, &mut sk);
     let lengths_text = std::fs::read_to_string(data("das3_default_pose_lengths.csv")).unwrap();
     let mut lines = lengths_text.lines();
     let names: Vec<String> = lines.next().unwrap().trim_start_matches("# ").split(',').map(str::to_string).collect();
@@ -70,9 +106,9 @@ fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
     let mut arms = vec![0.0; 11];
     let (mut worst_l, mut worst_r) = ((0.0f64, String::new()), (0.0f64, String::new()));
     for (name, want) in names.iter().zip(&lengths) {
-        let i = model.muscle_index(name).unwrap_or_else(|| panic!("muscle {name}"));
+        let i = g.index(name);
         arms.iter_mut().for_each(|a| *a = 0.0);
-        let l = model.muscles[i].path.evaluate(&q, &sk, &mut arms);
+        let l = g.paths[i].evaluate(&q, &sk, &mut arms);
         let e = (l - want).abs();
         if e > 5e-4 {
             eprintln!("  {name}: length {l:.6} m, OpenSim {want:.6} m");
@@ -82,7 +118,7 @@ fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
         }
         let (_, r) = arms_rows.iter().find(|(n, _)| n == name).unwrap();
         for (k, dof) in header[1..12].iter().enumerate() {
-            let d = model.dof_names().iter().position(|x| x == dof).unwrap();
+            let d = g.tree.dof_names().iter().position(|x| x == dof).unwrap();
             let e = (arms[d] - r[k]).abs();
             if e > 5e-4 {
                 eprintln!("  {name} about {dof}: moment arm {:.6} m, OpenSim {:.6} m", arms[d], r[k]);

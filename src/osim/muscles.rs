@@ -191,8 +191,9 @@ fn dynamics_spec(cx: &mut Context, m: Node) -> Result<DynamicsSpec> {
         ));
     }
     let text = format!("({})", fields.join(", "));
-    let options =
-        ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+    let options = ron::Options::default().with_default_extension(
+        ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES | ron::extensions::Extensions::IMPLICIT_SOME,
+    );
     let invalid = |e: ron::error::SpannedError| doc.error(m, format!("muscle '{name}' ({class}): {}", e.code));
     Ok(match class {
         "Thelen2003Muscle" => DynamicsSpec::Thelen2003(options.from_str(&text).map_err(invalid)?),
