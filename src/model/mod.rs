@@ -116,6 +116,17 @@ impl Model {
         self.skeleton.dof_names()
     }
 
+    /// True when DOF `k` is an angle (rad), false for a translation (m); see
+    /// [`Skeleton::dof_is_angle`]. Readers of files in degrees convert only the angles.
+    pub fn dof_is_angle(&self, k: usize) -> bool {
+        self.skeleton.dof_is_angle(k)
+    }
+
+    /// Per DOF, in the model's order, whether it is an angle ([`Model::dof_is_angle`]).
+    pub fn angular_dofs(&self) -> Vec<bool> {
+        (0..self.dof_names().len()).map(|k| self.dof_is_angle(k)).collect()
+    }
+
     /// Names of the muscles.
     pub fn muscle_names(&self) -> Vec<String> {
         self.muscles.iter().map(|m| m.name.clone()).collect()

@@ -44,6 +44,14 @@ pub trait Skeleton: Send + Sync + fmt::Debug {
         self.dof_names().len()
     }
 
+    /// True when DOF `k` (index into [`Skeleton::dof_names`]) is an angle (rad), false when it
+    /// is a translation (m): what a reader of a file in degrees (OpenSim's `inDegrees=yes`)
+    /// must convert. The default says every DOF is an angle.
+    fn dof_is_angle(&self, k: usize) -> bool {
+        let _ = k;
+        true
+    }
+
     /// Names of the bodies muscle paths may attach to (empty for a skeleton without bodies).
     fn body_names(&self) -> &[String] {
         &[]

@@ -10,7 +10,8 @@ use std::ops::Range;
 use nalgebra::{Isometry3, Vector3};
 
 use super::body::Body;
-use super::joint::Joint;
+use super::function::Function;
+use super::joint::{Joint, JointKind};
 use super::rnea;
 use super::spatial::SpatialForce;
 use super::{Skeleton, SkeletonData};
@@ -344,6 +345,29 @@ impl Skeleton for KinematicTree {
 
     fn body_names(&self) -> &[String] {
         &self.body_names
+    }
+
+    /// Revolute: an angle; prismatic: a translation; a custom joint's coordinate: an angle when
+    /// it drives any rotation of the joint's spatial transform (through a non-constant
+    /// function), else a translation.
+    fn dof_is_angle(&self, k: usize) -> bool {
+        let Some(&body) = self.dof_body.get(k) else {
+            return true;
+        };
+        let Some(joint) = self.joint_of_body(body) else {
+            return true;
+        };
+        match &joint.kind {
+            JointKind::Revolute { .. } | JointKind::Fixed => true,
+            JointKind::Prismatic { .. } => false,
+            JointKind::Custom(transform) => {
+                let local = k - self.body_dofs[body].start;
+                transform
+                    .rotations()
+                    .iter()
+                    .any(|r| r.coordinate == Some(local) && !matches!(r.function, Function::Constant(_)))
+            }
+        }
     }
 
     fn new_data(&self) -> SkeletonData {
