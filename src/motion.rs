@@ -234,7 +234,7 @@ impl Motion {
                 .map(String::as_str)
                 .collect();
             return Err(Error::Data {
-                location: Location::new(&table.source, 1, 0),
+                location: Location::new(&table.source, table.header_line.max(1), 0),
                 message: format!(
                     "the motion has no column for the model's DOF(s) {} (model DOFs: {}; the header has: {})",
                     missing.join(", "),
@@ -257,7 +257,7 @@ impl Motion {
                 let name = format!("{dof}.{suffix}");
                 if table.index(&name).is_none() {
                     return Err(Error::Data {
-                        location: Location::new(&table.source, 1, 0),
+                        location: Location::new(&table.source, table.header_line.max(1), 0),
                         message: format!(
                             "the motion has positions `{dof}` but no {what} `{name}`: inverse dynamics needs \
                              q, q' and q''. myoinverse does not differentiate positions silently (noise would be \
@@ -285,6 +285,63 @@ impl Motion {
             }
         }
         Ok(motion)
+    }
+
+    /// The samples with `start <= t <= end` (s; either end open when `None`), both ends
+    /// inclusive as OpenSim's analysis time range, to within a millionth of the smallest
+    /// sample interval (so that 0.25 s selects a sample written as 0.25000000 or 0.2499999997).
+    /// Smooth first, then select: the smoothing then sees the whole record, as in OpenSim.
+    ///
+    /// Errors: a non-finite time, `start >= end`, a range reaching outside the motion's first
+    /// and last times, fewer than two samples in the range.
+    pub fn window(&self, start: Option<f64>, end: Option<f64>) -> Result<Self> {
+        let n = self.samples();
+        if n == 0 || (start.is_none() && end.is_none()) {
+            return Ok(self.clone());
+        }
+        let (first, last) = (self.time[0], self.time[n - 1]);
+        let smallest = self.time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min);
+        let tolerance = if smallest.is_finite() { 1e-6 * smallest } else { 0.0 };
+        let (a, b) = (start.unwrap_or(first), end.unwrap_or(last));
+        if !a.is_finite() || !b.is_finite() {
+            return Err(Error::invalid(format!(
+                "--start {a} / --end {b}: expected finite times (s)"
+            )));
+        }
+        if a >= b {
+            return Err(Error::invalid(format!(
+                "--start {a} s is not before --end {b} s: expected start < end"
+            )));
+        }
+        if a < first - tolerance || b > last + tolerance {
+            return Err(Error::invalid(format!(
+                "the range {a} to {b} s reaches outside the motion, which covers {first} to {last} s"
+            )));
+        }
+        let chosen: Vec<usize> = (0..n)
+            .filter(|&j| self.time[j] >= a - tolerance && self.time[j] <= b + tolerance)
+            .collect();
+        if chosen.len() < 2 {
+            return Err(Error::invalid(format!(
+                "the range {a} to {b} s holds {} sample(s) of the motion: expected at least two",
+                chosen.len()
+            )));
+        }
+        let dofs = self.dofs();
+        let pick = |values: &[f64]| -> Vec<f64> {
+            chosen
+                .iter()
+                .flat_map(|&j| values[j * dofs..(j + 1) * dofs].iter().copied())
+                .collect()
+        };
+        Ok(Motion {
+            dof_names: self.dof_names.clone(),
+            time: chosen.iter().map(|&j| self.time[j]).collect(),
+            position: pick(&self.position),
+            velocity: pick(&self.velocity),
+            acceleration: pick(&self.acceleration),
+            external: pick(&self.external),
+        })
     }
 
     /// The motion at sample interval `dt` (s) from its first to its last time: exact

@@ -55,7 +55,10 @@ pub(crate) fn run(args: Args) -> Result<()> {
     let dofs = model.model.dof_names().to_vec();
     let views = View::parse_list(&args.view)?;
     let motion = match &args.pose {
-        Some(path) => Some(Motion::coordinates_from_table(&Table::read(path)?, &dofs)?),
+        Some(path) => Some(Motion::coordinates_from_table(
+            &super::motion_file::read_motion(path, &model.model)?,
+            &dofs,
+        )?),
         None => None,
     };
     let overrides = match &args.q {

@@ -4,8 +4,10 @@
 mod batch;
 mod demo;
 mod draw;
+mod motion_file;
 mod optimise;
 mod smooth;
+mod solution_file;
 
 use std::path::{Path, PathBuf};
 
@@ -49,11 +51,15 @@ enum Command {
     Solve {
         /// Model file (.ron), or `happee1994_arm` for the bundled arm.
         model: String,
-        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext]. Several motions
-        /// (trials of one model) are solved in parallel, each into `DIR/<name>.solution.csv`.
+        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext], or an OpenSim
+        /// .mot / .sto (by the extension; positions only with --lowpass or --smooth). Several
+        /// motions (trials of one model) are solved in parallel, each into
+        /// `DIR/<name>.solution.csv`.
         #[arg(required = true, num_args = 1..)]
         motion: Vec<PathBuf>,
-        /// Output solution CSV; with several motions, the folder for their solutions.
+        /// Output solution CSV, or .sto (then also OpenSim's `<stem>_force.sto` and
+        /// `<stem>_activation.sto` beside it); with several motions, the folder for their
+        /// solutions.
         #[arg(short, long)]
         output: PathBuf,
         /// Resample the motion at this interval (s) first.
@@ -82,7 +88,8 @@ enum Command {
     Geometry {
         /// Model file (.ron), or `happee1994_arm` for the bundled arm.
         model: String,
-        /// Motion CSV: time and one column per DOF (rad or m); other columns are ignored.
+        /// Motion CSV, or OpenSim .mot / .sto: time and one column per DOF (rad or m; degrees
+        /// in a .mot with inDegrees=yes); other columns are ignored.
         motion: PathBuf,
         /// Output CSV: time, <muscle>.length, <muscle>.moment_arm.<dof>.
         #[arg(short, long)]
@@ -237,9 +244,11 @@ fn execute(command: Command) -> Result<Outcome> {
             let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
             let mut solution = solve(&model, &motion, &options)?;
             solution.diagnostics.smoothing = smoothing;
-            solution.to_table().write(&output)?;
+            let written = solution_file::write_solution(&solution, &output, static_mode)?;
             println!("{solution}");
-            println!("wrote {}", output.display());
+            for path in written {
+                println!("wrote {}", path.display());
+            }
             if timings {
                 print_timings(&solution.diagnostics.times, solution.samples());
             }
@@ -261,7 +270,7 @@ fn execute(command: Command) -> Result<Outcome> {
         }
         Command::Geometry { model, motion, output } => {
             let model = Model::load(&model)?;
-            let table = Table::read(&motion)?;
+            let table = motion_file::read_motion(&motion, &model)?;
             let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
             if !ignored.is_empty() {
                 eprintln!(

@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
+use super::motion_file::{read_motion, read_table_without_model};
 use clap::Args as ClapArgs;
-use myoinverse::io::Table;
 use myoinverse::smoothing::{Positions, Smoothed, SmoothingReport, SmoothingSpec};
 use myoinverse::{Error, Model, Motion, Result};
 
@@ -67,8 +67,13 @@ impl MethodOptions {
 /// `myoinverse smooth MOTION --method NAME [options] -o SMOOTH.csv`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// Motion CSV: time and one column per DOF (rad or m); `.vel`, `.acc` columns are ignored.
+    /// Motion CSV, or OpenSim .mot / .sto: time and one column per DOF (rad or m; a .mot in
+    /// degrees needs --model); `.vel`, `.acc` columns are ignored.
     motion: PathBuf,
+    /// The model whose DOFs the motion holds (names its coordinates and its angles, for a .mot
+    /// or .sto in degrees); default the columns of the file as they are.
+    #[arg(long)]
+    model: Option<String>,
     /// spline (quintic, GCV), triphasic (the paper's movement model), lowpass, fourier.
     #[arg(long, default_value = "spline")]
     method: String,
@@ -85,7 +90,10 @@ pub struct Args {
 /// Runs `smooth`.
 pub fn run(args: Args) -> Result<()> {
     let smoother = args.options.spec(&args.method).build()?;
-    let table = Table::read(&args.motion)?;
+    let table = match &args.model {
+        Some(model) => read_motion(&args.motion, &Model::load(model)?)?,
+        None => read_table_without_model(&args.motion)?,
+    };
     let columns = args.columns.unwrap_or_else(|| Positions::columns_of(&table));
     let positions = Positions::from_table(&table, &columns, args.options.fill_gaps)?;
     let smoothed = positions.smooth(smoother.as_ref())?;
@@ -95,9 +103,16 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The smoothing options of `solve`.
+/// The smoothing options of `solve`, and the time range it covers.
 #[derive(Debug, Clone, ClapArgs)]
 pub struct SolveSmoothing {
+    /// Solve from this time (s) on, inclusive; the motion is smoothed over its whole record
+    /// first (as OpenSim's analyses do).
+    #[arg(long, value_name = "S")]
+    start: Option<f64>,
+    /// Solve up to this time (s), inclusive.
+    #[arg(long, value_name = "S")]
+    end: Option<f64>,
     /// Smooth the motion's positions first (spline, triphasic, lowpass, fourier); the motion
     /// then needs only `time` and one column per DOF.
     #[arg(long, value_name = "NAME")]
@@ -128,7 +143,7 @@ pub fn solve_motion(
         }
         (None, None) => None,
     };
-    let table = Table::read(path)?;
+    let table = read_motion(path, model)?;
     let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
     if !ignored.is_empty() {
         eprintln!(
@@ -143,7 +158,8 @@ pub fn solve_motion(
                 "smoothing options were given without --smooth NAME or --lowpass HZ",
             ));
         }
-        return Ok((Motion::from_table(&table, model.dof_names())?, Vec::new()));
+        let motion = Motion::from_table(&table, model.dof_names())?;
+        return Ok((motion.window(s.start, s.end)?, Vec::new()));
     };
     let smoother = options.spec(&name).build()?;
     let positions = Positions::from_table(&table, model.dof_names(), options.fill_gaps)?;
@@ -157,7 +173,7 @@ pub fn solve_motion(
         .zip(&smoothed)
         .map(|(name, s)| (name.clone(), s.report.clone()))
         .collect();
-    Ok((positions.motion(&smoothed, &table)?, reports))
+    Ok((positions.motion(&smoothed, &table)?.window(s.start, s.end)?, reports))
 }
 
 fn print_reports(positions: &Positions, smoothed: &[Smoothed]) {

@@ -1,9 +1,12 @@
-//! Files in and out: CSV tables of inputs, motions and solutions, written atomically.
+//! Files in and out: CSV tables of inputs, motions and solutions, and OpenSim's `.mot` / `.sto`
+//! storage files, written atomically.
 
 mod atomic;
+mod storage;
 mod table;
 mod xml;
 
 pub use atomic::{write_atomic, write_through_temporary};
+pub use storage::{is_storage_path, Storage};
 pub use table::Table;
 pub use xml::check_well_formed;

@@ -19,6 +19,9 @@ pub struct Table {
     pub columns: Vec<Vec<f64>>,
     /// The raw text of columns that hold text (`None` for numeric columns).
     pub text: Vec<Option<Vec<String>>>,
+    /// The line of the file that holds the column names (1 for CSV; after the header of an
+    /// OpenSim storage file); 0 is read as 1. Row r is on line `header_line + 1 + r`.
+    pub header_line: usize,
 }
 
 impl Table {
@@ -29,6 +32,7 @@ impl Table {
             names: names.iter().map(|s| s.as_ref().to_string()).collect(),
             columns: vec![Vec::new(); names.len()],
             text: vec![None; names.len()],
+            header_line: 1,
         }
     }
 
@@ -50,7 +54,7 @@ impl Table {
     /// The numbers of column `name`, or an error naming the file and the missing column.
     pub fn require(&self, name: &str, why: &str) -> Result<&[f64]> {
         self.column(name).ok_or_else(|| Error::Data {
-            location: Location::new(&self.source, 1, 0),
+            location: Location::new(&self.source, self.header_line.max(1), 0),
             message: format!("no column `{name}` {why} (the header has: {})", self.names.join(", ")),
         })
     }
@@ -155,9 +159,10 @@ impl Table {
         Ok(table)
     }
 
-    /// The CSV line and column of cell (`row`, `column`) as a location (the header is line 1).
+    /// The line and column of cell (`row`, `column`) as a location (the column names are on
+    /// [`Table::header_line`], line 1 of a CSV file).
     pub fn location(&self, row: usize, column: usize) -> Location {
-        Location::new(&self.source, row + 2, column + 1)
+        Location::new(&self.source, self.header_line.max(1) + 1 + row, column + 1)
     }
 
     /// Checks that column `name` holds only numbers (no text, no empty cell, no NaN or infinity).
@@ -190,7 +195,7 @@ impl Table {
         let c = self.index("time").unwrap_or(0);
         if t.is_empty() {
             return Err(Error::Data {
-                location: Location::new(&self.source, 2, 0),
+                location: Location::new(&self.source, self.header_line.max(1) + 1, 0),
                 message: "no data rows: expected at least one row of numbers after the header".into(),
             });
         }
