@@ -364,3 +364,53 @@ fn solve_reads_a_mot_and_writes_opensims_static_optimisation_files() {
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not before"));
 }
+
+#[test]
+fn geometry_reads_a_mot_and_smooth_without_a_model_refuses_degrees() {
+    let dir = folder("geometry");
+    let (_, csv, mot) = arm_motion_files(&dir);
+    for (motion, out) in [(&csv, "from_csv.csv"), (&mot, "from_mot.csv")] {
+        let o = binary()
+            .args(["geometry", "happee1994_arm"])
+            .arg(motion)
+            .arg("-o")
+            .arg(dir.join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let a = Table::read(&dir.join("from_csv.csv")).unwrap();
+    let b = Table::read(&dir.join("from_mot.csv")).unwrap();
+    assert_eq!(a.names, b.names);
+    for (name, (x, y)) in a.names.iter().zip(a.columns.iter().zip(&b.columns)) {
+        for (u, v) in x.iter().zip(y) {
+            assert!((u - v).abs() <= 1e-9 * (1.0 + u.abs()), "{name}: {u} vs {v}");
+        }
+    }
+    let o = binary()
+        .arg("smooth")
+        .arg(IK)
+        .arg("-o")
+        .arg(dir.join("smooth.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--model") && e.contains("no inDegrees line"), "{e}");
+    let o = binary()
+        .args([
+            "smooth",
+            "--model",
+            "happee1994_arm",
+            "--method",
+            "lowpass",
+            "--cutoff",
+            "8",
+        ])
+        .arg(&mot)
+        .arg("-o")
+        .arg(dir.join("smooth.csv"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
