@@ -12,8 +12,8 @@ use myoinverse::{Error, Motion, Result};
 pub(crate) struct Args {
     /// Model file (.ron), or `happee1994_arm` for the bundled arm.
     model: String,
-    /// Motion CSV (time and one column per DOF) to take the pose from.
-    #[arg(long, value_name = "MOTION.csv")]
+    /// Motion CSV (time and one column per DOF), or OpenSim .mot / .sto, to take the pose from.
+    #[arg(long, value_name = "MOTION")]
     pose: Option<PathBuf>,
     /// The time of the pose in the motion (s); default its first sample.
     #[arg(long, value_name = "T")]
