@@ -12,8 +12,8 @@ use myoinverse::{Error, Motion, Result};
 pub(crate) struct Args {
     /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
     model: String,
-    /// Motion CSV (time and one column per DOF) to take the pose from.
-    #[arg(long, value_name = "MOTION.csv")]
+    /// Motion CSV (time and one column per DOF), or OpenSim .mot / .sto, to take the pose from.
+    #[arg(long, value_name = "MOTION")]
     pose: Option<PathBuf>,
     /// The time of the pose in the motion (s); default its first sample.
     #[arg(long, value_name = "T")]
@@ -55,7 +55,10 @@ pub(crate) fn run(args: Args) -> Result<()> {
     let dofs = model.model.dof_names().to_vec();
     let views = View::parse_list(&args.view)?;
     let motion = match &args.pose {
-        Some(path) => Some(Motion::coordinates_from_table(&Table::read(path)?, &dofs)?),
+        Some(path) => Some(Motion::coordinates_from_table(
+            &super::motion_file::read_motion(path, &model.model)?,
+            &dofs,
+        )?),
         None => None,
     };
     let overrides = match &args.q {

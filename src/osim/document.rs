@@ -110,11 +110,6 @@ impl<'input> OsimDocument<'input> {
         }
     }
 
-    /// One number from the child element `tag`, if it is present.
-    pub(crate) fn number(&self, node: Node, tag: &str) -> Result<Option<f64>> {
-        self.child(node, tag).map(|c| self.fixed_of::<1>(c).map(|v| v[0])).transpose()
-    }
-
     /// `N` numbers from the child element `tag`, or `default` if it is absent.
     pub(crate) fn fixed_or<const N: usize>(&self, node: Node, tag: &str, default: [f64; N]) -> Result<[f64; N]> {
         match self.child(node, tag) {
