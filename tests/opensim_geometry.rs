@@ -17,7 +17,9 @@ struct Geometry {
 
 impl Geometry {
     fn of(import: &Import) -> Self {
-        let SkeletonSpec::Tree(t) = &import.spec.skeleton else { panic!("a tree") };
+        let SkeletonSpec::Tree(t) = &import.spec.skeleton else {
+            panic!("a tree")
+        };
         let tree = t.build().unwrap();
         let obstacles: Vec<_> = import.spec.obstacles.iter().map(|o| o.build(&tree).unwrap()).collect();
         let mut names = Vec::new();
@@ -38,12 +40,17 @@ impl Geometry {
     }
 
     fn index(&self, name: &str) -> usize {
-        self.names.iter().position(|n| n == name).unwrap_or_else(|| panic!("muscle {name}"))
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("muscle {name}"))
     }
 }
 
 fn data(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/opensim")
+        .join(name)
 }
 
 #[test]
@@ -70,7 +77,12 @@ fn arm26_lengths_and_moment_arms_match_opensim_on_every_frame() {
         eprintln!("{m:10} length {:.2e} m, moment arm {:.2e} m", w.0, w.1);
     }
     for (m, w) in g.names.iter().zip(&worst) {
-        assert!(w.0 < 5e-4 && w.1 < 5e-4, "{m}: worst length error {:.2e} m, moment arm {:.2e} m", w.0, w.1);
+        assert!(
+            w.0 < 5e-4 && w.1 < 5e-4,
+            "{m}: worst length error {:.2e} m, moment arm {:.2e} m",
+            w.0,
+            w.1
+        );
     }
 }
 
@@ -100,7 +112,13 @@ fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
     g.tree.kinematics(&q, &mut sk);
     let lengths_text = std::fs::read_to_string(data("das3_default_pose_lengths.csv")).unwrap();
     let mut lines = lengths_text.lines();
-    let names: Vec<String> = lines.next().unwrap().trim_start_matches("# ").split(',').map(str::to_string).collect();
+    let names: Vec<String> = lines
+        .next()
+        .unwrap()
+        .trim_start_matches("# ")
+        .split(',')
+        .map(str::to_string)
+        .collect();
     let lengths: Vec<f64> = lines.map(|l| l.trim().parse().unwrap()).collect();
     assert_eq!(names.len(), lengths.len());
     let (header, arms_rows) = rows(&std::fs::read_to_string(data("das3_default_pose_moment_arms.csv")).unwrap());
@@ -122,14 +140,20 @@ fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
             let d = g.tree.dof_names().iter().position(|x| x == dof).unwrap();
             let e = (arms[d] - r[k]).abs();
             if e > 5e-4 {
-                eprintln!("  {name} about {dof}: moment arm {:.6} m, OpenSim {:.6} m", arms[d], r[k]);
+                eprintln!(
+                    "  {name} about {dof}: moment arm {:.6} m, OpenSim {:.6} m",
+                    arms[d], r[k]
+                );
             }
             if e > worst_r.0 {
                 worst_r = (e, format!("{name} about {dof}"));
             }
         }
     }
-    eprintln!("worst length {:.2e} m ({}), worst moment arm {:.2e} m ({})", worst_l.0, worst_l.1, worst_r.0, worst_r.1);
+    eprintln!(
+        "worst length {:.2e} m ({}), worst moment arm {:.2e} m ({})",
+        worst_l.0, worst_l.1, worst_r.0, worst_r.1
+    );
     assert!(worst_l.0 < 5e-4 && worst_r.0 < 5e-4);
 }
 
@@ -145,7 +169,9 @@ fn arm26_motion(dofs: &[String], angular: &[bool]) -> myoinverse::Motion {
         ..Default::default()
     };
     let smoother = spec.build().unwrap();
-    myoinverse::smoothing::smooth_motion(smoother.as_ref(), &positions).unwrap().0
+    myoinverse::smoothing::smooth_motion(smoother.as_ref(), &positions)
+        .unwrap()
+        .0
 }
 
 #[test]
@@ -166,7 +192,14 @@ fn arm26_inverse_dynamics_matches_opensims_standard() {
         let mut sum = 0.0;
         for j in 0..motion.samples() {
             assert!((motion.time[j] - t_std[j]).abs() < 1e-6);
-            g.tree.inverse_dynamics(motion.q(j), motion.qd(j), motion.qdd(j), motion.tau_ext(j), &mut sk, &mut tau);
+            g.tree.inverse_dynamics(
+                motion.q(j),
+                motion.qd(j),
+                motion.qdd(j),
+                motion.tau_ext(j),
+                &mut sk,
+                &mut tau,
+            );
             sum += (tau[k] - want[j]).powi(2);
         }
         let rms = (sum / motion.samples() as f64).sqrt();

@@ -58,7 +58,11 @@ impl<'input> OsimDocument<'input> {
         self.child(node, tag).ok_or_else(|| {
             self.error(
                 node,
-                format!("<{}> {}: expected a <{tag}> element", node.tag_name().name(), describe(node)),
+                format!(
+                    "<{}> {}: expected a <{tag}> element",
+                    node.tag_name().name(),
+                    describe(node)
+                ),
             )
         })
     }
@@ -74,15 +78,8 @@ impl<'input> OsimDocument<'input> {
             .unwrap_or("")
             .split_whitespace()
             .map(|word| {
-                parse_number(word).ok_or_else(|| {
-                    self.error(
-                        node,
-                        format!(
-                            "<{}>: '{word}' is not a number",
-                            node.tag_name().name()
-                        ),
-                    )
-                })
+                parse_number(word)
+                    .ok_or_else(|| self.error(node, format!("<{}>: '{word}' is not a number", node.tag_name().name())))
             })
             .collect()
     }

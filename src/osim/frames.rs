@@ -41,7 +41,11 @@ mod tests {
 
     #[test]
     fn body_fixed_angles_become_the_same_frame_in_roll_pitch_yaw() {
-        for angles in [[1.37532, -0.294612, 2.43596], [0.3, 1.2, -2.0], [-0.19303, -0.238063, -0.385718]] {
+        for angles in [
+            [1.37532, -0.294612, 2.43596],
+            [0.3, 1.2, -2.0],
+            [-0.19303, -0.238063, -0.385718],
+        ] {
             let p = pose([0.01, -0.2, 0.3], angles);
             let (xyz, rpy) = xyz_rpy(&p);
             let back = pose_from_xyz_rpy(xyz, rpy);

@@ -41,10 +41,7 @@ pub(crate) fn knots(cx: &Context, f: Node) -> Result<(Vec<f64>, Vec<f64>)> {
     let y_node = doc.require(f, "y")?;
     let y = doc.numbers_of(y_node)?;
     if x.len() != y.len() {
-        return Err(doc.error(
-            y_node,
-            format!("spline: {} x values but {} y values", x.len(), y.len()),
-        ));
+        return Err(doc.error(y_node, format!("spline: {} x values but {} y values", x.len(), y.len())));
     }
     Ok((x, y))
 }

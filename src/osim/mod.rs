@@ -94,7 +94,11 @@ pub struct Unsupported {
 
 impl fmt::Display for Unsupported {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "line {}: {} '{}' ({})", self.line, self.class, self.name, self.context)
+        write!(
+            f,
+            "line {}: {} '{}' ({})",
+            self.line, self.class, self.name, self.context
+        )
     }
 }
 
@@ -227,8 +231,10 @@ impl Context<'_, '_> {
                         .iter()
                         .map(|n| format!("{} '{}'", n.tag_name().name(), document::name_of(*n)))
                         .collect();
-                    self.notes
-                        .push(format!("left out {what} (no effect on the mechanics): {}", names.join(", ")));
+                    self.notes.push(format!(
+                        "left out {what} (no effect on the mechanics): {}",
+                        names.join(", ")
+                    ));
                 }
             }
         }
@@ -237,7 +243,10 @@ impl Context<'_, '_> {
                 if c.has_tag_name("groups") {
                     continue;
                 }
-                self.unsupported(c, "a kinematic constraint: skipping it leaves the coordinates it couples free");
+                self.unsupported(
+                    c,
+                    "a kinematic constraint: skipping it leaves the coordinates it couples free",
+                );
             }
         }
     }

@@ -37,7 +37,10 @@ pub(crate) fn read(
         let class = force.tag_name().name();
         let name = name_of(force).to_string();
         if !MUSCLE_CLASSES.contains(&class) {
-            cx.unsupported(force, "a force or actuator class: skipping it leaves it out of the load sharing");
+            cx.unsupported(
+                force,
+                "a force or actuator class: skipping it leaves it out of the load sharing",
+            );
             continue;
         }
         if doc.flag_or(force, "isDisabled", false)? || !doc.flag_or(force, "appliesForce", true)? {
@@ -75,7 +78,11 @@ fn scalar_properties(class: &str) -> &'static [&'static str] {
     ];
     match class {
         "Thelen2003Muscle" => &[
-            COMMON[0], COMMON[1], COMMON[2], COMMON[3], COMMON[4],
+            COMMON[0],
+            COMMON[1],
+            COMMON[2],
+            COMMON[3],
+            COMMON[4],
             "activation_time_constant",
             "deactivation_time_constant",
             "FmaxTendonStrain",
@@ -91,7 +98,11 @@ fn scalar_properties(class: &str) -> &'static [&'static str] {
             "max_control",
         ],
         "Thelen2003Muscle_Deprecated" => &[
-            COMMON[0], COMMON[1], COMMON[2], COMMON[3], COMMON[4],
+            COMMON[0],
+            COMMON[1],
+            COMMON[2],
+            COMMON[3],
+            COMMON[4],
             "activation_time_constant",
             "deactivation_time_constant",
             "Vmax",
@@ -107,7 +118,11 @@ fn scalar_properties(class: &str) -> &'static [&'static str] {
             "max_control",
         ],
         _ => &[
-            COMMON[0], COMMON[1], COMMON[2], COMMON[3], COMMON[4],
+            COMMON[0],
+            COMMON[1],
+            COMMON[2],
+            COMMON[3],
+            COMMON[4],
             "time_scale",
             "activation1",
             "activation2",
@@ -172,12 +187,18 @@ fn dynamics_spec(cx: &mut Context, m: Node) -> Result<DynamicsSpec> {
                     let text = ron::to_string(&spec).map_err(|e| doc.error(f, e.to_string()))?;
                     fields.push(format!("{property}: {text}"));
                 }
-                None => cx.unsupported(f, format!("the {property} of muscle '{name}': skipping it keeps the class's default curve")),
+                None => cx.unsupported(
+                    f,
+                    format!("the {property} of muscle '{name}': skipping it keeps the class's default curve"),
+                ),
             }
         } else if scalars.contains(&property) {
             let value = doc.fixed_of::<1>(p)?[0];
             if !value.is_finite() {
-                return Err(doc.error(p, format!("muscle '{name}': <{property}> must be finite, found {value}")));
+                return Err(doc.error(
+                    p,
+                    format!("muscle '{name}': <{property}> must be finite, found {value}"),
+                ));
             }
             fields.push(format!("{property}: {value:?}"));
         } else if !NOT_DYNAMICS.contains(&property) {

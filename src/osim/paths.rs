@@ -41,7 +41,9 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
     };
     for body in holders {
         let body_name = name_of(body).to_string();
-        let Some(set) = doc.child(body, "WrapObjectSet") else { continue };
+        let Some(set) = doc.child(body, "WrapObjectSet") else {
+            continue;
+        };
         for w in doc.objects(set) {
             if w.has_tag_name("groups") {
                 continue;
@@ -65,7 +67,8 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
                 }
             };
             if !doc.flag_or(w, "active", true)? {
-                cx.notes.push(format!("wrap object '{name}' is inactive (<active>false): left out"));
+                cx.notes
+                    .push(format!("wrap object '{name}' is inactive (<active>false): left out"));
                 out.inactive.insert(name);
                 continue;
             }
@@ -80,7 +83,10 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
             } else {
                 // validated here, so a bad quadrant is an error at its own line
                 crate::geometry::wrap::WrapSide::parse(quadrant).map_err(|e| {
-                    doc.error(doc.child(w, "quadrant").unwrap_or(w), format!("wrap object '{name}': {e}"))
+                    doc.error(
+                        doc.child(w, "quadrant").unwrap_or(w),
+                        format!("wrap object '{name}': {e}"),
+                    )
                 })?;
                 Some(quadrant.to_string())
             };
@@ -140,7 +146,10 @@ pub(crate) fn read_path(
     if points.len() < 2 {
         return Err(doc.error(
             point_set,
-            format!("muscle '{muscle_name}': a path needs at least 2 points, found {}", points.len()),
+            format!(
+                "muscle '{muscle_name}': a path needs at least 2 points, found {}",
+                points.len()
+            ),
         ));
     }
     let mut wraps = Vec::new();
@@ -162,7 +171,11 @@ pub(crate) fn read_path(
             let [start, end] = doc.fixed_or::<2>(w, "range", [-1.0, -1.0])?;
             let n = points.len();
             let first = if start < 1.0 { 0 } else { start as usize - 1 };
-            let last = if end < 1.0 { n - 1 } else { (end as usize - 1).min(n - 1) };
+            let last = if end < 1.0 {
+                n - 1
+            } else {
+                (end as usize - 1).min(n - 1)
+            };
             if first >= last {
                 return Err(doc.error(
                     w,

@@ -189,9 +189,16 @@ fn read_inertia(cx: &Context, body: Node) -> Result<Matrix3<f64>> {
         Some(n) => doc.fixed_of::<6>(n)?,
         None => {
             let mut v = [0.0; 6];
-            for (k, tag) in ["inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"]
-                .iter()
-                .enumerate()
+            for (k, tag) in [
+                "inertia_xx",
+                "inertia_yy",
+                "inertia_zz",
+                "inertia_xy",
+                "inertia_xz",
+                "inertia_yz",
+            ]
+            .iter()
+            .enumerate()
             {
                 v[k] = doc.number_or(body, tag, 0.0)?;
             }
@@ -311,7 +318,10 @@ fn transform_axis(cx: &mut Context, axis: Node, coords: &[Coordinate]) -> Result
         .map(str::to_string)
         .collect();
     if names.len() > 1 {
-        cx.unsupported(axis, "a transform axis of several coordinates: skipping it holds the axis at zero");
+        cx.unsupported(
+            axis,
+            "a transform axis of several coordinates: skipping it holds the axis at zero",
+        );
         return Ok(None);
     }
     // the function: 4.0's <LinearFunction name="function">, 3.0's <function><LinearFunction>
