@@ -207,3 +207,54 @@ fn arm26_inverse_dynamics_matches_opensims_standard() {
         assert!(rms < 1e-2, "{dof}: RMS {rms} N m");
     }
 }
+
+#[test]
+#[ignore = "pron_* (cylinder) and serr_ant (ellipsoid) wraps differ from OpenSim until the wrap branch lands"]
+fn das3_lengths_and_moment_arms_match_opensim_at_poses_along_both_rhythms() {
+    let path = data("das3_mechanics.osim");
+    let import = import_file(&path, &ImportOptions::default()).unwrap();
+    let g = Geometry::of(&import);
+    let dofs = g.tree.dof_names().to_vec();
+    let text = std::fs::read_to_string(data("das3_poses_lengths_moment_arms.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let coords: Vec<usize> = header[1..12]
+        .iter()
+        .map(|c| dofs.iter().position(|d| d == c).unwrap())
+        .collect();
+    let mut sk = g.tree.new_data();
+    let mut arms = vec![0.0; 11];
+    let mut q = vec![0.0; 11];
+    let (mut worst_l, mut worst_r) = ((0.0f64, String::new()), (0.0f64, String::new()));
+    let mut rows = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        for (k, &d) in coords.iter().enumerate() {
+            q[d] = f[1 + k].parse().unwrap();
+        }
+        let name = f[12];
+        let want_l: f64 = f[13].parse().unwrap();
+        g.tree.kinematics(&q, &mut sk);
+        arms.iter_mut().for_each(|a| *a = 0.0);
+        let l = g.paths[g.index(name)].evaluate(&q, &sk, &mut arms);
+        if (l - want_l).abs() > worst_l.0 {
+            worst_l = ((l - want_l).abs(), format!("{name} at pose {}", f[0]));
+        }
+        for (k, &d) in coords.iter().enumerate() {
+            let want: f64 = f[14 + k].parse().unwrap();
+            if (arms[d] - want).abs() > worst_r.0 {
+                worst_r = (
+                    (arms[d] - want).abs(),
+                    format!("{name} about {} at pose {}", dofs[d], f[0]),
+                );
+            }
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 4 * 138);
+    eprintln!(
+        "worst length {:.2e} m ({}), worst moment arm {:.2e} m ({})",
+        worst_l.0, worst_l.1, worst_r.0, worst_r.1
+    );
+    assert!(worst_l.0 < 5e-4 && worst_r.0 < 5e-4);
+}
