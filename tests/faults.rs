@@ -105,6 +105,7 @@ fn biceps() -> WintersStarkMuscle {
             deactivation_time: 0.050,
             minimal_active_state: 0.005,
         },
+        discrete: Default::default(),
         force_velocity: Arc::new(TangentForceVelocity::happee1994(1.2)),
         force_length: None,
         series_elastic: Arc::new(ExponentialSeriesElastic {

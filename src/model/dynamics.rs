@@ -121,6 +121,7 @@ fn winters_stark(ws: &WintersStarkSpec, name: &str, at: &dyn Fn(&str, String) ->
             deactivation_time: ws.deactivation_time.0,
             minimal_active_state: ws.minimal_active_state.0,
         },
+        discrete: ws.discrete,
         force_velocity,
         force_length,
         series_elastic,

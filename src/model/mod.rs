@@ -83,13 +83,27 @@ impl Model {
     /// Parses and validates RON text whose `Custom` muscles name kinds of `registry`.
     pub fn from_ron_with(text: &str, source: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let source = source.as_ref();
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
-        let spec: ModelSpec = options.from_str(text).map_err(|e| Error::ModelSyntax {
-            location: Location::new(source, e.span.start.line, e.span.start.col),
-            message: syntax_message(&e.code),
-        })?;
-        compile::compile(spec, text, source, registry)
+        compile::compile(parse_spec(text, source)?, text, source, registry)
+    }
+
+    /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
+    /// with the discrete analogue `discrete` whatever the file says (the command line's
+    /// `--discrete`).
+    pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
+        let (text, source) = match name_or_path {
+            "happee1994_arm" | "bundled" => (HAPPEE1994_ARM.to_string(), PathBuf::from("<bundled happee1994_arm.ron>")),
+            path => (
+                std::fs::read_to_string(path).map_err(|e| Error::io(Path::new(path), e))?,
+                PathBuf::from(path),
+            ),
+        };
+        let mut spec = parse_spec(&text, &source)?;
+        for muscle in &mut spec.muscles {
+            if let spec::DynamicsSpec::WintersStark(ws) = &mut muscle.dynamics {
+                ws.discrete = discrete;
+            }
+        }
+        compile::compile(spec, &text, &source, &MuscleRegistry::new())
     }
 
     /// Validates a model built in code (or generated): `source` names it in messages and is
@@ -139,6 +153,16 @@ impl Model {
         let m = &self.muscles[i];
         MuscleTerms::stationary(m.dynamics.max_isometric_force(), m.pcsa, m.volume, lower, upper)
     }
+}
+
+/// The spec of a model file's text, with ron's errors located in `source`.
+fn parse_spec(text: &str, source: &Path) -> Result<ModelSpec> {
+    let options =
+        ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+    options.from_str(text).map_err(|e| Error::ModelSyntax {
+        location: Location::new(source, e.span.start.line, e.span.start.col),
+        message: syntax_message(&e.code),
+    })
 }
 
 /// ron's message, phrased for a biomechanist where it is terse.

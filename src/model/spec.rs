@@ -150,6 +150,10 @@ pub struct WintersStarkSpec {
     /// Parallel elastic element, default none (F_pe = 0).
     #[serde(default)]
     pub parallel_elastic: Option<ParallelElasticSpec>,
+    /// The discrete analogue of the activation dynamics the inverse inverts: `switching`
+    /// (default: through the E = A switch) or `paper` (Table 1, for comparisons).
+    #[serde(default)]
+    pub discrete: crate::muscle::DiscreteAnalogue,
 }
 
 /// A CE force-velocity relation.

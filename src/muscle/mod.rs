@@ -17,7 +17,9 @@
 //! `examples/06_custom_muscle.rs` defines a rigid-tendon Hill muscle outside the crate.
 
 mod activation;
+mod active_state_switch;
 mod contraction;
+mod discrete_analogue;
 mod dynamics;
 mod elastic;
 mod first_order;
@@ -30,6 +32,7 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
+pub use discrete_analogue::DiscreteAnalogue;
 pub use contraction::{ContractileElement, ContractionStep, ContractionWork, ACTIVE_STATE_TOLERANCE};
 pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use super::contraction::{ContractileElement, ContractionStep, ContractionWork};
 use super::root::increasing_root;
 use super::{
-    ActivationDynamics, ActiveForceLength, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleCounters,
+    ActivationDynamics, ActiveForceLength, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleCounters,
     MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
 };
 use crate::Result;
@@ -50,6 +50,8 @@ pub struct WintersStarkMuscle {
     pub fmax: f64,
     /// Excitation and active-state dynamics.
     pub activation: ActivationDynamics,
+    /// The discrete analogue of the activation dynamics the inverse method inverts.
+    pub discrete: DiscreteAnalogue,
     /// CE force-velocity relation.
     pub force_velocity: Arc<dyn ForceVelocity>,
     /// CE active force-length relation (None: f_l = 1, as in the paper).
@@ -119,11 +121,8 @@ impl WintersStarkMuscle {
 
     /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
     fn activation_step(&self, history: &[f64], input: f64, dt: f64) -> (f64, f64) {
-        let excitation = self.activation.next_excitation(history[E], input, dt);
-        (
-            excitation,
-            self.activation.next_active_state(history[A], excitation, dt),
-        )
+        self.discrete
+            .step(&self.activation, history[E], history[A], input, dt)
     }
 
     /// The discrete step on the grid already in `work` (built for the same interval).
@@ -253,8 +252,9 @@ impl MuscleModel for WintersStarkMuscle {
         )?;
         // stages 2 and 3: active state and excitation, analytically
         let history = interval.history;
-        let excitation = self.activation.excitation_for(history[A], active_state, interval.dt);
-        let input = self.activation.input_for(history[E], excitation, interval.dt);
+        let (excitation, input) =
+            self.discrete
+                .invert(&self.activation, history[E], history[A], active_state, interval.dt);
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
@@ -339,6 +339,7 @@ pub(crate) mod tests {
                 deactivation_time: 0.050,
                 minimal_active_state: 0.005,
             },
+            discrete: DiscreteAnalogue::default(),
             force_velocity: Arc::new(TangentForceVelocity::happee1994(1.0)),
             force_length: None,
             series_elastic: Arc::new(ExponentialSeriesElastic {

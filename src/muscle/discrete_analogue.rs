@@ -1,0 +1,74 @@
+//! Which discrete analogue of the activation dynamics the inverse method inverts: the paper's
+//! (Table 1, right column) or the one that follows the continuous model through the E = A
+//! switch.
+
+use serde::{Deserialize, Serialize};
+
+use super::ActivationDynamics;
+
+/// The discrete analogue of the excitation and active-state stages.
+///
+/// Both share the excitation stage E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne (the input held over
+/// the interval, exact for the linear equation) and the meaning of each state, so the lags, the
+/// bounds (u = 0 and 1) and the input time t_k + 1.5 DT are the same. They differ in the
+/// active-state stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiscreteAnalogue {
+    /// The paper's: E held over the interval, one time constant chosen by the sign of E - A at
+    /// its start. Kept for the validation comparisons.
+    Paper,
+    /// E linear over the interval (through the interval's excitation at its middle, with the
+    /// slope of the last two excitations), the E = A crossing located inside it and T_act and T_deact used on their
+    /// sides, solved exactly ([`ActivationDynamics::next_active_state_through_switch`]).
+    #[default]
+    Switching,
+}
+
+impl DiscreteAnalogue {
+    /// Its name in a model file and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Switching => "switching",
+        }
+    }
+
+    /// `paper` or `switching`.
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "paper" => Some(Self::Paper),
+            "switching" => Some(Self::Switching),
+            _ => None,
+        }
+    }
+
+    /// The two stages forward: (E_{k+1}, A_{k+1}) (-) from the history E_k = `excitation`,
+    /// A_k = `active_state` and the input u_k = `input` held over an interval of `dt` (s).
+    pub fn step(self, dynamics: &ActivationDynamics, excitation: f64, active_state: f64, input: f64, dt: f64) -> (f64, f64) {
+        let next = dynamics.next_excitation(excitation, input, dt);
+        let active = match self {
+            Self::Paper => dynamics.next_active_state(active_state, next, dt),
+            Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
+        };
+        (next, active)
+    }
+
+    /// The two stages inverted: (E_{k+1}, u_k) (-) from the history E_k = `excitation`,
+    /// A_k = `active_state` and the active state A_{k+1} = `next_active_state` the CE/SE stage
+    /// found.
+    pub fn invert(
+        self,
+        dynamics: &ActivationDynamics,
+        excitation: f64,
+        active_state: f64,
+        next_active_state: f64,
+        dt: f64,
+    ) -> (f64, f64) {
+        let next = match self {
+            Self::Paper => dynamics.excitation_for(active_state, next_active_state, dt),
+            Self::Switching => dynamics.excitation_through_switch(active_state, next_active_state, excitation, dt),
+        };
+        (next, dynamics.input_for(excitation, next, dt))
+    }
+}
