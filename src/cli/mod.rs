@@ -15,6 +15,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
 use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::io::Table;
+use myoinverse::muscle::DiscreteAnalogue;
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
 
@@ -65,6 +66,10 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+        /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
+        /// model's: `switching` (through the E = A switch, the default) or `paper` (Table 1).
+        #[arg(long, value_parser = ["paper", "switching"])]
+        discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
@@ -213,11 +218,16 @@ fn execute(command: Command) -> Result<Outcome> {
             dt,
             criterion,
             one_stage,
+            discrete,
             timings,
             static_mode,
             smoothing,
         } => {
-            let mut model = Model::load(&model)?;
+            let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
+                Some(Some(analogue)) => Model::load_with_discrete(&model, analogue)?,
+                Some(None) => return Err(Error::invalid("--discrete is `paper` or `switching`")),
+                None => Model::load(&model)?,
+            };
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }

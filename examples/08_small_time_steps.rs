@@ -1,0 +1,199 @@
+//! # Solving at the rate the movement was sampled: the discrete analogue at small DT
+//!
+//! A user who samples at 100 Hz to 4 kHz solves at that rate. This example makes movements as
+//! such a user would test the method: inputs of its own (dynamic-optimisation-like bursts, a
+//! maximal-effort burst, a slow movement, a reverse movement, co-contraction), forward-simulated
+//! by the continuous model at DT, and solved at the same DT, once with each discrete analogue of
+//! the activation dynamics ([`DiscreteAnalogue::Paper`] and [`DiscreteAnalogue::Switching`]).
+//! The bundled reference inputs (the demo's) come first, for comparison. The movements are feasible by construction (inputs in [0, 1]), so every infeasible sample
+//! and every spike is the discrete analogue's.
+//!
+//! Columns per analogue: `infeas` samples that needed reserve torques; `spikes` inputs more than
+//! 0.15 above or below both neighbours where the input used is not; `rms` the input RMS against
+//! the inputs used, each estimate at its input time t_k + 1.5 DT.
+//!
+//! With `--figure OUT.png` it also draws both analogues' inputs of the first movement at
+//! 0.25 ms over the inputs used.
+//!
+//! Run: `cargo run --release --example 08_small_time_steps [-- --figure out/inputs_0.25ms.png]`
+
+use myoinverse::compare::input_rms;
+use myoinverse::forward::{simulate, Inputs, SimulationOptions};
+use myoinverse::inverse::{solve, InverseOptions, Solution};
+use myoinverse::muscle::DiscreteAnalogue;
+use myoinverse::{Model, Result};
+
+/// Input sets of the study: name, duration (s), and the inputs (nodes linear between).
+fn movements(names: &[String]) -> Result<Vec<(&'static str, f64, Inputs)>> {
+    let nodes = |rows: &[(f64, f64, f64)]| Inputs {
+        muscle_names: names.to_vec(),
+        time: rows.iter().map(|r| r.0).collect(),
+        values: rows.iter().flat_map(|r| [r.1, r.2]).collect(),
+    };
+    let bundled = myoinverse::io::Table::parse(
+        include_str!("../models/happee1994_arm.reference_inputs.csv"),
+        std::path::Path::new("models/happee1994_arm.reference_inputs.csv"),
+    )?;
+    Ok(vec![
+        (
+            "bundled (demo)",
+            0.7,
+            Inputs::from_table(&bundled, names)?,
+        ),
+        (
+            "bursts",
+            0.6,
+            nodes(&[
+                (0.0, 0.0, 0.0),
+                (0.10, 0.0, 0.0),
+                (0.11, 0.85, 0.0),
+                (0.14, 0.7, 0.0),
+                (0.18, 0.35, 0.0),
+                (0.20, 0.0, 0.0),
+                (0.22, 0.0, 0.55),
+                (0.25, 0.0, 0.8),
+                (0.29, 0.0, 0.3),
+                (0.32, 0.0, 0.0),
+                (0.34, 0.1, 0.0),
+                (0.40, 0.0, 0.0),
+                (0.6, 0.0, 0.0),
+            ]),
+        ),
+        (
+            "maximal",
+            0.5,
+            nodes(&[
+                (0.0, 0.0, 0.0),
+                (0.10, 0.0, 0.0),
+                (0.101, 1.0, 0.0),
+                (0.15, 1.0, 0.0),
+                (0.151, 0.0, 0.0),
+                (0.17, 0.0, 0.6),
+                (0.22, 0.0, 0.6),
+                (0.26, 0.0, 0.0),
+                (0.5, 0.0, 0.0),
+            ]),
+        ),
+        (
+            "slow",
+            1.5,
+            nodes(&[
+                (0.0, 0.0, 0.0),
+                (0.2, 0.0, 0.0),
+                (0.5, 0.12, 0.0),
+                (0.8, 0.0, 0.0),
+                (1.1, 0.0, 0.1),
+                (1.5, 0.0, 0.0),
+            ]),
+        ),
+        (
+            "reverse",
+            0.6,
+            nodes(&[
+                (0.0, 0.0, 0.0),
+                (0.10, 0.0, 0.0),
+                (0.12, 0.0, 0.7),
+                (0.17, 0.0, 0.4),
+                (0.21, 0.0, 0.0),
+                (0.23, 0.6, 0.0),
+                (0.28, 0.3, 0.0),
+                (0.31, 0.0, 0.0),
+                (0.6, 0.0, 0.0),
+            ]),
+        ),
+        (
+            "co-contraction",
+            0.6,
+            nodes(&[
+                (0.0, 0.3, 0.3),
+                (0.10, 0.3, 0.3),
+                (0.14, 0.6, 0.4),
+                (0.20, 0.35, 0.5),
+                (0.26, 0.3, 0.3),
+                (0.6, 0.3, 0.3),
+            ]),
+        ),
+    ])
+}
+
+/// Infeasible samples, spikes and input RMS of one solve against the inputs used.
+fn measure(solution: &Solution, used: &Inputs) -> (usize, Vec<(f64, usize, f64)>, f64) {
+    let n = solution.muscle_names.len();
+    let s = solution.samples();
+    let mut u = vec![0.0; n];
+    let refs: Vec<Vec<f64>> = (0..s)
+        .map(|k| {
+            used.at(solution.input_time[k], &mut u);
+            u.clone()
+        })
+        .collect();
+    let stands_out = |x: f64, l: f64, r: f64| (x - l).abs() > 0.15 && (x - r).abs() > 0.15 && (x - l) * (x - r) > 0.0;
+    let mut spikes = Vec::new();
+    for k in 1..s.saturating_sub(1) {
+        for i in 0..n {
+            let (a, x, b) = (
+                solution.input[(k - 1) * n + i],
+                solution.input[k * n + i],
+                solution.input[(k + 1) * n + i],
+            );
+            if a.is_finite()
+                && x.is_finite()
+                && b.is_finite()
+                && stands_out(x, a, b)
+                && !stands_out(refs[k][i], refs[k - 1][i], refs[k + 1][i])
+            {
+                spikes.push((solution.input_time[k], i, x - refs[k][i]));
+            }
+        }
+    }
+    (
+        solution.diagnostics.infeasible.len(),
+        spikes,
+        input_rms(solution, used).unwrap_or(f64::NAN),
+    )
+}
+
+fn main() -> Result<()> {
+    let figure = std::env::args().skip_while(|a| a != "--figure").nth(1);
+    let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper)?;
+    let switching = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching)?;
+    let names = paper.muscle_names();
+    println!(
+        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
+        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
+    );
+    println!("{:<15} {:>7} | {:^22} | {:^22}", "", "", "paper", "switching");
+    for (label, duration, inputs) in movements(&names)? {
+        for dt_ms in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
+            let dt = dt_ms * 1e-3;
+            let simulation = simulate(&paper, &inputs, &SimulationOptions::new(1, dt, duration))?;
+            let motion = &simulation.motion;
+            let mut row = format!("{label:<15} {dt_ms:>7} |");
+            let mut notes = String::from(" spikes (input time/muscle/error):");
+            for model in [&paper, &switching] {
+                let solution = solve(model, motion, &InverseOptions::default())?;
+                let (infeasible, spikes, rms) = measure(&solution, &inputs);
+                row += &format!(" {infeasible:>6} {:>6} {rms:>7.4} |", spikes.len());
+                notes += &spikes
+                    .iter()
+                    .take(3)
+                    .map(|(t, i, e)| format!(" {t:.4}/{}/{e:+.2}", &names[*i][..5]))
+                    .collect::<String>();
+                notes += " |";
+                if let (Some(path), "bursts", true) = (&figure, label, dt_ms == 0.25) {
+                    let analogue = if std::ptr::eq(model, &paper) { "paper" } else { "switching" };
+                    let path = path.replace(".png", &format!("_{analogue}.png"));
+                    myoinverse::plot::plot_solution(
+                        &solution.to_table(),
+                        Some(&simulation.to_table()),
+                        std::path::Path::new(&path),
+                        &myoinverse::plot::PlotOptions::default()
+                            .with_title(format!("{label} at DT = 0.25 ms, {analogue} discrete analogue")),
+                    )?;
+                }
+            }
+            println!("{row}{}", if notes.contains('/') { notes.as_str() } else { "" });
+        }
+    }
+    Ok(())
+}
