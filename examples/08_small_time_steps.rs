@@ -12,7 +12,7 @@
 //! 0.15 above or below both neighbours where the input used is not; `rms` the input RMS against
 //! the inputs used, each estimate at its input time t_k + 1.5 DT.
 //!
-//! With `--figure OUT.png` it also draws both analogues' inputs of the first movement at
+//! With `--figure OUT.png` it also draws both analogues' inputs of the first movement (the demo's) at
 //! 0.25 ms over the inputs used.
 //!
 //! Run: `cargo run --release --example 08_small_time_steps [-- --figure out/inputs_0.25ms.png]`
@@ -35,11 +35,7 @@ fn movements(names: &[String]) -> Result<Vec<(&'static str, f64, Inputs)>> {
         std::path::Path::new("models/happee1994_arm.reference_inputs.csv"),
     )?;
     Ok(vec![
-        (
-            "bundled (demo)",
-            0.7,
-            Inputs::from_table(&bundled, names)?,
-        ),
+        ("bundled (demo)", 0.7, Inputs::from_table(&bundled, names)?),
         (
             "bursts",
             0.6,
@@ -180,8 +176,12 @@ fn main() -> Result<()> {
                     .map(|(t, i, e)| format!(" {t:.4}/{}/{e:+.2}", &names[*i][..5]))
                     .collect::<String>();
                 notes += " |";
-                if let (Some(path), "bursts", true) = (&figure, label, dt_ms == 0.25) {
-                    let analogue = if std::ptr::eq(model, &paper) { "paper" } else { "switching" };
+                if let (Some(path), "bundled (demo)", true) = (&figure, label, dt_ms == 0.25) {
+                    let analogue = if std::ptr::eq(model, &paper) {
+                        "paper"
+                    } else {
+                        "switching"
+                    };
                     let path = path.replace(".png", &format!("_{analogue}.png"));
                     myoinverse::plot::plot_solution(
                         &solution.to_table(),

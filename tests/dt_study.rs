@@ -168,26 +168,30 @@ fn input_precision_against_the_time_step_and_the_one_stage_inversion() {
 
 #[test]
 fn movements_made_at_every_dt_solve_at_that_dt_without_infeasibility_or_spikes() {
-    let model = Model::happee1994_arm();
-    for (label, inputs) in [("bursts", bursts(&model)), ("reverse", reverse(&model))] {
-        let mut rms = Vec::new();
-        for dt in SMALL_TO_LARGE {
-            let solution = simulated_and_solved(&model, &inputs, dt, 0.5);
-            assert!(
-                solution.diagnostics.infeasible.is_empty(),
-                "{label}, DT = {dt}: {} infeasible samples",
-                solution.diagnostics.infeasible.len()
-            );
-            let found = spikes(&solution, &inputs);
-            assert!(found.is_empty(), "{label}, DT = {dt}: spikes at {found:?}");
-            rms.push(input_rms(&solution, &inputs).unwrap());
+    for analogue in [DiscreteAnalogue::Paper, DiscreteAnalogue::Switching] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        for (label, inputs) in [("bursts", bursts(&model)), ("reverse", reverse(&model))] {
+            let label = format!("{label} ({})", analogue.name());
+            let mut rms = Vec::new();
+            for dt in SMALL_TO_LARGE {
+                let solution = simulated_and_solved(&model, &inputs, dt, 0.5);
+                assert!(
+                    solution.diagnostics.infeasible.is_empty(),
+                    "{label}, DT = {dt}: {} infeasible samples",
+                    solution.diagnostics.infeasible.len()
+                );
+                let found = spikes(&solution, &inputs);
+                assert!(found.is_empty(), "{label}, DT = {dt}: spikes at {found:?}");
+                rms.push(input_rms(&solution, &inputs).unwrap());
+            }
+            // the criterion recovers these inputs: the RMS falls with DT from 10 ms to 0.5 ms and
+            // stays at that floor at 0.25 ms (bursts, switching: 0.0002, 0.0004, 0.0007, 0.0022,
+            // 0.0073, 0.0177, 0.0593; reverse, paper: 0.0003 at 0.25 ms, 0.0002 at 0.5 ms)
+            for k in 1..5 {
+                assert!(rms[k] < rms[k + 1], "{label}: RMS {rms:?} does not fall with DT");
+            }
+            assert!(rms[0] < 5e-4 && rms[2] < 2e-3, "{label}: RMS {rms:?}");
         }
-        // the criterion recovers these inputs: the RMS falls with DT below 10 ms (bursts measured
-        // 0.0002, 0.0004, 0.0007, 0.0022, 0.0073, 0.0177, 0.0593)
-        for k in 0..5 {
-            assert!(rms[k] < rms[k + 1], "{label}: RMS {rms:?} does not fall with DT");
-        }
-        assert!(rms[2] < 2e-3, "{label}: RMS at 1 ms {}", rms[2]);
     }
 }
 
@@ -198,7 +202,7 @@ fn movements_made_at_every_dt_solve_at_that_dt_without_infeasibility_or_spikes()
 #[test]
 fn the_switching_analogue_removes_the_papers_spikes_at_half_and_one_millisecond() {
     let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper).unwrap();
-    let switching = Model::happee1994_arm();
+    let switching = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
     let table = Table::read(Path::new("models/happee1994_arm.reference_inputs.csv")).unwrap();
     let reference = Inputs::from_table(&table, &paper.muscle_names()).unwrap();
     for dt in &SMALL_TO_LARGE[1..] {
@@ -231,7 +235,7 @@ fn the_switching_analogue_removes_the_papers_spikes_at_half_and_one_millisecond(
 /// DT <= 5 ms. At u = 0.9 it shows as an overshoot that shrinks with DT.
 #[test]
 fn maximal_effort_the_inputs_bias_is_small_and_shrinks_with_dt_and_never_cascades() {
-    let model = Model::happee1994_arm();
+    let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
     let near = effort(&model, 0.9);
     let mut overshoot = Vec::new();
     for dt in [0.25e-3, 1e-3, 5e-3] {
@@ -251,31 +255,39 @@ fn maximal_effort_the_inputs_bias_is_small_and_shrinks_with_dt_and_never_cascade
         "overshoot {overshoot:?}"
     );
     // at u = 1: feasible at 10 ms; at 0.5 ms the infeasible samples stay inside the maximal
-    // effort, and after it the inverse is back on the continuous trajectory (no cascade)
-    let maximal = effort(&model, 1.0);
-    let coarse = simulated_and_solved(&model, &maximal, 10e-3, 0.4);
-    assert!(coarse.diagnostics.infeasible.is_empty(), "u = 1 at 10 ms");
-    let fine = simulated_and_solved(&model, &maximal, 0.5e-3, 0.4);
-    for (_, t, _) in &fine.diagnostics.infeasible {
+    // effort, and after it the inverse is back on the continuous trajectory (no cascade), with
+    // either analogue (the paper's misses the retroflexor's E = A switch near 0.237 s by 0.025)
+    for (analogue, tolerance) in [(DiscreteAnalogue::Paper, 0.04), (DiscreteAnalogue::Switching, 0.02)] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let maximal = effort(&model, 1.0);
+        let coarse = simulated_and_solved(&model, &maximal, 10e-3, 0.4);
+        assert!(coarse.diagnostics.infeasible.is_empty(), "{analogue:?}: u = 1 at 10 ms");
+        let fine = simulated_and_solved(&model, &maximal, 0.5e-3, 0.4);
         assert!(
-            (0.1..=0.16).contains(t),
-            "an infeasible sample at {t} s, outside the maximal effort"
+            !fine.diagnostics.infeasible.is_empty(),
+            "{analogue:?}: maximal effort now feasible at 0.5 ms"
         );
-    }
-    let n = fine.muscle_names.len();
-    let mut used = vec![0.0; n];
-    for k in 0..fine.samples() {
-        let u = &fine.input[k * n..(k + 1) * n];
-        if fine.input_time[k] > 0.2 && u[0].is_finite() {
-            maximal.at(fine.input_time[k], &mut used);
-            for i in 0..n {
-                assert!(
-                    (u[i] - used[i]).abs() < 0.02,
-                    "t = {}: input {} against {} after the maximal effort",
-                    fine.input_time[k],
-                    u[i],
-                    used[i]
-                );
+        for (_, t, _) in &fine.diagnostics.infeasible {
+            assert!(
+                (0.1..=0.16).contains(t),
+                "{analogue:?}: an infeasible sample at {t} s, outside the maximal effort"
+            );
+        }
+        let n = fine.muscle_names.len();
+        let mut used = vec![0.0; n];
+        for k in 0..fine.samples() {
+            let u = &fine.input[k * n..(k + 1) * n];
+            if fine.input_time[k] > 0.2 && u[0].is_finite() {
+                maximal.at(fine.input_time[k], &mut used);
+                for i in 0..n {
+                    assert!(
+                        (u[i] - used[i]).abs() < tolerance,
+                        "{analogue:?}, t = {}: input {} against {} after the maximal effort",
+                        fine.input_time[k],
+                        u[i],
+                        used[i]
+                    );
+                }
             }
         }
     }

@@ -67,7 +67,7 @@ enum Command {
         #[arg(long)]
         one_stage: bool,
         /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
-        /// model's: `switching` (through the E = A switch, the default) or `paper` (Table 1).
+        /// model's: `paper` (Table 1, the default) or `switching` (through the E = A switch).
         #[arg(long, value_parser = ["paper", "switching"])]
         discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.

@@ -91,7 +91,10 @@ impl Model {
     /// `--discrete`).
     pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
         let (text, source) = match name_or_path {
-            "happee1994_arm" | "bundled" => (HAPPEE1994_ARM.to_string(), PathBuf::from("<bundled happee1994_arm.ron>")),
+            "happee1994_arm" | "bundled" => (
+                HAPPEE1994_ARM.to_string(),
+                PathBuf::from("<bundled happee1994_arm.ron>"),
+            ),
             path => (
                 std::fs::read_to_string(path).map_err(|e| Error::io(Path::new(path), e))?,
                 PathBuf::from(path),
@@ -157,8 +160,7 @@ impl Model {
 
 /// The spec of a model file's text, with ron's errors located in `source`.
 fn parse_spec(text: &str, source: &Path) -> Result<ModelSpec> {
-    let options =
-        ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
     options.from_str(text).map_err(|e| Error::ModelSyntax {
         location: Location::new(source, e.span.start.line, e.span.start.col),
         message: syntax_message(&e.code),

@@ -150,8 +150,8 @@ pub struct WintersStarkSpec {
     /// Parallel elastic element, default none (F_pe = 0).
     #[serde(default)]
     pub parallel_elastic: Option<ParallelElasticSpec>,
-    /// The discrete analogue of the activation dynamics the inverse inverts: `switching`
-    /// (default: through the E = A switch) or `paper` (Table 1, for comparisons).
+    /// The discrete analogue of the activation dynamics the inverse inverts: `paper` (default,
+    /// Table 1) or `switching` (through the E = A switch).
     #[serde(default)]
     pub discrete: crate::muscle::DiscreteAnalogue,
 }

@@ -27,8 +27,8 @@
 //! most about 0.2 at a switch, so an error in one excitation dies out within a sample or two
 //! (`the_inverse_recursion_is_damped_at_every_time_step`).
 
-use super::ActivationDynamics;
 use super::increasing_root;
+use super::ActivationDynamics;
 
 /// A stage's answer is polished until its correction is below this (-): far below the 1e-10 to
 /// which the stages must invert each other after the T_ne / DT amplification.
@@ -86,7 +86,10 @@ impl ActivationDynamics {
         let single = |tau: f64| {
             let c = -(-dt / tau).exp_m1();
             let (a, b) = (1.0 + 0.5 * c - c * tau / dt, -1.0 + 0.5 * c + c * tau / dt);
-            ((next_active_state - (1.0 - c) * active_state - b * previous_excitation) / a, a)
+            (
+                (next_active_state - (1.0 - c) * active_state - b * previous_excitation) / a,
+                a,
+            )
         };
         let ((e_act, slope_act), (e_deact, slope_deact)) =
             (single(self.activation_time), single(self.deactivation_time));

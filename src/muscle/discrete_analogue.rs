@@ -16,12 +16,13 @@ use super::ActivationDynamics;
 #[serde(rename_all = "snake_case")]
 pub enum DiscreteAnalogue {
     /// The paper's: E held over the interval, one time constant chosen by the sign of E - A at
-    /// its start. Kept for the validation comparisons.
+    /// its start. The default: the switching analogue's round trip is worse on some movements
+    /// (docs/validation.md).
+    #[default]
     Paper,
     /// E linear over the interval (through the interval's excitation at its middle, with the
     /// slope of the last two excitations), the E = A crossing located inside it and T_act and T_deact used on their
     /// sides, solved exactly ([`ActivationDynamics::next_active_state_through_switch`]).
-    #[default]
     Switching,
 }
 
@@ -45,7 +46,14 @@ impl DiscreteAnalogue {
 
     /// The two stages forward: (E_{k+1}, A_{k+1}) (-) from the history E_k = `excitation`,
     /// A_k = `active_state` and the input u_k = `input` held over an interval of `dt` (s).
-    pub fn step(self, dynamics: &ActivationDynamics, excitation: f64, active_state: f64, input: f64, dt: f64) -> (f64, f64) {
+    pub fn step(
+        self,
+        dynamics: &ActivationDynamics,
+        excitation: f64,
+        active_state: f64,
+        input: f64,
+        dt: f64,
+    ) -> (f64, f64) {
         let next = dynamics.next_excitation(excitation, input, dt);
         let active = match self {
             Self::Paper => dynamics.next_active_state(active_state, next, dt),

@@ -32,8 +32,8 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
-pub use discrete_analogue::DiscreteAnalogue;
 pub use contraction::{ContractileElement, ContractionStep, ContractionWork, ACTIVE_STATE_TOLERANCE};
+pub use discrete_analogue::DiscreteAnalogue;
 pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
 pub use first_order::FirstOrderActivation;

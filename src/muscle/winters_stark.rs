@@ -6,8 +6,8 @@ use std::sync::Arc;
 use super::contraction::{ContractileElement, ContractionStep, ContractionWork};
 use super::root::increasing_root;
 use super::{
-    ActivationDynamics, ActiveForceLength, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleCounters,
-    MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
+    ActivationDynamics, ActiveForceLength, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval, InverseStep,
+    MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
 };
 use crate::Result;
 
@@ -121,8 +121,7 @@ impl WintersStarkMuscle {
 
     /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
     fn activation_step(&self, history: &[f64], input: f64, dt: f64) -> (f64, f64) {
-        self.discrete
-            .step(&self.activation, history[E], history[A], input, dt)
+        self.discrete.step(&self.activation, history[E], history[A], input, dt)
     }
 
     /// The discrete step on the grid already in `work` (built for the same interval).
