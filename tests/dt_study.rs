@@ -228,11 +228,11 @@ fn the_switching_analogue_removes_the_papers_spikes_at_half_and_one_millisecond(
     }
 }
 
-/// Maximal effort, diagnosed: during a fast force rise the inverse's input carries a small
-/// positive bias (the CE/SE stage holds A over the interval while the continuous A rises, and
-/// the instant of the interval that its held value stands for moves as the CE/SE stiffens). At
-/// u = 1 that bias is beyond the bound: samples of the 50 ms at u = 1 are declared infeasible at
-/// DT <= 5 ms. At u = 0.9 it shows as an overshoot that shrinks with DT.
+/// Maximal effort: during a fast force rise the inverse's input carries a small positive bias
+/// (cause open: not BOUND_SNAP, not the CE/SE tolerance, not the active-state stage; see
+/// docs/validation.md). At u = 1 that bias is beyond the bound: samples of the 50 ms at u = 1
+/// are declared infeasible at DT <= 5 ms. At u = 0.9 it shows as an overshoot that shrinks with
+/// DT.
 #[test]
 fn maximal_effort_the_inputs_bias_is_small_and_shrinks_with_dt_and_never_cascades() {
     let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
