@@ -24,7 +24,8 @@
 //! whose coefficient -w_0 / w_1 tends to -1 as DT falls: an almost undamped alternating mode.
 //! Centred on E_k, the line's E_{k-1} enters only through the slope: off the switch the
 //! coefficient of E_{k-1} in the inverse is about (DT / T_a) / 12 (0.002 at DT = 0.25 ms), and at
-//! most about 0.2 at a switch, so an error in one excitation dies out within a sample or two
+//! most 0.24 through a switch (over the test's cases), so an error in one excitation dies out
+//! within a sample or two
 //! (`the_inverse_recursion_is_damped_at_every_time_step`).
 
 use super::increasing_root;
@@ -224,7 +225,8 @@ mod tests {
                 let moved = act.excitation_through_switch(a, next, e_prev + h, dt);
                 largest = largest.max(((moved - e) / h).abs());
             }
-            // 0.135 at 20 ms off the switch, ~0.2 through it; far from the held-interval's ~1
+            // 0.135 at 20 ms off the switch; through it 0.19 (10 ms) to 0.235 (0.25 ms): far
+            // from the ~1 of an excitation linear between samples
             assert!(largest < 0.3, "dt {dt}: recursion coefficient {largest}");
             if dt <= 1e-3 {
                 assert!(largest < 0.25, "dt {dt}: recursion coefficient {largest}");
