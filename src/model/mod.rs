@@ -101,13 +101,36 @@ impl Model {
     /// Parses and validates RON text whose `Custom` muscles name kinds of `registry`.
     pub fn from_ron_with(text: &str, source: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let source = source.as_ref();
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
-        let spec: ModelSpec = options.from_str(text).map_err(|e| Error::ModelSyntax {
-            location: Location::new(source, e.span.start.line, e.span.start.col),
-            message: syntax_message(&e.code),
-        })?;
-        compile::compile(spec, text, source, registry)
+        compile::compile(parse_spec(text, source)?, text, source, registry)
+    }
+
+    /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
+    /// with the discrete analogue `discrete` whatever the file says (the command line's
+    /// `--discrete`).
+    pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
+        let (text, source) = match name_or_path {
+            "happee1994_arm" | "bundled" => (
+                HAPPEE1994_ARM.to_string(),
+                PathBuf::from("<bundled happee1994_arm.ron>"),
+            ),
+            path => (
+                std::fs::read_to_string(path).map_err(|e| Error::io(Path::new(path), e))?,
+                PathBuf::from(path),
+            ),
+        };
+        let mut spec = if is_osim(&source) {
+            crate::osim::import_str(&text, &source, &crate::osim::ImportOptions::default())?.spec
+        } else {
+            parse_spec(&text, &source)?
+        };
+        for muscle in &mut spec.muscles {
+            if let spec::DynamicsSpec::WintersStark(ws) = &mut muscle.dynamics {
+                ws.discrete = discrete;
+            }
+        }
+        // the RON text locates compile errors; an import's spec has no RON text
+        let located = if is_osim(&source) { "" } else { text.as_str() };
+        compile::compile(spec, located, &source, &MuscleRegistry::new())
     }
 
     /// Validates a model built in code (or generated): `source` names it in messages and is
@@ -176,6 +199,15 @@ impl Model {
     }
 }
 
+/// The spec of a model file's text, with ron's errors located in `source`.
+fn parse_spec(text: &str, source: &Path) -> Result<ModelSpec> {
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+    options.from_str(text).map_err(|e| Error::ModelSyntax {
+        location: Location::new(source, e.span.start.line, e.span.start.col),
+        message: syntax_message(&e.code),
+    })
+}
+
 /// ron's message, phrased for a biomechanist where it is terse.
 fn syntax_message(code: &ron::Error) -> String {
     match code {
@@ -208,5 +240,37 @@ mod tests {
         m.muscles[1].path.evaluate(&[0.0], &data, &mut r);
         assert_eq!(r[0], -0.04);
         assert_eq!(m.muscles[0].dynamics.max_isometric_force(), 2500.0);
+    }
+
+    /// `discrete: switching` in the file and `load_with_discrete` give the same model, which
+    /// solves differently from the paper's analogue; an unknown name is a located error.
+    #[test]
+    fn the_discrete_analogue_is_read_from_the_file_or_set_on_loading() {
+        use crate::inverse::{solve, InverseOptions};
+        use crate::muscle::DiscreteAnalogue;
+        let text = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: switching,");
+        let from_file = Model::from_ron(&text, "switching.ron").unwrap();
+        let set = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
+        let paper = Model::happee1994_arm();
+        let sim = crate::forward::simulate(
+            &paper,
+            &crate::forward::Inputs {
+                muscle_names: paper.muscle_names(),
+                time: vec![0.0, 0.05, 0.06, 0.1, 0.11, 0.3],
+                values: vec![0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+            },
+            &crate::forward::SimulationOptions::new(1, 0.002, 0.3),
+        )
+        .unwrap();
+        let [a, b, c] = [&from_file, &set, &paper].map(|m| solve(m, &sim.motion, &InverseOptions::default()).unwrap());
+        let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        assert!(same(&a.input, &b.input));
+        assert!(
+            !same(&a.input, &c.input),
+            "the switching analogue gave the paper's inputs"
+        );
+        let wrong = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: held,");
+        let err = Model::from_ron(&wrong, "wrong.ron").unwrap_err().to_string();
+        assert!(err.contains("wrong.ron:") && err.contains("held"), "{err}");
     }
 }

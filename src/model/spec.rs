@@ -158,6 +158,10 @@ pub struct WintersStarkSpec {
     /// Parallel elastic element, default none (F_pe = 0).
     #[serde(default)]
     pub parallel_elastic: Option<ParallelElasticSpec>,
+    /// The discrete analogue of the activation dynamics the inverse inverts: `paper` (default,
+    /// Table 1) or `switching` (through the E = A switch).
+    #[serde(default)]
+    pub discrete: crate::muscle::DiscreteAnalogue,
 }
 
 /// A CE force-velocity relation.
