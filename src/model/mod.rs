@@ -8,6 +8,7 @@ mod compile;
 mod constraints;
 mod dynamics;
 mod locate;
+mod opensim_muscles;
 mod opensim_spec;
 mod registry;
 pub mod spec;

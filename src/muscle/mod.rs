@@ -24,6 +24,7 @@ mod first_order;
 mod force_length;
 mod force_velocity;
 mod layout;
+pub mod opensim;
 mod pennation;
 mod root;
 mod series;
@@ -201,6 +202,29 @@ pub trait MuscleModel: Send + Sync + fmt::Debug + 'static {
     /// The activation (-) of the stationary isometric state that holds `force` (N) at `length`
     /// (m); may fall outside [0, 1] for a force the muscle cannot hold.
     fn stationary_activation(&self, force: f64, length: f64) -> f64;
+
+    /// Static mode (classic static optimisation, no dynamics): the range of the activation a
+    /// the load sharing may choose (-); default [0, 1].
+    fn static_activation_range(&self) -> [f64; 2] {
+        [0.0, 1.0]
+    }
+
+    /// Static mode: the force (N) of the musculotendon `mt` (length and lengthening velocity)
+    /// at activation `activation` (-), with the state the static mode assumes written into
+    /// `state`. By default the stationary isometric state's force at `mt.length` (velocity
+    /// ignored), as in the first sample of a dynamic solve. OpenSim's muscles override it with
+    /// OpenSim's static-optimisation force, `a F_opt(l_m, dl_m/dt)` (docs/muscles.md).
+    fn static_force(&self, activation: f64, mt: Musculotendon, state: &mut [f64]) -> f64 {
+        self.stationary_state(activation, mt.length, state);
+        self.force(Musculotendon::still(mt.length), state)
+    }
+
+    /// Static mode: the activation (-) whose [`MuscleModel::static_force`] is `force` (N); may
+    /// fall outside the static range for a force the muscle cannot deliver. By default
+    /// [`MuscleModel::stationary_activation`] at `mt.length`.
+    fn static_activation(&self, force: f64, mt: Musculotendon) -> f64 {
+        self.stationary_activation(force, mt.length)
+    }
 
     /// Dynamic bounds of F_i over `interval`: the forces of u = 0 and u = 1.
     fn dynamic_bounds(

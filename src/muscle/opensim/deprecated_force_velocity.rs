@@ -1,0 +1,125 @@
+//! The force-velocity relations of OpenSim's deprecated muscles: the normalised fibre velocity
+//! of the velocity-dependent fibre force in `Thelen2003Muscle_Deprecated` (Thelen 2003 with a
+//! damping term) and in `Schutte1993Muscle_Deprecated` (Schutte's, with damping), and the
+//! generic sigmoid of `ActivationFiberLengthMuscle_Deprecated` that OpenSim's static
+//! optimisation applies to both.
+
+/// The smallest activation `Thelen2003Muscle_Deprecated` divides by (-).
+const THELEN_ACTIVATION_FLOOR: f64 = 1e-6;
+
+/// `Thelen2003Muscle_Deprecated`: with F_a = a f_AL and F the velocity-dependent force
+/// (tendon force / cos(alpha) - passive, normalised), `v = (F - F_a) / (b + d)`, b = F_a + F / A_f
+/// while shortening, `(2 + 2 / A_f)(F_a F_len - F) / (F_len - 1)` while lengthening; continued by
+/// its secant over 1e-6 below F = 0 and above F = 0.95 F_len F_a. v is normalised by the
+/// activation-scaled maximum velocity (`Vmax0 + a (Vmax - Vmax0)`, l_opt/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThelenDeprecatedForceVelocity {
+    /// Shape factor A_f (-), `Af`.
+    pub af: f64,
+    /// Largest normalised lengthening force F_len (-), `Flen`.
+    pub flen: f64,
+    /// Normalised damping d (-), `damping`.
+    pub damping: f64,
+}
+
+impl ThelenDeprecatedForceVelocity {
+    fn shortening(&self, fa: f64, f: f64) -> f64 {
+        (f - fa) / (fa + f / self.af + self.damping)
+    }
+
+    fn lengthening(&self, fa: f64, f: f64) -> f64 {
+        let b = (2.0 + 2.0 / self.af) * (fa * self.flen - f) / (self.flen - 1.0);
+        (f - fa) / (b + self.damping)
+    }
+
+    /// Normalised fibre velocity (-) at activation `activation` (-), active force-length factor
+    /// `fal` (-) and velocity-dependent normalised fibre force `force` (-).
+    pub fn velocity(&self, activation: f64, fal: f64, force: f64) -> f64 {
+        let eps = THELEN_ACTIVATION_FLOOR;
+        let fa = activation.max(eps) * fal;
+        if force < fa {
+            if force < 0.0 {
+                let (v0, v1) = (self.shortening(fa, 0.0), self.shortening(fa, eps));
+                v0 + force * (v1 - v0) / eps
+            } else {
+                self.shortening(fa, force)
+            }
+        } else {
+            let top = 0.95 * fa * self.flen;
+            if force < top {
+                self.lengthening(fa, force)
+            } else {
+                let f1 = (0.95 + eps) * fa * self.flen;
+                let (v0, v1) = (self.lengthening(fa, top), self.lengthening(fa, f1));
+                v0 + (v1 - v0) / (f1 - top) * (force - top)
+            }
+        }
+    }
+}
+
+/// `Schutte1993Muscle_Deprecated`: the normalised fibre velocity (l_opt per `time_scale`) of
+/// the velocity-dependent force F (tendon force / cos(alpha) - passive, normalised, >= 0) with
+/// activation a, active force-length factor f_AL and damping d: linear (F / d) below F = -d, the
+/// smaller root of `v^2 + b v + c = 0` while shortening (F < a f_AL; k_v = 0.15), the larger root
+/// of Schutte's lengthening quadratic (slope 0.13, F_max 1.4) above.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SchutteForceVelocity {
+    /// Normalised damping d (-), `damping`.
+    pub damping: f64,
+}
+
+impl SchutteForceVelocity {
+    /// Normalised fibre velocity (-) at activation `activation`, active force-length factor
+    /// `fal` and velocity-dependent normalised force `force` (all -).
+    pub fn velocity(&self, activation: f64, fal: f64, force: f64) -> f64 {
+        let (kv, slope_k, fmax) = (0.15, 0.13, 1.4);
+        let d = self.damping;
+        let fa = activation * fal;
+        if force < -d {
+            force / d
+        } else if force < fa {
+            let c = kv * (force - fa) / d;
+            let b = -kv * (force / kv + fa + d) / d;
+            (-b - (b * b - 4.0 * c).sqrt()) / 2.0
+        } else {
+            let c = -(slope_k * kv / (d * (kv + 1.0))) * (force - fa);
+            let b = -(force / d - fmax * fa / d - slope_k * kv / (kv + 1.0));
+            (-b + (b * b - 4.0 * c).sqrt()) / 2.0
+        }
+    }
+}
+
+/// `ActivationFiberLengthMuscle_Deprecated`'s generic force-velocity factor of a normalised
+/// shortening velocity v (fibre shortening speed over v_max l_opt):
+/// `f_V = 1.8 - 1.8 / (1 + exp((0.04 - v) / 0.18))` (-). OpenSim's static optimisation takes v
+/// as `-cos(alpha_opt) dl_m/dt / (v_max l_opt)` for the deprecated muscles.
+pub fn generic_force_velocity(shortening_velocity: f64) -> f64 {
+    1.8 - 1.8 / (1.0 + ((0.04 - shortening_velocity) / 0.18).exp())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn isometric_at_the_active_force_and_increasing_in_force() {
+        let t = ThelenDeprecatedForceVelocity {
+            af: 0.3,
+            flen: 1.8,
+            damping: 0.05,
+        };
+        let s = SchutteForceVelocity { damping: 0.1 };
+        for a in [0.0, 0.05, 0.6, 1.0] {
+            assert!(t.velocity(a, 0.8, a.max(1e-6) * 0.8).abs() < 1e-15);
+            assert!(s.velocity(a, 0.8, a * 0.8).abs() < 1e-12);
+            let mut last = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for k in -30..=40 {
+                let f = k as f64 * 0.05;
+                let v = (t.velocity(a, 0.8, f), s.velocity(a, 0.8, f));
+                assert!(v.0 > last.0 && v.1 > last.1, "a {a} f {f}: {v:?} after {last:?}");
+                last = v;
+            }
+        }
+        assert!(generic_force_velocity(0.0) > 0.999 && generic_force_velocity(1.0) < 0.01);
+    }
+}

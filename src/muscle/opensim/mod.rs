@@ -1,0 +1,45 @@
+//! OpenSim's Thelen 2003 and Schutte 1993 muscles (`Thelen2003Muscle`,
+//! `Thelen2003Muscle_Deprecated`, `Schutte1993Muscle_Deprecated`) on the muscle seam, with
+//! OpenSim's curves, in two forms (docs/muscles.md):
+//!
+//! - the dynamic form of the paper's method: an [`ActivationStage`] (activation at lag 1) and a
+//!   [`FibreTendon`] (fibre length at lag 0) simulated over each interval by the crate's
+//!   [`crate::muscle::ContractionStep`], with dynamic bounds and the stage-by-stage inverse
+//!   ([`OpenSimMuscle`]);
+//! - OpenSim's static optimisation: F = a F_opt(l_m, dl_m/dt), F_opt the force at full
+//!   activation as `calcInextensibleTendonActiveFiberForce` computes it
+//!   ([`FibreTendon::static_optimal_force`]).
+//!
+//! Each curve is its own small part, written from OpenSim 4.6's source and checked against
+//! OpenSim's numbers (tests/opensim_muscles.rs).
+
+mod activation;
+mod active_force_length;
+mod deprecated_fibre;
+mod deprecated_force_velocity;
+mod fixed_width_pennation;
+mod passive_force_length;
+mod tendon_force_strain;
+mod thelen_fibre;
+mod thelen_force_velocity;
+mod two_stage;
+
+pub use activation::{ActivationStage, SchutteActivation, ThelenActivation};
+pub use active_force_length::ThelenActiveForceLength;
+pub use deprecated_fibre::{DeprecatedCurves, DeprecatedFibre, SchutteCurves, ThelenDeprecatedCurves};
+pub use deprecated_force_velocity::{generic_force_velocity, SchutteForceVelocity, ThelenDeprecatedForceVelocity};
+pub use fixed_width_pennation::{deprecated_pennation_angle, FixedWidthPennation};
+pub use passive_force_length::{ThelenDeprecatedPassiveForceLength, ThelenPassiveForceLength};
+pub use tendon_force_strain::{ThelenDeprecatedTendon, ThelenTendon};
+pub use thelen_fibre::ThelenFibre;
+pub use thelen_force_velocity::ThelenForceVelocity;
+pub use two_stage::{FibreTendon, OpenSimMuscle, OpenSimMuscleWork};
+
+use crate::muscle::FirstOrderActivation;
+
+/// OpenSim's `Thelen2003Muscle`.
+pub type Thelen2003Muscle = OpenSimMuscle<ThelenActivation, ThelenFibre>;
+/// OpenSim's `Thelen2003Muscle_Deprecated`.
+pub type Thelen2003DeprecatedMuscle = OpenSimMuscle<FirstOrderActivation, DeprecatedFibre<ThelenDeprecatedCurves>>;
+/// OpenSim's `Schutte1993Muscle_Deprecated`.
+pub type Schutte1993Muscle = OpenSimMuscle<SchutteActivation, DeprecatedFibre<SchutteCurves>>;
