@@ -15,6 +15,9 @@ pub struct GeometryPass {
     pub torques: Vec<f64>,
     /// Musculotendon length per sample and muscle (m).
     pub lengths: Vec<f64>,
+    /// Musculotendon lengthening velocity per sample and muscle, dl_m/dt = -sum_k r_k dq_k/dt
+    /// (m/s), from the moment arms and the motion's velocities.
+    pub velocities: Vec<f64>,
     /// Dense moment arms per sample, muscle and DOF (m).
     pub moment_arms: Vec<f64>,
     /// Inverse-dynamics evaluations of the skeleton (one per sample).
@@ -32,6 +35,7 @@ impl GeometryPass {
         let mut data = model.skeleton.new_data();
         let mut torques = vec![0.0; samples * m];
         let mut lengths = vec![0.0; samples * n];
+        let mut velocities = vec![0.0; samples * n];
         let mut moment_arms = vec![0.0; samples * n * m];
         let (mut dynamics_time, mut path_time) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
         for j in 0..samples {
@@ -51,6 +55,8 @@ impl GeometryPass {
             for (i, muscle) in model.muscles.iter().enumerate() {
                 let arms = &mut moment_arms[(j * n + i) * m..(j * n + i + 1) * m];
                 lengths[j * n + i] = muscle.path.evaluate(q, &data, arms);
+                // r_k = -dl_m/dq_k
+                velocities[j * n + i] = -arms.iter().zip(motion.qd(j)).map(|(r, qd)| r * qd).sum::<f64>();
             }
             path_time += paths.elapsed();
         }
@@ -61,6 +67,7 @@ impl GeometryPass {
             spans,
             torques,
             lengths,
+            velocities,
             moment_arms,
             limb_evaluations: samples as u64,
             dynamics_time,
@@ -90,5 +97,13 @@ impl GeometryPass {
     /// Length of muscle i at sample j (m).
     pub fn length(&self, j: usize, i: usize) -> f64 {
         self.lengths[j * self.muscles + i]
+    }
+
+    /// Length (m) and lengthening velocity (m/s) of muscle i at sample j.
+    pub fn musculotendon(&self, j: usize, i: usize) -> crate::muscle::Musculotendon {
+        crate::muscle::Musculotendon {
+            length: self.lengths[j * self.muscles + i],
+            velocity: self.velocities[j * self.muscles + i],
+        }
     }
 }

@@ -126,7 +126,8 @@ pub struct Solution {
     pub force_lb: Vec<f64>,
     /// Dynamic upper bound (N).
     pub force_ub: Vec<f64>,
-    /// Discrete neural input u_k, held over [t_k, t_k+1] (-).
+    /// Discrete neural input u_k, held over [t_k, t_k+1] (-); in static mode the activation
+    /// of the sample's force (written also as the `<muscle>.activation` column).
     pub input: Vec<f64>,
     /// The muscles' states by name, samples x muscles each (`excitation`, `active_state`, `lce`
     /// for the paper's muscle): `states.get("active_state")`.
@@ -383,9 +384,21 @@ impl Solution {
         }
         names.extend(self.constraint_names.iter().map(|c| format!("{c}.force")));
         let fields = ["force", "force_lb", "force_ub", "input"];
+        // static mode: each muscle's activation (its input) beside its force, and a state of
+        // that name (the same number) not written twice
+        let own_state = |state: &str| !(self.static_mode && state == "activation");
         for (i, mu) in self.muscle_names.iter().enumerate() {
-            names.extend(fields.iter().map(|f| format!("{mu}.{f}")));
-            names.extend(self.states.of_muscle(i).map(|(state, _)| format!("{mu}.{state}")));
+            names.push(format!("{mu}.force"));
+            if self.static_mode {
+                names.push(format!("{mu}.activation"));
+            }
+            names.extend(fields[1..].iter().map(|f| format!("{mu}.{f}")));
+            names.extend(
+                self.states
+                    .of_muscle(i)
+                    .filter(|(state, _)| own_state(state))
+                    .map(|(state, _)| format!("{mu}.{state}")),
+            );
         }
         let mut t = Table::with_names(&names);
         let (n, m) = (self.muscles(), self.dof_names.len());
@@ -398,8 +411,17 @@ impl Solution {
             row.extend_from_slice(&self.constraint_force[j * u..(j + 1) * u]);
             for i in 0..n {
                 let ix = j * n + i;
-                row.extend([self.force[ix], self.force_lb[ix], self.force_ub[ix], self.input[ix]]);
-                row.extend(self.states.of_muscle(i).map(|(_, values)| values[ix]));
+                row.push(self.force[ix]);
+                if self.static_mode {
+                    row.push(self.input[ix]);
+                }
+                row.extend([self.force_lb[ix], self.force_ub[ix], self.input[ix]]);
+                row.extend(
+                    self.states
+                        .of_muscle(i)
+                        .filter(|(state, _)| own_state(state))
+                        .map(|(_, values)| values[ix]),
+                );
             }
             t.push_row(&row);
         }

@@ -28,7 +28,8 @@ fn interval_length(motion: &Motion, j: usize) -> f64 {
 }
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
-/// isometric muscle at u = 0 and u = 1).
+/// isometric muscle at u = 0 and u = 1; in static mode, its static force over its activation
+/// range, [`crate::muscle::MuscleModel::static_force`]).
 pub(crate) fn bounds(
     model: &Model,
     geometry: &GeometryPass,
@@ -43,6 +44,23 @@ pub(crate) fn bounds(
     let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
+        if static_mode {
+            // the muscle's static force over its activation range, at the sample's length and
+            // velocity (OpenSim's a F_opt(l_m, dl_m/dt) for OpenSim's muscles)
+            let mt = geometry.musculotendon(j, i);
+            let activation = muscle.dynamics.static_activation_range();
+            let scratch = &mut data.next[range];
+            let lower = muscle.dynamics.static_force(activation[0], mt, scratch);
+            let upper = muscle.dynamics.static_force(activation[1], mt, scratch);
+            data.bounds[i] = ForceBounds {
+                lower,
+                upper,
+                activation,
+                ..Default::default()
+            };
+            (data.lower[i], data.upper[i]) = (lower, upper);
+            continue;
+        }
         if stationary {
             let l = geometry.length(j, i);
             let scratch = &mut data.next[range];
@@ -113,8 +131,12 @@ pub(crate) fn programme(
     let dt = interval_length(motion, j);
     data.terms.clear();
     for i in 0..model.muscles.len() {
-        let terms = model.criterion_terms(i, data.lower[i], data.upper[i]);
-        data.terms.push(if stationary {
+        let mut terms = model.criterion_terms(i, data.lower[i], data.upper[i]);
+        data.terms.push(if static_mode {
+            // the activations at the bounds: with them `normalise: activation` is a = F / F_opt
+            terms.active_state = data.bounds[i].activation;
+            terms
+        } else if stationary {
             terms
         } else {
             let lengths = [geometry.length(j - 1, i), geometry.length(j, i)];
@@ -167,15 +189,21 @@ pub(crate) fn inverse_muscle(
         let range = data.states_of(i);
         data.inputs[i] = f64::NAN;
         data.iterations[i] = 0;
+        if static_mode {
+            // the activation of the chosen force and the state the static mode assumes; the
+            // activation is the sample's input
+            let mt = geometry.musculotendon(j, i);
+            let [lo, hi] = muscle.dynamics.static_activation_range();
+            let a = muscle.dynamics.static_activation(data.forces[i], mt).clamp(lo, hi);
+            muscle.dynamics.static_force(a, mt, &mut data.next[range]);
+            data.inputs[i] = a;
+            continue;
+        }
         if stationary {
-            // the first sample, or every sample in static mode: the stationary state that holds
-            // the chosen force; in static mode its activation is the sample's input
+            // the first sample: the stationary state that holds the chosen force
             let l = geometry.length(j, i);
             let a = muscle.dynamics.stationary_activation(data.forces[i], l).clamp(0.0, 1.0);
             muscle.dynamics.stationary_state(a, l, &mut data.next[range]);
-            if static_mode {
-                data.inputs[i] = a;
-            }
             continue;
         }
         if data.held[i] {

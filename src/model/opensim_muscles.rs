@@ -5,8 +5,8 @@ use super::spec::{SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
 use crate::muscle::opensim::{
     DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, Schutte1993Muscle, SchutteActivation, SchutteCurves,
     SchutteForceVelocity, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation, ThelenActiveForceLength,
-    ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength,
-    ThelenDeprecatedTendon, ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
+    ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon,
+    ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
 };
 use crate::muscle::FirstOrderActivation;
 use crate::{Error, Result};
@@ -58,7 +58,13 @@ pub(crate) fn thelen(t: &ThelenSpec, name: &str, at: At) -> Result<Thelen2003Mus
         format!("maximum_pennation_angle must be in [0, pi/2] rad, got {max_angle}"),
     )?;
     let flen = t.flen.0;
-    check(flen > 1.0, at, "Flen", name, format!("Flen must be greater than 1, got {flen}"))?;
+    check(
+        flen > 1.0,
+        at,
+        "Flen",
+        name,
+        format!("Flen must be greater than 1, got {flen}"),
+    )?;
     let threshold = t.fv_linear_extrap_threshold.0;
     check(
         threshold > 1.0 / flen && threshold < 1.0,
@@ -133,7 +139,13 @@ pub(crate) fn thelen(t: &ThelenSpec, name: &str, at: At) -> Result<Thelen2003Mus
 pub(crate) fn thelen_deprecated(t: &ThelenDeprecatedSpec, name: &str, at: At) -> Result<Thelen2003DeprecatedMuscle> {
     pennation(t.pennation_angle_at_optimal.0, at, name)?;
     let flen = t.flen.0;
-    check(flen > 1.0, at, "Flen", name, format!("Flen must be greater than 1, got {flen}"))?;
+    check(
+        flen > 1.0,
+        at,
+        "Flen",
+        name,
+        format!("Flen must be greater than 1, got {flen}"),
+    )?;
     let controls = controls(t.min_control.0, t.max_control.0, at, name)?;
     Ok(OpenSimMuscle {
         activation: FirstOrderActivation {

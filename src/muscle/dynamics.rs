@@ -26,6 +26,13 @@ pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]);
     /// See [`MuscleModel::stationary_activation`].
     fn stationary_activation(&self, force: f64, length: f64) -> f64;
+    /// See [`MuscleModel::static_activation_range`].
+    fn static_activation_range(&self) -> [f64; 2];
+    /// See [`MuscleModel::static_force`]; `state` is of the layout's size and holds the state
+    /// the static mode assumes on return.
+    fn static_force(&self, activation: f64, mt: Musculotendon, state: &mut [f64]) -> f64;
+    /// See [`MuscleModel::static_activation`].
+    fn static_activation(&self, force: f64, mt: Musculotendon) -> f64;
     /// See [`MuscleModel::dynamic_bounds`].
     fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds>;
     /// See [`MuscleModel::invert`].
@@ -82,6 +89,15 @@ impl<M: MuscleModel> MuscleDynamics for M {
     }
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
         MuscleModel::stationary_activation(self, force, length)
+    }
+    fn static_activation_range(&self) -> [f64; 2] {
+        MuscleModel::static_activation_range(self)
+    }
+    fn static_force(&self, activation: f64, mt: Musculotendon, state: &mut [f64]) -> f64 {
+        MuscleModel::static_force(self, activation, mt, state)
+    }
+    fn static_activation(&self, force: f64, mt: Musculotendon) -> f64 {
+        MuscleModel::static_activation(self, force, mt)
     }
     fn dynamic_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Result<ForceBounds> {
         let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;

@@ -108,6 +108,44 @@ impl WintersStarkMuscle {
             .map_or(0.0, |pe| pe.force(contractile_length))
     }
 
+    /// l_ce (m) where the SE carries `A_r Fmax f_l(l_ce) factor + F_pe(l_ce)` at musculotendon
+    /// length `length` (m): in closed form with neither a PE nor a force-length relation, else
+    /// by bisection (the residual falls with l_ce).
+    fn equilibrium_length(&self, activation: f64, length: f64, velocity_factor: f64) -> f64 {
+        // F_se(l_m - l_ce) = A_r Fmax f_l(l_ce) f_v + F_pe(l_ce)
+        let active = self.activation.rescaled(activation) * self.fmax * velocity_factor;
+        let mut lce = length - self.series_elastic.stretch(active);
+        if self.parallel_elastic.is_some() || self.force_length.is_some() {
+            let residual = |l: f64| self.force_at(length, l) - active * self.length_factor(l) - self.passive(l);
+            let (mut lo, mut hi) = (lce, lce);
+            let mut widen = 0;
+            while residual(lo) < 0.0 && widen < 200 {
+                lo -= 0.01;
+                widen += 1;
+            }
+            while residual(hi) > 0.0 && widen < 400 {
+                hi += 0.01;
+                widen += 1;
+            }
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if residual(mid) > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lce = 0.5 * (lo + hi);
+        }
+        lce
+    }
+
+    /// The force-velocity factor of static mode at musculotendon velocity `velocity` (m/s):
+    /// the relative CE force of that CE velocity, not below zero.
+    fn static_velocity_factor(&self, velocity: f64) -> f64 {
+        self.force_velocity.relative_force(velocity).max(0.0)
+    }
+
     /// The step of the CE/SE stage over `interval`.
     fn contraction(interval: &Interval) -> ContractionStep {
         ContractionStep {
@@ -171,41 +209,40 @@ impl MuscleModel for WintersStarkMuscle {
     }
 
     fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]) {
-        // F_se(l_m - l_ce) = A_r Fmax f_l(l_ce) + F_pe(l_ce): in closed form with neither a PE
-        // nor a force-length relation, else by bisection (the residual falls with l_ce)
-        let active = self.activation.rescaled(activation) * self.fmax;
-        let mut lce = length - self.series_elastic.stretch(active);
-        if self.parallel_elastic.is_some() || self.force_length.is_some() {
-            let residual = |l: f64| self.force_at(length, l) - active * self.length_factor(l) - self.passive(l);
-            let (mut lo, mut hi) = (lce, lce);
-            let mut widen = 0;
-            while residual(lo) < 0.0 && widen < 200 {
-                lo -= 0.01;
-                widen += 1;
-            }
-            while residual(hi) > 0.0 && widen < 400 {
-                hi += 0.01;
-                widen += 1;
-            }
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if residual(mid) > 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lce = 0.5 * (lo + hi);
-        }
         state[E] = activation;
         state[A] = activation;
-        state[LCE] = lce;
+        state[LCE] = self.equilibrium_length(activation, length, 1.0);
     }
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
         let lce = length - self.series_elastic.stretch(force);
         self.activation
             .unscaled((force - self.passive(lce)) / (self.fmax * self.length_factor(lce)))
+    }
+
+    /// Static mode: E = A = u, and the CE at the length where the SE carries the CE force
+    /// `A_r Fmax f_l(l_ce) f_v + F_pe(l_ce)`, with the force-velocity factor f_v at the
+    /// musculotendon's velocity (the SE's own rate of stretch neglected, as a rigid tendon
+    /// would). At rest this is the stationary isometric state.
+    fn static_force(&self, activation: f64, mt: Musculotendon, state: &mut [f64]) -> f64 {
+        let factor = self.static_velocity_factor(mt.velocity);
+        state[E] = activation;
+        state[A] = activation;
+        state[LCE] = self.equilibrium_length(activation, mt.length, factor);
+        self.force_at(mt.length, state[LCE])
+    }
+
+    fn static_activation(&self, force: f64, mt: Musculotendon) -> f64 {
+        let lce = mt.length - self.series_elastic.stretch(force);
+        let full = self.fmax * self.length_factor(lce) * self.static_velocity_factor(mt.velocity);
+        let active = force - self.passive(lce);
+        if full > 0.0 {
+            self.activation.unscaled(active / full)
+        } else if active > 0.0 {
+            1.0
+        } else {
+            0.0
+        }
     }
 
     fn dynamic_bounds(

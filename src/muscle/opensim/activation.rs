@@ -234,7 +234,10 @@ mod tests {
                 for dt in [0.001, 0.01, 0.05] {
                     let next = stage.next(a, u, dt);
                     let reference = exact_by_integration(stage, a, u, dt);
-                    assert!((next - reference).abs() < 1e-10, "{stage:?} a {a} u {u} dt {dt}: {next} vs {reference}");
+                    assert!(
+                        (next - reference).abs() < 1e-10,
+                        "{stage:?} a {a} u {u} dt {dt}: {next} vs {reference}"
+                    );
                     if (next - a).abs() > 1e-9 {
                         let back = stage.input_for(a, next, dt).unwrap();
                         assert!((back - u).abs() < 1e-10, "{stage:?} a {a} u {u} dt {dt}: {back}");

@@ -8,9 +8,8 @@
 use std::fmt;
 
 use super::{
-    deprecated_pennation_angle, generic_force_velocity, FibreTendon, SchutteForceVelocity,
-    ThelenActiveForceLength, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength,
-    ThelenDeprecatedTendon,
+    deprecated_pennation_angle, generic_force_velocity, FibreTendon, SchutteForceVelocity, ThelenActiveForceLength,
+    ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon,
 };
 use crate::muscle::Musculotendon;
 use crate::skeleton::Function;
@@ -200,7 +199,8 @@ impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
             return self.curves.upright_fiber_velocity(0.0, new_cos, activation, lopt);
         }
         let force = fse / cos - self.curves.passive(l);
-        self.curves.fiber_velocity(activation, self.curves.active(l), force, lopt)
+        self.curves
+            .fiber_velocity(activation, self.curves.active(l), force, lopt)
     }
 
     fn tendon_force(&self, length: f64, fiber_length: f64) -> f64 {

@@ -80,7 +80,10 @@ mod tests {
         assert!((d.value(1.6) - 1.0).abs() < 1e-14 && d.value(0.5) > 0.0);
         for l in [0.7, 1.1, 1.5, 1.7, 2.0] {
             let h = 1e-6;
-            for (v, s) in [(p.value(l + h) - p.value(l - h), p.slope(l)), (d.value(l + h) - d.value(l - h), d.slope(l))] {
+            for (v, s) in [
+                (p.value(l + h) - p.value(l - h), p.slope(l)),
+                (d.value(l + h) - d.value(l - h), d.slope(l)),
+            ] {
                 assert!((v / (2.0 * h) - s).abs() < 1e-6 * s.max(1.0), "{l}");
             }
         }

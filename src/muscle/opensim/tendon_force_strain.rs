@@ -115,7 +115,10 @@ mod tests {
         assert!((d.value(-0.01) - 0.00099).abs() < 1e-15);
         for e in [-0.01, 0.005, 0.015, 0.03, 0.05] {
             let h = 1e-7;
-            for (v, s) in [(t.value(e + h) - t.value(e - h), t.slope(e)), (d.value(e + h) - d.value(e - h), d.slope(e))] {
+            for (v, s) in [
+                (t.value(e + h) - t.value(e - h), t.slope(e)),
+                (d.value(e + h) - d.value(e - h), d.slope(e)),
+            ] {
                 assert!((v / (2.0 * h) - s).abs() < 1e-5 * s.max(1.0), "{e}");
             }
         }

@@ -6,10 +6,11 @@
 use std::fmt;
 
 use super::ActivationStage;
-use crate::muscle::{ContractileElement, ContractionStep, ContractionWork};
 use crate::muscle::{
-    increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo, StateLayout, BOUND_SNAP,
+    increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo,
+    StateLayout, BOUND_SNAP,
 };
+use crate::muscle::{ContractileElement, ContractionStep, ContractionWork};
 use crate::Result;
 
 /// The states: the activation at lag 1, the fibre length at lag 0; the input at lag 2, held
@@ -116,7 +117,12 @@ impl<A: ActivationStage, F: FibreTendon> OpenSimMuscle<A, F> {
         Ok(force)
     }
 
-    fn bounds_grid(&self, interval: &Interval, work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters) -> Result<[(f64, f64, f64); 2]> {
+    fn bounds_grid(
+        &self,
+        interval: &Interval,
+        work: &mut OpenSimMuscleWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<[(f64, f64, f64); 2]> {
         let (a_lo, a_hi) = (
             self.activation_step(interval.history, 0.0, interval.dt),
             self.activation_step(interval.history, 1.0, interval.dt),
