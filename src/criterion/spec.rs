@@ -99,6 +99,18 @@ impl Default for CriterionSpec {
 }
 
 impl CriterionSpec {
+    /// OpenSim's static-optimisation criterion, `sum_i a_i^p`: `power(p, normalise: activation)`.
+    /// In static mode with OpenSim's muscles a_i = F_i / F_opt,i exactly (the bounds carry the
+    /// activations of both ends); the criterion for models imported from OpenSim (p = 2 is
+    /// OpenSim's default `activation_exponent`).
+    pub fn opensim_static_optimisation(p: f64) -> Self {
+        CriterionSpec::Power {
+            p,
+            normalise: Normalise::Activation,
+            weights: Weights::Uniform,
+        }
+    }
+
     /// Parses a criterion in RON syntax, e.g. `power(p: 3.0, normalise: stress)`.
     pub fn parse(text: &str) -> Result<Self> {
         let options =

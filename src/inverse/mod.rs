@@ -35,10 +35,12 @@ pub struct InverseOptions {
     pub load_sharing: LoadSharingSettings,
     /// Inversion scheme.
     pub inversion: Inversion,
-    /// Static mode: every sample shared as the first one, over the bounds of a stationary
-    /// isometric muscle at u = 0 and 1 (classic static optimisation: no activation or
-    /// contraction dynamics; the input is the stationary activation of the chosen force, at
-    /// the sample itself). The baseline that muscle dynamics are compared with.
+    /// Static mode: classic static optimisation, no activation or contraction dynamics. Each
+    /// sample is shared over each muscle's static force at the ends of its activation range
+    /// ([`crate::muscle::MuscleModel::static_force`]: OpenSim's `a F_opt(l_m, dl_m/dt)` for
+    /// OpenSim's muscles, the stationary state with the force-velocity factor for the
+    /// Winters-Stark muscle); the input is the activation of the chosen force, at the sample
+    /// itself. The baseline that muscle dynamics are compared with (docs/muscles.md).
     pub static_mode: bool,
 }
 
@@ -76,7 +78,7 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
         solution.add_constraints(e.set.unknown_names());
     }
     for j in 0..motion.samples() {
-        // in static mode every sample is shared as the first: stationary bounds and states
+        // in static mode every sample is shared over the muscles' static forces
         let static_mode = options.static_mode;
         stages::bounds(model, &geometry, motion, j, static_mode, &mut data);
         let sharing = stages::programme(model, &geometry, motion, j, static_mode, &mut data, elements.as_mut())?;

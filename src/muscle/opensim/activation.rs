@@ -21,23 +21,21 @@ pub trait ActivationStage: Send + Sync + fmt::Debug {
     /// [`ActivationStage::next`], by default found by a bracketed secant search over u in
     /// [0, 1] (the step is increasing in u); `next` must lie between the steps of u = 0 and 1.
     fn input_for(&self, activation: f64, next: f64, dt: f64) -> Result<f64> {
-        let (lo, hi) = (self.next(activation, 0.0, dt), self.next(activation, 1.0, dt));
-        if next <= lo {
-            return Ok(0.0);
-        }
-        if next >= hi {
-            return Ok(1.0);
-        }
-        increasing_root(
-            |u| Ok((self.next(activation, u, dt), ())),
-            next,
-            (0.0, lo),
-            (1.0, hi),
-            1e-14,
-            100,
-        )
-        .map(|(u, _, _)| u)
+        search_input(|u| self.next(activation, u, dt), next, 0.0)
     }
+}
+
+/// The input in [`lowest`, 1] whose step `step(u)` (increasing in u) reaches `next`: a bracketed
+/// secant search; the ends for a `next` beyond their steps.
+fn search_input(step: impl Fn(f64) -> f64, next: f64, lowest: f64) -> Result<f64> {
+    let (lo, hi) = (step(lowest), step(1.0));
+    if next <= lo {
+        return Ok(lowest);
+    }
+    if next >= hi {
+        return Ok(1.0);
+    }
+    increasing_root(|u| Ok((step(u), ())), next, (lowest, lo), (1.0, hi), 1e-14, 100).map(|(u, _, _)| u)
 }
 
 /// `Thelen2003Muscle`'s activation (`MuscleFirstOrderActivationDynamicModel`):
@@ -114,6 +112,11 @@ impl ActivationStage for ThelenActivation {
             a1 = step;
         }
         a1
+    }
+
+    /// The input in [a_min, 1] (an input below a_min acts as a_min).
+    fn input_for(&self, activation: f64, next: f64, dt: f64) -> Result<f64> {
+        search_input(|u| self.next(activation, u, dt), next, self.minimum_activation)
     }
 }
 
