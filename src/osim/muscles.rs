@@ -64,7 +64,7 @@ pub(crate) fn read(
 
 /// OpenSim's static-optimisation criterion: the sum of squared activations.
 pub(crate) fn opensim_criterion() -> CriterionSpec {
-    CriterionSpec::default()
+    CriterionSpec::opensim_static_optimisation(2.0)
 }
 
 /// The scalar properties each class reads (OpenSim's names, which are the spec's fields).
