@@ -291,3 +291,61 @@ fn a_dynamic_solve_round_trips_through_the_forward_simulation() {
         "angle errors {errors:?} rad"
     );
 }
+
+#[test]
+fn bad_properties_are_errors_at_their_line_and_column() {
+    let text = |dynamics: &str| {
+        format!(
+            "(\n  name: \"bad\",\n  skeleton: SingleJoint(dof: \"q\", inertia: 0.1),\n  muscles: [(\n    name: \"m\",\n    \
+             path: ConstantMomentArms(length_at_zero: 0.3, moment_arms: {{\"q\": 0.02}}),\n    dynamics: {dynamics},\n  )],\n)"
+        )
+    };
+    let at = |t: &str, needle: &str| {
+        let offset = t.find(needle).unwrap();
+        let line_start = t[..offset].rfind('\n').map_or(0, |p| p + 1);
+        format!(
+            "bad.ron:{}:{}: ",
+            t[..offset].matches('\n').count() + 1,
+            offset - line_start + 1
+        )
+    };
+    for (dynamics, needle, fragment) in [
+        (
+            "Thelen2003(minimum_activation: 0.0)",
+            "minimum_activation",
+            "at least 0.01",
+        ),
+        ("Thelen2003(Flen: 0.9)", "Flen", "greater than 1"),
+        (
+            "Thelen2003(minimum_activation: 0.05, min_control: Some(0.02))",
+            "min_control",
+            "cannot be less",
+        ),
+        (
+            "Thelen2003Deprecated(pennation_angle_at_optimal: 1.6)",
+            "pennation_angle_at_optimal",
+            "pi/2",
+        ),
+        (
+            "Schutte1993(active_force_length_curve: SimmSpline(x: [0.0, 0.0], y: [1.0, 1.0]))",
+            "active_force_length_curve",
+            "strictly increasing",
+        ),
+        (
+            "Schutte1993(min_control: 0.5, max_control: 0.4)",
+            "max_control",
+            "min_control < max_control",
+        ),
+    ] {
+        let t = text(dynamics);
+        let e = Model::from_ron(&t, "bad.ron").unwrap_err().to_string();
+        assert!(
+            e.starts_with(&at(&t, needle)) && e.contains(fragment),
+            "{dynamics}: {e}"
+        );
+    }
+    // a number out of its range is refused while parsing, at the number
+    let t = text("Thelen2003(max_isometric_force: -5.0)");
+    let e = Model::from_ron(&t, "bad.ron").unwrap_err().to_string();
+    assert!(e.contains("greater than zero"), "{e}");
+}
