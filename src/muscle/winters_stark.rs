@@ -412,6 +412,36 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn the_static_force_is_the_stationary_one_at_rest_and_follows_the_force_velocity_relation() {
+        let mut m = paper_muscle();
+        let (mut s, mut t) = ([0.0; 3], [0.0; 3]);
+        for with_length_relation in [false, true] {
+            if with_length_relation {
+                m.force_length = Some(Arc::new(GaussianForceLength {
+                    optimal_length: 0.28,
+                    width: 0.5,
+                    floor: 0.01,
+                }));
+            }
+            for u in [0.0, 0.3, 1.0] {
+                let rest = MuscleModel::static_force(&m, u, Musculotendon::still(0.3), &mut s);
+                let stationary = stationary(&m, u, 0.3);
+                assert_eq!(s, stationary, "at rest the static state is the stationary one");
+                assert_eq!(rest, MuscleModel::force(&m, Musculotendon::still(0.3), &stationary));
+                let shortening = Musculotendon {
+                    length: 0.3,
+                    velocity: -0.2,
+                };
+                let f = MuscleModel::static_force(&m, u, shortening, &mut t);
+                assert!(f < rest, "u {u}: shortening {f} vs rest {rest}");
+                assert_eq!((t[E], t[A]), (u, u));
+                let back = MuscleModel::static_activation(&m, f, shortening);
+                assert!((back - u).abs() < 1e-6, "u {u}: {back}");
+            }
+        }
+    }
+
+    #[test]
     fn ce_se_stage_inverse_recovers_the_active_state_in_few_iterations() {
         let m = paper_muscle();
         let dt = 0.01;
