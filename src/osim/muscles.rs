@@ -67,6 +67,9 @@ pub(crate) fn opensim_criterion() -> CriterionSpec {
     CriterionSpec::opensim_static_optimisation(2.0)
 }
 
+/// The least minimum activation of OpenSim 4's Thelen2003Muscle (-).
+const THELEN_MINIMUM_ACTIVATION: f64 = 0.01;
+
 /// The scalar properties each class reads (OpenSim's names, which are the spec's fields).
 fn scalar_properties(class: &str) -> &'static [&'static str] {
     const COMMON: [&str; 5] = [
@@ -193,12 +196,21 @@ fn dynamics_spec(cx: &mut Context, m: Node) -> Result<DynamicsSpec> {
                 ),
             }
         } else if scalars.contains(&property) {
-            let value = doc.fixed_of::<1>(p)?[0];
+            let mut value = doc.fixed_of::<1>(p)?[0];
             if !value.is_finite() {
                 return Err(doc.error(
                     p,
                     format!("muscle '{name}': <{property}> must be finite, found {value}"),
                 ));
+            }
+            // OpenSim 4 refuses a Thelen2003Muscle whose minimum activation is below 0.01 (its
+            // fibre velocity divides by the activation); files of OpenSim 3 give 0
+            if class == "Thelen2003Muscle" && property == "minimum_activation" && value < THELEN_MINIMUM_ACTIVATION {
+                cx.notes.push(format!(
+                    "muscle '{name}': minimum_activation {value} raised to {THELEN_MINIMUM_ACTIVATION}, the least \
+                     OpenSim 4 accepts (OpenSim 4.6 refuses the file as it is)"
+                ));
+                value = THELEN_MINIMUM_ACTIVATION;
             }
             fields.push(format!("{property}: {value:?}"));
         } else if !NOT_DYNAMICS.contains(&property) {
