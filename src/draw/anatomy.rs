@@ -77,7 +77,7 @@ impl DrawModel {
             .muscles
             .iter()
             .map(|m| match &m.path {
-                PathSpec::Wrapped { wraps, .. } => wraps
+                PathSpec::Wrapped { wraps, .. } | PathSpec::GeometryPath { wraps, .. } => wraps
                     .iter()
                     .map(|w| {
                         obstacles

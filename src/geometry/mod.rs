@@ -6,6 +6,8 @@
 
 mod attachment;
 mod constant;
+mod geometry_path;
+pub mod opensim;
 mod path_spec;
 mod polyline;
 mod report;
@@ -15,6 +17,7 @@ mod wrapped_path;
 
 pub use attachment::PathPoint;
 pub use constant::ConstantMomentArms;
+pub use geometry_path::{GeometryPath, GeometryPathWrap};
 pub use path_spec::{ObstacleSpec, PathSpec, PathWrapSpec, PointSpec, ShapeSpec};
 pub use polyline::{pull_on, PolylineKind, PolylinePoint};
 pub use report::geometry_table;

@@ -4,8 +4,9 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::opensim::EllipsoidMethod;
 use super::wrap::{WrapCylinder, WrapEllipsoid, WrapObstacle, WrapShape, WrapSide, WrapSphere};
-use super::{MusclePath, PathPoint, PathWrap, ViaPointPath, WrappedPath};
+use super::{GeometryPath, GeometryPathWrap, MusclePath, PathPoint, PathWrap, ViaPointPath, WrappedPath};
 use crate::skeleton::{KinematicTree, Skeleton};
 use crate::{Error, Result};
 
@@ -62,6 +63,17 @@ pub struct ObstacleSpec {
     /// Side the path must go around (OpenSim's quadrant): `"x"`, `"-x"`, ..., or `"all"`.
     #[serde(default)]
     pub side: Option<String>,
+    /// Whether it wraps at all (OpenSim's `active`); default true.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub active: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// An obstacle applied to a path, over a range of its points.
@@ -73,6 +85,10 @@ pub struct PathWrapSpec {
     /// First and last point (0-based, inclusive) of the segments it may wrap; default all.
     #[serde(default, deserialize_with = "some_range", skip_serializing_if = "Option::is_none")]
     pub range: Option<(usize, usize)>,
+    /// How an ellipsoid finds its wrapping plane in a `GeometryPath` (OpenSim's PathWrap
+    /// `method`): `"hybrid"` (default) or `"midpoint"`; not allowed in a `Wrapped` path.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
 }
 
 /// `range: (first, last)` in the file, without `Some(...)`.
@@ -94,6 +110,14 @@ pub enum PathSpec {
         /// The points, origin first.
         points: Vec<PointSpec>,
         /// The obstacles, by name, in order of priority.
+        wraps: Vec<PathWrapSpec>,
+    },
+    /// OpenSim's GeometryPath: via points with PathWraps applied in order by OpenSim's own
+    /// algorithms ([`crate::geometry::GeometryPath`]), for models imported from OpenSim.
+    GeometryPath {
+        /// The points, origin first.
+        points: Vec<PointSpec>,
+        /// The PathWraps, in OpenSim's order.
         wraps: Vec<PathWrapSpec>,
     },
 }
@@ -137,8 +161,22 @@ impl ObstacleSpec {
             None => None,
         };
         let pose = crate::skeleton::pose_from_xyz_rpy(self.xyz, self.rpy);
-        WrapObstacle::new(self.name.clone(), body, pose, shape, side)
+        Ok(WrapObstacle::new(self.name.clone(), body, pose, shape, side)?.with_active(self.active))
     }
+}
+
+fn find_obstacle<'a>(obstacles: &'a [WrapObstacle], name: &str) -> Result<&'a WrapObstacle> {
+    obstacles.iter().find(|o| o.name == name).ok_or_else(|| {
+        let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
+        Error::invalid(format!(
+            "wrap obstacle '{name}' is not defined (defined: {})",
+            if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            }
+        ))
+    })
 }
 
 fn build_points(tree: &KinematicTree, points: &[PointSpec]) -> Result<Vec<PathPoint>> {
@@ -166,18 +204,14 @@ impl PathSpec {
                 let pts = build_points(tree, points)?;
                 let mut built = Vec::with_capacity(wraps.len());
                 for w in wraps {
-                    let obstacle = obstacles.iter().find(|o| o.name == w.obstacle).ok_or_else(|| {
-                        let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
-                        Error::invalid(format!(
-                            "wrap obstacle '{}' is not defined (defined: {})",
-                            w.obstacle,
-                            if known.is_empty() {
-                                "none".to_string()
-                            } else {
-                                known.join(", ")
-                            }
-                        ))
-                    })?;
+                    let obstacle = find_obstacle(obstacles, &w.obstacle)?;
+                    if let Some(method) = &w.method {
+                        return Err(Error::invalid(format!(
+                            "wrap over '{}': method '{method}' belongs to a GeometryPath (OpenSim's algorithms), \
+                             not to a Wrapped path",
+                            w.obstacle
+                        )));
+                    }
                     let (first, last) = w.range.unwrap_or((0, pts.len().saturating_sub(1)));
                     built.push(PathWrap {
                         obstacle: obstacle.clone(),
@@ -186,6 +220,26 @@ impl PathSpec {
                     });
                 }
                 Ok(Box::new(WrappedPath::new(tree, pts, built)?))
+            }
+            PathSpec::GeometryPath { points, wraps } => {
+                let pts = build_points(tree, points)?;
+                let mut built = Vec::with_capacity(wraps.len());
+                for w in wraps {
+                    let obstacle = find_obstacle(obstacles, &w.obstacle)?;
+                    let method = match &w.method {
+                        Some(text) => EllipsoidMethod::parse(text)
+                            .map_err(|e| Error::invalid(format!("wrap over '{}': {e}", w.obstacle)))?,
+                        None => EllipsoidMethod::default(),
+                    };
+                    let (first, last) = w.range.unwrap_or((0, pts.len().saturating_sub(1)));
+                    built.push(GeometryPathWrap {
+                        obstacle: obstacle.clone(),
+                        first,
+                        last,
+                        method,
+                    });
+                }
+                Ok(Box::new(GeometryPath::new(tree, pts, built)?))
             }
         }
     }

@@ -124,7 +124,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &Mus
                 }
                 Box::new(ConstantMomentArms::new(length_at_zero.0, &arms))
             }
-            PathSpec::ViaPoints { .. } | PathSpec::Wrapped { .. } => {
+            PathSpec::ViaPoints { .. } | PathSpec::Wrapped { .. } | PathSpec::GeometryPath { .. } => {
                 let t = tree.as_ref().ok_or_else(|| {
                     at(
                         &anchor,
@@ -138,6 +138,10 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &Mus
                 let geometric = match &m.path {
                     PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
                     PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
+                        points: points.clone(),
+                        wraps: wraps.clone(),
+                    },
+                    PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
                         points: points.clone(),
                         wraps: wraps.clone(),
                     },

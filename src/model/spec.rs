@@ -103,6 +103,14 @@ pub enum PathSpec {
         /// The obstacles (by name, from the model's `obstacles`), in order of priority.
         wraps: Vec<PathWrapSpec>,
     },
+    /// OpenSim's GeometryPath: via points with PathWraps applied in order by OpenSim's own
+    /// wrap algorithms (for models imported from OpenSim; docs/skeleton-and-paths.md).
+    GeometryPath {
+        /// The points, origin first.
+        points: Vec<PointSpec>,
+        /// The PathWraps (obstacles by name, from the model's `obstacles`), in OpenSim's order.
+        wraps: Vec<PathWrapSpec>,
+    },
 }
 
 /// The dynamics of a muscle.

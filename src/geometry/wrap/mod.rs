@@ -139,6 +139,8 @@ pub struct WrapObstacle {
     pub shape: WrapShape,
     /// The side the path must go around, if constrained.
     pub side: Option<WrapSide>,
+    /// Whether the obstacle wraps at all (OpenSim's `active`); an inactive one never does.
+    pub active: bool,
 }
 
 impl WrapObstacle {
@@ -189,12 +191,22 @@ impl WrapObstacle {
             pose,
             shape,
             side,
+            active: true,
         })
+    }
+
+    /// The same obstacle, active or not (OpenSim's `active`).
+    pub fn with_active(mut self, active: bool) -> Self {
+        self.active = active;
+        self
     }
 
     /// The wrap of the segment p-s, both in the obstacle frame (m); `None` when the straight
     /// segment misses the obstacle or an end point lies inside it.
     pub fn wrap_local(&self, p: &Point3<f64>, s: &Point3<f64>) -> Option<WrapResult> {
+        if !self.active {
+            return None;
+        }
         match &self.shape {
             WrapShape::Sphere(sh) => sh.wrap(p, s, self.side),
             WrapShape::Cylinder(sh) => sh.wrap(p, s, self.side),

@@ -1,0 +1,287 @@
+//! A path as OpenSim's GeometryPath computes it: via points, and PathWraps applied one after
+//! the other over their ranges of points, each wrap's two tangent points inserted into the
+//! path, with OpenSim's own wrap algorithms ([`super::opensim`]).
+//!
+//! For each PathWrap in order (its obstacle active): the segments of the current path between
+//! its range's first and last point (which may by now include an earlier wrap's tangent
+//! points) are tried in turn; the first segment whose straight line passes through the
+//! obstacle ("mandatory") wraps, else the segment whose wrap lengthens the path least among
+//! those a constrained quadrant lets wrap. With two or more PathWraps this is repeated (each
+//! wrap removed and redone on the path the others left) until the length changes by less than
+//! 0.5 mm, at most 8 times; if the first wrap did not wrap and the second had an end point
+//! inside its obstacle, the two are swapped after the first pass (OpenSim's rules).
+//!
+//! Length: the straight segments plus each wrap's surface length. Moment arms: OpenSim's
+//! (a unit tension along every straight segment between points of different bodies, its
+//! tangent points held in the obstacle's body; the generalised force of each DOF), which is
+//! -dl/dq wherever the wrap is a shortest path and otherwise close to it.
+
+use nalgebra::Point3;
+
+use super::attachment::{unit_or_zero, DofCoupling, PathPoint};
+use super::opensim::{wrap_segment, EllipsoidMethod, WrapAction};
+use super::polyline::{PolylineKind, PolylinePoint};
+use super::wrap::WrapObstacle;
+use super::MusclePath;
+use crate::skeleton::{KinematicTree, SkeletonData};
+use crate::{Error, Result};
+
+/// A PathWrap of a [`GeometryPath`]: an obstacle over the points `first` to `last` (0-based,
+/// inclusive; OpenSim's 1-based `range` minus one, -1 giving the first or last point).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryPathWrap {
+    /// The obstacle (OpenSim's wrap object), with its quadrant and `active` flag.
+    pub obstacle: WrapObstacle,
+    /// First point of the range.
+    pub first: usize,
+    /// Last point of the range.
+    pub last: usize,
+    /// How an ellipsoid finds its wrapping plane (ignored by the other shapes).
+    pub method: EllipsoidMethod,
+}
+
+/// One point of the current path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Entry {
+    /// Path point j.
+    Point(usize),
+    /// The first tangent point of wrap w.
+    Enter(usize),
+    /// The second tangent point of wrap w.
+    Leave(usize),
+}
+
+/// The wrap of one PathWrap at a pose: tangent points in the world (m), surface length (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Placed {
+    r1: Point3<f64>,
+    r2: Point3<f64>,
+    surface: f64,
+}
+
+/// OpenSim's GeometryPath over a [`KinematicTree`] (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryPath {
+    points: Vec<PathPoint>,
+    wraps: Vec<GeometryPathWrap>,
+    point_slots: Vec<usize>,
+    wrap_slots: Vec<usize>,
+    coupling: DofCoupling,
+}
+
+/// The current path at a pose: its points in order and each wrap's placement.
+#[derive(Debug, Clone)]
+struct CurrentPath {
+    entries: Vec<Entry>,
+    placed: Vec<Option<Placed>>,
+}
+
+impl GeometryPath {
+    /// A path through `points` (at least two) with `wraps` in order, on the bodies of `tree`.
+    pub fn new(tree: &KinematicTree, points: Vec<PathPoint>, wraps: Vec<GeometryPathWrap>) -> Result<Self> {
+        if points.len() < 2 {
+            return Err(Error::invalid(format!(
+                "a path needs at least 2 points (origin and insertion), got {}",
+                points.len()
+            )));
+        }
+        for w in &wraps {
+            if !(w.first < w.last && w.last < points.len()) {
+                return Err(Error::invalid(format!(
+                    "wrap over '{}': range ({}, {}) must name two points in order among the path's {} points \
+                     (0-based)",
+                    w.obstacle.name,
+                    w.first,
+                    w.last,
+                    points.len()
+                )));
+            }
+        }
+        let bodies: Vec<usize> = points
+            .iter()
+            .map(|p| p.body)
+            .chain(wraps.iter().map(|w| w.obstacle.body))
+            .collect();
+        let coupling = DofCoupling::new(tree, &bodies)?;
+        Ok(Self {
+            point_slots: points.iter().map(|p| coupling.slot(p.body)).collect(),
+            wrap_slots: wraps.iter().map(|w| coupling.slot(w.obstacle.body)).collect(),
+            points,
+            wraps,
+            coupling,
+        })
+    }
+
+    /// The points, origin first.
+    pub fn points(&self) -> &[PathPoint] {
+        &self.points
+    }
+
+    /// The PathWraps, in order.
+    pub fn wraps(&self) -> &[GeometryPathWrap] {
+        &self.wraps
+    }
+
+    /// For each PathWrap: whether it wraps at the pose in `data`.
+    pub fn wrapping(&self, data: &SkeletonData) -> Vec<bool> {
+        self.current(data).placed.iter().map(Option::is_some).collect()
+    }
+
+    fn world(&self, entry: Entry, current: &[Option<Placed>], data: &SkeletonData) -> Point3<f64> {
+        match entry {
+            Entry::Point(j) => self.points[j].world(data),
+            Entry::Enter(w) => current[w].map_or_else(Point3::origin, |p| p.r1),
+            Entry::Leave(w) => current[w].map_or_else(Point3::origin, |p| p.r2),
+        }
+    }
+
+    fn slot(&self, entry: Entry) -> usize {
+        match entry {
+            Entry::Point(j) => self.point_slots[j],
+            Entry::Enter(w) | Entry::Leave(w) => self.wrap_slots[w],
+        }
+    }
+
+    fn length_of(&self, path: &CurrentPath, data: &SkeletonData) -> f64 {
+        let mut length = 0.0;
+        for pair in path.entries.windows(2) {
+            length += match (pair[0], pair[1]) {
+                (Entry::Enter(a), Entry::Leave(b)) if a == b => path.placed[a].map_or(0.0, |p| p.surface),
+                (e, f) => (self.world(f, &path.placed, data) - self.world(e, &path.placed, data)).norm(),
+            };
+        }
+        length
+    }
+
+    /// Applies the wraps as OpenSim's GeometryPath::applyWrapObjects does.
+    fn current(&self, data: &SkeletonData) -> CurrentPath {
+        let nw = self.wraps.len();
+        let mut path = CurrentPath {
+            entries: (0..self.points.len()).map(Entry::Point).collect(),
+            placed: vec![None; nw],
+        };
+        if nw == 0 {
+            return path;
+        }
+        let single = nw == 1;
+        let mut order: Vec<usize> = (0..nw).collect();
+        let mut actions = vec![WrapAction::NoWrap; nw];
+        let mut last_length = f64::INFINITY;
+        let passes = if single { 1 } else { 8 };
+        for pass in 0..passes {
+            for (i, &w) in order.iter().enumerate() {
+                actions[i] = WrapAction::NoWrap;
+                path.entries
+                    .retain(|e| !matches!(e, Entry::Enter(v) | Entry::Leave(v) if *v == w));
+                path.placed[w] = None;
+                let wrap = &self.wraps[w];
+                if !wrap.obstacle.active {
+                    continue;
+                }
+                let find = |j: usize| path.entries.iter().position(|e| *e == Entry::Point(j)).unwrap_or(0);
+                let (start, end) = (find(wrap.first), find(wrap.last));
+                let frame = data.body_poses[wrap.obstacle.body] * wrap.obstacle.pose;
+                let mut best: Option<(usize, Placed)> = None;
+                let mut least_change = f64::INFINITY;
+                for pt1 in start..end {
+                    let (e1, e2) = (path.entries[pt1], path.entries[pt1 + 1]);
+                    let same_object = match (e1, e2) {
+                        (Entry::Enter(a) | Entry::Leave(a), Entry::Enter(b) | Entry::Leave(b)) => {
+                            self.wraps[a].obstacle.name == self.wraps[b].obstacle.name
+                        }
+                        _ => false,
+                    };
+                    if same_object {
+                        continue;
+                    }
+                    let a = self.world(e1, &path.placed, data);
+                    let b = self.world(e2, &path.placed, data);
+                    let local = wrap_segment(
+                        &wrap.obstacle,
+                        wrap.method,
+                        single,
+                        &frame.inverse_transform_point(&a),
+                        &frame.inverse_transform_point(&b),
+                    );
+                    actions[i] = local.action;
+                    let placed = Placed {
+                        r1: frame * local.r1,
+                        r2: frame * local.r2,
+                        surface: local.surface_length,
+                    };
+                    match local.action {
+                        WrapAction::Mandatory => {
+                            best = Some((pt1 + 1, placed));
+                            break;
+                        }
+                        WrapAction::Wrapped => {
+                            let change =
+                                (placed.r1 - a).norm() + placed.surface + (b - placed.r2).norm() - (b - a).norm();
+                            if change < least_change {
+                                best = Some((pt1 + 1, placed));
+                                least_change = change;
+                            }
+                        }
+                        WrapAction::NoWrap | WrapAction::InsideRadius => {}
+                    }
+                }
+                if let Some((at, placed)) = best {
+                    path.entries.insert(at, Entry::Enter(w));
+                    path.entries.insert(at + 1, Entry::Leave(w));
+                    path.placed[w] = Some(placed);
+                }
+            }
+            let length = self.length_of(&path, data);
+            if (length - last_length).abs() < 0.0005 {
+                break;
+            }
+            last_length = length;
+            if pass == 0 && nw > 1 && actions[0] == WrapAction::NoWrap && actions[1] == WrapAction::InsideRadius {
+                order.swap(0, 1);
+                path.entries.retain(|e| !matches!(e, Entry::Enter(0) | Entry::Leave(0)));
+                path.placed[0] = None;
+            }
+        }
+        path
+    }
+}
+
+impl MusclePath for GeometryPath {
+    fn spanned_dofs(&self) -> &[usize] {
+        &self.coupling.dofs
+    }
+
+    fn evaluate(&self, _q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64 {
+        moment_arms.iter_mut().for_each(|r| *r = 0.0);
+        let path = self.current(data);
+        for pair in path.entries.windows(2) {
+            let (sa, sb) = (self.slot(pair[0]), self.slot(pair[1]));
+            if sa == sb {
+                continue;
+            }
+            let a = self.world(pair[0], &path.placed, data);
+            let b = self.world(pair[1], &path.placed, data);
+            let (_, u) = unit_or_zero(&a, &b);
+            self.coupling.add(sa, None, &a, &-u, data, moment_arms);
+            self.coupling.add(sb, None, &b, &u, data, moment_arms);
+        }
+        self.length_of(&path, data)
+    }
+
+    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+        out.clear();
+        let path = self.current(data);
+        for &e in &path.entries {
+            let (body, kind) = match e {
+                Entry::Point(j) => (self.points[j].body, PolylineKind::Attachment),
+                Entry::Enter(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapEntry { wrap: w }),
+                Entry::Leave(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapExit { wrap: w }),
+            };
+            out.push(PolylinePoint {
+                position: self.world(e, &path.placed, data),
+                body,
+                kind,
+            });
+        }
+    }
+}
