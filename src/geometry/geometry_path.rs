@@ -69,11 +69,31 @@ pub struct GeometryPath {
     coupling: DofCoupling,
 }
 
-/// The current path at a pose: its points in order and each wrap's placement.
+/// The current path at a pose: its points in order, each wrap's placement, and each tangent
+/// point's position in the world as OpenSim first read it at this pose.
+///
+/// OpenSim caches a point's location in ground once per pose (Point::getLocationInGround) but
+/// moves a wrap's tangent points (in their body) on every pass of a path with several wraps
+/// without renewing that cache: its straight segment lengths and force directions then use
+/// the tangent points where they were first read, while the wraps themselves, the forces'
+/// points of application and the surface lengths use the latest ones. Reproduced here.
 #[derive(Debug, Clone)]
 struct CurrentPath {
     entries: Vec<Entry>,
     placed: Vec<Option<Placed>>,
+    read: Vec<[Option<Point3<f64>>; 2]>,
+}
+
+impl CurrentPath {
+    /// The world position of a tangent point as OpenSim reads it from ground (the first
+    /// reading at this pose), recording the reading; path points are read as they are.
+    fn read_in_ground(&mut self, entry: Entry, fresh: Point3<f64>) -> Point3<f64> {
+        match entry {
+            Entry::Point(_) => fresh,
+            Entry::Enter(w) => *self.read[w][0].get_or_insert(fresh),
+            Entry::Leave(w) => *self.read[w][1].get_or_insert(fresh),
+        }
+    }
 }
 
 impl GeometryPath {
@@ -142,12 +162,22 @@ impl GeometryPath {
         }
     }
 
-    fn length_of(&self, path: &CurrentPath, data: &SkeletonData) -> f64 {
+    /// The position of `entry` in the world as OpenSim reads it from ground.
+    fn ground(&self, entry: Entry, path: &mut CurrentPath, data: &SkeletonData) -> Point3<f64> {
+        let fresh = self.world(entry, &path.placed, data);
+        path.read_in_ground(entry, fresh)
+    }
+
+    /// OpenSim's calcLengthAfterPathComputation.
+    fn length_of(&self, path: &mut CurrentPath, data: &SkeletonData) -> f64 {
         let mut length = 0.0;
-        for pair in path.entries.windows(2) {
-            length += match (pair[0], pair[1]) {
-                (Entry::Enter(a), Entry::Leave(b)) if a == b => path.placed[a].map_or(0.0, |p| p.surface),
-                (e, f) => (self.world(f, &path.placed, data) - self.world(e, &path.placed, data)).norm(),
+        for i in 1..path.entries.len() {
+            let (e, f) = (path.entries[i - 1], path.entries[i]);
+            let a = self.ground(e, path, data);
+            let b = self.ground(f, path, data);
+            length += match (e, f) {
+                (Entry::Enter(v), Entry::Leave(u)) if u == v => path.placed[u].map_or(0.0, |p| p.surface),
+                _ => (b - a).norm(),
             };
         }
         length
@@ -159,6 +189,7 @@ impl GeometryPath {
         let mut path = CurrentPath {
             entries: (0..self.points.len()).map(Entry::Point).collect(),
             placed: vec![None; nw],
+            read: vec![[None; 2]; nw],
         };
         if nw == 0 {
             return path;
@@ -215,8 +246,10 @@ impl GeometryPath {
                             break;
                         }
                         WrapAction::Wrapped => {
+                            let ga = self.ground(e1, &mut path, data);
+                            let gb = self.ground(e2, &mut path, data);
                             let change =
-                                (placed.r1 - a).norm() + placed.surface + (b - placed.r2).norm() - (b - a).norm();
+                                (placed.r1 - ga).norm() + placed.surface + (gb - placed.r2).norm() - (gb - ga).norm();
                             if change < least_change {
                                 best = Some((pt1 + 1, placed));
                                 least_change = change;
@@ -231,7 +264,7 @@ impl GeometryPath {
                     path.placed[w] = Some(placed);
                 }
             }
-            let length = self.length_of(&path, data);
+            let length = self.length_of(&mut path, data);
             if (length - last_length).abs() < 0.0005 {
                 break;
             }
@@ -253,19 +286,21 @@ impl MusclePath for GeometryPath {
 
     fn evaluate(&self, _q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64 {
         moment_arms.iter_mut().for_each(|r| *r = 0.0);
-        let path = self.current(data);
-        for pair in path.entries.windows(2) {
-            let (sa, sb) = (self.slot(pair[0]), self.slot(pair[1]));
+        let mut path = self.current(data);
+        for i in 1..path.entries.len() {
+            let (e, f) = (path.entries[i - 1], path.entries[i]);
+            let (sa, sb) = (self.slot(e), self.slot(f));
             if sa == sb {
                 continue;
             }
-            let a = self.world(pair[0], &path.placed, data);
-            let b = self.world(pair[1], &path.placed, data);
-            let (_, u) = unit_or_zero(&a, &b);
+            // the direction from the points as read in ground, applied at the latest points
+            let (_, u) = unit_or_zero(&self.ground(e, &mut path, data), &self.ground(f, &mut path, data));
+            let a = self.world(e, &path.placed, data);
+            let b = self.world(f, &path.placed, data);
             self.coupling.add(sa, None, &a, &-u, data, moment_arms);
             self.coupling.add(sb, None, &b, &u, data, moment_arms);
         }
-        self.length_of(&path, data)
+        self.length_of(&mut path, data)
     }
 
     fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
