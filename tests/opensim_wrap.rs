@@ -192,3 +192,50 @@ fn ranges_match_opensim() {
 fn two_wraps_match_opensim() {
     check("two", 1e-6);
 }
+
+/// Largest |r - (-dl/dq)| (m, central differences of the length) over a case's sweep, at poses
+/// away from wrap on/off.
+fn moment_arm_against_length(case: &Case) -> f64 {
+    let tree = tree(case);
+    let path = path(case, &tree);
+    let mut data = tree.new_data();
+    let (mut r, mut scratch) = (vec![0.0; 1], vec![0.0; 1]);
+    let h = 1e-6;
+    let mut worst = 0.0_f64;
+    let mut points = |q: f64, data: &mut myoinverse::skeleton::SkeletonData| {
+        tree.kinematics(&[q], data);
+        let mut polyline = Vec::new();
+        path.polyline(data, &mut polyline);
+        polyline.len()
+    };
+    for row in reference(&case.name) {
+        let (below, above) = (points(row.q - h, &mut data), points(row.q + h, &mut data));
+        if below != row.path_points || above != row.path_points {
+            continue;
+        }
+        let mut length = |q: f64| {
+            tree.kinematics(&[q], &mut data);
+            path.evaluate(&[q], &data, &mut scratch)
+        };
+        let dl = (length(row.q + h) - length(row.q - h)) / (2.0 * h);
+        tree.kinematics(&[row.q], &mut data);
+        path.evaluate(&[row.q], &data, &mut r);
+        worst = worst.max((r[0] + dl).abs());
+    }
+    worst
+}
+
+/// Where OpenSim's wrap is a shortest path (a sphere, an unconstrained one-wrap path, and the
+/// sphere's constrained near-side wraps), its moment arm is -dl/dq; elsewhere it differs, by
+/// as much as printed here (docs/skeleton-and-paths.md).
+#[test]
+fn moment_arms_are_minus_dl_dq_where_the_wrap_is_a_shortest_path() {
+    for case in cases() {
+        println!("{:28} |r + dl/dq| <= {:9.2e} m", case.name, moment_arm_against_length(&case));
+    }
+    for name in ["sphere_all", "range_all_points"] {
+        let case = cases().into_iter().find(|c| c.name == name).unwrap();
+        let worst = moment_arm_against_length(&case);
+        assert!(worst < 1e-7, "{name}: moment arm differs from -dl/dq by {worst:e} m");
+    }
+}

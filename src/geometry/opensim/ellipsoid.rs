@@ -3,11 +3,12 @@
 //!
 //! 1. wraps only where the straight segment passes through the ellipsoid (always "mandatory");
 //! 2. finds a surface point c1 that fixes the wrapping plane through p1, p2 and c1: for the
-//!    `hybrid` method the nearest surface point of the chord's crossing of the coordinate plane
-//!    most across the line (Frans' technique) blended, when the line is less than about 26
-//!    degrees from a coordinate axis... more than 45 degrees off, with the mean direction of
-//!    298 "fan blades" from chord points to their nearest surface points; for `midpoint` the
-//!    surface point nearest the chord's midpoint. A quadrant mirrors c1 onto its side;
+//!    `hybrid` method the nearest surface point of where the chord through the ellipsoid
+//!    crosses the coordinate plane most across the line (Frans' technique) when the line is
+//!    within about 26 degrees of a coordinate axis, the "fan" (the mean direction of 298 blades
+//!    from chord points to their nearest surface points) when it is more than 45 degrees from
+//!    every axis, a blend between; for `midpoint` the surface point nearest the chord's
+//!    midpoint. A quadrant mirrors c1 onto its side;
 //! 3. finds each tangent point in that plane by a damped Gauss-Newton search from c1;
 //! 4. measures the surface part as a polyline of chords of at most 1 mm (at most 499) on the
 //!    plane section, through the ellipse's points at equal angles about the plane's point on
