@@ -443,6 +443,7 @@ fn path_specs_build_and_name_what_is_missing() {
             length: Some(0.1),
         },
         side: Some("-x".into()),
+        active: true,
     };
     let obstacles = vec![obstacle_spec.build(&tree).unwrap()];
     let path = spec.build(&tree, &obstacles).unwrap();
@@ -478,6 +479,7 @@ fn path_specs_build_and_name_what_is_missing() {
         wraps: vec![PathWrapSpec {
             obstacle: "olecranon".into(),
             range: None,
+            method: None,
         }],
     };
     let msg = err(unknown.build(&tree, &obstacles).err().unwrap());

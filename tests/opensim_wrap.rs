@@ -193,16 +193,16 @@ fn two_wraps_match_opensim() {
     check("two", 1e-6);
 }
 
-/// Largest |r - (-dl/dq)| (m, central differences of the length) over a case's sweep, at poses
-/// away from wrap on/off.
-fn moment_arm_against_length(case: &Case) -> f64 {
+/// |r - (-dl/dq)| (m, central differences of the length) over a case's sweep, at poses away
+/// from wrap on/off: the largest and the median.
+fn moment_arm_against_length(case: &Case) -> (f64, f64) {
     let tree = tree(case);
     let path = path(case, &tree);
     let mut data = tree.new_data();
     let (mut r, mut scratch) = (vec![0.0; 1], vec![0.0; 1]);
     let h = 1e-6;
-    let mut worst = 0.0_f64;
-    let mut points = |q: f64, data: &mut myoinverse::skeleton::SkeletonData| {
+    let mut errors = Vec::new();
+    let points = |q: f64, data: &mut myoinverse::skeleton::SkeletonData| {
         tree.kinematics(&[q], data);
         let mut polyline = Vec::new();
         path.polyline(data, &mut polyline);
@@ -220,22 +220,70 @@ fn moment_arm_against_length(case: &Case) -> f64 {
         let dl = (length(row.q + h) - length(row.q - h)) / (2.0 * h);
         tree.kinematics(&[row.q], &mut data);
         path.evaluate(&[row.q], &data, &mut r);
-        worst = worst.max((r[0] + dl).abs());
+        errors.push((r[0] + dl).abs());
     }
-    worst
+    errors.sort_by(f64::total_cmp);
+    (
+        errors.last().copied().unwrap_or(0.0),
+        errors.get(errors.len() / 2).copied().unwrap_or(0.0),
+    )
 }
 
-/// Where OpenSim's wrap is a shortest path (a sphere, an unconstrained one-wrap path, and the
-/// sphere's constrained near-side wraps), its moment arm is -dl/dq; elsewhere it differs, by
-/// as much as printed here (docs/skeleton-and-paths.md).
+/// Where OpenSim's wrap is a shortest path (its sphere, near side), its moment arm is -dl/dq;
+/// elsewhere it differs, by as much as printed here (largest values are where OpenSim's length
+/// jumps without a wrap switching on or off; docs/skeleton-and-paths.md).
 #[test]
 fn moment_arms_are_minus_dl_dq_where_the_wrap_is_a_shortest_path() {
     for case in cases() {
-        println!("{:28} |r + dl/dq| <= {:9.2e} m", case.name, moment_arm_against_length(&case));
+        let (worst, median) = moment_arm_against_length(&case);
+        println!(
+            "{:28} |r + dl/dq|: largest {worst:9.2e} m, median {median:9.2e} m",
+            case.name
+        );
     }
     for name in ["sphere_all", "range_all_points"] {
         let case = cases().into_iter().find(|c| c.name == name).unwrap();
-        let worst = moment_arm_against_length(&case);
+        let (worst, _) = moment_arm_against_length(&case);
         assert!(worst < 1e-7, "{name}: moment arm differs from -dl/dq by {worst:e} m");
     }
+}
+
+/// The RON of a GeometryPath (OpenSim's method on a PathWrap, `active` on an obstacle), and
+/// the errors: an unknown or unsupported method, a method on a `Wrapped` path.
+#[test]
+fn geometry_path_specs_and_their_errors() {
+    let case = cases().into_iter().find(|c| c.name == "ellipsoid_midpoint").unwrap();
+    let tree = tree(&case);
+    let obstacle: ObstacleSpec = ron::from_str(
+        "(name: \"ell\", body: \"ground\", shape: Ellipsoid(radii: (0.05, 0.035, 0.045)), side: Some(\"x\"), \
+         active: false)",
+    )
+    .unwrap();
+    assert!(!obstacle.active);
+    let obstacles = vec![obstacle.build(&tree).unwrap()];
+    let points =
+        "points: [(body: \"ground\", position: (-0.15, 0.02, 0.0)), (body: \"arm\", position: (0.15, 0.0, 0.05))]";
+    let build = |text: String| {
+        ron::from_str::<PathSpec>(&text)
+            .unwrap()
+            .build(&tree, &obstacles)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    build(format!(
+        "GeometryPath({points}, wraps: [(obstacle: \"ell\", range: (0, 1), method: Some(\"midpoint\"))])"
+    ))
+    .unwrap();
+    let axial = build(format!(
+        "GeometryPath({points}, wraps: [(obstacle: \"ell\", method: Some(\"axial\"))])"
+    ));
+    assert!(axial.as_ref().unwrap_err().contains("axial"), "{axial:?}");
+    let wrapped = build(format!(
+        "Wrapped({points}, wraps: [(obstacle: \"ell\", method: Some(\"hybrid\"))])"
+    ));
+    assert!(wrapped.as_ref().unwrap_err().contains("GeometryPath"), "{wrapped:?}");
+    let range = build(format!(
+        "GeometryPath({points}, wraps: [(obstacle: \"ell\", range: (1, 2))])"
+    ));
+    assert!(range.as_ref().unwrap_err().contains("range"), "{range:?}");
 }

@@ -37,7 +37,9 @@ pub fn planar_arm_copies(copies: usize, jitter: f64, seed: u64) -> Model {
             let mut copy = m.clone();
             copy.name = format!("{}_{c}", m.name);
             let points = match &mut copy.path {
-                PathSpec::ViaPoints { points } | PathSpec::Wrapped { points, .. } => points,
+                PathSpec::ViaPoints { points }
+                | PathSpec::Wrapped { points, .. }
+                | PathSpec::GeometryPath { points, .. } => points,
                 PathSpec::ConstantMomentArms { .. } => unreachable!("the planar arm has paths in bodies"),
             };
             for p in points.iter_mut() {

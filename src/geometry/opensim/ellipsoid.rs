@@ -298,7 +298,7 @@ pub(super) fn wrap_line(radii: &V3, q: Option<(usize, i32)>, method: EllipsoidMe
     }
     let l1 = (-bb + disc.sqrt()) / (2.0 * aa);
     let l2 = (-bb - disc.sqrt()) / (2.0 * aa);
-    if !(0.0 < l1 && l1 < 1.0) || !(0.0 < l2 && l2 < 1.0) {
+    if !(0.0 < l1 && l1 < 1.0 && 0.0 < l2 && l2 < 1.0) {
         return SegmentWrap::none(WrapAction::NoWrap);
     }
     // entry and exit of the straight line

@@ -78,7 +78,7 @@ pub(crate) fn segment_meets_plane(pt1: &V3, pt2: &V3, normal: &V3, d: f64) -> Op
         return None;
     }
     let t = (-d - normal.dot(pt1)) / dot;
-    if t < -LINE_EPSILON || t > 1.0 + LINE_EPSILON {
+    if !(-LINE_EPSILON..=1.0 + LINE_EPSILON).contains(&t) {
         return None;
     }
     Some(pt1 + v * t)

@@ -40,7 +40,7 @@ pub(super) fn wrap_line(r: f64, q: Option<(usize, i32)>, p1: &V3, p2: &V3) -> Se
     }
     let l1 = (-b + disc.sqrt()) / (2.0 * a);
     let l2 = (-b - disc.sqrt()) / (2.0 * a);
-    if !(0.0 < l1 && l1 < 1.0) || !(0.0 < l2 && l2 < 1.0) || l1 < l2 {
+    if !(0.0 < l1 && l1 < 1.0 && 0.0 < l2 && l2 < 1.0) || l1 < l2 {
         return SegmentWrap::none(WrapAction::NoWrap);
     }
     let p1p2 = unit(&ri);
