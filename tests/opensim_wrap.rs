@@ -138,8 +138,18 @@ fn compare(case: &Case) -> (f64, f64, Vec<f64>) {
         if polyline.len() != row.path_points {
             wrong_wraps.push(row.q);
         }
-        worst_l = worst_l.max((l - row.length).abs());
-        worst_r = worst_r.max((r[0] - row.moment_arm).abs());
+        // OpenSim's ellipsoid can give a NaN length (its surface polyline); so must this
+        let error = |ours: f64, theirs: f64| {
+            if theirs.is_nan() && ours.is_nan() {
+                0.0
+            } else if (ours - theirs).is_nan() {
+                f64::INFINITY
+            } else {
+                (ours - theirs).abs()
+            }
+        };
+        worst_l = worst_l.max(error(l, row.length));
+        worst_r = worst_r.max(error(r[0], row.moment_arm));
     }
     (worst_l, worst_r, wrong_wraps)
 }
@@ -220,7 +230,9 @@ fn moment_arm_against_length(case: &Case) -> (f64, f64) {
         let dl = (length(row.q + h) - length(row.q - h)) / (2.0 * h);
         tree.kinematics(&[row.q], &mut data);
         path.evaluate(&[row.q], &data, &mut r);
-        errors.push((r[0] + dl).abs());
+        if dl.is_finite() {
+            errors.push((r[0] + dl).abs());
+        }
     }
     errors.sort_by(f64::total_cmp);
     (

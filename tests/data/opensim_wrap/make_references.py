@@ -162,6 +162,7 @@ def ron_case(c):
 
 
 def main():
+    osim.Logger.removeFileSink()  # no opensim.log in the working directory
     with open(os.path.join(HERE, "cases.ron"), "w") as f:
         f.write("// Written by make_references.py (OpenSim 4.6); the geometry of every case.\n[\n")
         for c in CASES:
