@@ -10,10 +10,10 @@ use myoinverse::{Error, Motion, Result};
 /// Arguments of `myoinverse draw`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct Args {
-    /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+    /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
     model: String,
-    /// Motion CSV (time and one column per DOF) to take the pose from.
-    #[arg(long, value_name = "MOTION.csv")]
+    /// Motion CSV (time and one column per DOF), or OpenSim .mot / .sto, to take the pose from.
+    #[arg(long, value_name = "MOTION")]
     pose: Option<PathBuf>,
     /// The time of the pose in the motion (s); default its first sample.
     #[arg(long, value_name = "T")]
@@ -51,11 +51,14 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: Args) -> Result<()> {
-    let model = DrawModel::load(&args.model)?;
+    let model = DrawModel::load_with(&args.model, &super::import_options())?;
     let dofs = model.model.dof_names().to_vec();
     let views = View::parse_list(&args.view)?;
     let motion = match &args.pose {
-        Some(path) => Some(Motion::coordinates_from_table(&Table::read(path)?, &dofs)?),
+        Some(path) => Some(Motion::coordinates_from_table(
+            &super::motion_file::read_motion(path, &model.model)?,
+            &dofs,
+        )?),
         None => None,
     };
     let overrides = match &args.q {

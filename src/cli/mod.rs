@@ -4,8 +4,11 @@
 mod batch;
 mod demo;
 mod draw;
+mod import;
+mod motion_file;
 mod optimise;
 mod smooth;
+mod solution_file;
 
 use std::path::{Path, PathBuf};
 
@@ -15,6 +18,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
 use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::io::Table;
+use myoinverse::muscle::DiscreteAnalogue;
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
 
@@ -22,15 +26,32 @@ use myoinverse::{Error, Model, Motion, Result};
 #[derive(Debug, Parser)]
 #[command(name = "myoinverse", version, about, long_about = None)]
 struct Cli {
+    /// For an OpenSim model (.osim): go on past parts the importer does not support, with a
+    /// warning each (default: an error that lists them).
+    #[arg(long, global = true)]
+    skip_unsupported: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// How `.osim` models are read in this run (set once from the command line).
+static IMPORT_OPTIONS: std::sync::OnceLock<myoinverse::osim::ImportOptions> = std::sync::OnceLock::new();
+
+/// The import options of this run.
+fn import_options() -> myoinverse::osim::ImportOptions {
+    IMPORT_OPTIONS.get().copied().unwrap_or_default()
+}
+
+/// A bundled model by name or a model file (RON or .osim), with this run's import options.
+pub(crate) fn load_model(name_or_path: &str) -> Result<Model> {
+    Model::load_with(name_or_path, &import_options())
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Forward-simulate a model from neural inputs (INPUTS.csv: time + one column per muscle).
     Simulate {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
         /// Neural inputs, linear between rows.
         #[arg(long)]
@@ -47,13 +68,17 @@ enum Command {
     },
     /// Solve the inverse problem: forces, states and neural inputs from a motion.
     Solve {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
-        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext]. Several motions
-        /// (trials of one model) are solved in parallel, each into `DIR/<name>.solution.csv`.
+        /// Motion CSV: time, <dof>, <dof>.vel, <dof>.acc [, <dof>.torque_ext], or an OpenSim
+        /// .mot / .sto (by the extension; positions only with --lowpass or --smooth). Several
+        /// motions (trials of one model) are solved in parallel, each into
+        /// `DIR/<name>.solution.csv`.
         #[arg(required = true, num_args = 1..)]
         motion: Vec<PathBuf>,
-        /// Output solution CSV; with several motions, the folder for their solutions.
+        /// Output solution CSV, or .sto (then also OpenSim's `<stem>_force.sto` and
+        /// `<stem>_activation.sto` beside it); with several motions, the folder for their
+        /// solutions.
         #[arg(short, long)]
         output: PathBuf,
         /// Resample the motion at this interval (s) first.
@@ -65,6 +90,10 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
+        /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
+        /// model's: `paper` (Table 1, the default) or `switching` (through the E = A switch).
+        #[arg(long, value_parser = ["paper", "switching"])]
+        discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
@@ -80,9 +109,10 @@ enum Command {
     Smooth(smooth::Args),
     /// Musculotendon lengths and moment arms of every muscle over a motion (coordinates only).
     Geometry {
-        /// Model file (.ron), or `happee1994_arm` for the bundled arm.
+        /// Model file (.ron or OpenSim .osim), or `happee1994_arm` for the bundled arm.
         model: String,
-        /// Motion CSV: time and one column per DOF (rad or m); other columns are ignored.
+        /// Motion CSV, or OpenSim .mot / .sto: time and one column per DOF (rad or m; degrees
+        /// in a .mot with inDegrees=yes); other columns are ignored.
         motion: PathBuf,
         /// Output CSV: time, <muscle>.length, <muscle>.moment_arm.<dof>.
         #[arg(short, long)]
@@ -109,6 +139,8 @@ enum Command {
     Draw(draw::Args),
     /// Dynamic optimisation of neural inputs towards target positions (the paper's test data).
     Optimise(optimise::Args),
+    /// Convert an OpenSim model (.osim) into a RON model file, commented with its source.
+    Import(import::Args),
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
     Demo {
         /// Output folder.
@@ -151,6 +183,9 @@ pub fn run() -> i32 {
             return code;
         }
     };
+    let _ = IMPORT_OPTIONS.set(myoinverse::osim::ImportOptions {
+        skip_unsupported: cli.skip_unsupported,
+    });
     exit_code(std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         execute(cli.command)
     })))
@@ -190,7 +225,7 @@ fn execute(command: Command) -> Result<Outcome> {
             dt,
             duration,
         } => {
-            let model = Model::load(&model)?;
+            let model = load_model(&model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
@@ -213,11 +248,16 @@ fn execute(command: Command) -> Result<Outcome> {
             dt,
             criterion,
             one_stage,
+            discrete,
             timings,
             static_mode,
             smoothing,
         } => {
-            let mut model = Model::load(&model)?;
+            let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
+                Some(Some(analogue)) => Model::load_with_discrete(&model, analogue)?,
+                Some(None) => return Err(Error::invalid("--discrete is `paper` or `switching`")),
+                None => load_model(&model)?,
+            };
             if let Some(text) = criterion {
                 model = model.with_criterion(CriterionSpec::parse(&text)?)?;
             }
@@ -237,9 +277,11 @@ fn execute(command: Command) -> Result<Outcome> {
             let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
             let mut solution = solve(&model, &motion, &options)?;
             solution.diagnostics.smoothing = smoothing;
-            solution.to_table().write(&output)?;
+            let written = solution_file::write_solution(&solution, &output, static_mode)?;
             println!("{solution}");
-            println!("wrote {}", output.display());
+            for path in written {
+                println!("wrote {}", path.display());
+            }
             if timings {
                 print_timings(&solution.diagnostics.times, solution.samples());
             }
@@ -260,8 +302,8 @@ fn execute(command: Command) -> Result<Outcome> {
             Ok(outcome_of(&solution.diagnostics))
         }
         Command::Geometry { model, motion, output } => {
-            let model = Model::load(&model)?;
-            let table = Table::read(&motion)?;
+            let model = load_model(&model)?;
+            let table = motion_file::read_motion(&motion, &model)?;
             let ignored = Motion::ignored_columns(&table, model.dof_names(), &model.muscle_names());
             if !ignored.is_empty() {
                 eprintln!(
@@ -303,6 +345,7 @@ fn execute(command: Command) -> Result<Outcome> {
         Command::Optimise(args) => optimise::run(args).map(|()| Outcome::Clean),
         Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
         Command::Draw(args) => draw::run(args).map(|()| Outcome::Clean),
+        Command::Import(args) => import::run(args, &import_options()).map(|()| Outcome::Clean),
         Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
     }
 }

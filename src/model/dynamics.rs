@@ -24,6 +24,9 @@ pub(crate) fn compile_dynamics(
 ) -> Result<Box<dyn MuscleDynamics>> {
     match spec {
         DynamicsSpec::WintersStark(ws) => Ok(Box::new(winters_stark(ws, name, at)?)),
+        DynamicsSpec::Thelen2003(t) => Ok(Box::new(super::opensim_muscles::thelen(t, name, at)?)),
+        DynamicsSpec::Thelen2003Deprecated(t) => Ok(Box::new(super::opensim_muscles::thelen_deprecated(t, name, at)?)),
+        DynamicsSpec::Schutte1993(s) => Ok(Box::new(super::opensim_muscles::schutte(s, name, at)?)),
         DynamicsSpec::Custom { kind, parameters } => registry
             .build(kind, parameters.clone())
             .map_err(|e| at("Custom", format!("muscle `{name}` of kind `{kind}`: {e}"))),
@@ -121,6 +124,7 @@ fn winters_stark(ws: &WintersStarkSpec, name: &str, at: &dyn Fn(&str, String) ->
             deactivation_time: ws.deactivation_time.0,
             minimal_active_state: ws.minimal_active_state.0,
         },
+        discrete: ws.discrete,
         force_velocity,
         force_length,
         series_elastic,

@@ -8,6 +8,8 @@ mod compile;
 mod constraints;
 mod dynamics;
 mod locate;
+mod opensim_muscles;
+mod opensim_spec;
 mod registry;
 pub mod spec;
 
@@ -22,6 +24,11 @@ use crate::{Error, Location, Result};
 pub use checked::{Finite, Fraction, NonNegative, Positive};
 pub use registry::MuscleRegistry;
 pub use spec::ModelSpec;
+
+/// True for a file named `*.osim` (any case).
+fn is_osim(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim"))
+}
 
 /// The paper's two-muscle arm (Happee 1994, Table 2), embedded in the crate.
 pub const HAPPEE1994_ARM: &str = include_str!("../../models/happee1994_arm.ron");
@@ -63,16 +70,28 @@ pub struct Model {
 }
 
 impl Model {
-    /// Reads and validates a RON model file.
+    /// Reads and validates a model file: RON, or an OpenSim model (`.osim`, read by
+    /// [`crate::osim`], an error if it holds parts the importer does not support).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         Self::from_file_with(path, &MuscleRegistry::new())
     }
 
-    /// Reads and validates a RON model file whose `Custom` muscles name kinds of `registry`.
+    /// Reads and validates a model file (RON or `.osim`) whose `Custom` muscles name kinds of
+    /// `registry`.
     pub fn from_file_with(path: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let path = path.as_ref();
+        if is_osim(path) {
+            return Self::from_osim(path, &crate::osim::ImportOptions::default());
+        }
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         Self::from_ron_with(&text, path, registry)
+    }
+
+    /// Reads an OpenSim model (`.osim`) and validates it (docs/opensim.md).
+    pub fn from_osim(path: impl AsRef<Path>, options: &crate::osim::ImportOptions) -> Result<Self> {
+        let path = path.as_ref();
+        let import = crate::osim::import_file(path, options)?;
+        Self::from_spec(import.spec, path)
     }
 
     /// Parses and validates RON text; `source` names it in messages.
@@ -83,13 +102,36 @@ impl Model {
     /// Parses and validates RON text whose `Custom` muscles name kinds of `registry`.
     pub fn from_ron_with(text: &str, source: impl AsRef<Path>, registry: &MuscleRegistry) -> Result<Self> {
         let source = source.as_ref();
-        let options =
-            ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
-        let spec: ModelSpec = options.from_str(text).map_err(|e| Error::ModelSyntax {
-            location: Location::new(source, e.span.start.line, e.span.start.col),
-            message: syntax_message(&e.code),
-        })?;
-        compile::compile(spec, text, source, registry)
+        compile::compile(parse_spec(text, source)?, text, source, registry)
+    }
+
+    /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
+    /// with the discrete analogue `discrete` whatever the file says (the command line's
+    /// `--discrete`).
+    pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
+        let (text, source) = match name_or_path {
+            "happee1994_arm" | "bundled" => (
+                HAPPEE1994_ARM.to_string(),
+                PathBuf::from("<bundled happee1994_arm.ron>"),
+            ),
+            path => (
+                std::fs::read_to_string(path).map_err(|e| Error::io(Path::new(path), e))?,
+                PathBuf::from(path),
+            ),
+        };
+        let mut spec = if is_osim(&source) {
+            crate::osim::import_str(&text, &source, &crate::osim::ImportOptions::default())?.spec
+        } else {
+            parse_spec(&text, &source)?
+        };
+        for muscle in &mut spec.muscles {
+            if let spec::DynamicsSpec::WintersStark(ws) = &mut muscle.dynamics {
+                ws.discrete = discrete;
+            }
+        }
+        // the RON text locates compile errors; an import's spec has no RON text
+        let located = if is_osim(&source) { "" } else { text.as_str() };
+        compile::compile(spec, located, &source, &MuscleRegistry::new())
     }
 
     /// Validates a model built in code (or generated): `source` names it in messages and is
@@ -103,10 +145,16 @@ impl Model {
         Self::from_ron(HAPPEE1994_ARM, "<bundled happee1994_arm.ron>").expect("the bundled model is valid")
     }
 
-    /// A bundled model by name (`happee1994_arm`), or a model file.
+    /// A bundled model by name (`happee1994_arm`), or a model file (RON or `.osim`).
     pub fn load(name_or_path: &str) -> Result<Self> {
+        Self::load_with(name_or_path, &crate::osim::ImportOptions::default())
+    }
+
+    /// [`Model::load`], with the options for an `.osim` file.
+    pub fn load_with(name_or_path: &str, options: &crate::osim::ImportOptions) -> Result<Self> {
         match name_or_path {
             "happee1994_arm" | "bundled" => Ok(Self::happee1994_arm()),
+            path if is_osim(Path::new(path)) => Self::from_osim(path, options),
             path => Self::from_file(path),
         }
     }
@@ -114,6 +162,17 @@ impl Model {
     /// Names of the DOFs.
     pub fn dof_names(&self) -> &[String] {
         self.skeleton.dof_names()
+    }
+
+    /// True when DOF `k` is an angle (rad), false for a translation (m); see
+    /// [`Skeleton::dof_is_angle`]. Readers of files in degrees convert only the angles.
+    pub fn dof_is_angle(&self, k: usize) -> bool {
+        self.skeleton.dof_is_angle(k)
+    }
+
+    /// Per DOF, in the model's order, whether it is an angle ([`Model::dof_is_angle`]).
+    pub fn angular_dofs(&self) -> Vec<bool> {
+        (0..self.dof_names().len()).map(|k| self.dof_is_angle(k)).collect()
     }
 
     /// Names of the muscles.
@@ -139,6 +198,15 @@ impl Model {
         let m = &self.muscles[i];
         MuscleTerms::stationary(m.dynamics.max_isometric_force(), m.pcsa, m.volume, lower, upper)
     }
+}
+
+/// The spec of a model file's text, with ron's errors located in `source`.
+fn parse_spec(text: &str, source: &Path) -> Result<ModelSpec> {
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
+    options.from_str(text).map_err(|e| Error::ModelSyntax {
+        location: Location::new(source, e.span.start.line, e.span.start.col),
+        message: syntax_message(&e.code),
+    })
 }
 
 /// ron's message, phrased for a biomechanist where it is terse.
@@ -173,5 +241,37 @@ mod tests {
         m.muscles[1].path.evaluate(&[0.0], &data, &mut r);
         assert_eq!(r[0], -0.04);
         assert_eq!(m.muscles[0].dynamics.max_isometric_force(), 2500.0);
+    }
+
+    /// `discrete: switching` in the file and `load_with_discrete` give the same model, which
+    /// solves differently from the paper's analogue; an unknown name is a located error.
+    #[test]
+    fn the_discrete_analogue_is_read_from_the_file_or_set_on_loading() {
+        use crate::inverse::{solve, InverseOptions};
+        use crate::muscle::DiscreteAnalogue;
+        let text = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: switching,");
+        let from_file = Model::from_ron(&text, "switching.ron").unwrap();
+        let set = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
+        let paper = Model::happee1994_arm();
+        let sim = crate::forward::simulate(
+            &paper,
+            &crate::forward::Inputs {
+                muscle_names: paper.muscle_names(),
+                time: vec![0.0, 0.05, 0.06, 0.1, 0.11, 0.3],
+                values: vec![0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+            },
+            &crate::forward::SimulationOptions::new(1, 0.002, 0.3),
+        )
+        .unwrap();
+        let [a, b, c] = [&from_file, &set, &paper].map(|m| solve(m, &sim.motion, &InverseOptions::default()).unwrap());
+        let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+        assert!(same(&a.input, &b.input));
+        assert!(
+            !same(&a.input, &c.input),
+            "the switching analogue gave the paper's inputs"
+        );
+        let wrong = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: held,");
+        let err = Model::from_ron(&wrong, "wrong.ron").unwrap_err().to_string();
+        assert!(err.contains("wrong.ron:") && err.contains("held"), "{err}");
     }
 }
