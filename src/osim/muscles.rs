@@ -17,13 +17,16 @@ pub(crate) const MUSCLE_CLASSES: [&str; 3] = [
     "Schutte1993Muscle_Deprecated",
 ];
 
+/// Where a muscle came from (as the importer records it: two names and a line).
+type Origin = (String, String, usize);
+
 /// Reads the muscles, with where each came from.
 pub(crate) fn read(
     cx: &mut Context,
     model: Node,
     frames: &BodyFrames,
     obstacles: &Obstacles,
-) -> Result<(Vec<MuscleSpec>, Vec<(String, String, usize)>)> {
+) -> Result<(Vec<MuscleSpec>, Vec<Origin>)> {
     let doc = cx.doc;
     let mut muscles = Vec::new();
     let mut origins = Vec::new();
@@ -64,7 +67,7 @@ pub(crate) fn read(
 
 /// OpenSim's static-optimisation criterion: the sum of squared activations.
 pub(crate) fn opensim_criterion() -> CriterionSpec {
-    CriterionSpec::default()
+    CriterionSpec::opensim_static_optimisation(2.0)
 }
 
 /// The scalar properties each class reads (OpenSim's names, which are the spec's fields).
