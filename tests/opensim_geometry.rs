@@ -31,6 +31,10 @@ impl Geometry {
                     points: points.clone(),
                     wraps: wraps.clone(),
                 },
+                PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
+                    points: points.clone(),
+                    wraps: wraps.clone(),
+                },
                 PathSpec::ConstantMomentArms { .. } => panic!("an .osim path has points"),
             };
             names.push(m.name.clone());
@@ -100,7 +104,6 @@ fn rows(text: &str) -> (Vec<String>, Vec<(String, Vec<f64>)>) {
 }
 
 #[test]
-#[ignore = "pron_* (cylinder) and serr_ant (ellipsoid) wraps differ from OpenSim until the wrap branch lands"]
 fn das3_lengths_and_moment_arms_match_opensim_at_the_default_pose() {
     let path = data("das3_mechanics.osim");
     let import = import_file(&path, &ImportOptions::default()).unwrap();
@@ -209,7 +212,6 @@ fn arm26_inverse_dynamics_matches_opensims_standard() {
 }
 
 #[test]
-#[ignore = "pron_* (cylinder) and serr_ant (ellipsoid) wraps differ from OpenSim until the wrap branch lands"]
 fn das3_lengths_and_moment_arms_match_opensim_at_poses_along_both_rhythms() {
     let path = data("das3_mechanics.osim");
     let import = import_file(&path, &ImportOptions::default()).unwrap();

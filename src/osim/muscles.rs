@@ -17,13 +17,16 @@ pub(crate) const MUSCLE_CLASSES: [&str; 3] = [
     "Schutte1993Muscle_Deprecated",
 ];
 
+/// Where a muscle came from (as the importer records it: two names and a line).
+type Origin = (String, String, usize);
+
 /// Reads the muscles, with where each came from.
 pub(crate) fn read(
     cx: &mut Context,
     model: Node,
     frames: &BodyFrames,
     obstacles: &Obstacles,
-) -> Result<(Vec<MuscleSpec>, Vec<(String, String, usize)>)> {
+) -> Result<(Vec<MuscleSpec>, Vec<Origin>)> {
     let doc = cx.doc;
     let mut muscles = Vec::new();
     let mut origins = Vec::new();

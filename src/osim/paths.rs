@@ -97,6 +97,7 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
                 rpy,
                 shape,
                 side,
+                active: true,
             });
         }
     }
@@ -199,12 +200,14 @@ pub(crate) fn read_path(
                 } else {
                     Some((first, last))
                 },
+                method: (method != "hybrid").then(|| method.to_string()),
             });
         }
     }
     Ok(if wraps.is_empty() {
         PathSpec::ViaPoints { points }
     } else {
-        PathSpec::Wrapped { points, wraps }
+        // OpenSim's own wrap algorithms and PathWrap rules (geometry::GeometryPath)
+        PathSpec::GeometryPath { points, wraps }
     })
 }

@@ -149,6 +149,10 @@ fn geometry(import: &Import) -> (KinematicTree, Vec<Box<dyn MusclePath>>) {
                     points: points.clone(),
                     wraps: wraps.clone(),
                 },
+                PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
+                    points: points.clone(),
+                    wraps: wraps.clone(),
+                },
                 PathSpec::ConstantMomentArms { .. } => unreachable!(),
             };
             g.build(&tree, &obstacles).unwrap()
