@@ -116,11 +116,13 @@ def main():
     with open(renamed, "w") as f:
         f.write(text.replace("Thelen2003Muscle", "Thelen2003Muscle_Deprecated"))
     # OpenSim 4.6 refuses the file's own Thelen2003Muscle elements ("Minimum activation cannot
-    # be less than 0.01"; the file gives 0.0): run them with minimum_activation raised to 0.01
+    # be less than 0.01"; the file gives 0.0, and min_control 1e-5 below it): run them with
+    # both raised to 0.01, as myoinverse's importer does
     plain = os.path.join(work, "arm26_minimum_activation_0.01.osim")
     with open(plain, "w") as f:
         f.write(text.replace("<minimum_activation> 0.0 </minimum_activation>",
-                             "<minimum_activation> 0.01 </minimum_activation>"))
+                             "<minimum_activation> 0.01 </minimum_activation>")
+                .replace("<min_control>0.00001</min_control>", "<min_control>0.01</min_control>"))
     standard_force = os.path.join(DATA, "std_Thelen2003Muscle_Deprecated_arm26_StaticOptimization_force.sto")
     standard_activation = os.path.join(DATA, "std_Thelen2003Muscle_Deprecated_arm26_StaticOptimization_activation.sto")
 

@@ -207,10 +207,12 @@ fn dynamics_spec(cx: &mut Context, m: Node) -> Result<DynamicsSpec> {
                 ));
             }
             // OpenSim 4 refuses a Thelen2003Muscle whose minimum activation is below 0.01 (its
-            // fibre velocity divides by the activation); files of OpenSim 3 give 0
-            if class == "Thelen2003Muscle" && property == "minimum_activation" && value < THELEN_MINIMUM_ACTIVATION {
+            // fibre velocity divides by the activation), and a min_control below it; files of
+            // OpenSim 3 give 0 and 1e-5
+            let raised = matches!(property, "minimum_activation" | "min_control");
+            if class == "Thelen2003Muscle" && raised && value < THELEN_MINIMUM_ACTIVATION {
                 cx.notes.push(format!(
-                    "muscle '{name}': minimum_activation {value} raised to {THELEN_MINIMUM_ACTIVATION}, the least \
+                    "muscle '{name}': {property} {value} raised to {THELEN_MINIMUM_ACTIVATION}, the least \
                      OpenSim 4 accepts (OpenSim 4.6 refuses the file as it is)"
                 ));
                 value = THELEN_MINIMUM_ACTIVATION;
