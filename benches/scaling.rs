@@ -15,6 +15,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use myoinverse::inverse::{solve, GeometryPass, InverseOptions};
+use myoinverse::muscle::ContractionMethod;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_arm_copies_fast_reach_91_samples");
@@ -40,5 +41,44 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// The CE/SE integrators against each other in one process (ratios robust to the machine's
+/// load), at 138 muscles: the default Kutta-Merson (1e-9), the exponential Rosenbrock method
+/// (1e-10 m), the reference Kutta-Merson (1e-12), and static mode.
+fn integrators(c: &mut Criterion) {
+    let mut group = c.benchmark_group("integrators_138_muscles_fast_reach_91_samples");
+    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    let model = synergists::planar_arm_copies(23, 0.003, 11);
+    let motion = synergists::fast_reach(&model);
+    for (name, options) in [
+        ("default_kutta_merson", InverseOptions::default()),
+        (
+            "exponential_rosenbrock",
+            InverseOptions {
+                contraction: Some(ContractionMethod::ExponentialRosenbrock),
+                ..Default::default()
+            },
+        ),
+        (
+            "reference_kutta_merson",
+            InverseOptions {
+                contraction: Some(ContractionMethod::Reference),
+                ..Default::default()
+            },
+        ),
+        (
+            "static",
+            InverseOptions {
+                static_mode: true,
+                ..Default::default()
+            },
+        ),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| solve(black_box(&model), black_box(&motion), &options).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, integrators);
 criterion_main!(benches);

@@ -369,3 +369,314 @@ mod nan_tests {
         assert!(points.len() > 10, "{} steps", points.len());
     }
 }
+
+/// The functions phi_1..phi_4 of the exponential integrators at `z`:
+/// phi_k(z) = sum_{n >= 0} z^n / (n + k)!, so phi_1(z) = (e^z - 1) / z and
+/// phi_{k+1}(z) = (phi_k(z) - 1/k!) / z. By their series for |z| < 1 (where the recurrence
+/// cancels), by the recurrence from `expm1` otherwise.
+pub fn phi_functions(z: f64) -> [f64; 4] {
+    if z.abs() < 1.0 {
+        // Horner on each series to 18 terms: the first omitted term is below 1e-17
+        let mut phi = [0.0; 4];
+        for (k, p) in phi.iter_mut().enumerate() {
+            let k = k + 1;
+            let mut sum = 0.0;
+            for n in (0..18).rev() {
+                sum = sum * z / (n + k + 1) as f64 + 1.0;
+            }
+            // sum = sum_n z^n k! / (n + k)!
+            *p = sum / FACTORIALS[k];
+        }
+        phi
+    } else {
+        let p1 = z.exp_m1() / z;
+        let p2 = (p1 - 1.0) / z;
+        let p3 = (p2 - 0.5) / z;
+        let p4 = (p3 - 1.0 / 6.0) / z;
+        [p1, p2, p3, p4]
+    }
+}
+
+const FACTORIALS: [f64; 5] = [1.0, 1.0, 2.0, 6.0, 24.0];
+
+/// The right-hand side of a scalar equation dy/dt = f(t, y) with its linearisation:
+/// (f, df/dy, df/dt) at (t, y), in units of y/s, 1/s and y/s^2.
+pub type Linearised = [f64; 3];
+
+/// An exponential Rosenbrock integrator of order four with an embedded third-order estimate
+/// (Hochbruck, Ostermann and Schweitzer's exprb43) for one stiff scalar equation.
+///
+/// Each step linearises f at its start (J = df/dy, w = df/dt) and treats the linear part
+/// exactly through the phi functions of h J, so a stiff relaxation (h |J| >> 1) costs no
+/// stability limit and its transient is integrated exactly as far as f is linear; the steps
+/// follow only the curvature of f. A step costs one linearised evaluation and two plain ones:
+/// with t_c = t + c h and D(c, U) = f(t_c, U) - f - J (U - y) - w c h,
+///
+/// - U2 = y + h/2 phi_1(hJ/2) f + h^2/4 phi_2(hJ/2) w
+/// - U3 = y + h phi_1(hJ) f + h^2 phi_2(hJ) w + h phi_1(hJ) D(1/2, U2)
+/// - y1 = y + h phi_1 f + h^2 phi_2 w + h phi_3 (16 D2 - 2 D3) + h phi_4 (-48 D2 + 12 D3),
+///
+/// the error estimate the phi_4 term (the difference from the third-order solution).
+/// As for [`KuttaMerson`], an adaptive run can record its steps and a replay of them gives the
+/// same bits, with the end a smooth function of the parameters of f.
+#[derive(Debug, Clone)]
+pub struct ExponentialRosenbrock {
+    tol: Tolerances,
+}
+
+impl ExponentialRosenbrock {
+    /// An integrator with tolerances `tol` (abs_tol in the units of y).
+    pub fn new(tol: Tolerances) -> Self {
+        Self { tol }
+    }
+
+    /// The tolerances in use.
+    pub fn tolerances(&self) -> Tolerances {
+        self.tol
+    }
+
+    /// One step of size `h` from (t, y), `d` = the linearisation at (t, y). Returns y1 and the
+    /// error estimate over the tolerance (1e10 for a step that left the finite numbers).
+    fn step<G>(&self, value: &mut G, t: f64, h: f64, y: f64, d: Linearised) -> (f64, f64)
+    where
+        G: FnMut(f64, f64) -> f64,
+    {
+        let [f, j, w] = d;
+        let half = phi_functions(0.5 * h * j);
+        let full = phi_functions(h * j);
+        let u2 = y + 0.5 * h * half[0] * f + 0.25 * h * h * half[1] * w;
+        let d2 = value(t + 0.5 * h, u2) - f - j * (u2 - y) - w * 0.5 * h;
+        let base = y + h * full[0] * f + h * h * full[1] * w;
+        let u3 = base + h * full[0] * d2;
+        let d3 = value(t + h, u3) - f - j * (u3 - y) - w * h;
+        let correction = h * full[3] * (-48.0 * d2 + 12.0 * d3);
+        let y1 = base + h * full[2] * (16.0 * d2 - 2.0 * d3) + correction;
+        let scale = self.tol.abs_tol + self.tol.rel_tol * y.abs().max(y1.abs());
+        let ratio = correction.abs() / scale;
+        if y1.is_finite() && ratio.is_finite() {
+            (y1, ratio)
+        } else {
+            (y1, 1e10)
+        }
+    }
+
+    /// Integrates from `t0` to `t1` adaptively from `y`, starting with one step over the whole
+    /// span (exact where f is linear), and appends
+    /// the end time of every accepted step to `points` (the last is `t1`). `linearised(t, y)`
+    /// gives (f, df/dy, df/dt), `value(t, y)` f alone. Returns y(t1) and the steps taken.
+    pub fn integrate_recording<F, G>(
+        &self,
+        mut linearised: F,
+        mut value: G,
+        t0: f64,
+        t1: f64,
+        y: f64,
+        points: &mut Vec<f64>,
+    ) -> Result<(f64, Steps)>
+    where
+        F: FnMut(f64, f64) -> Linearised,
+        G: FnMut(f64, f64) -> f64,
+    {
+        let span = t1 - t0;
+        let mut steps = Steps::default();
+        let mut y = y;
+        if span <= 0.0 {
+            return Ok((y, steps));
+        }
+        let mut t = t0;
+        let mut h = span;
+        let mut d = linearised(t, y);
+        loop {
+            let last = h >= (t1 - t) * (1.0 - 1e-12);
+            // the step is the difference of two representable times, as the replay takes it
+            let t_next = if last { t1 } else { t + h };
+            h = t_next - t;
+            let (y1, ratio) = self.step(&mut value, t, h, y, d);
+            if ratio <= 1.0 {
+                t = t_next;
+                y = y1;
+                steps.accepted += 1;
+                points.push(t);
+                if last {
+                    return Ok((y, steps));
+                }
+                let grow = if ratio == 0.0 {
+                    4.0
+                } else {
+                    (0.9 * ratio.powf(-0.25)).min(4.0)
+                };
+                h *= grow.max(1.0);
+                d = linearised(t, y);
+            } else {
+                steps.rejected += 1;
+                h *= (0.9 * ratio.powf(-0.25)).max(0.1);
+                if h < self.tol.min_step {
+                    return Err(Error::invalid(format!(
+                        "the integration failed at t = {t:.6} s: the step fell below {:.1e} s",
+                        self.tol.min_step
+                    )));
+                }
+            }
+            if steps.accepted + steps.rejected > self.tol.max_steps {
+                return Err(Error::invalid(format!(
+                    "the integration failed at t = {t:.6} s: more than {} steps",
+                    self.tol.max_steps
+                )));
+            }
+        }
+    }
+
+    /// Integrates with fixed steps from `t0` through the increasing times `points` (the last is
+    /// the end), as [`KuttaMerson::integrate_on_grid`]: replaying a recorded grid gives the
+    /// recorded run's bits. Returns y at the end and the largest error estimate over the
+    /// tolerance.
+    pub fn integrate_on_grid<F, G>(
+        &self,
+        mut linearised: F,
+        mut value: G,
+        t0: f64,
+        points: &[f64],
+        y: f64,
+    ) -> Result<(f64, f64)>
+    where
+        F: FnMut(f64, f64) -> Linearised,
+        G: FnMut(f64, f64) -> f64,
+    {
+        let mut t = t0;
+        let mut y = y;
+        let mut worst: f64 = 0.0;
+        for &p in points {
+            let d = linearised(t, y);
+            let (y1, ratio) = self.step(&mut value, t, p - t, y, d);
+            worst = worst.max(ratio);
+            y = y1;
+            t = p;
+        }
+        if y.is_finite() {
+            Ok((y, worst))
+        } else {
+            Err(Error::invalid(format!(
+                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+            )))
+        }
+    }
+}
+
+#[cfg(test)]
+mod exponential_tests {
+    use super::*;
+
+    #[test]
+    fn phi_functions_agree_across_the_series_and_the_recurrence() {
+        for &z in &[
+            -50.0, -3.0, -1.0000001, -0.9999999, -0.3, 1e-9, 0.0, 0.5, 0.9999999, 1.0000001, 2.0,
+        ] {
+            let p = phi_functions(z);
+            // an independent form: phi_k(z) = integral_0^1 e^{(1 - s) z} s^{k-1} / (k-1)! ds,
+            // by composite Simpson with 20000 panels
+            for k in 1..=4 {
+                let n = 20_000;
+                let g = |s: f64| ((1.0 - s) * z).exp() * s.powi(k as i32 - 1) / FACTORIALS[k - 1];
+                let mut sum = g(0.0) + g(1.0);
+                for i in 1..n {
+                    sum += if i % 2 == 1 { 4.0 } else { 2.0 } * g(i as f64 / n as f64);
+                }
+                let quadrature = sum / (3.0 * n as f64);
+                assert!(
+                    (p[k - 1] - quadrature).abs() < 1e-12 * quadrature.abs().max(1e-3),
+                    "z {z} phi_{k}: {} vs {quadrature}",
+                    p[k - 1]
+                );
+            }
+        }
+    }
+
+    /// y' = -k (y - sin t)^3 - lambda (y - t^2): stiff, nonlinear, non-autonomous.
+    fn problem(lambda: f64) -> (impl FnMut(f64, f64) -> Linearised, impl FnMut(f64, f64) -> f64) {
+        let f = move |t: f64, y: f64| -5.0 * (y - t.sin()).powi(3) - lambda * (y - t * t);
+        let lin = move |t: f64, y: f64| {
+            let e = y - t.sin();
+            [
+                f(t, y),
+                -15.0 * e * e - lambda,
+                15.0 * e * e * t.cos() + 2.0 * lambda * t,
+            ]
+        };
+        (lin, f)
+    }
+
+    #[test]
+    fn fixed_steps_converge_with_order_four_on_a_stiff_nonlinear_equation() {
+        let reference = {
+            let mut km = KuttaMerson::new(
+                1,
+                Tolerances {
+                    abs_tol: 1e-14,
+                    rel_tol: 1e-14,
+                    min_step: 1e-14,
+                    max_steps: 10_000_000,
+                },
+            );
+            let mut y = [1.5];
+            km.integrate(
+                |t, y, d| d[0] = -5.0 * (y[0] - t.sin()).powi(3) - 2000.0 * (y[0] - t * t),
+                0.0,
+                1.0,
+                &mut y,
+                1e-5,
+            )
+            .unwrap();
+            y[0]
+        };
+        let er = ExponentialRosenbrock::new(Tolerances::default());
+        let error = |n: usize| {
+            let (lin, f) = problem(2000.0);
+            let grid: Vec<f64> = (1..=n).map(|i| i as f64 / n as f64).collect();
+            (er.integrate_on_grid(lin, f, 0.0, &grid, 1.5).unwrap().0 - reference).abs()
+        };
+        // stable and convergent from h |J| = 200 on (measured: 1.3e-6 at 10 steps, ratios
+        // 5.6, 7.2, 8.3, 9.6, 12 per halving), fourth order once h |J| is moderate
+        let e: Vec<f64> = [10, 20, 40, 80, 160, 320].iter().map(|&n| error(n)).collect();
+        assert!(e[0] < 1e-5, "{e:?}");
+        assert!(e.windows(2).all(|p| p[0] / p[1] > 4.5), "{e:?}");
+        assert!(e[4] / e[5] > 10.0, "{e:?}");
+    }
+
+    #[test]
+    fn adaptive_runs_meet_the_tolerance_and_replay_bit_for_bit() {
+        let er = ExponentialRosenbrock::new(Tolerances {
+            abs_tol: 1e-10,
+            rel_tol: 0.0,
+            min_step: 1e-12,
+            max_steps: 100_000,
+        });
+        let (lin, f) = problem(2000.0);
+        let mut grid = Vec::new();
+        let (y, steps) = er.integrate_recording(lin, f, 0.0, 1.0, 1.5, &mut grid).unwrap();
+        let mut km = KuttaMerson::new(
+            1,
+            Tolerances {
+                abs_tol: 1e-14,
+                rel_tol: 1e-14,
+                min_step: 1e-14,
+                max_steps: 10_000_000,
+            },
+        );
+        let mut r = [1.5];
+        km.integrate(
+            |t, y, d| d[0] = -5.0 * (y[0] - t.sin()).powi(3) - 2000.0 * (y[0] - t * t),
+            0.0,
+            1.0,
+            &mut r,
+            1e-5,
+        )
+        .unwrap();
+        assert!((y - r[0]).abs() < 1e-8, "{y} vs {}", r[0]);
+        assert_eq!(*grid.last().unwrap(), 1.0);
+        assert_eq!(grid.len(), steps.accepted);
+        let (lin, f) = problem(2000.0);
+        let (replayed, worst) = er.integrate_on_grid(lin, f, 0.0, &grid, 1.5).unwrap();
+        assert_eq!(replayed.to_bits(), y.to_bits());
+        assert!(worst <= 1.0);
+    }
+}

@@ -107,7 +107,14 @@ impl InverseData {
         let states = offsets[n];
         let arms = geometry.arms_pattern();
         Ok(Self {
-            works: model.muscles.iter().map(|mu| mu.dynamics.new_work()).collect(),
+            works: model
+                .muscles
+                .iter()
+                .map(|mu| match options.contraction {
+                    Some(method) => mu.dynamics.new_work_with(method),
+                    None => mu.dynamics.new_work(),
+                })
+                .collect(),
             offsets,
             history: vec![0.0; states],
             next: vec![0.0; states],

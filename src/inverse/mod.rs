@@ -40,6 +40,10 @@ pub struct InverseOptions {
     /// contraction dynamics; the input is the stationary activation of the chosen force, at
     /// the sample itself). The baseline that muscle dynamics are compared with.
     pub static_mode: bool,
+    /// The CE/SE integrator of every muscle that has one
+    /// ([`crate::muscle::MuscleModel::new_work_with`]); `None`: each muscle's default (the
+    /// paper's Kutta-Merson at 1e-9 for the Winters-Stark muscle).
+    pub contraction: Option<crate::muscle::ContractionMethod>,
 }
 
 /// Solves the inverse problem for `motion` on `model`.

@@ -60,6 +60,8 @@ pub struct Diagnostics {
     pub limb_evaluations: u64,
     /// CE/SE simulations over one sample interval, all muscles (bounds and searches).
     pub muscle_simulations: u64,
+    /// Integration steps of those simulations (accepted and rejected).
+    pub muscle_integration_steps: u64,
     /// Load-sharing programmes solved.
     pub load_sharing_solves: u64,
     /// Active-state searches (forces strictly inside their bounds).
@@ -309,6 +311,7 @@ impl Solution {
         for w in works {
             let c = &w.counters;
             d.muscle_simulations += c.simulations;
+            d.muscle_integration_steps += c.integration_steps;
             d.searches += c.searches;
             d.search_iterations += c.search_iterations;
             d.max_search_iterations = d.max_search_iterations.max(c.max_search_iterations);

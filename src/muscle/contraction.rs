@@ -4,7 +4,7 @@
 
 use super::root::increasing_root;
 use super::MuscleCounters;
-use crate::integrate::{KuttaMerson, Tolerances};
+use crate::integrate::{ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -15,23 +15,84 @@ pub trait ContractileElement {
     /// Musculotendon force (N) at musculotendon length `length` and contractile length
     /// `contractile_length` (m): the series elastic element's force.
     fn force_at(&self, length: f64, contractile_length: f64) -> f64;
+
+    /// dl_ce/dt (m/s) as [`ContractileElement::contractile_velocity`], with its partial
+    /// derivatives by `contractile_length` and by `length` (both 1/s): what the exponential
+    /// integrator linearises. By default central differences (steps of 1e-7 m); an element
+    /// with analytic curves gives them exactly.
+    fn contractile_velocity_linearised(&self, active_state: f64, length: f64, contractile_length: f64) -> [f64; 3] {
+        linearised_by_differences(self, active_state, length, contractile_length)
+    }
 }
 
-/// Work memory of the CE/SE simulations of one muscle: the integrator and the grid of the
+/// [`ContractileElement::contractile_velocity_linearised`] by central differences (steps of
+/// 1e-7 m): the default, for elements without analytic derivatives.
+pub fn linearised_by_differences<C: ContractileElement + ?Sized>(
+    element: &C,
+    active_state: f64,
+    length: f64,
+    contractile_length: f64,
+) -> [f64; 3] {
+    let h = 1e-7;
+    let v = |l: f64, lce: f64| element.contractile_velocity(active_state, l, lce);
+    [
+        v(length, contractile_length),
+        (v(length, contractile_length + h) - v(length, contractile_length - h)) / (2.0 * h),
+        (v(length + h, contractile_length) - v(length - h, contractile_length)) / (2.0 * h),
+    ]
+}
+
+/// How the CE/SE simulations integrate dl_ce/dt over an interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContractionMethod {
+    /// The paper's adaptive Kutta-Merson method at tolerances 1e-9 (m and relative): the
+    /// default, as before. Its forces are off by up to 2e-5 relative on the paper's movement
+    /// (against [`ContractionMethod::Reference`], tests/fast_integration.rs).
+    #[default]
+    KuttaMerson,
+    /// The exponential Rosenbrock method of order four ([`ExponentialRosenbrock`]) on the
+    /// analytic linearisation, to [`FAST_LENGTH_TOLERANCE`]: no stability limit, and forces
+    /// within 1e-8 relative (plus the search's resolution) of the reference.
+    ExponentialRosenbrock,
+    /// Kutta-Merson at tolerances 1e-12: the reference the other methods are tested against.
+    Reference,
+}
+
+/// Local error estimate per step (m of l_ce) allowed to the exponential method: what the
+/// forces need. The force error is the series elastic stiffness times the length error,
+/// k_se = k (F + F_max / (e^sh - 1)) with k = sh / SE_max (149 1/m for the paper's muscle):
+/// 1e-10 m is 2e-8 of the force at rest (12.5 N) and less above it. Measured on the bundled
+/// motions against the reference: forces within 1e-8 relative plus the search's resolution
+/// (tests/fast_integration.rs); 1e-9 m gave 1.2e-7 relative, 1e-12 m no better than 1e-10.
+pub const FAST_LENGTH_TOLERANCE: f64 = 1e-10;
+
+/// Work memory of the CE/SE simulations of one muscle: the integrators and the grid of the
 /// current interval.
 #[derive(Debug, Clone)]
 pub struct ContractionWork {
-    /// The CE/SE integrator.
+    /// Which integrator the simulations use.
+    pub method: ContractionMethod,
+    /// The Kutta-Merson CE/SE integrator ([`ContractionMethod::KuttaMerson`] and
+    /// [`ContractionMethod::Reference`]).
     pub integrator: KuttaMerson,
+    /// The fast CE/SE integrator ([`ContractionMethod::ExponentialRosenbrock`]).
+    pub fast: ExponentialRosenbrock,
     /// The integration grid of the current interval (s from its start; the last is DT).
     pub grid: Vec<f64>,
     grid_other: Vec<f64>,
 }
 
 impl ContractionWork {
-    /// Work memory with the integrator at the tolerances the inverse needs (1e-9).
+    /// Work memory with the default integrator (Kutta-Merson at 1e-9).
     pub fn new() -> Self {
         Self {
+            method: ContractionMethod::default(),
+            fast: ExponentialRosenbrock::new(Tolerances {
+                abs_tol: FAST_LENGTH_TOLERANCE,
+                rel_tol: 0.0,
+                min_step: 1e-12,
+                max_steps: 200_000,
+            }),
             integrator: KuttaMerson::new(
                 1,
                 Tolerances {
@@ -44,6 +105,26 @@ impl ContractionWork {
             grid: Vec::with_capacity(64),
             grid_other: Vec::with_capacity(64),
         }
+    }
+}
+
+impl ContractionWork {
+    /// Work memory that integrates with `method`.
+    pub fn with_method(method: ContractionMethod) -> Self {
+        let mut work = Self::new();
+        work.method = method;
+        if method == ContractionMethod::Reference {
+            work.integrator = KuttaMerson::new(
+                1,
+                Tolerances {
+                    abs_tol: 1e-12,
+                    rel_tol: 1e-12,
+                    min_step: 1e-14,
+                    max_steps: 2_000_000,
+                },
+            );
+        }
+        work
     }
 }
 
@@ -72,7 +153,7 @@ const MAX_SEARCH_ITERATIONS: usize = 60;
 impl ContractionStep {
     /// The bounds' simulations, and the integration grid of this interval in `work.grid`.
     ///
-    /// The adaptive Kutta-Merson method simulates the upper bound's active state `a_hi` (the
+    /// The adaptive method of `work.method` simulates the upper bound's active state `a_hi` (the
     /// fastest change of force) and records its steps: that grid, replayed, gives the same bits.
     /// The lower bound's `a_lo` is replayed on it, and its error estimate checked; where the grid
     /// is too coarse for `a_lo` (its error estimate too large, or the replay unstable: a low
@@ -82,8 +163,7 @@ impl ContractionStep {
     /// force at the end is a smooth function of the active state (the secant search converges
     /// cleanly) and the bounds are exactly the forces of u = 0 and u = 1.
     /// The replay is accepted where its error estimate stays within ten times the tolerance
-    /// (1e-8 with the inverse's 1e-9; the demo's figures are the same to every printed digit for
-    /// tolerances from 1e-11 to 1e-8). Returns ((l_ce, F) at `a_lo`, (l_ce, F) at `a_hi`): 2 CE/SE
+    /// (the integrator's own tolerance: 1e-9, [`FAST_LENGTH_TOLERANCE`] or the reference's 1e-12). Returns ((l_ce, F) at `a_lo`, (l_ce, F) at `a_hi`): 2 CE/SE
     /// simulations, or 5.
     pub fn bounds<C: ContractileElement + ?Sized>(
         &self,
@@ -124,24 +204,60 @@ impl ContractionStep {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let ContractionWork {
+            method,
             integrator,
+            fast,
             grid,
             grid_other,
         } = work;
         let points = if other { grid_other } else { grid };
-        let mut y = [self.start_length];
-        integrator
-            .integrate_recording(
-                |t, y, d| d[0] = muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y[0]),
-                0.0,
-                dt,
-                &mut y,
-                dt / 8.0,
-                points,
-            )
-            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
+        let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}"));
+        let end = match method {
+            ContractionMethod::KuttaMerson | ContractionMethod::Reference => {
+                let mut y = [self.start_length];
+                let steps = integrator
+                    .integrate_recording(
+                        |t, y, d| d[0] = muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y[0]),
+                        0.0,
+                        dt,
+                        &mut y,
+                        dt / 8.0,
+                        points,
+                    )
+                    .map_err(failed)?;
+                counters.integration_steps += (steps.accepted + steps.rejected) as u64;
+                y[0]
+            }
+            ContractionMethod::ExponentialRosenbrock => {
+                let (linearised, value) = self.equation(muscle, a);
+                let (y, steps) = fast
+                    .integrate_recording(linearised, value, 0.0, dt, self.start_length, points)
+                    .map_err(failed)?;
+                counters.integration_steps += (steps.accepted + steps.rejected) as u64;
+                y
+            }
+        };
         counters.simulations += 1;
-        Ok((y[0], muscle.force_at(l1, y[0])))
+        Ok((end, muscle.force_at(l1, end)))
+    }
+
+    /// dl_ce/dt at (t, l_ce) with A held at `a`: linearised, and alone.
+    fn equation<'a, C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &'a C,
+        a: f64,
+    ) -> (impl Fn(f64, f64) -> Linearised + 'a, impl Fn(f64, f64) -> f64 + 'a) {
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let rate = (l1 - l0) / dt;
+        (
+            move |t: f64, y: f64| {
+                let [v, by_contractile, by_length] =
+                    muscle.contractile_velocity_linearised(a, l0 + (l1 - l0) * (t / dt), y);
+                [v, by_contractile, by_length * rate]
+            },
+            move |t: f64, y: f64| muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y),
+        )
     }
 
     /// l_ce,i and F_i (N) reached with active state `active_state` held over the interval, on
@@ -166,18 +282,36 @@ impl ContractionStep {
     ) -> Result<((f64, f64), f64)> {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
-        let mut y = [self.start_length];
-        let ContractionWork { integrator, grid, .. } = work;
-        let worst = integrator
-            .integrate_on_grid(
-                |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
-                0.0,
-                grid,
-                &mut y,
-            )
-            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}")))?;
+        let ContractionWork {
+            method,
+            integrator,
+            fast,
+            grid,
+            ..
+        } = work;
+        let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"));
+        let (end, worst) = match method {
+            ContractionMethod::KuttaMerson | ContractionMethod::Reference => {
+                let mut y = [self.start_length];
+                let worst = integrator
+                    .integrate_on_grid(
+                        |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
+                        0.0,
+                        grid,
+                        &mut y,
+                    )
+                    .map_err(failed)?;
+                (y[0], worst)
+            }
+            ContractionMethod::ExponentialRosenbrock => {
+                let (linearised, value) = self.equation(muscle, active_state);
+                fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)
+                    .map_err(failed)?
+            }
+        };
+        counters.integration_steps += grid.len() as u64;
         counters.simulations += 1;
-        Ok(((y[0], muscle.force_at(l1, y[0])), worst))
+        Ok(((end, muscle.force_at(l1, end)), worst))
     }
 
     /// The active state whose simulation ends at `force` (N), given the bracket

@@ -3,7 +3,9 @@
 
 use std::fmt;
 
-use super::{ForceBounds, Interval, InverseStep, MuscleModel, MuscleWork, Musculotendon, StateLayout};
+use super::{
+    ContractionMethod, ForceBounds, Interval, InverseStep, MuscleModel, MuscleWork, Musculotendon, StateLayout,
+};
 use crate::{Error, Result};
 
 /// One muscle's dynamics, forward and inverse, behind a pointer (`Box<dyn MuscleDynamics>`).
@@ -14,6 +16,11 @@ use crate::{Error, Result};
 pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     /// Fresh work memory for one solve.
     fn new_work(&self) -> MuscleWork;
+    /// Fresh work memory integrating with `method` ([`MuscleModel::new_work_with`]).
+    fn new_work_with(&self, method: ContractionMethod) -> MuscleWork {
+        let _ = method;
+        self.new_work()
+    }
     /// The states, their names and lags.
     fn layout(&self) -> &StateLayout;
     /// Maximal isometric force Fmax (N).
@@ -64,6 +71,9 @@ fn foreign() -> Error {
 impl<M: MuscleModel> MuscleDynamics for M {
     fn new_work(&self) -> MuscleWork {
         MuscleWork::new(MuscleModel::new_work(self))
+    }
+    fn new_work_with(&self, method: ContractionMethod) -> MuscleWork {
+        MuscleWork::new(MuscleModel::new_work_with(self, method))
     }
     fn layout(&self) -> &StateLayout {
         MuscleModel::layout(self)

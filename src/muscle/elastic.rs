@@ -10,6 +10,11 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn stiffness(&self, stretch: f64) -> f64;
     /// Stretch (m) at force `force` (N): the inverse of [`SeriesElastic::force`].
     fn stretch(&self, force: f64) -> f64;
+    /// Force (N) and stiffness (N/m) at `stretch` (m) together; by default
+    /// [`SeriesElastic::force`] and [`SeriesElastic::stiffness`].
+    fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
+        (self.force(stretch), self.stiffness(stretch))
+    }
 }
 
 /// Force-length relation of the parallel elastic element, a function of the CE length.
@@ -52,6 +57,17 @@ impl SeriesElastic for ExponentialSeriesElastic {
     fn stiffness(&self, stretch: f64) -> f64 {
         let k = self.shape / self.stretch_at_fmax;
         self.scale() * k * (k * stretch.max(0.0)).exp()
+    }
+
+    fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
+        // one exponential for both: k scale e^{k l} = k (F + scale)
+        let (k, scale) = (self.shape / self.stretch_at_fmax, self.scale());
+        if stretch >= 0.0 {
+            let force = scale * (k * stretch).exp_m1();
+            (force, k * (force + scale))
+        } else {
+            (scale * k * stretch, scale * k)
+        }
     }
 
     fn stretch(&self, force: f64) -> f64 {

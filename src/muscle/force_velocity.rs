@@ -15,6 +15,11 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_slope(&self, relative_force: f64) -> f64;
     /// Relative force at CE velocity `velocity` (m/s): the inverse of [`ForceVelocity::velocity`].
     fn relative_force(&self, velocity: f64) -> f64;
+    /// Velocity (m/s) and its slope (m/s) at `relative_force` together; by default
+    /// [`ForceVelocity::velocity`] and [`ForceVelocity::velocity_slope`].
+    fn velocity_and_slope(&self, relative_force: f64) -> (f64, f64) {
+        (self.velocity(relative_force), self.velocity_slope(relative_force))
+    }
 }
 
 /// The paper's smooth curve `v = P4 (tan(F_r / P2 - P1) - P3)` (Table 1 as reconstructed).
@@ -82,6 +87,15 @@ impl ForceVelocity for TangentForceVelocity {
         self.slope_inner(fr.clamp(0.0, self.force_high()))
     }
 
+    fn velocity_and_slope(&self, fr: f64) -> (f64, f64) {
+        if fr < 0.0 || fr > self.force_high() {
+            return (self.velocity(fr), self.velocity_slope(fr));
+        }
+        // one tangent for both: d tan(x) / dx = 1 + tan^2 x
+        let tan = (fr / self.p2 - self.p1).tan();
+        (self.p4 * (tan - self.p3), self.p4 / self.p2 * (1.0 + tan * tan))
+    }
+
     fn relative_force(&self, v: f64) -> f64 {
         let (v0, vhi) = (self.v_inner(0.0), self.v_inner(self.force_high()));
         if v < v0 {
@@ -120,6 +134,8 @@ mod tests {
                 "fr {fr}"
             );
             assert!(fv.velocity_slope(fr) > 0.0);
+            let (v2, slope2) = fv.velocity_and_slope(fr);
+            assert!((v2 - v).abs() <= 1e-14 && (slope2 - fv.velocity_slope(fr)).abs() <= 1e-13 * slope2);
         }
     }
 }

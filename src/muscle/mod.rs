@@ -30,7 +30,10 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
-pub use contraction::{ContractileElement, ContractionStep, ContractionWork, ACTIVE_STATE_TOLERANCE};
+pub use contraction::{
+    linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
+    ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE,
+};
 pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
 pub use first_order::FirstOrderActivation;
@@ -115,6 +118,8 @@ pub struct MuscleCounters {
     /// Simulations over one sample interval (the CE/SE system for the paper's muscle), bounds
     /// and searches.
     pub simulations: u64,
+    /// Integration steps of all those simulations (accepted and rejected).
+    pub integration_steps: u64,
     /// Iterations of all searches (simulations of the iterative stage).
     pub search_iterations: u64,
     /// Searches run (forces strictly inside their bounds).
@@ -180,6 +185,14 @@ pub trait MuscleModel: Send + Sync + fmt::Debug + 'static {
 
     /// Fresh work memory, sized once per solve.
     fn new_work(&self) -> Self::Work;
+
+    /// Fresh work memory whose CE/SE simulations (if the model has any) use `method`, so a
+    /// solve can choose the integrator and tests can compare one against the reference; by
+    /// default [`MuscleModel::new_work`].
+    fn new_work_with(&self, method: ContractionMethod) -> Self::Work {
+        let _ = method;
+        self.new_work()
+    }
 
     /// The states, their names and lags, and the input's lag.
     fn layout(&self) -> &StateLayout;

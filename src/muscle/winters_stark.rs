@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use super::contraction::{ContractileElement, ContractionStep, ContractionWork};
+use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use super::root::increasing_root;
 use super::{
     ActivationDynamics, ActiveForceLength, ForceBounds, ForceVelocity, Interval, InverseStep, MuscleCounters,
@@ -87,6 +87,19 @@ impl ContractileElement for WintersStarkMuscle {
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
         WintersStarkMuscle::force_at(self, length, contractile_length)
     }
+
+    fn contractile_velocity_linearised(&self, active_state: f64, length: f64, contractile_length: f64) -> [f64; 3] {
+        if self.parallel_elastic.is_some() || self.force_length.is_some() {
+            return super::contraction::linearised_by_differences(self, active_state, length, contractile_length);
+        }
+        // v(F_se(l_m - l_ce) / (A_r Fmax)): d/dl_m = -d/dl_ce = v' k_se / (A_r Fmax)
+        let stretch = length - contractile_length;
+        let isometric = self.activation.rescaled(active_state) * self.fmax;
+        let (force, stiffness) = self.series_elastic.force_and_stiffness(stretch);
+        let (velocity, slope) = self.force_velocity.velocity_and_slope(force / isometric);
+        let slope = slope * stiffness / isometric;
+        [velocity, -slope, slope]
+    }
 }
 
 impl WintersStarkMuscle {
@@ -150,6 +163,13 @@ impl MuscleModel for WintersStarkMuscle {
 
     fn new_work(&self) -> WintersStarkWork {
         WintersStarkWork::default()
+    }
+
+    fn new_work_with(&self, method: ContractionMethod) -> WintersStarkWork {
+        WintersStarkWork {
+            contraction: ContractionWork::with_method(method),
+            ..Default::default()
+        }
     }
 
     fn layout(&self) -> &StateLayout {

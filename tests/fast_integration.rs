@@ -1,0 +1,129 @@
+//! The CE/SE integrators against the reference (Kutta-Merson at 1e-12,
+//! `ContractionMethod::Reference`) on the bundled motions: every force and bound of the solves.
+//! The exponential Rosenbrock method must agree to 1e-8 relative (plus the search's
+//! resolution); the default Kutta-Merson at 1e-9 is only reported (it is off by up to 2e-5).
+
+mod common;
+
+use common::synergists;
+use myoinverse::inverse::{solve, InverseOptions, Solution};
+use myoinverse::muscle::ContractionMethod;
+use myoinverse::{Model, Motion};
+
+/// The exponential method's solve and the reference's; the default's worst relative force
+/// difference from the reference is printed.
+fn both(model: &Model, motion: &Motion) -> (Solution, Solution) {
+    let run = |contraction: Option<ContractionMethod>| {
+        solve(
+            model,
+            motion,
+            &InverseOptions {
+                contraction,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let reference = run(Some(ContractionMethod::Reference));
+    let default = run(None);
+    let (e, _) = worst(&default.force, &reference.force, 1.0);
+    let samples = default.samples() as f64 * model.muscles.len() as f64;
+    eprintln!(
+        "default Kutta-Merson 1e-9: force worst relative {e:.2e}; simulations per muscle and sample {:.2}, \
+         integration steps {:.1}",
+        default.diagnostics.muscle_simulations as f64 / samples,
+        default.diagnostics.muscle_integration_steps as f64 / samples
+    );
+    (run(Some(ContractionMethod::ExponentialRosenbrock)), reference)
+}
+
+/// Largest |fast - reference| / max(|reference|, floor) over a column set, with where.
+fn worst(fast: &[f64], reference: &[f64], floor: f64) -> (f64, usize) {
+    fast.iter()
+        .zip(reference)
+        .enumerate()
+        .filter(|(_, (a, b))| a.is_finite() || b.is_finite())
+        .map(|(k, (a, b))| ((a - b).abs() / b.abs().max(floor), k))
+        .fold((0.0, 0), |best, x| if x.0 > best.0 { x } else { best })
+}
+
+/// The fast solve's forces and bounds within 1e-8 relative of the reference's, plus the
+/// resolution of the active-state search: it finds A to 1e-10 (either integrator), which moves
+/// the next samples' forces by up to dF/dA x 1e-10 ~ 1e-10 Fmax, so each difference is allowed
+/// 1e-8 |F| + 1e-9 Fmax (N). Returns the largest difference over that allowance.
+fn agreement(name: &str, model: &Model, fast: &Solution, reference: &Solution) -> f64 {
+    report(name, model, fast, reference);
+    let n = model.muscles.len();
+    let mut worst: f64 = 0.0;
+    for (a, b) in [
+        (&fast.force, &reference.force),
+        (&fast.force_lb, &reference.force_lb),
+        (&fast.force_ub, &reference.force_ub),
+    ] {
+        for (k, (x, y)) in a.iter().zip(b.iter()).enumerate() {
+            let fmax = model.muscles[k % n].dynamics.max_isometric_force();
+            assert!(
+                x.is_finite() && y.is_finite(),
+                "{name}: sample {} muscle {}",
+                k / n,
+                k % n
+            );
+            worst = worst.max((x - y).abs() / (1e-8 * y.abs() + 1e-9 * fmax));
+        }
+    }
+    // the option takes effect: the two integrators do not give the same bits
+    assert_ne!(
+        fast.force_lb, reference.force_lb,
+        "{name}: the reference mode changed nothing"
+    );
+    assert_eq!(fast.status, reference.status, "{name}");
+    worst
+}
+
+fn report(name: &str, model: &Model, fast: &Solution, reference: &Solution) {
+    let n = model.muscles.len();
+    let samples = fast.samples() as f64 * n as f64;
+    let (f, r) = (&fast.diagnostics, &reference.diagnostics);
+    eprintln!(
+        "{name}: simulations per muscle and sample {:.2} fast, {:.2} reference; integration steps {:.1}, {:.1}",
+        f.muscle_simulations as f64 / samples,
+        r.muscle_simulations as f64 / samples,
+        f.muscle_integration_steps as f64 / samples,
+        r.muscle_integration_steps as f64 / samples
+    );
+    for (what, a, b) in [
+        ("force", &fast.force, &reference.force),
+        ("force_lb", &fast.force_lb, &reference.force_lb),
+        ("force_ub", &fast.force_ub, &reference.force_ub),
+    ] {
+        let (e, k) = worst(a, b, 1.0);
+        eprintln!(
+            "{name}: {what} worst relative {e:.2e} at sample {} muscle {} ({} N, Fmax {} N)",
+            k / n,
+            k % n,
+            b[k],
+            model.muscles[k % n].dynamics.max_isometric_force()
+        );
+    }
+}
+
+#[test]
+fn fast_and_reference_forces_agree_on_the_paper_arm() {
+    let model = Model::happee1994_arm();
+    let (_, motion, _) = common::reference_movement();
+    let (fast, reference) = both(&model, &motion);
+    let worst = agreement("paper arm", &model, &fast, &reference);
+    assert!(worst <= 1.0, "paper arm: {worst} of the allowance");
+}
+
+#[test]
+fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
+    for copies in [1, 23] {
+        let model = synergists::planar_arm_copies(copies, 0.003, 11);
+        let motion = synergists::fast_reach(&model);
+        let (fast, reference) = both(&model, &motion);
+        let name = format!("planar arm x{copies}");
+        let worst = agreement(&name, &model, &fast, &reference);
+        assert!(worst <= 1.0, "{name}: {worst} of the allowance");
+    }
+}
