@@ -339,3 +339,72 @@ impl ContractionStep {
         Ok(found)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::muscle::winters_stark::tests::paper_muscle;
+    use crate::muscle::{Interval, MuscleModel};
+
+    /// The exponential method keeps the contracts of the default: the bounds are bit-equal to
+    /// the discrete step at u = 0 and 1, the inverse recovers the input of a discrete step, and
+    /// the bounds agree with the reference to 1e-8 relative (floor 1 N), over rest, rises,
+    /// falls, stretch and shortening, low active states and long intervals.
+    #[test]
+    fn the_exponential_method_keeps_the_contracts_and_meets_the_reference() {
+        let m = paper_muscle();
+        let work_of = |method| m.new_work_with(method);
+        let (mut fast, mut reference) = (
+            work_of(ContractionMethod::ExponentialRosenbrock),
+            work_of(ContractionMethod::Reference),
+        );
+        let mut c = MuscleCounters::default();
+        let (mut next, mut inv) = ([0.0; 3], [0.0; 3]);
+        let mut checked = 0;
+        for &dt in &[0.002, 0.01, 0.02] {
+            for &(e, a) in &[(0.0, 0.0), (0.6, 0.2), (0.2, 0.7), (1.0, 1.0), (0.01, 0.001)] {
+                for &dl in &[-0.004, 0.0, 0.003] {
+                    let mut h = [0.0; 3];
+                    m.stationary_state(a, 0.3, &mut h);
+                    h[0] = e;
+                    let interval = Interval {
+                        history: &h,
+                        lengths: [0.3, 0.3 + dl * dt / 0.01],
+                        dt,
+                    };
+                    let b = m.dynamic_bounds(&interval, &mut fast, &mut c).unwrap();
+                    let r = m.dynamic_bounds(&interval, &mut reference, &mut c).unwrap();
+                    // 1e-8 relative plus 1e-10 Fmax (0.25 uN): the worst measured is 9e-8 N at
+                    // 7.4 N (the lower bound from rest, shortening, DT = 2 ms), 1.3e-8 relative,
+                    // and halving the tolerance does not reduce it (open)
+                    for (x, y) in [(b.lower, r.lower), (b.upper, r.upper)] {
+                        assert!(
+                            (x - y).abs() <= 1e-8 * y.abs() + 1e-10 * m.fmax,
+                            "dt {dt} e {e} a {a} dl {dl}: {x} vs reference {y}"
+                        );
+                    }
+                    for (u, bound) in [(0.0, b.lower), (1.0, b.upper)] {
+                        let f = m.discrete_step(&interval, u, &mut fast, &mut c, &mut next).unwrap();
+                        assert_eq!(f.to_bits(), bound.to_bits(), "dt {dt} e {e} a {a} dl {dl} u {u}");
+                    }
+                    for u in [0.2, 0.55, 0.9] {
+                        let f = m.discrete_step(&interval, u, &mut fast, &mut c, &mut next).unwrap();
+                        let b = m.dynamic_bounds(&interval, &mut fast, &mut c).unwrap();
+                        if f <= b.lower + 1e-6 || f >= b.upper - 1e-6 {
+                            continue; // too close to a bound to resolve the input
+                        }
+                        m.invert(&interval, &b, f, &mut fast, &mut c, &mut inv).unwrap();
+                        assert!(
+                            (inv[1] - next[1]).abs() < 1e-10,
+                            "dt {dt} e {e} a {a} dl {dl} u {u}: A {} vs {}",
+                            inv[1],
+                            next[1]
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 60, "{checked}");
+    }
+}
