@@ -42,6 +42,10 @@ pub struct InverseOptions {
     /// Winters-Stark muscle); the input is the activation of the chosen force, at the sample
     /// itself. The baseline that muscle dynamics are compared with (docs/muscles.md).
     pub static_mode: bool,
+    /// The CE/SE integrator of every muscle that has one
+    /// ([`crate::muscle::MuscleModel::new_work_with`]); `None`: each muscle's default (the
+    /// paper's Kutta-Merson at 1e-9 for the Winters-Stark muscle).
+    pub contraction: Option<crate::muscle::ContractionMethod>,
 }
 
 /// Solves the inverse problem for `motion` on `model`.
