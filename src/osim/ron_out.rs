@@ -18,9 +18,11 @@ impl Import {
             .map_err(|e| Error::invalid(format!("writing the model as RON: {e}")))?;
         let mut out = String::new();
         out.push_str(&format!(
-            "// Imported by myoinverse {} from {} (OpenSim file version {}).\n",
+            "// Imported by myoinverse {} (`myoinverse import`) from {} (OpenSim file version {}).\n",
             env!("CARGO_PKG_VERSION"),
-            self.source.display(),
+            self.source
+                .file_name()
+                .map_or_else(|| self.source.display().to_string(), |n| n.to_string_lossy().into_owned()),
             self.version
         ));
         out.push_str("// Lengths in m, angles in rad, forces in N, orientations as roll-pitch-yaw (rad).\n");
