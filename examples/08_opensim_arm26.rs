@@ -183,7 +183,7 @@ fn plot(so: &Solution, dynamic: &Solution, standard: &Storage, path: &Path) -> R
         include_bytes!("../assets/DejaVuSans.ttf"),
     )
     .map_err(|_| failed(&"the embedded font could not be read"))?;
-    let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1050, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| failed(&e))?;
     let panels = root.split_evenly((2, 3));
     let n = so.muscle_names.len();
@@ -225,6 +225,7 @@ fn plot(so: &Solution, dynamic: &Solution, standard: &Storage, path: &Path) -> R
             .map_err(|e| failed(&e))?;
         chart
             .configure_mesh()
+            .light_line_style(WHITE)
             .x_desc("time (s)")
             .y_desc("force (N)")
             .label_style(("sans-serif", 11))
