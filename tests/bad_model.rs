@@ -129,7 +129,10 @@ fn unknown_and_missing_fields_name_the_fields_expected() {
         "WintersStark(",
         "WinterStark(",
         "WinterStark",
-        &["`WinterStark`", "expected one of `WintersStark`, `Thelen2003`, `Thelen2003Deprecated`, `Schutte1993`, or `Custom`"],
+        &[
+            "`WinterStark`",
+            "expected one of `WintersStark`, `Thelen2003`, `Thelen2003Deprecated`, `Schutte1993`, or `Custom`",
+        ],
     );
     // fmax has no default: the error is at the end of the struct that lacks it
     let text = with(

@@ -15,7 +15,9 @@ use myoinverse::smoothing::{smooth_motion, SmoothingSpec};
 use myoinverse::{Model, Motion};
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/opensim")
+        .join(name)
 }
 
 /// arm26 with its muscles as `class`.
@@ -72,7 +74,11 @@ fn rms_per_muscle(solution: &Solution, ours: &[f64], standard: &str) -> Vec<(Str
 fn arm26_static_optimisation_matches_opensims_standards() {
     let model = arm26_as("Thelen2003Muscle_Deprecated");
     let solution = static_solve(&model);
-    assert!(solution.diagnostics.infeasible.is_empty(), "{:?}", solution.diagnostics.infeasible);
+    assert!(
+        solution.diagnostics.infeasible.is_empty(),
+        "{:?}",
+        solution.diagnostics.infeasible
+    );
     let forces = rms_per_muscle(
         &solution,
         &solution.force,
@@ -107,6 +113,12 @@ fn arm26_static_optimisation_with_p3_shares_differently_and_stays_feasible() {
     // a higher power spreads the load: the largest activation of each sample falls
     let n = p2.muscle_names.len();
     let peak = |s: &Solution, j: usize| s.input[j * n..(j + 1) * n].iter().fold(0.0f64, |m, a| m.max(*a));
-    let lower = (0..p2.time.len()).filter(|&j| peak(&p3, j) < peak(&p2, j) - 1e-6).count();
-    assert!(lower > p2.time.len() / 2, "p = 3 lowered the peak activation on {lower} of {} frames", p2.time.len());
+    let lower = (0..p2.time.len())
+        .filter(|&j| peak(&p3, j) < peak(&p2, j) - 1e-6)
+        .count();
+    assert!(
+        lower > p2.time.len() / 2,
+        "p = 3 lowered the peak activation on {lower} of {} frames",
+        p2.time.len()
+    );
 }

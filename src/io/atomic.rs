@@ -7,15 +7,16 @@ use std::path::{Path, PathBuf};
 
 use crate::{Error, Result};
 
-/// Writes `bytes` to `path` atomically: a temporary `.<name>.<pid>.<n>.tmp` beside it, flushed
-/// and synced, then renamed over `path`. On any failure the temporary file is removed and
-/// `path` is left as it was (absent, or its previous content).
+/// Writes `bytes` to `path` atomically: a temporary `.<name>.<pid>.<n>.tmp` beside it, written
+/// whole, then renamed over `path`. On any failure the temporary file is removed and `path` is
+/// left as it was (absent, or its previous content). Atomic against a run that fails or is
+/// killed; not synced to the disk (an fsync per file cost 6 ms here, three times a solve of
+/// arm26): durability across a power cut is left to the file system, as most tools do.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let temp = temporary_beside(path)?;
     let written = (|| {
         let mut file = std::fs::File::create(&temp)?;
         file.write_all(bytes)?;
-        file.sync_all()?;
         drop(file);
         std::fs::rename(&temp, path)
     })();

@@ -20,9 +20,10 @@ impl Import {
         out.push_str(&format!(
             "// Imported by myoinverse {} (`myoinverse import`) from {} (OpenSim file version {}).\n",
             env!("CARGO_PKG_VERSION"),
-            self.source
-                .file_name()
-                .map_or_else(|| self.source.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            self.source.file_name().map_or_else(
+                || self.source.display().to_string(),
+                |n| n.to_string_lossy().into_owned()
+            ),
             self.version
         ));
         out.push_str("// Lengths in m, angles in rad, forces in N, orientations as roll-pitch-yaw (rad).\n");

@@ -219,22 +219,23 @@ impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
         } else {
             length
         };
-        let (mut lo, mut hi) = (w.max(1e-9 * self.optimal_fiber_length), along_max.hypot(w));
-        if self.isometric_residual(activation, length, lo) <= 0.0 {
+        let (lo, hi) = (w.max(1e-9 * self.optimal_fiber_length), along_max.hypot(w));
+        let (r_lo, r_hi) = (
+            self.isometric_residual(activation, length, lo),
+            self.isometric_residual(activation, length, hi),
+        );
+        if r_lo <= 0.0 {
             return lo;
         }
-        if self.isometric_residual(activation, length, hi) >= 0.0 {
+        if r_hi >= 0.0 {
             return hi;
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.isometric_residual(activation, length, mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
+        // the residual falls with the fibre length: a bracketed secant on its negative
+        super::root_in_bracket(
+            |l| -self.isometric_residual(activation, length, l),
+            (lo, -r_lo),
+            (hi, -r_hi),
+        )
     }
 
     fn static_optimal_force(&self, mt: Musculotendon) -> (f64, f64) {

@@ -43,3 +43,27 @@ pub type Thelen2003Muscle = OpenSimMuscle<ThelenActivation, ThelenFibre>;
 pub type Thelen2003DeprecatedMuscle = OpenSimMuscle<FirstOrderActivation, DeprecatedFibre<ThelenDeprecatedCurves>>;
 /// OpenSim's `Schutte1993Muscle_Deprecated`.
 pub type Schutte1993Muscle = OpenSimMuscle<SchutteActivation, DeprecatedFibre<SchutteCurves>>;
+
+/// The root of an increasing `f` in `[lower.0, upper.0]` given `f` at both ends (of opposite
+/// signs): bracketed secant steps ([`crate::muscle::increasing_root`]) to 1e-14 of the
+/// bracket's upper end, with bisection to the last bit should the secant fail. The static and
+/// stationary states of OpenSim's muscles (equilibrium fibre lengths, activations) are found
+/// with it in a handful of evaluations where bisection took 60-200.
+pub(crate) fn root_in_bracket(f: impl Fn(f64) -> f64, lower: (f64, f64), upper: (f64, f64)) -> f64 {
+    let tol = 1e-14 * upper.0.abs().max(lower.0.abs()).max(1e-300);
+    if let Ok((x, (), _)) = crate::muscle::increasing_root(|x| Ok((f(x), ())), 0.0, lower, upper, tol, 100) {
+        return x;
+    }
+    let (mut lo, mut hi) = (lower.0, upper.0);
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            return mid;
+        }
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+}

@@ -81,20 +81,18 @@ impl FibreTendon for ThelenFibre {
     fn equilibrium_fiber_length(&self, activation: f64, length: f64) -> f64 {
         let a = activation.clamp(self.minimum_activation, 1.0);
         // from the shortest fibre (the tendon longest) to the fibre of a slack tendon
-        let mut lo = self.pennation.minimum_fiber_length();
-        let mut hi = self.pennation.fiber_length(length, self.tendon_slack_length);
-        if hi <= lo || self.isometric_residual(a, length, lo) <= 0.0 {
+        let lo = self.pennation.minimum_fiber_length();
+        let hi = self.pennation.fiber_length(length, self.tendon_slack_length);
+        let r_lo = self.isometric_residual(a, length, lo);
+        if hi <= lo || r_lo <= 0.0 {
             return lo;
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.isometric_residual(a, length, mid) > 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+        let r_hi = self.isometric_residual(a, length, hi);
+        if r_hi >= 0.0 {
+            return hi;
         }
-        0.5 * (lo + hi)
+        // the residual falls with the fibre length: a bracketed secant on its negative
+        super::root_in_bracket(|l| -self.isometric_residual(a, length, l), (lo, -r_lo), (hi, -r_hi))
     }
 
     fn static_optimal_force(&self, mt: Musculotendon) -> (f64, f64) {

@@ -182,16 +182,11 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         if force >= f1 {
             return 1.0;
         }
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if self.isometric_force(mid, length) < force {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
+        super::root_in_bracket(
+            |a| self.isometric_force(a, length) - force,
+            (0.0, f0 - force),
+            (1.0, f1 - force),
+        )
     }
 
     fn static_activation_range(&self) -> [f64; 2] {
