@@ -127,6 +127,7 @@ def main():
     standard_activation = os.path.join(DATA, "std_Thelen2003Muscle_Deprecated_arm26_StaticOptimization_activation.sto")
 
     results = {}
+    opensim_files = {}
     for label, model_file in [("Thelen2003Muscle (minimum_activation 0.01)", plain),
                               ("Thelen2003Muscle_Deprecated", renamed)]:
         best = None
@@ -147,6 +148,7 @@ def main():
         activation = os.path.join(best[1], "arm26_StaticOptimization_activation.sto")
         results[f"OpenSim 4.6, {label}"] = (best[0], rms_against(force, standard_force),
                                             rms_against(activation, standard_activation))
+        opensim_files[label] = (force, activation)
 
     best = None
     for r in range(args.repeat):
@@ -171,6 +173,17 @@ def main():
     ours = results["myoinverse solve --static, Thelen2003Muscle_Deprecated"][0]
     theirs = results["OpenSim 4.6, Thelen2003Muscle_Deprecated"][0]
     print(f"OpenSim / myoinverse: {theirs / ours:.0f} times")
+
+    # the file's own class, both tools with minimum_activation 0.01, against each other
+    out = os.path.join(work, "plain.sto")
+    subprocess.run(
+        [BINARY, "solve", plain, os.path.join(DATA, "arm26_InverseKinematics.mot"), "--static",
+         "--start", "0.25", "--end", "0.75", "--lowpass", "6", "-o", out],
+        check=True, capture_output=True)
+    force, activation = opensim_files["Thelen2003Muscle (minimum_activation 0.01)"]
+    print("Thelen2003Muscle, myoinverse against OpenSim 4.6 on the same file: force RMS %.3e N, "
+          "activation RMS %.3e" % (rms_against(out[:-4] + "_force.sto", force),
+                                   rms_against(out[:-4] + "_activation.sto", activation)))
     shutil.rmtree(work)
 
 
