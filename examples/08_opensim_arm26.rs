@@ -174,6 +174,9 @@ fn main() -> Result<()> {
     Ok(())
 }
 
+/// A curve of a panel: label, colour, line width (px), points (s, N).
+type Curve<'a> = (&'a str, RGBColor, u32, Vec<(f64, f64)>);
+
 /// One panel per muscle: OpenSim's standard (black), static mode, muscle dynamics.
 fn plot(so: &Solution, dynamic: &Solution, standard: &Storage, path: &Path) -> Result<()> {
     let failed = |e: &dyn std::fmt::Display| Error::invalid(format!("figure {}: {e}", path.display()));
@@ -190,7 +193,7 @@ fn plot(so: &Solution, dynamic: &Solution, standard: &Storage, path: &Path) -> R
     let t_std = standard.table.require_time()?;
     for (i, (panel, name)) in panels.iter().zip(&so.muscle_names).enumerate() {
         let want = standard.table.require(name, "a muscle of the standard")?;
-        let curves: [(&str, RGBColor, u32, Vec<(f64, f64)>); 3] = [
+        let curves: [Curve; 3] = [
             (
                 "OpenSim 4 standard",
                 BLACK,
