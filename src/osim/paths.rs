@@ -2,8 +2,8 @@
 //!
 //! Wrap objects (`WrapCylinder`, `WrapSphere`, `WrapEllipsoid` in a body's `WrapObjectSet`)
 //! become named obstacles: `translation` and `xyz_body_rotation` (body-fixed x-y-z) give the
-//! obstacle frame, `quadrant` its side. An inactive wrap object (`<active>false`) is left out,
-//! with the path wraps that name it. A `GeometryPath` becomes via points, or wrapped via points
+//! obstacle frame, `quadrant` its side, `active` whether it wraps (an inactive object and the
+//! path wraps that name it are kept: OpenSim counts them). A `GeometryPath` becomes via points, or wrapped via points
 //! when it has `PathWrap`s; a path wrap's `range` (1-based path points, -1 for all) becomes the
 //! 0-based range of points.
 
@@ -19,7 +19,7 @@ use crate::geometry::{ObstacleSpec, PathWrapSpec, PointSpec, ShapeSpec};
 use crate::model::spec::PathSpec;
 use crate::Result;
 
-/// The wrap objects read, and the names of those that are inactive.
+/// The wrap objects read, and the names of those left out (unsupported kinds).
 pub(crate) struct Obstacles {
     pub(crate) specs: Vec<ObstacleSpec>,
     pub(crate) inactive: HashSet<String>,
@@ -66,12 +66,9 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
                     continue;
                 }
             };
-            if !doc.flag_or(w, "active", true)? {
-                cx.notes
-                    .push(format!("wrap object '{name}' is inactive (<active>false): left out"));
-                out.inactive.insert(name);
-                continue;
-            }
+            // an inactive object is kept, inactive: OpenSim still counts its path wraps (a path
+            // of several wraps refines its cylinder tangents)
+            let active = doc.flag_or(w, "active", true)?;
             let frame = pose(
                 doc.fixed_or::<3>(w, "translation", [0.0; 3])?,
                 doc.fixed_or::<3>(w, "xyz_body_rotation", [0.0; 3])?,
@@ -97,7 +94,7 @@ pub(crate) fn read_wrap_objects(cx: &mut Context, model: Node, frames: &BodyFram
                 rpy,
                 shape,
                 side,
-                active: true,
+                active,
             });
         }
     }

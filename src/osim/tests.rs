@@ -368,3 +368,45 @@ fn the_ron_form_reads_back_as_the_same_model() {
     let again = ron::to_string(&back).unwrap();
     assert_eq!(again, ron::to_string(&import.spec).unwrap());
 }
+
+#[test]
+fn an_inactive_wrap_object_is_kept_inactive_and_leaves_the_path_straight() {
+    let text = model_40000("0 0 0", "0 0 0", "", "")
+        .replace("<translation>0 -0.02 0.01</translation>", "<translation>0 0 0</translation>")
+        .replace("<radius>0.01</radius>", "<radius>0.03</radius><active>false</active>")
+        .replace(
+            "</PathPointSet>",
+            "</PathPointSet><PathWrapSet><objects><PathWrap><wrap_object>knob</wrap_object></PathWrap></objects></PathWrapSet>",
+        );
+    let import = import_text(&text, &ImportOptions::default()).unwrap();
+    let knob = import.spec.obstacles.iter().find(|o| o.name == "knob").unwrap();
+    assert!(!knob.active);
+    let PathSpec::GeometryPath { wraps, .. } = &import.spec.muscles[0].path else {
+        panic!("{:?}", import.spec.muscles[0].path)
+    };
+    assert_eq!(wraps.len(), 1, "the path wrap is kept");
+    // the same object active: the path is longer wherever the sphere is in the way
+    let active = import_text(&text.replace("<active>false</active>", ""), &ImportOptions::default()).unwrap();
+    let ((t0, p0), (t1, p1)) = (geometry(&import), geometry(&active));
+    let (mut d0, mut d1) = (t0.new_data(), t1.new_data());
+    let mut arms = [0.0; 2];
+    let mut longer = 0;
+    for k in 0..80 {
+        let q = [0.3, -2.5 + 0.0625 * k as f64];
+        t0.kinematics(&q, &mut d0);
+        t1.kinematics(&q, &mut d1);
+        let straight = (d0.body_poses[t0.body_index("fore").unwrap()]
+            .transform_point(&nalgebra::Point3::new(0.015, -0.04, 0.003))
+            - d0.body_poses[t0.body_index("upper").unwrap()].transform_point(&nalgebra::Point3::new(0.02, -0.05, 0.0)))
+        .norm();
+        let l0 = p0[0].evaluate(&q, &d0, &mut arms);
+        assert!(
+            (l0 - straight).abs() < 1e-14,
+            "inactive: {l0} against the straight {straight}"
+        );
+        let l1 = p1[0].evaluate(&q, &d1, &mut arms);
+        assert!(l1 >= l0 - 1e-14);
+        longer += usize::from(l1 > l0 + 1e-9);
+    }
+    assert!(longer > 0, "the active sphere never wrapped: the test says nothing");
+}
