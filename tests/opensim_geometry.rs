@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use myoinverse::geometry::{MusclePath, PathSpec as GeometricPath};
-use myoinverse::model::spec::{PathSpec, SkeletonSpec};
+use myoinverse::geometry::MusclePath;
+use myoinverse::model::spec::SkeletonSpec;
 use myoinverse::osim::{import_file, Import, ImportOptions};
 use myoinverse::skeleton::{KinematicTree, Skeleton};
 
@@ -25,18 +25,7 @@ impl Geometry {
         let mut names = Vec::new();
         let mut paths = Vec::new();
         for m in &import.spec.muscles {
-            let g = match &m.path {
-                PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
-                PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
-                    points: points.clone(),
-                    wraps: wraps.clone(),
-                },
-                PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
-                    points: points.clone(),
-                    wraps: wraps.clone(),
-                },
-                PathSpec::ConstantMomentArms { .. } => panic!("an .osim path has points"),
-            };
+            let g = m.path.geometric().expect("an .osim path has points");
             names.push(m.name.clone());
             paths.push(g.build(&tree, &obstacles).unwrap());
         }

@@ -9,7 +9,7 @@ use super::spec::*;
 use super::MuscleRegistry;
 use super::{Model, Muscle};
 use crate::criterion::CriterionSpec;
-use crate::geometry::{ConstantMomentArms, MusclePath, PathSpec as GeometricPath};
+use crate::geometry::{ConstantMomentArms, MusclePath};
 use crate::skeleton::{KinematicTree, SingleJoint, Skeleton};
 use crate::{Error, Result};
 use nalgebra::Vector3;
@@ -135,18 +135,7 @@ pub(crate) fn compile(spec: ModelSpec, text: &str, source: &Path, registry: &Mus
                         ),
                     )
                 })?;
-                let geometric = match &m.path {
-                    PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
-                    PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
-                        points: points.clone(),
-                        wraps: wraps.clone(),
-                    },
-                    PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
-                        points: points.clone(),
-                        wraps: wraps.clone(),
-                    },
-                    PathSpec::ConstantMomentArms { .. } => unreachable!("matched above"),
-                };
+                let geometric = m.path.geometric().expect("a path through points (matched above)");
                 geometric
                     .build(t, &obstacles)
                     .map_err(|e| at(&anchor, "path", format!("muscle `{}`: {e}", m.name)))?

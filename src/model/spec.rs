@@ -115,6 +115,26 @@ pub enum PathSpec {
     },
 }
 
+impl PathSpec {
+    /// The path as the geometry's own spec, to build on a tree; `None` for constant moment
+    /// arms (no points in bodies).
+    pub fn geometric(&self) -> Option<crate::geometry::PathSpec> {
+        use crate::geometry::PathSpec as Geometric;
+        match self {
+            PathSpec::ConstantMomentArms { .. } => None,
+            PathSpec::ViaPoints { points } => Some(Geometric::ViaPoints { points: points.clone() }),
+            PathSpec::Wrapped { points, wraps } => Some(Geometric::Wrapped {
+                points: points.clone(),
+                wraps: wraps.clone(),
+            }),
+            PathSpec::GeometryPath { points, wraps } => Some(Geometric::GeometryPath {
+                points: points.clone(),
+                wraps: wraps.clone(),
+            }),
+        }
+    }
+}
+
 /// The dynamics of a muscle.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

@@ -2,7 +2,7 @@
 //! supported, and where errors point.
 
 use super::*;
-use crate::geometry::{MusclePath, PathSpec as GeometricPath};
+use crate::geometry::MusclePath;
 use crate::model::spec::{PathSpec, SkeletonSpec};
 use crate::skeleton::{KinematicTree, Skeleton};
 
@@ -143,18 +143,7 @@ fn geometry(import: &Import) -> (KinematicTree, Vec<Box<dyn MusclePath>>) {
         .muscles
         .iter()
         .map(|m| {
-            let g = match &m.path {
-                PathSpec::ViaPoints { points } => GeometricPath::ViaPoints { points: points.clone() },
-                PathSpec::Wrapped { points, wraps } => GeometricPath::Wrapped {
-                    points: points.clone(),
-                    wraps: wraps.clone(),
-                },
-                PathSpec::GeometryPath { points, wraps } => GeometricPath::GeometryPath {
-                    points: points.clone(),
-                    wraps: wraps.clone(),
-                },
-                PathSpec::ConstantMomentArms { .. } => unreachable!(),
-            };
+            let g = m.path.geometric().expect("an .osim path has points");
             g.build(&tree, &obstacles).unwrap()
         })
         .collect();
