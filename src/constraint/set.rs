@@ -252,6 +252,18 @@ impl<'a> ConstraintSet<'a> {
         names
     }
 
+    /// Names of the cones, `element` (with `#k` after the first when an element has several),
+    /// in programme order.
+    pub fn cone_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.layout.cone_dims.len());
+        for e in self.elements {
+            for k in 0..e.cones().len() {
+                names.push(if k == 0 { e.name().to_string() } else { format!("{}#{k}", e.name()) });
+            }
+        }
+        names
+    }
+
     /// Buffers for one sample, to be reused at every sample.
     pub fn new_sample(&self) -> SampleConstraints {
         self.layout.new_sample(self.bodies.len())

@@ -16,6 +16,8 @@ pub(crate) struct ConstraintStage<'a> {
     /// The generalised force of the unknowns and the known actions at the current sample
     /// (N m or N, dim DOFs): `C lambda + tau_known`.
     pub torque: Vec<f64>,
+    /// `[F; lambda]` of the current sample (N), for the cones' values.
+    pub variables: Vec<f64>,
     polylines: Vec<Vec<PolylinePoint>>,
     data: SkeletonData,
     tau: Vec<f64>,
@@ -32,6 +34,7 @@ impl<'a> ConstraintStage<'a> {
         Ok(Some(Self {
             sample: set.new_sample(),
             unknowns: vec![0.0; set.unknowns()],
+            variables: Vec::with_capacity(n + set.unknowns()),
             set,
             torque: vec![0.0; m],
             polylines: vec![Vec::new(); n],

@@ -80,6 +80,7 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
     let mut solution = Solution::new(model, motion, &geometry, options.static_mode);
     if let Some(e) = &elements {
         solution.add_constraints(e.set.unknown_names());
+        solution.add_cones(e.set.cone_names(), e.set.layout().cone_dims.clone());
     }
     for j in 0..motion.samples() {
         // in static mode every sample is shared over the muscles' static forces

@@ -141,6 +141,15 @@ pub struct Solution {
     /// The unknowns per sample (N), samples x unknowns: contact normal forces, ligament
     /// tensions.
     pub constraint_force: Vec<f64>,
+    /// Names of the constraint elements' cones (the element's name), if the model has any.
+    pub cone_names: Vec<String>,
+    /// Dimension of each cone.
+    pub cone_dims: Vec<usize>,
+    /// Each cone's `s = offset - matrix [F; lambda]` at the forces and unknowns of the solution,
+    /// samples x (sum of the dimensions), cones concatenated (units of the cone: N for a
+    /// joint-reaction cone, whose s is (f.a, f.d1 / tan alpha1, f.d2 / tan alpha2)); inside a
+    /// cone where `s_0 >= |(s_1, ..)|`.
+    pub cone_values: Vec<f64>,
     /// CE/SE simulations of the active-state search per sample and muscle.
     pub search_iterations: Vec<u32>,
     /// Diagnostics of the solve.
@@ -184,6 +193,9 @@ impl Solution {
             static_mode,
             constraint_names: Vec::new(),
             constraint_force: Vec::new(),
+            cone_names: Vec::new(),
+            cone_dims: Vec::new(),
+            cone_values: Vec::new(),
             search_iterations: vec![0; s * n],
             diagnostics: Diagnostics {
                 limb_evaluations: geometry.limb_evaluations,
@@ -252,10 +264,39 @@ impl Solution {
         self.constraint_names = names;
     }
 
+    /// Columns for the constraint elements' cones.
+    pub(crate) fn add_cones(&mut self, names: Vec<String>, dims: Vec<usize>) {
+        self.cone_values = vec![f64::NAN; self.samples() * dims.iter().sum::<usize>()];
+        self.cone_names = names;
+        self.cone_dims = dims;
+    }
+
     /// The unknowns of sample j (N).
     pub(crate) fn record_constraints(&mut self, j: usize, unknowns: &[f64]) {
         let u = self.constraint_names.len();
         self.constraint_force[j * u..(j + 1) * u].copy_from_slice(unknowns);
+    }
+
+    /// The cones' s at sample j for the variables `x` = [F; lambda] (N).
+    pub(crate) fn record_cones(&mut self, j: usize, cones: &[crate::constraint::ConeSample], x: &[f64]) {
+        let rows: usize = self.cone_dims.iter().sum();
+        let out = &mut self.cone_values[j * rows..(j + 1) * rows];
+        let mut at = 0;
+        for cone in cones {
+            let nv = x.len();
+            for r in 0..cone.dim {
+                let row = &cone.matrix[r * nv..(r + 1) * nv];
+                out[at] = cone.offset[r] - row.iter().zip(x).map(|(a, v)| a * v).sum::<f64>();
+                at += 1;
+            }
+        }
+    }
+
+    /// Cone `c`'s s at sample j (see [`Solution::cone_values`]).
+    pub fn cone(&self, j: usize, c: usize) -> &[f64] {
+        let rows: usize = self.cone_dims.iter().sum();
+        let start = j * rows + self.cone_dims[..c].iter().sum::<usize>();
+        &self.cone_values[start..start + self.cone_dims[c]]
     }
 
     /// Counts an infeasible sample whose status says something else first (a fault).

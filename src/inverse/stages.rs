@@ -310,6 +310,12 @@ pub(crate) fn bookkeeping(
     let others = elements.map(|e| {
         e.delivered();
         solution.record_constraints(j, &e.unknowns);
+        if !e.sample.cones.is_empty() {
+            e.variables.clear();
+            e.variables.extend_from_slice(&data.forces);
+            e.variables.extend_from_slice(&e.unknowns);
+            solution.record_cones(j, &e.sample.cones, &e.variables);
+        }
         &e.torque[..]
     });
     solution.record_sharing(

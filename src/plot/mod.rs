@@ -136,6 +136,62 @@ pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, op
     options.check()?;
     font::ensure_registered()?;
     let figure = read::describe(solution, reference, options)?;
+    render(&figure, format, out, options)
+}
+
+/// One panel of [`plot_series`]: a y-axis label (with its unit) and named curves, each with one
+/// value per time (NaN breaks the line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesPanel {
+    /// The y-axis label, with the unit, e.g. `force (N)`.
+    pub y_label: String,
+    /// (legend label, values), one value per time.
+    pub series: Vec<(String, Vec<f64>)>,
+}
+
+/// A stacked figure of named time series over one time axis (s): one panel per entry of
+/// `panels`, solid lines in the DOF colours, a legend to the right of each panel, the format by
+/// the extension of `out` (`.svg` or `.png`). For figures of quantities that are not in a
+/// solution table (sums over muscle groups, constraint forces, cone angles). Errors: a series
+/// of another length than `time`, no panels, a bad size or extension, a file that cannot be
+/// written.
+pub fn plot_series(time: &[f64], panels: &[SeriesPanel], out: &Path, options: &PlotOptions) -> Result<()> {
+    let format = ImageFormat::from_path(out)?;
+    options.check()?;
+    font::ensure_registered()?;
+    if panels.is_empty() || time.is_empty() {
+        return Err(Error::invalid("a series figure needs at least one panel and one time"));
+    }
+    let mut figure_panels = Vec::with_capacity(panels.len());
+    for p in panels {
+        let mut panel = data::Panel::new(&p.y_label);
+        for (k, (label, values)) in p.series.iter().enumerate() {
+            if values.len() != time.len() {
+                return Err(Error::invalid(format!(
+                    "series `{label}`: {} values for {} times",
+                    values.len(),
+                    time.len()
+                )));
+            }
+            let colour = style::dof_colour(k);
+            let points = time.iter().zip(values).map(|(&t, &v)| (t, v)).collect();
+            panel.curve(colour, style::Stroke::Solid, points);
+            panel.entry(label.clone(), colour, data::Key::Line(style::Stroke::Solid));
+        }
+        panel.y_range = data::y_range(&panel);
+        figure_panels.push(panel);
+    }
+    let (lo, hi) = style::finite_extent(time.iter().copied()).unwrap_or((0.0, 1.0));
+    let figure = data::Figure {
+        title: options.title.clone(),
+        notes: Vec::new(),
+        time: (lo, if hi > lo { hi } else { lo + 1.0 }),
+        panels: figure_panels,
+    };
+    render(&figure, format, out, options)
+}
+
+fn render(figure: &data::Figure, format: ImageFormat, out: &Path, options: &PlotOptions) -> Result<()> {
     let size = (options.width, options.height);
     let scale = (f64::from(options.width) / 1200.0)
         .min(f64::from(options.height) / 1400.0)
@@ -146,7 +202,7 @@ pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, op
             let mut text = String::new();
             {
                 let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
-                figure::draw(&root, &figure, scale).map_err(|e| drawing(&e))?;
+                figure::draw(&root, figure, scale).map_err(|e| drawing(&e))?;
                 root.present().map_err(|e| drawing(&e))?;
             }
             crate::io::write_atomic(out, text.as_bytes())
@@ -156,7 +212,7 @@ pub fn plot_solution(solution: &Table, reference: Option<&Table>, out: &Path, op
             // then renamed over it: a failed drawing leaves no partial figure
             crate::io::write_through_temporary(out, |temp| {
                 let root = BitMapBackend::new(temp, size).into_drawing_area();
-                figure::draw(&root, &figure, scale).map_err(|e| drawing(&e))?;
+                figure::draw(&root, figure, scale).map_err(|e| drawing(&e))?;
                 root.present().map_err(|e| drawing(&e))
             })
         }
