@@ -24,6 +24,7 @@ pub mod muscle;
 pub mod optimise;
 pub mod osim;
 pub mod plot;
+pub mod shoulder;
 pub mod skeleton;
 pub mod smoothing;
 

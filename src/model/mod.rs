@@ -200,6 +200,14 @@ impl Model {
     }
 }
 
+impl ModelSpec {
+    /// The spec of a model file's text (RON), not yet compiled: to change it (filter muscles,
+    /// add constraints) before [`Model::from_spec`]. Syntax errors are located in `source`.
+    pub fn from_ron(text: &str, source: &Path) -> Result<ModelSpec> {
+        parse_spec(text, source)
+    }
+}
+
 /// The spec of a model file's text, with ron's errors located in `source`.
 fn parse_spec(text: &str, source: &Path) -> Result<ModelSpec> {
     let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);

@@ -1,0 +1,288 @@
+//! The DAS3 shoulder's constraint elements (docs/shoulder.md): on a reduced shoulder (ten DAS3
+//! elements, the scapulothoracic contacts, the conoid and the glenohumeral cone, made from the
+//! bundled model's spec) the solution is checked against equilibria computed here by hand, and
+//! the bundled shoulder solves the start of the bundled anteflexion feasibly.
+
+use myoinverse::inverse::{solve, InverseOptions};
+use myoinverse::model::spec::SkeletonSpec;
+use myoinverse::shoulder::{self, cone_reading, half_angles};
+use myoinverse::skeleton::KinematicTree;
+use myoinverse::{Model, Motion};
+use nalgebra::{Point3, Vector3};
+
+const REDUCED: [&str; 10] = [
+    "delt_scap_4",
+    "delt_clav_2",
+    "supra_2",
+    "infra_3",
+    "subscap_5",
+    "serr_ant_8",
+    "trap_scap_6",
+    "rhomboid_3",
+    "lev_scap_1",
+    "pect_min_2",
+];
+
+const THORAX_CENTRE: [f64; 3] = [0.0, -0.1486, 0.0591];
+const THORAX_RADII: [f64; 3] = [0.147, 0.2079, 0.0944];
+
+/// A motion that holds pose `q` for three samples 10 ms apart (no velocity, no acceleration).
+fn held(model: &Model, q: &[f64]) -> Motion {
+    let n = q.len();
+    Motion {
+        dof_names: model.dof_names().to_vec(),
+        time: vec![0.0, 0.01, 0.02],
+        position: q.repeat(3),
+        velocity: vec![0.0; 3 * n],
+        acceleration: vec![0.0; 3 * n],
+        external: vec![0.0; 3 * n],
+    }
+}
+
+fn tree_of(spec: &myoinverse::model::ModelSpec) -> KinematicTree {
+    match &spec.skeleton {
+        SkeletonSpec::Tree(t) => t.build().unwrap(),
+        _ => panic!("DAS3 has a tree skeleton"),
+    }
+}
+
+/// World position of `p` (body frame, m) of body `b` at pose q.
+fn world(model: &Model, q: &[f64], b: usize, p: [f64; 3]) -> Point3<f64> {
+    let mut data = model.skeleton.new_data();
+    model.skeleton.kinematics(q, &mut data);
+    data.body_poses[b] * Point3::from(p)
+}
+
+/// The outward unit normal of the thorax ellipsoid at the surface point nearest to x (world =
+/// thorax frame), by bisection on t in y_i = r_i^2 x_i / (r_i^2 + t).
+fn thorax_normal(x: &Point3<f64>) -> Vector3<f64> {
+    let rel: Vec<f64> = (0..3).map(|i| x[i] - THORAX_CENTRE[i]).collect();
+    let g = |t: f64| -> f64 {
+        (0..3)
+            .map(|i| (THORAX_RADII[i] * rel[i] / (THORAX_RADII[i].powi(2) + t)).powi(2))
+            .sum::<f64>()
+            - 1.0
+    };
+    let rmin = THORAX_RADII.iter().cloned().fold(f64::INFINITY, f64::min);
+    let (mut lo, mut hi) = (-rmin * rmin + 1e-15, 1.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    let y: Vec<f64> = (0..3)
+        .map(|i| THORAX_RADII[i].powi(2) * rel[i] / (THORAX_RADII[i].powi(2) + t))
+        .collect();
+    Vector3::new(
+        y[0] / THORAX_RADII[0].powi(2),
+        y[1] / THORAX_RADII[1].powi(2),
+        y[2] / THORAX_RADII[2].powi(2),
+    )
+    .normalize()
+}
+
+#[test]
+fn reduced_shoulder_balances_by_hand_with_contacts_conoid_and_cone() {
+    let mut spec = shoulder::shoulder_spec().unwrap();
+    spec.muscles.retain(|m| REDUCED.contains(&m.name.as_str()));
+    // no muscle of the ten crosses the elbow or the forearm: a forearm and hand of 1 mg (the
+    // tree needs some mass there) leave those DOFs almost without load (~1e-8 N m)
+    if let SkeletonSpec::Tree(t) = &mut spec.skeleton {
+        for b in t
+            .bodies
+            .iter_mut()
+            .filter(|b| ["ulna_r", "radius_r", "hand_r"].contains(&b.name.as_str()))
+        {
+            b.mass = 1e-6;
+            b.com = [0.0; 3];
+            b.inertia = [1e-9, 0.0, 0.0, 1e-9, 0.0, 1e-9];
+        }
+    }
+    assert_eq!(spec.muscles.len(), REDUCED.len());
+    let tree = tree_of(&spec);
+    let alphas = half_angles(&spec, "GH").unwrap();
+    let model = Model::from_spec(spec, "<reduced shoulder>").unwrap();
+    // the anteflexion's pose at 60 deg elevation (its middle sample)
+    let bundled = shoulder::shoulder().unwrap();
+    let motion = shoulder::motion_from_storage(
+        &bundled,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    let q: Vec<f64> = motion.q(50).to_vec();
+    let options = InverseOptions {
+        static_mode: true,
+        ..InverseOptions::default()
+    };
+    let solution = solve(&model, &held(&model, &q), &options).unwrap();
+    let names = &solution.constraint_names;
+    assert_eq!(names, &["TS.normal", "AI.normal", "conoid.tension"]);
+    let (n, m) = (model.muscles.len(), q.len());
+    let j = 2;
+    let lambda = &solution.constraint_force[j * 3..j * 3 + 3];
+    assert!(
+        lambda.iter().all(|&l| l >= 0.0),
+        "contact forces and tension >= 0: {lambda:?}"
+    );
+    assert!(
+        lambda[0] + lambda[1] > 1.0,
+        "the thorax carries part of the load: {lambda:?}"
+    );
+
+    // 1. the equations of motion by hand: T - R F - sum_c lambda_c d_c . dP_c/dq = residual
+    // (ten elements cannot balance the shoulder girdle: reserves take the rest there, and the
+    // residual is that reserve),
+    // every derivative by central differences of positions and lengths (h = 1e-6 rad)
+    let (scapula, clavicle) = (
+        tree.body_index("scapula_r").unwrap(),
+        tree.body_index("clavicle_r").unwrap(),
+    );
+    let mut data = model.skeleton.new_data();
+    let mut torque = vec![0.0; m];
+    let zeros = vec![0.0; m];
+    model
+        .skeleton
+        .inverse_dynamics(&q, &zeros, &zeros, &zeros, &mut data, &mut torque);
+    let ts = [-0.1274, -0.0228, -0.0346];
+    let ai = [-0.1257, -0.1223, -0.0275];
+    let (co, ci) = ([0.1365, 0.0206, 0.0136], [-0.0536, -0.0009, -0.0266]);
+    let n_ts = thorax_normal(&world(&model, &q, scapula, ts));
+    let n_ai = thorax_normal(&world(&model, &q, scapula, ai));
+    let length = |q: &[f64]| (world(&model, q, scapula, ci) - world(&model, q, clavicle, co)).norm();
+    // the muscles' moment arms are the model's (OpenSim's method for wrapping paths, which
+    // differs from -dl/dq by up to 0.4 % for serratus over the thorax ellipsoid): the elements
+    // are what is checked here
+    model.skeleton.kinematics(&q, &mut data);
+    let arms: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            let mut r = vec![0.0; m];
+            model.muscles[i].path.evaluate(&q, &data, &mut r);
+            r
+        })
+        .collect();
+    let h = 1e-6;
+    let mut worst = 0.0f64;
+    for k in 0..m {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[k] += h;
+        qm[k] -= h;
+        let dp = |p: [f64; 3]| (world(&model, &qp, scapula, p) - world(&model, &qm, scapula, p)) / (2.0 * h);
+        let mut delivered = lambda[0] * n_ts.dot(&dp(ts)) + lambda[1] * n_ai.dot(&dp(ai));
+        delivered += lambda[2] * -(length(&qp) - length(&qm)) / (2.0 * h);
+        for i in 0..n {
+            delivered += solution.at(&solution.force, j, i) * arms[i][k];
+        }
+        let residual = solution.residual[j * m + k];
+        let miss = (torque[k] - delivered - residual).abs();
+        worst = worst.max(miss);
+        assert!(
+            miss < 1e-6 * (1.0 + torque[k].abs()),
+            "DOF {k}: T {} delivered {delivered} residual {residual}",
+            torque[k]
+        );
+    }
+    eprintln!("largest miss of the hand-computed equations of motion: {worst:.2e} N m");
+
+    // 2. the GH reaction on the scapula by hand: at rest the humerus-forearm subtree is held
+    // by the scapula, gravity and the muscles' pulls: reaction on the scapula = m g + sum F p
+    let subtree: Vec<usize> = ["humerus_1", "humerus_2", "humerus_r", "ulna_r", "radius_r", "hand_r"]
+        .iter()
+        .map(|b| tree.body_index(b).unwrap())
+        .collect();
+    let mass: f64 = subtree.iter().map(|&b| tree.bodies()[b].mass).sum();
+    let mut reaction = mass * tree.gravity();
+    model.skeleton.kinematics(&q, &mut data);
+    let mut polyline = Vec::new();
+    for i in 0..n {
+        model.muscles[i].path.polyline(&data, &mut polyline);
+        let f = solution.at(&solution.force, j, i);
+        for w in polyline.windows(2) {
+            let (a, b) = (subtree.contains(&w[0].body), subtree.contains(&w[1].body));
+            if a != b {
+                // the force on the subtree's end points along the segment, away from it
+                let (inside, outside) = if a { (&w[0], &w[1]) } else { (&w[1], &w[0]) };
+                reaction += f * (outside.position - inside.position).normalize();
+            }
+        }
+    }
+    let pose = data.body_poses[scapula].rotation;
+    let axis = (pose * Vector3::new(-0.982, 0.118, 0.150)).normalize();
+    let reading = cone_reading(solution.cone(j, 0), alphas).unwrap();
+    assert!(
+        (reading.axial - reaction.dot(&axis)).abs() < 1e-6 * reaction.norm(),
+        "axial part: recorded {} by hand {}",
+        reading.axial,
+        reaction.dot(&axis)
+    );
+    assert!((reading.magnitude - reaction.norm()).abs() < 1e-6 * reaction.norm());
+    assert!(
+        reading.usage <= 1.0 + 1e-6,
+        "the reaction inside its cone: usage {}",
+        reading.usage
+    );
+}
+
+#[test]
+fn the_cone_axis_points_from_the_humeral_head_into_the_glenoid() {
+    // the humeral head centre (the GH joint's origin in the scapula frame) lies lateral of the
+    // scapula's medial border (TS, AI): the glenoid's normal (0.982, -0.118, -0.150) points from
+    // the glenoid towards the head, and the cone's axis (the head's push on the scapula) is its
+    // opposite
+    let spec = shoulder::shoulder_spec().unwrap();
+    let tree = tree_of(&spec);
+    let gh = match &spec.skeleton {
+        SkeletonSpec::Tree(t) => t.joints.iter().find(|j| j.name == "gh1").unwrap().xyz,
+        _ => unreachable!(),
+    };
+    let medial = Vector3::new(-0.1274 - 0.1257, -0.0228 - 0.1223, -0.0346 - 0.0275) / 2.0;
+    let outwards = Vector3::from(gh) - medial;
+    let normal = Vector3::new(0.982, -0.118, -0.150);
+    assert!(outwards.normalize().dot(&normal) > 0.8);
+    let axis = spec
+        .constraints
+        .iter()
+        .find_map(|c| match c {
+            myoinverse::constraint::ConstraintSpec::JointReaction { axis, body, .. } => {
+                assert_eq!(tree.body_index(body), tree.body_index("scapula_r"));
+                Some(Vector3::from(*axis))
+            }
+            _ => None,
+        })
+        .unwrap();
+    assert!((axis.normalize() + normal.normalize()).norm() < 1e-12);
+}
+
+#[test]
+fn bundled_shoulder_solves_the_start_of_the_anteflexion_feasibly() {
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    let motion = shoulder::motion_from_storage(
+        &model,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let d = &solution.diagnostics;
+    // clarabel may stop just short of its tight tolerances (`inaccurate(AlmostSolved)`, the
+    // first sample here); the answer must still meet the equations, the bounds and the cone
+    assert!(d.infeasible.is_empty() && d.faults.is_empty(), "{solution}");
+    let worst = solution.residual.iter().fold(0.0f64, |w, r| w.max(r.abs()));
+    assert!(worst < 1e-6, "residual {worst}");
+    for j in 0..solution.samples() {
+        let u = solution.constraint_names.len();
+        let lambda = &solution.constraint_force[j * u..(j + 1) * u];
+        assert!(lambda.iter().all(|&l| l >= -1e-9), "sample {j}: {lambda:?}");
+        let r = cone_reading(solution.cone(j, 0), alphas).unwrap();
+        assert!(r.axial > 0.0 && r.usage <= 1.0 + 1e-6, "sample {j}: {r:?}");
+    }
+}
