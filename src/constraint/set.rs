@@ -258,7 +258,11 @@ impl<'a> ConstraintSet<'a> {
         let mut names = Vec::with_capacity(self.layout.cone_dims.len());
         for e in self.elements {
             for k in 0..e.cones().len() {
-                names.push(if k == 0 { e.name().to_string() } else { format!("{}#{k}", e.name()) });
+                names.push(if k == 0 {
+                    e.name().to_string()
+                } else {
+                    format!("{}#{k}", e.name())
+                });
             }
         }
         names
