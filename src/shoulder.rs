@@ -10,6 +10,7 @@ use std::path::Path;
 use crate::inverse::Solution;
 use crate::io::Storage;
 use crate::model::ModelSpec;
+use crate::plot::{plot_series, PlotOptions, SeriesPanel};
 use crate::smoothing::{Positions, QuinticSpline, Selection};
 use crate::{Error, Model, Motion, Result};
 
@@ -135,6 +136,77 @@ pub fn half_angles(spec: &ModelSpec, name: &str) -> Result<(f64, f64)> {
             _ => None,
         })
         .ok_or_else(|| Error::invalid(format!("no joint-reaction cone `{name}` in the model")))
+}
+
+/// Per sample, the GH reaction's reading in its cone (cone `GH` of the bundled shoulder):
+/// NaN readings where the solution has no cone values.
+pub fn gh_readings(solution: &Solution, half_angles: (f64, f64)) -> Result<Vec<ConeReading>> {
+    let c = solution
+        .cone_names
+        .iter()
+        .position(|n| n == "GH")
+        .ok_or_else(|| Error::invalid("the solution has no cone `GH` (not the bundled shoulder?)"))?;
+    (0..solution.samples())
+        .map(|j| cone_reading(solution.cone(j, c), half_angles))
+        .collect()
+}
+
+/// The shoulder's figure of a solution: the muscle groups' summed forces (N) and inputs (-),
+/// the constraint forces (TS, AI, conoid) with the GH reaction's magnitude (N), and the GH
+/// reaction's angle from the glenoid axis (deg) with its cone usage (percent of the rim).
+pub fn plot_shoulder(solution: &Solution, half_angles: (f64, f64), out: &Path, options: &PlotOptions) -> Result<()> {
+    let names = &solution.muscle_names;
+    let mut forces = Vec::new();
+    let mut inputs = Vec::new();
+    for (group, prefixes) in GROUPS {
+        let members = group_members(names, prefixes);
+        forces.push((group.to_string(), group_sum(solution, &solution.force, &members)));
+        inputs.push((group.to_string(), group_sum(solution, &solution.input, &members)));
+    }
+    let readings = gh_readings(solution, half_angles)?;
+    let u = solution.constraint_names.len();
+    let mut reactions: Vec<(String, Vec<f64>)> = solution
+        .constraint_names
+        .iter()
+        .enumerate()
+        .map(|(c, name)| {
+            let values = (0..solution.samples())
+                .map(|j| solution.constraint_force[j * u + c])
+                .collect();
+            (name.clone(), values)
+        })
+        .collect();
+    reactions.push(("GH reaction |f|".into(), readings.iter().map(|r| r.magnitude).collect()));
+    let angles = vec![
+        (
+            "angle from the glenoid axis (deg)".to_string(),
+            readings.iter().map(|r| r.angle.to_degrees()).collect(),
+        ),
+        (
+            "cone usage x 100 (100 = rim)".to_string(),
+            readings.iter().map(|r| 100.0 * r.usage).collect(),
+        ),
+    ];
+    let panels = [
+        SeriesPanel {
+            y_label: "group force (N)".into(),
+            series: forces,
+        },
+        SeriesPanel {
+            y_label: "group input, summed (-)".into(),
+            series: inputs,
+        },
+        SeriesPanel {
+            y_label: "contact, ligament, GH (N)".into(),
+            series: reactions,
+        },
+        SeriesPanel {
+            y_label: "GH reaction in its cone".into(),
+            series: angles,
+        },
+    ];
+    // the inputs belong to input_time; the figure shares one axis, the sample times
+    plot_series(&solution.time, &panels, out, options)
 }
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-//! `myoinverse demo`: the paper's experiment on the bundled arm.
+//! `myoinverse demo`: the paper's experiment on the bundled arm, or the DAS3 shoulder with its
+//! constraints on the bundled anteflexion (`--model shoulder`).
 
 use std::path::{Path, PathBuf};
 
@@ -57,6 +58,83 @@ pub(crate) fn run(out: &Path, dt: f64) -> Result<myoinverse::inverse::Diagnostic
     }
     println!(
         "wrote      {}/{{inputs,motion,solution,roundtrip}}.csv and figure4.{{png,svg}}",
+        out.display()
+    );
+    Ok(solution.diagnostics)
+}
+
+/// The demos.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum DemoModel {
+    /// The paper's experiment on its two-muscle arm.
+    Arm,
+    /// The DAS3 shoulder with contacts, conoid and the glenohumeral cone (docs/shoulder.md).
+    Shoulder,
+}
+
+/// The shoulder demo: the bundled anteflexion solved with full muscle dynamics on
+/// `models/das3/das3_shoulder.ron`, its figure of the muscle groups, the constraint forces
+/// and the GH reaction in its cone. Returns the solve's diagnostics (for the exit code).
+pub(crate) fn run_shoulder(out: &Path, dt: f64) -> Result<myoinverse::inverse::Diagnostics> {
+    use myoinverse::shoulder;
+    create_dir(out)?;
+    let model = shoulder::shoulder()?;
+    let spec = shoulder::shoulder_spec()?;
+    let alphas = shoulder::half_angles(&spec, "GH")?;
+    let motion = shoulder::motion_from_storage(
+        &model,
+        shoulder::ANTEFLEXION_MOT,
+        "<bundled anteflexion.mot>",
+        shoulder::MOTION_LAMBDA,
+    )?;
+    let motion = if (dt - 0.01).abs() > 1e-12 {
+        motion.resampled(dt)?
+    } else {
+        motion
+    };
+    println!(
+        "model      {} ({} DOF, {} muscles, {} constraint elements)",
+        model.name,
+        model.dof_names().len(),
+        model.muscles.len(),
+        model.constraints.len()
+    );
+    println!("movement   bundled anteflexion, elevation 30 -> 90 deg (minimum jerk, 0.6 s), DT = {dt} s");
+    let start = std::time::Instant::now();
+    let solution = solve(&model, &motion, &InverseOptions::default())?;
+    let took = start.elapsed().as_secs_f64();
+    let file = |name: &str| -> PathBuf { out.join(name) };
+    solution.to_table().write(&file("shoulder_solution.csv"))?;
+    println!("{solution}");
+    let readings = shoulder::gh_readings(&solution, alphas)?;
+    let (mut usage, mut angle) = (0.0f64, 0.0f64);
+    for r in &readings {
+        usage = usage.max(r.usage);
+        angle = angle.max(r.angle);
+    }
+    let u = solution.constraint_names.len();
+    for (c, name) in solution.constraint_names.iter().enumerate() {
+        let values: Vec<f64> = (0..solution.samples())
+            .map(|j| solution.constraint_force[j * u + c])
+            .collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        println!("constraint {name}: {lo:.1} .. {hi:.1} N");
+    }
+    println!(
+        "GH cone    largest angle from the glenoid axis {:.1} deg, largest usage {:.3} (1 = rim)",
+        angle.to_degrees(),
+        usage
+    );
+    println!("time       {took:.2} s for the inverse");
+    let options =
+        PlotOptions::default().with_title(format!("DAS3 shoulder, anteflexion: inverse solution at DT = {dt} s"));
+    for figure in ["shoulder.png", "shoulder.svg"] {
+        shoulder::plot_shoulder(&solution, alphas, &file(figure), &options)?;
+    }
+    println!(
+        "wrote      {}/shoulder_solution.csv and shoulder.{{png,svg}}",
         out.display()
     );
     Ok(solution.diagnostics)

@@ -143,6 +143,10 @@ enum Command {
     Import(import::Args),
     /// Run the paper's experiment on the bundled arm: simulate, solve, compare, write files.
     Demo {
+        /// Which demo: `arm` (the paper's experiment on its two-muscle arm) or `shoulder` (the
+        /// DAS3 shoulder with its constraints on the bundled anteflexion).
+        #[arg(long, value_enum, default_value = "arm")]
+        model: demo::DemoModel,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -346,7 +350,10 @@ fn execute(command: Command) -> Result<Outcome> {
         Command::Smooth(args) => smooth::run(args).map(|()| Outcome::Clean),
         Command::Draw(args) => draw::run(args).map(|()| Outcome::Clean),
         Command::Import(args) => import::run(args, &import_options()).map(|()| Outcome::Clean),
-        Command::Demo { out, dt } => demo::run(&out, dt).map(|d| outcome_of(&d)),
+        Command::Demo { model, out, dt } => match model {
+            demo::DemoModel::Arm => demo::run(&out, dt).map(|d| outcome_of(&d)),
+            demo::DemoModel::Shoulder => demo::run_shoulder(&out, dt).map(|d| outcome_of(&d)),
+        },
     }
 }
 

@@ -150,8 +150,8 @@ pub struct SeriesPanel {
 }
 
 /// A stacked figure of named time series over one time axis (s): one panel per entry of
-/// `panels`, solid lines in the DOF colours, a legend to the right of each panel, the format by
-/// the extension of `out` (`.svg` or `.png`). For figures of quantities that are not in a
+/// `panels`, lines in the DOF colours, a legend to the right of each panel, the format by
+/// the extension of `out` (`.svg` or `.png`); after six curves the colours repeat dashed. For figures of quantities that are not in a
 /// solution table (sums over muscle groups, constraint forces, cone angles). Errors: a series
 /// of another length than `time`, no panels, a bad size or extension, a file that cannot be
 /// written.
@@ -173,10 +173,16 @@ pub fn plot_series(time: &[f64], panels: &[SeriesPanel], out: &Path, options: &P
                     time.len()
                 )));
             }
+            // six colours, solid, then the same six dashed
             let colour = style::dof_colour(k);
+            let stroke = if (k / 6) % 2 == 0 {
+                style::Stroke::Solid
+            } else {
+                style::Stroke::Dashed
+            };
             let points = time.iter().zip(values).map(|(&t, &v)| (t, v)).collect();
-            panel.curve(colour, style::Stroke::Solid, points);
-            panel.entry(label.clone(), colour, data::Key::Line(style::Stroke::Solid));
+            panel.curve(colour, stroke, points);
+            panel.entry(label.clone(), colour, data::Key::Line(stroke));
         }
         panel.y_range = data::y_range(&panel);
         figure_panels.push(panel);

@@ -1,0 +1,216 @@
+//! # Tutorial 9: the shoulder, with its contacts, a ligament and glenohumeral stability
+//!
+//! The shoulder is the model the inverse method was made for (Happee and Van der Helm 1995
+//! solved the Delft shoulder with it). Its girdle is not held by joints alone: the scapula
+//! glides on the thorax, the clavicle is tied to the scapula by the conoid ligament, and the
+//! humeral head stays in the shallow glenoid only while the joint force points into it. This
+//! example loads DAS3 (Chadwick et al. 2014, whose muscle elements are the Delft model's) with
+//! those three things as *constraint elements* (`models/das3/das3_shoulder.ron`,
+//! docs/shoulder.md):
+//!
+//! 1. **The model.** `myoinverse::shoulder::shoulder()`: 11 DOF, 138 Schutte1993 muscle elements,
+//!    the trigonum spinae (TS) and angulus inferior (AI) pressed on the thorax ellipsoid (normal
+//!    forces >= 0, unknowns of the load sharing), the conoid as a tension-only unknown, and the
+//!    GH reaction on the scapula inside an elliptic cone about the glenoid's axis.
+//! 2. **The motion.** The bundled anteflexion (`models/das3/anteflexion.mot`): elevation 30 -> 90
+//!    deg with a shoulder rhythm, minimum jerk over 0.6 s, held 0.2 s before and after, 100 Hz.
+//!    The file is exact, so the quintic spline only interpolates and differentiates it.
+//! 3. **The inverse** with full muscle dynamics at DT = 10 ms; the status of every sample, the
+//!    contact and ligament forces, and where the GH reaction lies in its cone
+//!    (`shoulder::gh_readings`: its angle from the axis, and its "usage", 1 on the rim).
+//! 4. **Rotator cuff against deltoid.** Summed group forces (`shoulder::GROUPS`): the cuff
+//!    compresses the head into the glenoid so the deltoid can lift the arm without pushing the
+//!    reaction over the rim.
+//! 5. **Two criteria**, sum of squared activations (p = 2) and sum of cubed stresses (p = 3,
+//!    Crowninshield and Brand), on the same motion: group forces and cone usage side by side.
+//!    DAS3 gives no PCSA; its Fmax is PCSA times one specific tension, so the stress F / PCSA
+//!    is F / Fmax up to a constant and `normalise: fmax` is the stress criterion.
+//!
+//! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study]` (default
+//! out/tutorial9). With `study`, also both bundled motions in both modes (muscle dynamics and
+//! static), the round trip and the timings: the figures of docs/shoulder.md.
+//! Command line: `myoinverse solve models/das3/das3_shoulder.ron models/das3/anteflexion.mot
+//! --smooth spline --lambda 1e-12 -o solution.csv`, or `myoinverse demo --model shoulder`.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use myoinverse::compare::round_trip;
+use myoinverse::criterion::CriterionSpec;
+use myoinverse::inverse::{solve, InverseOptions, Solution};
+use myoinverse::plot::{plot_series, PlotOptions, SeriesPanel};
+use myoinverse::shoulder::{self, gh_readings, group_members, group_sum, plot_shoulder, GROUPS};
+use myoinverse::{Model, Motion, Result};
+
+/// One line of the study: feasibility, residual, constraints, cone, time.
+fn summarise(
+    label: &str,
+    model: &Model,
+    motion: &Motion,
+    solution: &Solution,
+    alphas: (f64, f64),
+    seconds: f64,
+) -> Result<()> {
+    let s = solution.samples();
+    let d = &solution.diagnostics;
+    let feasible = s - d.infeasible.len();
+    let u = solution.constraint_names.len();
+    let least_contact = (0..s)
+        .flat_map(|j| solution.constraint_force[j * u..j * u + 2].to_vec())
+        .fold(f64::INFINITY, f64::min);
+    let readings = gh_readings(solution, alphas)?;
+    let usage = readings.iter().map(|r| r.usage).fold(0.0, f64::max);
+    let outside = readings
+        .iter()
+        .filter(|r| !(r.usage <= 1.0 + 1e-6) || r.axial <= 0.0)
+        .count();
+    println!(
+        "{label:<28} feasible {feasible}/{s} ({:.0} %), max |residual| {:.1e} N m (feasible), faults {}, inaccurate {}, \
+         least contact force {least_contact:.2e} N, GH usage <= {usage:.4} ({outside} outside), {seconds:.2} s",
+        100.0 * feasible as f64 / s as f64,
+        d.max_residual,
+        d.faults.len(),
+        d.inaccurate,
+    );
+    for (j, t, dofs) in &d.infeasible {
+        let worst = (0..model.dof_names().len())
+            .map(|k| solution.residual[j * model.dof_names().len() + k].abs())
+            .fold(0.0, f64::max);
+        println!(
+            "    infeasible #{j} t = {t:.2} s at {} (largest reserve {worst:.3} N m)",
+            dofs.join("+")
+        );
+    }
+    for f in d.faults.iter().take(3) {
+        println!("    fault #{} {} ({:?})", f.sample, f.muscle, f.stage);
+    }
+    if !solution.static_mode {
+        match round_trip(model, solution, motion) {
+            Ok(trip) => println!(
+                "    round trip: largest angle error {:.3e} rad",
+                trip.max_position_error
+            ),
+            Err(e) => println!("    round trip: {e}"),
+        }
+    }
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let out = PathBuf::from(args.first().map_or("out/tutorial9", String::as_str));
+    let study = args.iter().any(|a| a == "study");
+    std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
+
+    // 1.-2. the model with its constraints, and the bundled anteflexion
+    let model = shoulder::shoulder()?;
+    let alphas = shoulder::half_angles(&shoulder::shoulder_spec()?, "GH")?;
+    let motion = shoulder::motion_from_storage(
+        &model,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )?;
+    let elements: Vec<&str> = model.constraints.iter().map(|c| c.name()).collect();
+    println!("constraint elements: {}", elements.join(", "));
+
+    // 3. the inverse with muscle dynamics
+    let start = Instant::now();
+    let p2 = solve(&model, &motion, &InverseOptions::default())?;
+    let seconds = start.elapsed().as_secs_f64();
+    println!("{p2}");
+    summarise("anteflexion, p = 2 activation", &model, &motion, &p2, alphas, seconds)?;
+    plot_shoulder(
+        &p2,
+        alphas,
+        &out.join("shoulder_anteflexion.png"),
+        &PlotOptions::default().with_title("DAS3 anteflexion, muscle dynamics, p = 2 on activations"),
+    )?;
+
+    // 4.-5. rotator cuff against deltoid, under two criteria (stress = F / Fmax times a
+    // constant for DAS3, which has no PCSA of its own)
+    let stress = shoulder::shoulder()?.with_criterion(CriterionSpec::parse("power(p: 3.0, normalise: fmax)")?)?;
+    let start = Instant::now();
+    let p3 = solve(&stress, &motion, &InverseOptions::default())?;
+    summarise(
+        "anteflexion, p = 3 stress",
+        &stress,
+        &motion,
+        &p3,
+        alphas,
+        start.elapsed().as_secs_f64(),
+    )?;
+    let mut series = Vec::new();
+    for (label, solution) in [("p = 2 act.", &p2), ("p = 3 stress", &p3)] {
+        for (group, prefixes) in GROUPS
+            .iter()
+            .filter(|(g, _)| g.starts_with("deltoid") || *g == "rotator cuff")
+        {
+            let members = group_members(&solution.muscle_names, prefixes);
+            series.push((
+                format!("{group}, {label}"),
+                group_sum(solution, &solution.force, &members),
+            ));
+        }
+    }
+    let usage = |s: &Solution| -> Result<Vec<f64>> { Ok(gh_readings(s, alphas)?.iter().map(|r| r.usage).collect()) };
+    let panels = [
+        SeriesPanel {
+            y_label: "group force (N)".into(),
+            series,
+        },
+        SeriesPanel {
+            y_label: "GH cone usage (1 = rim)".into(),
+            series: vec![
+                ("p = 2 activation".into(), usage(&p2)?),
+                ("p = 3 stress".into(), usage(&p3)?),
+            ],
+        },
+    ];
+    let figure = out.join("cuff_deltoid_criteria.png");
+    plot_series(
+        &p2.time,
+        &panels,
+        &figure,
+        &PlotOptions::default()
+            .with_size(1200, 900)
+            .with_title("Rotator cuff and deltoid, two criteria"),
+    )?;
+    println!(
+        "wrote {} and {}",
+        out.join("shoulder_anteflexion.png").display(),
+        figure.display()
+    );
+
+    if study {
+        for (name, text) in [
+            ("anteflexion", shoulder::ANTEFLEXION_MOT),
+            ("abduction", shoulder::ABDUCTION_MOT),
+        ] {
+            let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA)?;
+            for static_mode in [false, true] {
+                let options = InverseOptions {
+                    static_mode,
+                    ..InverseOptions::default()
+                };
+                let start = Instant::now();
+                let solution = solve(&model, &motion, &options)?;
+                let label = format!("{name}, {}", if static_mode { "static" } else { "muscle dynamics" });
+                summarise(
+                    &label,
+                    &model,
+                    &motion,
+                    &solution,
+                    alphas,
+                    start.elapsed().as_secs_f64(),
+                )?;
+                let file = out.join(format!(
+                    "shoulder_{name}_{}.png",
+                    if static_mode { "static" } else { "dynamic" }
+                ));
+                plot_shoulder(&solution, alphas, &file, &PlotOptions::default().with_title(label))?;
+            }
+        }
+    }
+    Ok(())
+}
