@@ -19,6 +19,12 @@ above 30 deg elevation) is written as GH_y - 2 pi, inside the coordinate's range
 plane of elevation is ill-defined near the hanging arm): outside the range, so both motions start
 at 30 deg.
 
+The source holds the elbow and forearm at EL_x = PS_y = 5 deg (the .osim defaults, both at the
+lower ends of their ranges), where pronator teres 1 of DAS3's compliant-tendon muscle is
+stretched to about 250 N of passive force: the inverse with muscle dynamics then balances it
+with the biceps near full activation (docs/shoulder.md). The bundled motions hold EL_x = 20 deg
+and PS_y = 45 deg instead.
+
 Usage: python3 make_motions.py <folder with the two rhythm CSVs> [<output folder>]
 """
 import csv
@@ -31,6 +37,7 @@ COORDINATES = ["SC_y", "SC_z", "SC_x", "AC_y", "AC_z", "AC_x",
 E0, E1 = 30.0, 90.0          # elevation at start and end (deg)
 T_HOLD, T_MOVE = 0.2, 0.6    # hold before and after, movement time (s)
 RATE = 100.0                 # samples per second (Hz)
+EL_X, PS_Y = 20.0, 45.0      # elbow flexion and forearm rotation, held (deg)
 
 
 def natural_spline(x, y):
@@ -77,6 +84,10 @@ def make(source, target, name):
     columns = {}
     for c in COORDINATES:
         q = [float(r[c]) for r in rows]
+        if c == "EL_x":
+            q = [math.radians(EL_X)] * len(q)
+        if c == "PS_y":
+            q = [math.radians(PS_Y)] * len(q)
         if c == "GH_y":
             q = [v - 2.0 * math.pi if v > math.pi else v for v in q]
         columns[c] = (q, natural_spline(e, q))
