@@ -107,10 +107,12 @@ pub(crate) fn run_shoulder(out: &Path, dt: f64) -> Result<myoinverse::inverse::D
     solution.to_table().write(&file("shoulder_solution.csv"))?;
     println!("{solution}");
     let readings = shoulder::gh_readings(&solution, alphas)?;
-    let (mut usage, mut angle) = (0.0f64, 0.0f64);
+    let (mut usage, mut angle, mut low, mut high) = (0.0f64, 0.0f64, f64::INFINITY, 0.0f64);
     for r in &readings {
         usage = usage.max(r.usage);
         angle = angle.max(r.angle);
+        low = low.min(r.magnitude);
+        high = high.max(r.magnitude);
     }
     let u = solution.constraint_names.len();
     for (c, name) in solution.constraint_names.iter().enumerate() {
@@ -123,7 +125,7 @@ pub(crate) fn run_shoulder(out: &Path, dt: f64) -> Result<myoinverse::inverse::D
         println!("constraint {name}: {lo:.1} .. {hi:.1} N");
     }
     println!(
-        "GH cone    largest angle from the glenoid axis {:.1} deg, largest usage {:.3} (1 = rim)",
+        "GH cone    reaction {low:.0} .. {high:.0} N, largest angle from the glenoid axis {:.1} deg, largest usage {:.3} (1 = rim)",
         angle.to_degrees(),
         usage
     );
