@@ -286,3 +286,30 @@ fn bundled_shoulder_solves_the_start_of_the_anteflexion_feasibly() {
         assert!(r.axial > 0.0 && r.usage <= 1.0 + 1e-6, "sample {j}: {r:?}");
     }
 }
+
+#[test]
+fn series_figures_are_written_and_bad_series_are_errors() {
+    use myoinverse::plot::{plot_series, PlotOptions, SeriesPanel};
+    let dir = std::env::temp_dir().join(format!("myoinverse-shoulder-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let time = [0.0, 0.01, 0.02];
+    let good = [SeriesPanel {
+        y_label: "force (N)".into(),
+        series: (0..8)
+            .map(|k| (format!("s{k}"), vec![k as f64, 1.0, f64::NAN]))
+            .collect(),
+    }];
+    let out = dir.join("series.svg");
+    plot_series(&time, &good, &out, &PlotOptions::default()).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("s7") && text.contains("force (N)"));
+    let short = [SeriesPanel {
+        y_label: "x".into(),
+        series: vec![("short".into(), vec![1.0])],
+    }];
+    assert!(plot_series(&time, &short, &dir.join("bad.svg"), &PlotOptions::default()).is_err());
+    assert!(plot_series(&time, &[], &dir.join("none.svg"), &PlotOptions::default()).is_err());
+    assert!(plot_series(&time, &good, &dir.join("bad.txt"), &PlotOptions::default()).is_err());
+    assert!(!dir.join("bad.svg").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
