@@ -285,6 +285,13 @@ fn bundled_shoulder_solves_the_start_of_the_anteflexion_feasibly() {
         let r = cone_reading(solution.cone(j, 0), alphas).unwrap();
         assert!(r.axial > 0.0 && r.usage <= 1.0 + 1e-6, "sample {j}: {r:?}");
     }
+    let table = solution.to_table();
+    for r in 0..3 {
+        let column = table.column(&format!("GH.cone_s{r}")).unwrap();
+        for (j, v) in column.iter().enumerate() {
+            assert_eq!(*v, solution.cone(j, 0)[r]);
+        }
+    }
 }
 
 #[test]

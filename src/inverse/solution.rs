@@ -145,7 +145,8 @@ pub struct Solution {
     pub cone_names: Vec<String>,
     /// Dimension of each cone.
     pub cone_dims: Vec<usize>,
-    /// Each cone's `s = offset - matrix [F; lambda]` at the forces and unknowns of the solution,
+    /// Each cone's `s = offset - matrix [F; lambda]` at the forces and unknowns of the solution
+    /// (SOLUTION.csv: columns `<cone>.cone_s0`, `<cone>.cone_s1`, .. after the unknowns),
     /// samples x (sum of the dimensions), cones concatenated (units of the cone: N for a
     /// joint-reaction cone, whose s is (f.a, f.d1 / tan alpha1, f.d2 / tan alpha2)); inside a
     /// cone where `s_0 >= |(s_1, ..)|`.
@@ -427,6 +428,9 @@ impl Solution {
             names.extend([format!("{d}.torque"), format!("{d}.residual")]);
         }
         names.extend(self.constraint_names.iter().map(|c| format!("{c}.force")));
+        for (c, &dim) in self.cone_names.iter().zip(&self.cone_dims) {
+            names.extend((0..dim).map(|r| format!("{c}.cone_s{r}")));
+        }
         let fields = ["force", "force_lb", "force_ub", "input"];
         // static mode: each muscle's activation (its input) beside its force, and a state of
         // that name (the same number) not written twice
@@ -453,6 +457,8 @@ impl Solution {
             }
             let u = self.constraint_names.len();
             row.extend_from_slice(&self.constraint_force[j * u..(j + 1) * u]);
+            let rows: usize = self.cone_dims.iter().sum();
+            row.extend_from_slice(&self.cone_values[j * rows..(j + 1) * rows]);
             for i in 0..n {
                 let ix = j * n + i;
                 row.push(self.force[ix]);
