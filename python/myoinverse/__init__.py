@@ -74,6 +74,14 @@ class Motion:
             str(path), model, smooth, lowpass, smoothing_options or None, start, end, coordinates_only))
 
     @classmethod
+    def minimum_jerk(cls, model, start_position, end_position, start, duration, dt, end):
+        """A minimum-jerk movement (Flash and Hogan 1985) of every DOF from ``start_position``
+        to ``end_position`` (one value per DOF), starting at ``start`` s and lasting
+        ``duration`` s, sampled every ``dt`` over [0, ``end``] s; exact derivatives."""
+        return cls._wrap(_native._minimum_jerk(
+            model, _flat(start_position, "")[0], _flat(end_position, "")[0], start, duration, dt, end))
+
+    @classmethod
     def coordinates(cls, model, time, positions):
         """Coordinates only (no derivatives): for :func:`geometry`, not for a solve."""
         return cls(model, time, positions, coordinates_only=True)

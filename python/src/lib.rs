@@ -333,6 +333,27 @@ fn _motion_from_parts(
     }
 }
 
+/// A minimum-jerk movement of every DOF of `model` (exact derivatives): a clean test motion.
+#[pyfunction]
+#[pyo3(signature = (model, start_position, end_position, start, duration, dt, end))]
+fn _minimum_jerk(
+    model: &Bound<'_, Model>,
+    start_position: Vec<f64>,
+    end_position: Vec<f64>,
+    start: f64,
+    duration: f64,
+    dt: f64,
+    end: f64,
+) -> PyResult<Motion> {
+    let dofs = model.get().inner.dof_names().to_vec();
+    let motion =
+        CoreMotion::minimum_jerk(&dofs, &start_position, &end_position, start, duration, dt, end).map_err(to_py)?;
+    Ok(Motion {
+        inner: Arc::new(motion),
+        coordinates_only: false,
+    })
+}
+
 /// The smoothing options, as the Python keywords give them.
 #[derive(Default, Clone)]
 struct SmoothingOptions {
@@ -784,6 +805,7 @@ fn _myoinverse(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_motion_from_parts, m)?)?;
     m.add_function(wrap_pyfunction!(_motion_from_arrays, m)?)?;
     m.add_function(wrap_pyfunction!(_motion_from_file, m)?)?;
+    m.add_function(wrap_pyfunction!(_minimum_jerk, m)?)?;
     m.add_function(wrap_pyfunction!(_solve, m)?)?;
     m.add_function(wrap_pyfunction!(_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(_geometry, m)?)?;
