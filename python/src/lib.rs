@@ -138,9 +138,7 @@ impl Model {
                 source: PathBuf::from("<bundled happee1994_arm.ron>"),
                 criterion: None,
             }),
-            other => Err(invalid(format!(
-                "no bundled model `{other}` (bundled: happee1994_arm)"
-            ))),
+            other => Err(invalid(format!("no bundled model `{other}` (bundled: happee1994_arm)"))),
         }
     }
 
@@ -408,7 +406,9 @@ impl SmoothingOptions {
             }
             (None, None) => {
                 if spec != SmoothingSpec::default() {
-                    return Err(invalid("smoothing options were given without smooth=NAME or lowpass=HZ"));
+                    return Err(invalid(
+                        "smoothing options were given without smooth=NAME or lowpass=HZ",
+                    ));
                 }
                 Ok(None)
             }
@@ -788,7 +788,11 @@ fn _geometry(py: Python<'_>, model: &Bound<'_, Model>, motion: &Bound<'_, Motion
         muscles: model.muscle_names(),
         dofs: model.dof_names().to_vec(),
         force: Vec::new(),
-        summary: format!("geometry of {} frames, {} muscles", motion.samples(), model.muscles.len()),
+        summary: format!(
+            "geometry of {} frames, {} muscles",
+            motion.samples(),
+            model.muscles.len()
+        ),
         solution: None,
         motion: None,
     })
