@@ -3,6 +3,7 @@
 import pathlib
 import pickle
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -209,27 +210,30 @@ def test_threads_give_identical_results(planar, planar_motion_csv):
     assert not np.array_equal(serial[0], serial[1])  # the criteria differ, so must the forces
 
 
-def test_gil_released_during_solve(planar, planar_motion_csv):
-    """While one thread solves, another Python thread keeps running."""
-    motion = mi.Motion.from_file(planar_motion_csv, planar)
-    ticks = []
-    done = threading.Event()
+def test_gil_released_during_solve(planar):
+    """While one thread is inside a solve, the main thread keeps running Python: the longest
+    pause between its loop iterations is a small part of the solve (holding the GIL, the pause
+    would be the whole solve)."""
+    motion = mi.Motion.minimum_jerk(planar, [0.0, 0.3], [1.0, 1.8], 0.1, 0.5, 0.004, 2.0)
+    started = threading.Event()
+    span = []
 
-    def tick():
-        while not done.is_set():
-            ticks.append(1)
+    def work():
+        started.set()
+        t0 = time.perf_counter()
+        mi.solve(planar, motion)
+        span.append(time.perf_counter() - t0)
 
-    t = threading.Thread(target=tick)
+    t = threading.Thread(target=work)
     t.start()
-    try:
-        before = len(ticks)
-        for _ in range(3):
-            mi.solve(planar, motion)
-        during = len(ticks) - before
-    finally:
-        done.set()
-        t.join()
-    assert during > 100
+    started.wait()
+    stamps = [time.perf_counter()]
+    while t.is_alive():
+        stamps.append(time.perf_counter())
+    t.join()
+    longest_pause = max(np.diff(stamps)) if len(stamps) > 1 else float("inf")
+    assert span[0] > 0.03, "the solve is too short to tell"
+    assert longest_pause < 0.5 * span[0], (longest_pause, span[0])
 
 
 def test_to_pandas(arm, reference_motion_csv):
@@ -239,3 +243,16 @@ def test_to_pandas(arm, reference_motion_csv):
     assert isinstance(df, pd.DataFrame)
     assert list(df.columns) == s.names
     np.testing.assert_array_equal(df["anteflexor.force"].to_numpy(), s["anteflexor.force"])
+
+
+def test_osim_model_equals_cli(tmp_path):
+    """An OpenSim model and a .mot in degrees, static mode with OpenSim's filter: as the CLI."""
+    osim = ROOT / "tests" / "data" / "opensim" / "arm26.osim"
+    mot = ROOT / "tests" / "data" / "opensim" / "arm26_InverseKinematics.mot"
+    model = mi.Model.from_file(osim)
+    ron = mi.Model.from_file(ROOT / "models" / "arm26" / "arm26.ron")
+    assert model.dofs == ron.dofs and model.muscles == ron.muscles
+    out = tmp_path / "so.csv"
+    run_cli("solve", osim, mot, "--static", "--lowpass", "6", "--start", "0.25", "--end", "0.5", "-o", out)
+    motion = mi.Motion.from_file(mot, model, lowpass=6.0, start=0.25, end=0.5)
+    assert_columns_match(mi.solve(model, motion, static=True), out)
