@@ -211,9 +211,9 @@ def test_threads_give_identical_results(planar, planar_motion_csv):
 
 
 def test_gil_released_during_solve(planar):
-    """While one thread is inside a solve, the main thread keeps running Python: the longest
-    pause between its loop iterations is a small part of the solve (holding the GIL, the pause
-    would be the whole solve)."""
+    """While one thread is inside a solve, the main thread keeps running Python: between the
+    solve's start and end the main thread's longest pause is a small part of the solve (were
+    the GIL held, the main thread would not run at all in that interval)."""
     motion = mi.Motion.minimum_jerk(planar, [0.0, 0.3], [1.0, 1.8], 0.1, 0.5, 0.004, 2.0)
     started = threading.Event()
     span = []
@@ -222,18 +222,20 @@ def test_gil_released_during_solve(planar):
         started.set()
         t0 = time.perf_counter()
         mi.solve(planar, motion)
-        span.append(time.perf_counter() - t0)
+        span.extend([t0, time.perf_counter()])
 
     t = threading.Thread(target=work)
     t.start()
     started.wait()
-    stamps = [time.perf_counter()]
+    stamps = []
     while t.is_alive():
         stamps.append(time.perf_counter())
     t.join()
-    longest_pause = max(np.diff(stamps)) if len(stamps) > 1 else float("inf")
-    assert span[0] > 0.03, "the solve is too short to tell"
-    assert longest_pause < 0.5 * span[0], (longest_pause, span[0])
+    t0, t1 = span
+    assert t1 - t0 > 0.03, "the solve is too short to tell"
+    inside = [t0] + [s for s in stamps if t0 < s < t1] + [t1]
+    longest_pause = max(np.diff(inside))
+    assert longest_pause < 0.5 * (t1 - t0), (longest_pause, t1 - t0, len(inside))
 
 
 def test_to_pandas(arm, reference_motion_csv):
