@@ -14,8 +14,11 @@ PLANAR = ROOT / "models" / "planar_arm" / "planar_arm.ron"
 
 
 def cli_binary():
-    path = pathlib.Path(os.environ.get("MYOINVERSE_CLI", ROOT / "target" / "release" / "myoinverse"))
+    given = os.environ.get("MYOINVERSE_CLI")
+    path = pathlib.Path(given or ROOT / "target" / "release" / "myoinverse")
     if not path.exists():
+        if given:  # CI names the binary: a missing one is a failure, not a skip
+            pytest.fail(f"MYOINVERSE_CLI={given}: no such binary")
         pytest.skip(f"the CLI binary {path} is not built (cargo build --release)")
     return path
 
