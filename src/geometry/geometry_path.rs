@@ -24,7 +24,7 @@ use super::polyline::{PolylineKind, PolylinePoint};
 use super::wrap::WrapObstacle;
 use super::MusclePath;
 use crate::skeleton::{KinematicTree, SkeletonData};
-use crate::{Error, Result};
+use crate::Result;
 
 /// A PathWrap of a [`GeometryPath`]: an obstacle over the points `first` to `last` (0-based,
 /// inclusive; OpenSim's 1-based `range` minus one, -1 giving the first or last point).
@@ -99,33 +99,12 @@ impl CurrentPath {
 impl GeometryPath {
     /// A path through `points` (at least two) with `wraps` in order, on the bodies of `tree`.
     pub fn new(tree: &KinematicTree, points: Vec<PathPoint>, wraps: Vec<GeometryPathWrap>) -> Result<Self> {
-        if points.len() < 2 {
-            return Err(Error::invalid(format!(
-                "a path needs at least 2 points (origin and insertion), got {}",
-                points.len()
-            )));
-        }
-        for w in &wraps {
-            if !(w.first < w.last && w.last < points.len()) {
-                return Err(Error::invalid(format!(
-                    "wrap over '{}': range ({}, {}) must name two points in order among the path's {} points \
-                     (0-based)",
-                    w.obstacle.name,
-                    w.first,
-                    w.last,
-                    points.len()
-                )));
-            }
-        }
-        let bodies: Vec<usize> = points
-            .iter()
-            .map(|p| p.body)
-            .chain(wraps.iter().map(|w| w.obstacle.body))
-            .collect();
-        let coupling = DofCoupling::new(tree, &bodies)?;
+        let ranges: Vec<_> = wraps.iter().map(|w| (&w.obstacle, w.first, w.last)).collect();
+        let (point_slots, wrap_slots, coupling) =
+            super::wrapped_path::couple_wrapped_path(tree, "a path", &points, &ranges)?;
         Ok(Self {
-            point_slots: points.iter().map(|p| coupling.slot(p.body)).collect(),
-            wrap_slots: wraps.iter().map(|w| coupling.slot(w.obstacle.body)).collect(),
+            point_slots,
+            wrap_slots,
             points,
             wraps,
             coupling,

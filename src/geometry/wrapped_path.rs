@@ -38,33 +38,11 @@ pub struct WrappedPath {
 impl WrappedPath {
     /// A path through `points` (at least two) with `wraps`, on the bodies of `tree`.
     pub fn new(tree: &KinematicTree, points: Vec<PathPoint>, wraps: Vec<PathWrap>) -> Result<Self> {
-        if points.len() < 2 {
-            return Err(Error::invalid(format!(
-                "a wrapped path needs at least 2 points (origin and insertion), got {}",
-                points.len()
-            )));
-        }
-        for w in &wraps {
-            if !(w.first < w.last && w.last < points.len()) {
-                return Err(Error::invalid(format!(
-                    "wrap over '{}': range ({}, {}) must name two points in order among the \
-                     path's {} points (0-based)",
-                    w.obstacle.name,
-                    w.first,
-                    w.last,
-                    points.len()
-                )));
-            }
-        }
-        let bodies: Vec<usize> = points
-            .iter()
-            .map(|p| p.body)
-            .chain(wraps.iter().map(|w| w.obstacle.body))
-            .collect();
-        let coupling = DofCoupling::new(tree, &bodies)?;
+        let ranges: Vec<_> = wraps.iter().map(|w| (&w.obstacle, w.first, w.last)).collect();
+        let (point_slots, wrap_slots, coupling) = couple_wrapped_path(tree, "a wrapped path", &points, &ranges)?;
         Ok(Self {
-            point_slots: points.iter().map(|p| coupling.slot(p.body)).collect(),
-            wrap_slots: wraps.iter().map(|w| coupling.slot(w.obstacle.body)).collect(),
+            point_slots,
+            wrap_slots,
             points,
             wraps,
             coupling,
@@ -164,4 +142,41 @@ impl MusclePath for WrappedPath {
             out.push(attachment(&self.points[j + 1]));
         }
     }
+}
+
+/// Checks a path with wraps (at least two points; each wrap's range two points in order among
+/// them) and couples its bodies to the DOFs of `tree`: the coupling slot of each point's body and
+/// of each wrap's obstacle body, and the coupling. `what` names the path in messages; `wraps`
+/// gives each wrap's obstacle and range (0-based points).
+pub(crate) fn couple_wrapped_path(
+    tree: &KinematicTree,
+    what: &str,
+    points: &[PathPoint],
+    wraps: &[(&WrapObstacle, usize, usize)],
+) -> Result<(Vec<usize>, Vec<usize>, DofCoupling)> {
+    if points.len() < 2 {
+        return Err(Error::invalid(format!(
+            "{what} needs at least 2 points (origin and insertion), got {}",
+            points.len()
+        )));
+    }
+    for (obstacle, first, last) in wraps {
+        if !(first < last && *last < points.len()) {
+            return Err(Error::invalid(format!(
+                "wrap over '{}': range ({first}, {last}) must name two points in order among the \
+                 path's {} points (0-based)",
+                obstacle.name,
+                points.len()
+            )));
+        }
+    }
+    let bodies: Vec<usize> = points
+        .iter()
+        .map(|p| p.body)
+        .chain(wraps.iter().map(|(o, _, _)| o.body))
+        .collect();
+    let coupling = DofCoupling::new(tree, &bodies)?;
+    let point_slots = points.iter().map(|p| coupling.slot(p.body)).collect();
+    let wrap_slots = wraps.iter().map(|(o, _, _)| coupling.slot(o.body)).collect();
+    Ok((point_slots, wrap_slots, coupling))
 }
