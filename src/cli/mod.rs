@@ -258,7 +258,7 @@ fn execute(command: Command) -> Result<Outcome> {
             smoothing,
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
-                Some(Some(analogue)) => Model::load_with_discrete(&model, analogue)?,
+                Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
                 Some(None) => return Err(Error::invalid("--discrete is `paper` or `switching`")),
                 None => load_model(&model)?,
             };

@@ -109,6 +109,15 @@ impl Model {
     /// with the discrete analogue `discrete` whatever the file says (the command line's
     /// `--discrete`).
     pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
+        Self::load_with_discrete_and(name_or_path, discrete, &crate::osim::ImportOptions::default())
+    }
+
+    /// [`Model::load_with_discrete`], with the options for an `.osim` file.
+    pub fn load_with_discrete_and(
+        name_or_path: &str,
+        discrete: crate::muscle::DiscreteAnalogue,
+        options: &crate::osim::ImportOptions,
+    ) -> Result<Self> {
         let (text, source) = match name_or_path {
             "happee1994_arm" | "bundled" => (
                 HAPPEE1994_ARM.to_string(),
@@ -120,7 +129,7 @@ impl Model {
             ),
         };
         let mut spec = if is_osim(&source) {
-            crate::osim::import_str(&text, &source, &crate::osim::ImportOptions::default())?.spec
+            crate::osim::import_str(&text, &source, options)?.spec
         } else {
             parse_spec(&text, &source)?
         };
