@@ -115,6 +115,20 @@ impl EllipsoidContact {
     }
 }
 
+impl EllipsoidContact {
+    /// The signed distance (m) of the point from the ellipsoid at the pose held in `data`:
+    /// `|x - y|` to its nearest surface point y, positive outside, negative inside. Its gradient
+    /// is the outward normal at y, so its rate is the normal's component of the point's
+    /// velocity relative to the surface body.
+    pub fn signed_distance(&self, data: &SkeletonData) -> f64 {
+        let frame = data.body_poses[self.surface_body] * self.pose;
+        let x = frame.inverse_transform_point(&self.point.world(data));
+        let (y, n) = self.nearest_point(&x);
+        // x - y is along the outward normal n at y: its component is the signed distance
+        (x - y).dot(&n)
+    }
+}
+
 impl ConstraintElement for EllipsoidContact {
     fn name(&self) -> &str {
         &self.name
@@ -137,6 +151,10 @@ impl ConstraintElement for EllipsoidContact {
             gradient: 0.0,
             value: 0.0,
         };
+    }
+
+    fn gap(&self, data: &SkeletonData, action: usize) -> Option<f64> {
+        (action == 0).then(|| self.signed_distance(data))
     }
 }
 

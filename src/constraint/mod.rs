@@ -207,6 +207,17 @@ pub trait ConstraintElement: Send + Sync + fmt::Debug {
     fn fill_cones(&self, context: &ConeContext<'_>, out: &mut [ConeSample]) {
         let _ = (context, out);
     }
+
+    /// For the forward model: the signed gap (m) of the unilateral contact whose normal force
+    /// is action `action`, at the pose held in `data` (body poses and DOF twists): > 0 apart,
+    /// < 0 penetrating, with d gap / dt = sum_k C_k q'_k for the action's generalised-force
+    /// column C (so the normal force is the multiplier of the constraint gap >= 0). `None`
+    /// (the default): the action is no contact, and a forward simulation needs its magnitude
+    /// from a law (a known action) or prescribed.
+    fn gap(&self, data: &SkeletonData, action: usize) -> Option<f64> {
+        let _ = (data, action);
+        None
+    }
 }
 
 /// `v / |v|`, or zero for a (near) zero vector.

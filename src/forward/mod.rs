@@ -1,8 +1,14 @@
 //! Forward simulation of the whole model from neural inputs: the continuous model of the paper
-//! (Table 1, left column), integrated with the adaptive Kutta-Merson method.
+//! (Table 1, left column), integrated with the adaptive Kutta-Merson method; constraint elements
+//! act as unilateral contacts, prescribed or known forces, and cones read along the way.
 
+mod constraints;
+mod contact_lcp;
 mod inputs;
+mod prescribed;
 mod simulate;
 
+pub use constraints::unknowns_without_law;
 pub use inputs::Inputs;
+pub use prescribed::PrescribedForce;
 pub use simulate::{simulate, Simulation, SimulationOptions};

@@ -6,7 +6,8 @@ use crate::muscle::{Musculotendon, StateSeries};
 use crate::skeleton::SkeletonData;
 use crate::{Error, Model, Motion, Result};
 
-use super::Inputs;
+use super::constraints::ForwardConstraints;
+use super::{Inputs, PrescribedForce};
 
 /// Options of a forward simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +27,17 @@ pub struct SimulationOptions {
     pub initial_muscle_states: Option<Vec<f64>>,
     /// Integrator tolerances.
     pub tolerances: Tolerances,
+    /// Magnitudes over time of the constraint elements' unknowns that have no law in the
+    /// forward model (a ligament's unknown tension), by `element.action`; default none. A
+    /// model with such an unknown not given here is an error, not a simulation without it.
+    pub prescribed: Vec<PrescribedForce>,
+    /// Baumgarte's rate omega (1/s) of the contacts: an active contact's gap follows
+    /// gap'' + 2 omega gap' + omega^2 gap = 0 (critically damped, time constant 1/omega); default
+    /// 100 1/s.
+    pub contact_stabilisation: f64,
+    /// A contact takes part in the complementarity problem (held or released) while its gap is
+    /// at most this (m); beyond, it is apart. Default 1e-4 m.
+    pub contact_tolerance: f64,
 }
 
 impl SimulationOptions {
@@ -44,6 +56,9 @@ impl SimulationOptions {
                 min_step: 1e-12,
                 max_steps: 10_000_000,
             },
+            prescribed: Vec::new(),
+            contact_stabilisation: 100.0,
+            contact_tolerance: 1e-4,
         }
     }
 }
@@ -65,6 +80,30 @@ pub struct Simulation {
     pub torque: Vec<f64>,
     /// Right-hand-side evaluations of the whole model (each is one limb and N muscle evaluations).
     pub evaluations: u64,
+    /// The constraint elements' unknowns, `element.action` (as in the inverse's solution).
+    pub constraint_names: Vec<String>,
+    /// Per sample and unknown (N): a contact's normal force (its multiplier, 0 when released),
+    /// a prescribed force's value.
+    pub constraint_force: Vec<f64>,
+    /// The contacts (their elements' names).
+    pub contact_names: Vec<String>,
+    /// Per sample and contact: its gap (m; > 0 apart, < 0 penetrating).
+    pub contact_gap: Vec<f64>,
+    /// Per sample and contact: pressing (held by its normal force) or released.
+    pub contact_active: Vec<bool>,
+    /// How often a contact's state (pressing or released) changed from one output sample to
+    /// the next, summed over the contacts.
+    pub contact_switches: usize,
+    /// Right-hand-side evaluations at which no set of pressing contacts met the
+    /// complementarity conditions to rounding (the least violating set was taken).
+    pub contact_inexact: u64,
+    /// Names of the cones (joint-reaction cones: checks, not constraints).
+    pub cone_names: Vec<String>,
+    /// Dimension of each cone.
+    pub cone_dims: Vec<usize>,
+    /// Per sample: every cone's s (as [`crate::inverse::Solution::cone_values`], from the
+    /// forward forces), cone after cone.
+    pub cone_values: Vec<f64>,
 }
 
 impl Simulation {
@@ -76,9 +115,18 @@ impl Simulation {
             .collect()
     }
 
+    /// Cone `c`'s s at sample j (see [`Simulation::cone_values`]).
+    pub fn cone(&self, j: usize, c: usize) -> &[f64] {
+        let rows: usize = self.cone_dims.iter().sum();
+        let start = j * rows + self.cone_dims[..c].iter().sum::<usize>();
+        &self.cone_values[start..start + self.cone_dims[c]]
+    }
+
     /// The MOTION.csv table: the motion's columns, then per DOF `<dof>.torque`, per muscle
     /// `<muscle>.input`, `.force` and one column per state (`.excitation`, `.active_state`,
-    /// `.lce` for the paper's muscle).
+    /// `.lce` for the paper's muscle); with constraint elements, per unknown
+    /// `<element>.<action>.force`, per contact `<element>.gap` and `<element>.active` (1 or
+    /// 0), per cone `<cone>.cone_s0`, `.cone_s1`, ...
     pub fn to_table(&self) -> Table {
         let mut t = self.motion.to_table();
         let (s, n, m) = (self.motion.samples(), self.muscle_names.len(), self.motion.dofs());
@@ -97,25 +145,42 @@ impl Simulation {
                 add(format!("{mu}.{name}"), (0..s).map(|j| values[j * n + i]).collect());
             }
         }
+        let u = self.constraint_names.len();
+        for (i, name) in self.constraint_names.iter().enumerate() {
+            add(format!("{name}.force"), (0..s).map(|j| self.constraint_force[j * u + i]).collect());
+        }
+        let c = self.contact_names.len();
+        for (i, name) in self.contact_names.iter().enumerate() {
+            add(format!("{name}.gap"), (0..s).map(|j| self.contact_gap[j * c + i]).collect());
+            add(
+                format!("{name}.active"),
+                (0..s).map(|j| f64::from(u8::from(self.contact_active[j * c + i]))).collect(),
+            );
+        }
+        for (k, name) in self.cone_names.iter().enumerate() {
+            for r in 0..self.cone_dims[k] {
+                add(format!("{name}.cone_s{r}"), (0..s).map(|j| self.cone(j, k)[r]).collect());
+            }
+        }
         t
     }
 }
 
-struct Scratch {
+struct Scratch<'a> {
+    constraints: ForwardConstraints<'a>,
     data: SkeletonData,
     /// Offset of each muscle's states in x (after q and q').
     offsets: Vec<usize>,
     u: Vec<f64>,
     arms: Vec<f64>,
     tau: Vec<f64>,
-    zero: Vec<f64>,
     forces: Vec<f64>,
     evaluations: u64,
     failure: Option<Error>,
 }
 
 /// The right-hand side of the whole model; also returns q'' through `dx[m..2m]`.
-fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mut Scratch) {
+fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mut Scratch<'_>) {
     let m = model.dof_names().len();
     let (q, qd) = (&x[..m], &x[m..2 * m]);
     inputs.at(t, &mut s.u);
@@ -136,9 +201,9 @@ fn rhs(model: &Model, inputs: &Inputs, t: f64, x: &[f64], dx: &mut [f64], s: &mu
     }
     dx[..m].copy_from_slice(qd);
     let (_, rest) = dx.split_at_mut(m);
-    if let Err(e) = model
-        .skeleton
-        .forward_dynamics(q, qd, &s.tau, &s.zero, &mut s.data, &mut rest[..m])
+    if let Err(e) = s
+        .constraints
+        .accelerations(t, q, qd, &s.tau, &mut s.data, &mut rest[..m])
     {
         s.failure.get_or_insert(e);
         rest[..m].iter_mut().for_each(|v| *v = 0.0);
@@ -175,13 +240,19 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
     for muscle in &model.muscles {
         offsets.push(offsets.last().copied().unwrap_or(0) + muscle.dynamics.layout().len());
     }
+    let constraints = ForwardConstraints::new(
+        model,
+        &options.prescribed,
+        options.contact_stabilisation,
+        options.contact_tolerance,
+    )?;
     let mut s = Scratch {
+        constraints,
         data: model.skeleton.new_data(),
         offsets,
         u: vec![0.0; n],
         arms: vec![0.0; m],
         tau: vec![0.0; m],
-        zero: vec![0.0; m],
         forces: vec![0.0; n],
         evaluations: 0,
         failure: None,
@@ -229,7 +300,18 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         ),
         torque: Vec::with_capacity(samples * m),
         evaluations: 0,
+        constraint_names: s.constraints.unknown_names(),
+        constraint_force: Vec::new(),
+        contact_names: s.constraints.contact_names(),
+        contact_gap: Vec::new(),
+        contact_active: Vec::new(),
+        contact_switches: 0,
+        contact_inexact: 0,
+        cone_names: s.constraints.cones().0,
+        cone_dims: s.constraints.cones().1,
+        cone_values: Vec::new(),
     };
+    let mut unknowns = Vec::new();
     let mut dx = vec![0.0; x.len()];
     let mut km = KuttaMerson::new(x.len(), options.tolerances);
     let mut h = options.dt / 4.0;
@@ -261,6 +343,28 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         for i in 0..n {
             sim.states.set_all(j, i, &x[s.offsets[i]..s.offsets[i + 1]]);
         }
+        if !s.constraints.is_empty() {
+            if let Some(e) = s.failure.take() {
+                return Err(e);
+            }
+            s.constraints.unknowns(t, &mut unknowns);
+            sim.constraint_force.extend_from_slice(&unknowns);
+            let c = sim.contact_names.len();
+            if j > 0 {
+                let previous = &sim.contact_active[(j - 1) * c..];
+                sim.contact_switches += previous.iter().zip(&s.constraints.active).filter(|(a, b)| a != b).count();
+            }
+            sim.contact_gap.extend_from_slice(&s.constraints.gaps);
+            sim.contact_active.extend_from_slice(&s.constraints.active);
+            s.constraints.cone_values(
+                &x[..m],
+                &x[m..2 * m],
+                &dx[m..2 * m],
+                &s.forces,
+                &unknowns,
+                &mut sim.cone_values,
+            )?;
+        }
         if x.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(format!(
                 "forward simulation: a state is not finite at t = {t} s"
@@ -268,5 +372,6 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         }
     }
     sim.evaluations = s.evaluations;
+    sim.contact_inexact = s.constraints.inexact;
     Ok(sim)
 }

@@ -1,0 +1,179 @@
+//! Constraint elements in the forward model: a bar on a hinge resting on a cushion (a point on
+//! an ellipsoid) under gravity, with one muscle and a tie whose tension is prescribed. The
+//! contact's multiplier is the hand-computed normal force, the point stays on the surface, and
+//! a lifted bar leaves the cushion and lands on it again.
+
+use myoinverse::forward::{simulate, unknowns_without_law, Inputs, PrescribedForce, SimulationOptions};
+use myoinverse::Model;
+use nalgebra::Vector3;
+
+const G: f64 = 9.81;
+
+/// The bar (2 kg, centre of mass 0.3 m out) horizontal at q = 0; the cushion's top at the bar's
+/// point (0.8, 0, 0) with its normal straight up; the muscle from (0, 0, 0.3) above the hinge to
+/// the bar's point (0.2, 0, 0); TIE is replaced by a ligament or nothing.
+const MODEL: &str = r#"(
+    name: "bar_on_a_cushion",
+    skeleton: Tree(
+        gravity: (0.0, 0.0, -9.81),
+        bodies: [
+            (name: "ground"),
+            (name: "bar", mass: 2.0, com: (0.3, 0.0, 0.0), inertia: (0.001, 0.0, 0.0, 0.05, 0.0, 0.05)),
+        ],
+        joints: [(name: "hinge", parent: "ground", child: "bar", kind: Revolute(axis: (0.0, 1.0, 0.0)))],
+    ),
+    muscles: [
+        (
+            name: "lifter",
+            path: ViaPoints(points: [(body: "ground", position: (0.0, 0.0, 0.3)), (body: "bar", position: (0.2, 0.0, 0.0))]),
+            dynamics: WintersStark(
+                fmax: 1000.0,
+                force_velocity: Tangent(max_shortening_velocity: 1.0),
+                series_elastic: Exponential(stretch_at_fmax: 0.02),
+            ),
+        ),
+    ],
+    constraints: [
+        Contact(
+            name: "cushion",
+            point: (body: "bar", position: (0.8, 0.0, 0.0)),
+            surface: (body: "ground", xyz: (0.8, 0.0, -0.1), radii: (0.3, 0.2, 0.1)),
+        ),
+        TIE
+    ],
+)"#;
+
+const TIE: &str = r#"Ligament(name: "tie", from: (body: "bar", position: (0.8, 0.0, 0.0)), to: (body: "ground", position: (0.0, 0.0, 0.5))),"#;
+
+/// |moment arm| (m) about the hinge (y) of a pull from bar point `b` towards ground point `a`.
+fn arm(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (a, b) = (Vector3::from(a), Vector3::from(b));
+    b.cross(&(a - b).normalize()).y.abs()
+}
+
+fn inputs(model: &Model, time: &[f64], u: &[f64]) -> Inputs {
+    Inputs {
+        muscle_names: model.muscle_names(),
+        time: time.to_vec(),
+        values: u.to_vec(),
+    }
+}
+
+#[test]
+fn a_bar_resting_on_a_cushion_is_held_by_the_hand_computed_normal_force() {
+    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    let options = SimulationOptions::new(1, 0.01, 0.3);
+    let sim = simulate(&model, &inputs(&model, &[0.0], &[0.0]), &options).unwrap();
+    assert_eq!(sim.constraint_names, ["cushion.normal"]);
+    assert_eq!(sim.contact_names, ["cushion"]);
+    let r = arm([0.0, 0.0, 0.3], [0.2, 0.0, 0.0]);
+    for j in 0..sim.motion.samples() {
+        // statics about the hinge: M g 0.3 = r F + 0.8 lambda
+        let f = sim.force[j];
+        let expected = (2.0 * G * 0.3 - r * f) / 0.8;
+        let lambda = sim.constraint_force[j];
+        assert!(
+            (lambda - expected).abs() < 1e-6 * expected,
+            "sample {j}: lambda {lambda} N, by hand {expected} N (muscle {f} N)"
+        );
+        assert!(sim.contact_active[j]);
+        assert!(sim.contact_gap[j].abs() < 1e-9, "gap {}", sim.contact_gap[j]);
+        assert!(sim.motion.q(j)[0].abs() < 1e-8, "q {}", sim.motion.q(j)[0]);
+    }
+    assert_eq!(sim.contact_switches, 0);
+    let table = sim.to_table();
+    assert_eq!(table.column("cushion.normal.force").unwrap(), &sim.constraint_force[..]);
+    assert!(table.column("cushion.gap").is_some() && table.column("cushion.active").is_some());
+}
+
+#[test]
+fn a_start_off_the_surface_is_pulled_onto_it_at_the_baumgarte_rate() {
+    // 0.5 mm into the cushion at rest (the bar's point at 0.8 m: q = 0.5e-3 / 0.8 lowers it)
+    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    let mut options = SimulationOptions::new(1, 0.005, 0.1);
+    options.initial_position = vec![0.5e-3 / 0.8];
+    let sim = simulate(&model, &inputs(&model, &[0.0], &[0.0]), &options).unwrap();
+    let gap0 = sim.contact_gap[0];
+    assert!((gap0 + 0.5e-3).abs() < 1e-6, "{gap0}");
+    // critically damped at omega = 100 1/s: gap(t) = gap0 (1 + omega t) e^(-omega t)
+    for j in 0..sim.motion.samples() {
+        let t = sim.motion.time[j];
+        let w = options.contact_stabilisation * t;
+        let expected = gap0 * (1.0 + w) * (-w).exp();
+        assert!(
+            (sim.contact_gap[j] - expected).abs() < 2e-3 * gap0.abs(),
+            "t {t}: gap {} expected {expected}",
+            sim.contact_gap[j]
+        );
+    }
+}
+
+#[test]
+fn a_lifted_bar_leaves_the_cushion_and_lands_on_it_again() {
+    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    // a burst of full input lifts the bar; then it falls back
+    let time = [0.0, 0.01, 0.011, 0.03, 0.031, 1.0];
+    let u = [0.0, 0.0, 0.2, 0.2, 0.0, 0.0];
+    let options = SimulationOptions::new(1, 0.005, 1.0);
+    let sim = simulate(&model, &inputs(&model, &time, &u), &options).unwrap();
+    let lifted = (0..sim.motion.samples()).filter(|&j| !sim.contact_active[j]).count();
+    assert!(lifted > 3, "the bar never left the cushion");
+    let highest = sim.contact_gap.iter().cloned().fold(0.0f64, f64::max);
+    assert!(highest > 1e-3, "lifted by {highest} m only");
+    // no impact impulse: a landing is caught by the stabilisation alone, critically damped, so
+    // the point sinks at most v / (e omega) for a landing speed v (the point's 0.8 m q')
+    let speed = 0.8 * sim.motion.velocity.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let depth = speed / (std::f64::consts::E * options.contact_stabilisation);
+    for j in 0..sim.motion.samples() {
+        let (gap, lambda) = (sim.contact_gap[j], sim.constraint_force[j]);
+        assert!(lambda >= 0.0, "a pulling contact at sample {j}");
+        if !sim.contact_active[j] {
+            assert_eq!(lambda, 0.0);
+        }
+        assert!(gap > -1.05 * depth, "deep in the cushion at sample {j}: {gap} (bound {depth})");
+    }
+    // it leaves once and lands once, and ends at rest on the cushion with the static force
+    assert!(sim.contact_switches >= 2, "{} switches", sim.contact_switches);
+    let last = sim.motion.samples() - 1;
+    assert!(sim.contact_active[last] && sim.contact_gap[last].abs() < 1e-6);
+    let r = arm([0.0, 0.0, 0.3], [0.2, 0.0, 0.0]);
+    let expected = (2.0 * G * 0.3 - r * sim.force[last]) / 0.8;
+    assert!((sim.constraint_force[last] - expected).abs() < 1e-3 * expected);
+    eprintln!(
+        "lifted {highest:.4} m, {} switches, {} inexact evaluations, deepest {:.2e} m (bound {depth:.2e})",
+        sim.contact_switches,
+        sim.contact_inexact,
+        sim.contact_gap.iter().cloned().fold(0.0f64, f64::min)
+    );
+}
+
+#[test]
+fn an_unknown_tension_must_be_prescribed_and_then_acts_as_given() {
+    let model = Model::from_ron(&MODEL.replace("TIE", TIE), "bar.ron").unwrap();
+    assert_eq!(unknowns_without_law(&model), ["tie.tension"]);
+    let input = inputs(&model, &[0.0], &[0.0]);
+    let mut options = SimulationOptions::new(1, 0.01, 0.1);
+    let err = simulate(&model, &input, &options).unwrap_err().to_string();
+    assert!(err.contains("`tie.tension`") && err.contains("prescribe"), "{err}");
+    options.prescribed = vec![
+        PrescribedForce::new("tie.tension", &[0.0], &[1.0]).unwrap(),
+        PrescribedForce::new("nothing.tension", &[0.0], &[1.0]).unwrap(),
+    ];
+    let err = simulate(&model, &input, &options).unwrap_err().to_string();
+    assert!(err.contains("`nothing.tension`"), "{err}");
+    // a tension of 5 N at 0 s rising to 10 N at 0.1 s lightens the cushion's load by its moment
+    options.prescribed = vec![PrescribedForce::new("tie.tension", &[0.0, 0.1], &[5.0, 10.0]).unwrap()];
+    let sim = simulate(&model, &input, &options).unwrap();
+    assert_eq!(sim.constraint_names, ["cushion.normal", "tie.tension"]);
+    let (r, rt) = (
+        arm([0.0, 0.0, 0.3], [0.2, 0.0, 0.0]),
+        arm([0.0, 0.0, 0.5], [0.8, 0.0, 0.0]),
+    );
+    for j in 0..sim.motion.samples() {
+        let tension = 5.0 + 50.0 * sim.motion.time[j];
+        assert!((sim.constraint_force[2 * j + 1] - tension).abs() < 1e-12);
+        let expected = (2.0 * G * 0.3 - r * sim.force[j] - rt * tension) / 0.8;
+        let lambda = sim.constraint_force[2 * j];
+        assert!((lambda - expected).abs() < 1e-6 * expected, "sample {j}: {lambda} vs {expected}");
+    }
+}
