@@ -28,7 +28,10 @@
 //!
 //! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study]` (default
 //! out/tutorial9). With `study`, also both bundled motions in both modes (muscle dynamics and
-//! static), the round trip and the timings: the figures of docs/shoulder.md.
+//! static), the round trip and the timings: the figures of docs/shoulder.md. The round trip
+//! (6.) simulates the inputs found forward, with TS and AI as unilateral contacts and the
+//! conoid's tension as the inverse found it, and compares the motion, the contact forces and
+//! the GH cone usage (several minutes per motion).
 //! Command line: `myoinverse solve models/das3/das3_shoulder.ron models/das3/anteflexion.mot
 //! --smooth spline --lambda 1e-12 -o solution.csv`, or `myoinverse demo --model shoulder`.
 
@@ -43,14 +46,7 @@ use myoinverse::shoulder::{self, gh_readings, group_members, group_sum, plot_sho
 use myoinverse::{Model, Motion, Result};
 
 /// One line of the study: feasibility, residual, constraints, cone, time.
-fn summarise(
-    label: &str,
-    model: &Model,
-    motion: &Motion,
-    solution: &Solution,
-    alphas: (f64, f64),
-    seconds: f64,
-) -> Result<()> {
+fn summarise(label: &str, model: &Model, solution: &Solution, alphas: (f64, f64), seconds: f64) -> Result<()> {
     let s = solution.samples();
     let d = &solution.diagnostics;
     let feasible = s - d.infeasible.len();
@@ -84,15 +80,123 @@ fn summarise(
     for f in d.faults.iter().take(3) {
         println!("    fault #{} {} ({:?})", f.sample, f.muscle, f.stage);
     }
-    if !solution.static_mode {
-        match round_trip(model, solution, motion) {
-            Ok(trip) => println!(
-                "    round trip: largest angle error {:.3e} rad",
-                trip.max_position_error
-            ),
-            Err(e) => println!("    round trip: {e}"),
+    Ok(())
+}
+
+/// The round trip of a solution: its inputs and the conoid's tension simulated forward with TS
+/// and AI as unilateral contacts, from the motion's start; the errors printed and a figure of
+/// the motion against the simulation, the contact forces and the GH cone usage, inverse
+/// against forward.
+fn round_trip_study(
+    name: &str,
+    model: &Model,
+    motion: &Motion,
+    solution: &Solution,
+    alphas: (f64, f64),
+    out: &std::path::Path,
+) -> Result<()> {
+    let start = Instant::now();
+    let trip = round_trip(model, solution, motion)?;
+    let sim = &trip.simulation;
+    let seconds = start.elapsed().as_secs_f64();
+    let dofs = model.dof_names();
+    println!(
+        "    round trip ({:.2} s of motion, {seconds:.0} s, {} evaluations): largest error {:.2} deg",
+        motion.time[motion.samples() - 1] - motion.time[0],
+        sim.evaluations,
+        trip.max_position_error.to_degrees()
+    );
+    for (k, dof) in dofs.iter().enumerate() {
+        println!(
+            "      {dof:>6}: RMS {:6.2} deg, max {:6.2} deg",
+            trip.dof_rms_error[k].to_degrees(),
+            trip.dof_max_error[k].to_degrees()
+        );
+    }
+    // how the error grows: the largest over the DOFs at a few times
+    let m = dofs.len();
+    let growth: Vec<String> = [0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+        .iter()
+        .filter_map(|&t| {
+            let j = sim.motion.time.iter().position(|&x| x >= motion.time[0] + t - 1e-9)?;
+            let e = (0..m)
+                .map(|k| (sim.motion.q(j)[k] - motion.q(j.min(motion.samples() - 1))[k]).abs())
+                .fold(0.0f64, f64::max);
+            Some(format!("{t:.2} s: {:.2} deg", e.to_degrees()))
+        })
+        .collect();
+    println!("      largest error by time: {}", growth.join(", "));
+    let u = solution.constraint_names.len();
+    for (i, c) in solution.constraint_names.iter().enumerate() {
+        let peak = (0..solution.samples())
+            .map(|j| solution.constraint_force[j * u + i])
+            .fold(0.0f64, f64::max);
+        println!(
+            "      {c}: forward - inverse RMS {:.2} N (inverse peak {peak:.1} N)",
+            trip.constraint_rms[i]
+        );
+    }
+    let forward_usage: Vec<f64> = (0..sim.motion.samples())
+        .map(|j| shoulder::cone_reading(sim.cone(j, 0), alphas).map(|r| r.usage))
+        .collect::<Result<_>>()?;
+    println!(
+        "      contacts: {} switch(es), {} inexact contact solves; forward GH usage max {:.2}, gaps within {:.1e} m",
+        sim.contact_switches,
+        sim.contact_inexact,
+        forward_usage.iter().cloned().fold(0.0f64, f64::max),
+        sim.contact_gap.iter().fold(0.0f64, |a, g| a.max(g.abs()))
+    );
+    // the figure, on the simulation's grid (the motion's times for these uniform motions)
+    let shown = ["SC_y", "AC_y", "GH_y", "GH_z", "EL_x"];
+    let mut angles = Vec::new();
+    for dof in shown {
+        if let Some(k) = dofs.iter().position(|d| d == dof) {
+            let at = |mo: &Motion| (0..mo.samples()).map(|j| mo.q(j)[k].to_degrees()).collect::<Vec<_>>();
+            angles.push((format!("{dof} motion"), at(motion)));
+            angles.push((format!("{dof} forward"), at(&sim.motion)));
         }
     }
+    let v = sim.constraint_names.len();
+    let mut contacts = Vec::new();
+    for (i, c) in solution.constraint_names.iter().take(2).enumerate() {
+        contacts.push((
+            format!("{c} inverse"),
+            (0..solution.samples())
+                .map(|j| solution.constraint_force[j * u + i])
+                .collect(),
+        ));
+        contacts.push((
+            format!("{c} forward"),
+            (0..sim.motion.samples())
+                .map(|j| sim.constraint_force[j * v + i])
+                .collect(),
+        ));
+    }
+    let inverse_usage = gh_readings(solution, alphas)?.iter().map(|r| r.usage).collect();
+    let panels = [
+        SeriesPanel {
+            y_label: "angle (deg)".into(),
+            series: angles,
+        },
+        SeriesPanel {
+            y_label: "contact force (N)".into(),
+            series: contacts,
+        },
+        SeriesPanel {
+            y_label: "GH cone usage (1 = rim)".into(),
+            series: vec![("inverse".into(), inverse_usage), ("forward".into(), forward_usage)],
+        },
+    ];
+    let file = out.join(format!("shoulder_round_trip_{name}.png"));
+    plot_series(
+        &sim.motion.time,
+        &panels,
+        &file,
+        &PlotOptions::default()
+            .with_size(1200, 1100)
+            .with_title(format!("Round trip of the {name}: the inputs found, simulated forward")),
+    )?;
+    println!("      wrote {}", file.display());
     Ok(())
 }
 
@@ -119,7 +223,7 @@ fn main() -> Result<()> {
     let p2 = solve(&model, &motion, &InverseOptions::default())?;
     let seconds = start.elapsed().as_secs_f64();
     println!("{p2}");
-    summarise("anteflexion, p = 2 activation", &model, &motion, &p2, alphas, seconds)?;
+    summarise("anteflexion, p = 2 activation", &model, &p2, alphas, seconds)?;
     plot_shoulder(
         &p2,
         alphas,
@@ -135,7 +239,6 @@ fn main() -> Result<()> {
     summarise(
         "anteflexion, p = 3 stress",
         &stress,
-        &motion,
         &p3,
         alphas,
         start.elapsed().as_secs_f64(),
@@ -196,19 +299,30 @@ fn main() -> Result<()> {
                 let start = Instant::now();
                 let solution = solve(&model, &motion, &options)?;
                 let label = format!("{name}, {}", if static_mode { "static" } else { "muscle dynamics" });
-                summarise(
-                    &label,
-                    &model,
-                    &motion,
-                    &solution,
-                    alphas,
-                    start.elapsed().as_secs_f64(),
-                )?;
+                summarise(&label, &model, &solution, alphas, start.elapsed().as_secs_f64())?;
                 let file = out.join(format!(
                     "shoulder_{name}_{}.png",
                     if static_mode { "static" } else { "dynamic" }
                 ));
                 plot_shoulder(&solution, alphas, &file, &PlotOptions::default().with_title(label))?;
+                if !static_mode {
+                    // the round trip, on the part the inverse solved without reserves (the
+                    // simulation has no reserve torques): up to the first infeasible sample
+                    let end = solution
+                        .diagnostics
+                        .infeasible
+                        .first()
+                        .map(|&(j, _, _)| solution.time[j]);
+                    match end {
+                        None => round_trip_study(name, &model, &motion, &solution, alphas, &out)?,
+                        Some(t_end) => {
+                            let part = motion.window(None, Some(t_end - 0.015))?;
+                            println!("    round trip on the feasible part, to {:.2} s", t_end - 0.015);
+                            let solution = solve(&model, &part, &options)?;
+                            round_trip_study(name, &model, &part, &solution, alphas, &out)?;
+                        }
+                    }
+                }
             }
         }
     }

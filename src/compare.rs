@@ -1,7 +1,7 @@
 //! Checks of a solution against the data it came from: input RMS against known inputs, force
 //! ratios against known forces, and the round trip (forward simulation of the inputs found).
 
-use crate::forward::{simulate, Inputs, Simulation, SimulationOptions};
+use crate::forward::{simulate, unknowns_without_law, Inputs, PrescribedForce, Simulation, SimulationOptions};
 use crate::inverse::Solution;
 use crate::{Error, Model, Motion, Result};
 
@@ -70,6 +70,14 @@ pub fn force_ratios(solution: &Solution, reference_force: &[f64]) -> Result<Vec<
 pub struct RoundTrip {
     /// Largest |q_simulated - q_motion| over samples and DOFs (rad or m).
     pub max_position_error: f64,
+    /// Per DOF: largest |q_simulated - q_motion| over the samples (rad or m).
+    pub dof_max_error: Vec<f64>,
+    /// Per DOF: RMS of q_simulated - q_motion over the samples (rad or m).
+    pub dof_rms_error: Vec<f64>,
+    /// Per constraint unknown (the solution's `constraint_names`): RMS (N) of the forward
+    /// force (a contact's multiplier; a prescribed force is the inverse's by construction)
+    /// minus the inverse's, over the solution's samples with a finite value.
+    pub constraint_rms: Vec<f64>,
     /// The simulation of the estimated inputs.
     pub simulation: Simulation,
 }
@@ -81,6 +89,11 @@ pub struct RoundTrip {
 /// motion time by cubic Hermite interpolation of its positions and velocities (exact at grid
 /// times, error O(h^4) between), so a non-uniformly sampled motion is compared where it was
 /// measured. The simulation returned is the grid one.
+///
+/// With constraint elements: contacts are simulated as unilateral constraints, and every
+/// unknown the forward model has no law for ([`unknowns_without_law`], e.g. the conoid's
+/// tension) is prescribed as the solution found it (linear between its samples), so the round
+/// trip asks whether the inputs and those forces reproduce the motion.
 pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
     // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
     // inputs in [0, 1] only
@@ -115,16 +128,41 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
     if first.iter().all(|v| v.is_finite()) {
         options.initial_muscle_states = Some(first);
     }
+    let u = solution.constraint_names.len();
+    for name in unknowns_without_law(model) {
+        let i = solution
+            .constraint_names
+            .iter()
+            .position(|n| *n == name)
+            .ok_or_else(|| {
+                Error::invalid(format!(
+                    "the round trip needs `{name}` from the solution, which has no such unknown"
+                ))
+            })?;
+        let values: Vec<f64> = (0..solution.samples())
+            .map(|j| solution.constraint_force[j * u + i])
+            .collect();
+        options
+            .prescribed
+            .push(PrescribedForce::new(name, &solution.time, &values)?);
+    }
     let simulation = simulate(model, &inputs, &options)?;
     let grid = &simulation.motion;
-    let mut q = vec![0.0; motion.dofs()];
+    let m = motion.dofs();
+    let mut q = vec![0.0; m];
     let mut worst = 0.0f64;
+    let (mut dof_max_error, mut squares) = (vec![0.0f64; m], vec![0.0; m]);
     for j in 0..s {
         hermite_at(grid, motion.time[j], &mut q);
-        for (a, b) in q.iter().zip(motion.q(j)) {
-            worst = worst.max((a - b).abs());
+        for (k, (a, b)) in q.iter().zip(motion.q(j)).enumerate() {
+            let e = (a - b).abs();
+            worst = worst.max(e);
+            dof_max_error[k] = dof_max_error[k].max(e);
+            squares[k] += e * e;
         }
     }
+    let dof_rms_error = squares.iter().map(|v| (v / s as f64).sqrt()).collect();
+    let constraint_rms = constraint_rms(solution, &simulation);
     if !worst.is_finite() {
         return Err(Error::invalid(format!(
             "the round trip's simulation left the finite numbers (largest angle error {worst})"
@@ -132,8 +170,54 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
     }
     Ok(RoundTrip {
         max_position_error: worst,
+        dof_max_error,
+        dof_rms_error,
+        constraint_rms,
         simulation,
     })
+}
+
+/// Per unknown of the solution: RMS (N) of the simulation's force, linear between its samples,
+/// minus the solution's, over the solution's samples with finite values (NaN when none).
+fn constraint_rms(solution: &Solution, simulation: &Simulation) -> Vec<f64> {
+    let (u, v) = (solution.constraint_names.len(), simulation.constraint_names.len());
+    let grid = &simulation.motion.time;
+    solution
+        .constraint_names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let Some(f) = simulation.constraint_names.iter().position(|n| n == name) else {
+                return f64::NAN;
+            };
+            let (mut sum, mut count) = (0.0, 0usize);
+            for j in 0..solution.samples() {
+                let (t, inverse) = (solution.time[j], solution.constraint_force[j * u + i]);
+                if !inverse.is_finite() || grid.is_empty() {
+                    continue;
+                }
+                let b = grid
+                    .partition_point(|&x| x < t)
+                    .clamp(1, grid.len().max(2) - 1)
+                    .min(grid.len() - 1);
+                let a = b.saturating_sub(1);
+                let w = if b > a {
+                    ((t - grid[a]) / (grid[b] - grid[a])).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let forward =
+                    (1.0 - w) * simulation.constraint_force[a * v + f] + w * simulation.constraint_force[b * v + f];
+                sum += (forward - inverse).powi(2);
+                count += 1;
+            }
+            if count == 0 {
+                f64::NAN
+            } else {
+                (sum / count as f64).sqrt()
+            }
+        })
+        .collect()
 }
 
 /// q at time `t` (s) of a uniformly sampled `motion`, by cubic Hermite interpolation of its

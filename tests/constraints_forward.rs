@@ -130,7 +130,10 @@ fn a_lifted_bar_leaves_the_cushion_and_lands_on_it_again() {
         if !sim.contact_active[j] {
             assert_eq!(lambda, 0.0);
         }
-        assert!(gap > -1.05 * depth, "deep in the cushion at sample {j}: {gap} (bound {depth})");
+        assert!(
+            gap > -1.05 * depth,
+            "deep in the cushion at sample {j}: {gap} (bound {depth})"
+        );
     }
     // it leaves once and lands once, and ends at rest on the cushion with the static force
     assert!(sim.contact_switches >= 2, "{} switches", sim.contact_switches);
@@ -174,6 +177,9 @@ fn an_unknown_tension_must_be_prescribed_and_then_acts_as_given() {
         assert!((sim.constraint_force[2 * j + 1] - tension).abs() < 1e-12);
         let expected = (2.0 * G * 0.3 - r * sim.force[j] - rt * tension) / 0.8;
         let lambda = sim.constraint_force[2 * j];
-        assert!((lambda - expected).abs() < 1e-6 * expected, "sample {j}: {lambda} vs {expected}");
+        assert!(
+            (lambda - expected).abs() < 1e-6 * expected,
+            "sample {j}: {lambda} vs {expected}"
+        );
     }
 }

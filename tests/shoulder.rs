@@ -320,3 +320,208 @@ fn series_figures_are_written_and_bad_series_are_errors() {
     assert!(!dir.join("bad.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The bundled shoulder's anteflexion motion.
+fn anteflexion(model: &Model) -> Motion {
+    shoulder::motion_from_storage(
+        model,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_contact_jacobian_is_the_gradient_of_the_gap() {
+    // the forward model holds TS and AI by J q'' = -J' q' - ..., with J the contact's
+    // generalised-force column: it must be d gap / dq, checked by central differences at
+    // three poses of the anteflexion
+    use myoinverse::constraint::ConstraintSet;
+    let model = shoulder::shoulder().unwrap();
+    let motion = anteflexion(&model);
+    let m = model.dof_names().len();
+    let contacts = &model.constraints[..2];
+    assert_eq!(contacts.iter().map(|c| c.name()).collect::<Vec<_>>(), ["TS", "AI"]);
+    let set = ConstraintSet::new(contacts, model.muscles.len(), m).unwrap();
+    let mut sample = set.new_sample();
+    let mut data = model.skeleton.new_data();
+    let gap = |q: &[f64], c: usize, data: &mut myoinverse::skeleton::SkeletonData| {
+        model.skeleton.kinematics(q, data);
+        contacts[c].gap(data, 0).unwrap()
+    };
+    let mut worst = 0.0f64;
+    for j in [0, 50, 100] {
+        let q = motion.q(j).to_vec();
+        model.skeleton.kinematics(&q, &mut data);
+        set.fill_sample(&data, &[], &mut sample).unwrap();
+        let mut column = 0;
+        for c in 0..2 {
+            let mut dense = vec![0.0; m];
+            for &k in &set.layout().spans[c] {
+                dense[k] = sample.columns[column];
+                column += 1;
+            }
+            for k in 0..m {
+                let h = 1e-6;
+                let (mut qp, mut qm) = (q.clone(), q.clone());
+                qp[k] += h;
+                qm[k] -= h;
+                let fd = (gap(&qp, c, &mut data) - gap(&qm, c, &mut data)) / (2.0 * h);
+                worst = worst.max((fd - dense[k]).abs());
+                assert!(
+                    (fd - dense[k]).abs() < 1e-8,
+                    "sample {j}, contact {c}, DOF {k}: column {} finite difference {fd}",
+                    dense[k]
+                );
+            }
+            // the motion keeps the points on the thorax (the rhythm was fitted to it)
+            assert!(gap(&q, c, &mut data).abs() < 1e-4);
+        }
+    }
+    eprintln!("largest |J - d gap/dq|: {worst:.2e} m/rad");
+}
+
+#[test]
+fn a_reduced_shoulder_moves_forward_with_its_contacts_held_by_the_equations_of_motion() {
+    // ten DAS3 elements at the anteflexion's 60 deg pose, at rest, inputs 0.2, the conoid's
+    // tension prescribed at 20 N: the arm sinks and the girdle slides on the thorax; at every
+    // output sample the forward q'' with its multipliers must satisfy inverse dynamics,
+    // ID(q, q', q'') = R F + J_TS^T lambda_TS + J_AI^T lambda_AI - T dl_conoid/dq, with the J
+    // and dl/dq by central differences of the gap and the length
+    use myoinverse::forward::{simulate, Inputs, PrescribedForce, SimulationOptions};
+    let mut spec = shoulder::shoulder_spec().unwrap();
+    spec.muscles.retain(|m| REDUCED.contains(&m.name.as_str()));
+    let tree = tree_of(&spec);
+    let model = Model::from_spec(spec, "<reduced shoulder>").unwrap();
+    let (n, m) = (model.muscles.len(), model.dof_names().len());
+    let bundled = shoulder::shoulder().unwrap();
+    let q0 = anteflexion(&bundled).q(50).to_vec();
+    let inputs = Inputs {
+        muscle_names: model.muscle_names(),
+        time: vec![0.0],
+        values: vec![0.2; n],
+    };
+    let mut options = SimulationOptions::new(m, 0.005, 0.05);
+    options.initial_position = q0;
+    options.prescribed = vec![PrescribedForce::new("conoid.tension", &[0.0], &[20.0]).unwrap()];
+    let sim = simulate(&model, &inputs, &options).unwrap();
+    assert_eq!(sim.constraint_names, ["TS.normal", "AI.normal", "conoid.tension"]);
+    assert_eq!(sim.cone_names, ["GH"]);
+    let (scapula, clavicle) = (
+        tree.body_index("scapula_r").unwrap(),
+        tree.body_index("clavicle_r").unwrap(),
+    );
+    let (co, ci) = ([0.1365, 0.0206, 0.0136], [-0.0536, -0.0009, -0.0266]);
+    let length = |q: &[f64]| (world(&model, q, scapula, ci) - world(&model, q, clavicle, co)).norm();
+    let mut data = model.skeleton.new_data();
+    let gap = |q: &[f64], c: usize, data: &mut myoinverse::skeleton::SkeletonData| {
+        model.skeleton.kinematics(q, data);
+        model.constraints[c].gap(data, 0).unwrap()
+    };
+    let mut worst = 0.0f64;
+    for j in 0..sim.motion.samples() {
+        let (q, qd, qdd) = (
+            sim.motion.q(j),
+            sim.motion.qd(j),
+            &sim.motion.acceleration[j * m..(j + 1) * m],
+        );
+        let lambda = &sim.constraint_force[j * 3..j * 3 + 3];
+        assert!(lambda.iter().all(|&l| l >= 0.0), "sample {j}: {lambda:?}");
+        assert_eq!(lambda[2], 20.0);
+        for c in 0..2 {
+            if sim.contact_active[j * 2 + c] {
+                assert!(sim.contact_gap[j * 2 + c].abs() < 1e-4, "sample {j}");
+            } else {
+                assert_eq!(lambda[c], 0.0);
+            }
+        }
+        let mut tau = vec![0.0; m];
+        model
+            .skeleton
+            .inverse_dynamics(q, qd, qdd, &vec![0.0; m], &mut data, &mut tau);
+        let h = 1e-6;
+        for k in 0..m {
+            let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+            qp[k] += h;
+            qm[k] -= h;
+            let mut delivered = sim.torque[j * m + k];
+            for c in 0..2 {
+                delivered += lambda[c] * (gap(&qp, c, &mut data) - gap(&qm, c, &mut data)) / (2.0 * h);
+            }
+            delivered -= lambda[2] * (length(&qp) - length(&qm)) / (2.0 * h);
+            let miss = (tau[k] - delivered).abs();
+            worst = worst.max(miss);
+            assert!(
+                miss < 1e-6 * (1.0 + tau[k].abs()),
+                "sample {j}, DOF {k}: ID {} delivered {delivered}",
+                tau[k]
+            );
+        }
+        // the GH reaction is read along the way (a check, not a constraint)
+        assert!(sim.cone(j, 0)[0].is_finite());
+    }
+    assert!(
+        sim.motion.q(sim.motion.samples() - 1) != sim.motion.q(0),
+        "nothing moved"
+    );
+    eprintln!(
+        "largest miss of the equations of motion: {worst:.2e} N m; {} contact switches",
+        sim.contact_switches
+    );
+}
+
+#[test]
+fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
+    // the bundled shoulder (138 elements): the inverse of the first 0.08 s with muscle
+    // dynamics, then its inputs (and the conoid's tension as found) simulated forward with TS
+    // and AI as unilateral contacts; the longer runs are in examples/09_shoulder.rs's study
+    use myoinverse::compare::round_trip;
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    let motion = anteflexion(&model).window(Some(0.0), Some(0.08)).unwrap();
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    assert!(solution.diagnostics.infeasible.is_empty());
+    let trip = round_trip(&model, &solution, &motion).unwrap();
+    let sim = &trip.simulation;
+    // measured: a start transient in the first 10 ms (the inverse's first sample has other
+    // contact and conoid forces than the next: TS 40 -> 20 N, conoid 23 -> 44 N) turns the
+    // clavicle about its axis (SC_x) by 0.5 deg; after it the error grows slowly
+    assert!(
+        trip.max_position_error < 2e-2,
+        "largest angle error {} rad",
+        trip.max_position_error
+    );
+    let m = model.dof_names().len();
+    let error = |j: usize| -> Vec<f64> { (0..m).map(|k| sim.motion.q(j)[k] - motion.q(j)[k]).collect() };
+    let (first, last) = (error(1), error(motion.samples() - 1));
+    let growth = first
+        .iter()
+        .zip(&last)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f64, f64::max);
+    assert!(growth < 5e-3, "the error grew by {growth} rad after the first 10 ms");
+    // the contact forces forward against the inverse's (N): within a few N of 20-40 N
+    assert!(
+        trip.constraint_rms[..2].iter().all(|&r| r < 2.0),
+        "{:?}",
+        trip.constraint_rms
+    );
+    assert!(
+        trip.constraint_rms[2] < 1e-9,
+        "the conoid is prescribed: {:?}",
+        trip.constraint_rms
+    );
+    assert!(sim.contact_active.iter().all(|&a| a), "a contact released");
+    assert!(sim.contact_gap.iter().all(|g| g.abs() < 1e-4));
+    for j in 0..sim.motion.samples() {
+        let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
+        assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
+    }
+    eprintln!(
+        "round trip of 0.08 s: largest angle error {:.2e} rad (growth after 10 ms {growth:.2e}), contact force \
+         RMS {:?} N, {} evaluations",
+        trip.max_position_error, trip.constraint_rms, sim.evaluations
+    );
+}

@@ -7,6 +7,7 @@ mod draw;
 mod import;
 mod motion_file;
 mod optimise;
+mod simulate;
 mod smooth;
 mod solution_file;
 
@@ -65,6 +66,15 @@ enum Command {
         /// Duration (s); default: up to the last input time.
         #[arg(long)]
         duration: Option<f64>,
+        /// Start from the first row of this motion (CSV, .mot or .sto: q from `<dof>`, q'
+        /// from `<dof>.vel` where present) at its time, instead of at rest at q = 0 from 0 s.
+        #[arg(long)]
+        initial: Option<PathBuf>,
+        /// A solution CSV of this model: the `<element>.<action>.force` columns of the
+        /// constraint unknowns with no forward law (a ligament's unknown tension) are applied
+        /// over time. Needed for such a model (the shoulder's conoid).
+        #[arg(long)]
+        prescribe: Option<PathBuf>,
     },
     /// Solve the inverse problem: forces, states and neural inputs from a motion.
     Solve {
@@ -101,6 +111,10 @@ enum Command {
         /// (classic static optimisation, the baseline of the method).
         #[arg(long = "static")]
         static_mode: bool,
+        /// Simulate the inputs found forward from the motion's start (the round trip) and
+        /// write that simulation to this CSV; the position errors are printed.
+        #[arg(long)]
+        round_trip: Option<PathBuf>,
         #[command(flatten)]
         smoothing: smooth::SolveSmoothing,
     },
@@ -228,13 +242,20 @@ fn execute(command: Command) -> Result<Outcome> {
             output,
             dt,
             duration,
+            initial,
+            prescribe,
         } => {
             let model = load_model(&model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
-            let duration = duration.unwrap_or(end - inputs.time[0].min(0.0));
-            let options = SimulationOptions::new(model.dof_names().len(), dt, duration);
+            let mut options = SimulationOptions::new(model.dof_names().len(), dt, 1.0);
+            if let Some(path) = &initial {
+                simulate::initial_from(&motion_file::read_motion(path, &model)?, &model, &mut options)?;
+            }
+            options.duration = duration.unwrap_or(end - inputs.time[0].min(options.start));
+            let prescribe = prescribe.map(|p| Table::read(&p)).transpose()?;
+            options.prescribed = simulate::prescribed_from(prescribe.as_ref(), &model)?;
             let sim = simulate(&model, &inputs, &options)?;
             sim.to_table().write(&output)?;
             println!(
@@ -256,6 +277,7 @@ fn execute(command: Command) -> Result<Outcome> {
             timings,
             static_mode,
             smoothing,
+            round_trip,
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
                 Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
@@ -275,6 +297,12 @@ fn execute(command: Command) -> Result<Outcome> {
                 static_mode,
                 ..Default::default()
             };
+            if round_trip.is_some() && (motion.len() > 1 || static_mode) {
+                return Err(Error::invalid(
+                    "--round-trip takes one motion solved with muscle dynamics (not --static: a static solution's \
+                     inputs have no dynamics to simulate)",
+                ));
+            }
             if motion.len() > 1 {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
@@ -288,6 +316,9 @@ fn execute(command: Command) -> Result<Outcome> {
             }
             if timings {
                 print_timings(&solution.diagnostics.times, solution.samples());
+            }
+            if let Some(path) = &round_trip {
+                simulate::write_round_trip(&model, &solution, &motion, path)?;
             }
             if !solution.diagnostics.infeasible.is_empty() {
                 eprintln!(

@@ -147,19 +147,30 @@ impl Simulation {
         }
         let u = self.constraint_names.len();
         for (i, name) in self.constraint_names.iter().enumerate() {
-            add(format!("{name}.force"), (0..s).map(|j| self.constraint_force[j * u + i]).collect());
+            add(
+                format!("{name}.force"),
+                (0..s).map(|j| self.constraint_force[j * u + i]).collect(),
+            );
         }
         let c = self.contact_names.len();
         for (i, name) in self.contact_names.iter().enumerate() {
-            add(format!("{name}.gap"), (0..s).map(|j| self.contact_gap[j * c + i]).collect());
+            add(
+                format!("{name}.gap"),
+                (0..s).map(|j| self.contact_gap[j * c + i]).collect(),
+            );
             add(
                 format!("{name}.active"),
-                (0..s).map(|j| f64::from(u8::from(self.contact_active[j * c + i]))).collect(),
+                (0..s)
+                    .map(|j| f64::from(u8::from(self.contact_active[j * c + i])))
+                    .collect(),
             );
         }
         for (k, name) in self.cone_names.iter().enumerate() {
             for r in 0..self.cone_dims[k] {
-                add(format!("{name}.cone_s{r}"), (0..s).map(|j| self.cone(j, k)[r]).collect());
+                add(
+                    format!("{name}.cone_s{r}"),
+                    (0..s).map(|j| self.cone(j, k)[r]).collect(),
+                );
             }
         }
         t
@@ -352,7 +363,11 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
             let c = sim.contact_names.len();
             if j > 0 {
                 let previous = &sim.contact_active[(j - 1) * c..];
-                sim.contact_switches += previous.iter().zip(&s.constraints.active).filter(|(a, b)| a != b).count();
+                sim.contact_switches += previous
+                    .iter()
+                    .zip(&s.constraints.active)
+                    .filter(|(a, b)| a != b)
+                    .count();
             }
             sim.contact_gap.extend_from_slice(&s.constraints.gaps);
             sim.contact_active.extend_from_slice(&s.constraints.active);
