@@ -183,3 +183,57 @@ fn an_unknown_tension_must_be_prescribed_and_then_acts_as_given() {
         );
     }
 }
+
+#[test]
+fn the_command_line_simulates_a_model_with_contacts_and_asks_for_an_unknown_tension() {
+    use std::process::Command;
+    let dir = std::env::temp_dir().join(format!("myoinverse-forward-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (bar, tied) = (dir.join("bar.ron"), dir.join("tied.ron"));
+    std::fs::write(&bar, MODEL.replace("TIE", "")).unwrap();
+    std::fs::write(&tied, MODEL.replace("TIE", TIE)).unwrap();
+    std::fs::write(dir.join("inputs.csv"), "time,lifter\n0,0\n0.1,0\n").unwrap();
+    // start 0.2 mm above the cushion, falling at 1 mm/s
+    let q0 = -0.2e-3 / 0.8;
+    std::fs::write(
+        dir.join("start.csv"),
+        format!("time,hinge,hinge.vel\n0,{q0},{}\n", 1e-3 / 0.8),
+    )
+    .unwrap();
+    std::fs::write(dir.join("solution.csv"), "time,tie.tension.force\n0,5\n0.1,5\n").unwrap();
+    let run = |model: &std::path::Path, extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_myoinverse"))
+            .arg("simulate")
+            .arg(model)
+            .arg("--inputs")
+            .arg(dir.join("inputs.csv"))
+            .arg("-o")
+            .arg(dir.join("out.csv"))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let start = dir.join("start.csv");
+    let out = run(&bar, &["--initial", start.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = myoinverse::io::Table::read(&dir.join("out.csv")).unwrap();
+    assert_eq!(table.column("hinge").unwrap()[0], q0);
+    let (gap, force) = (
+        table.column("cushion.gap").unwrap(),
+        table.column("cushion.normal.force").unwrap(),
+    );
+    assert!((gap[0] - 0.2e-3).abs() < 1e-9 && force[0] == 0.0, "apart at the start");
+    let last = gap.len() - 1;
+    assert!(gap[last].abs() < 1e-6 && force[last] > 5.0, "on the cushion at the end");
+    // the tie's tension has no law: a clear error, then the solution's column is applied
+    let out = run(&tied, &[]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("`tie.tension`") && err.contains("--prescribe"), "{err}");
+    let solution = dir.join("solution.csv");
+    let out = run(&tied, &["--prescribe", solution.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = myoinverse::io::Table::read(&dir.join("out.csv")).unwrap();
+    assert!(table.column("tie.tension.force").unwrap().iter().all(|&t| t == 5.0));
+    std::fs::remove_dir_all(&dir).ok();
+}
