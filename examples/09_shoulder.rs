@@ -38,8 +38,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use myoinverse::compare::round_trip;
+use myoinverse::compare::{round_trip, round_trip_set_up};
 use myoinverse::criterion::CriterionSpec;
+use myoinverse::forward::simulate;
 use myoinverse::inverse::{solve, InverseOptions, Solution};
 use myoinverse::plot::{plot_series, PlotOptions, SeriesPanel};
 use myoinverse::shoulder::{self, gh_readings, group_members, group_sum, plot_shoulder, GROUPS};
@@ -94,6 +95,7 @@ fn round_trip_study(
     solution: &Solution,
     alphas: (f64, f64),
     out: &std::path::Path,
+    sensitivity: bool,
 ) -> Result<()> {
     let start = Instant::now();
     let trip = round_trip(model, solution, motion)?;
@@ -197,6 +199,28 @@ fn round_trip_study(
             .with_title(format!("Round trip of the {name}: the inputs found, simulated forward")),
     )?;
     println!("      wrote {}", file.display());
+    if sensitivity {
+        // the open loop's own amplification: the same inputs and conoid tension from a start
+        // 1e-4 rad off in the clavicle's axial rotation (SC_x), against the round trip's run
+        let (inputs, mut options) = round_trip_set_up(model, solution, motion)?;
+        let k = dofs.iter().position(|d| d == "SC_x").unwrap_or(0);
+        options.initial_position[k] += 1e-4;
+        let other = simulate(model, &inputs, &options)?;
+        let apart: Vec<String> = [0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
+            .iter()
+            .filter_map(|&t| {
+                let j = sim.motion.time.iter().position(|&x| x >= motion.time[0] + t - 1e-9)?;
+                let d = (0..m)
+                    .map(|k| (sim.motion.q(j)[k] - other.motion.q(j)[k]).abs())
+                    .fold(0.0f64, f64::max);
+                Some(format!("{t:.2} s: {d:.1e} rad"))
+            })
+            .collect();
+        println!(
+            "      sensitivity: a start 1e-4 rad off in SC_x, largest difference {}",
+            apart.join(", ")
+        );
+    }
     Ok(())
 }
 
@@ -314,12 +338,12 @@ fn main() -> Result<()> {
                         .first()
                         .map(|&(j, _, _)| solution.time[j]);
                     match end {
-                        None => round_trip_study(name, &model, &motion, &solution, alphas, &out)?,
+                        None => round_trip_study(name, &model, &motion, &solution, alphas, &out, true)?,
                         Some(t_end) => {
                             let part = motion.window(None, Some(t_end - 0.015))?;
                             println!("    round trip on the feasible part, to {:.2} s", t_end - 0.015);
                             let solution = solve(&model, &part, &options)?;
-                            round_trip_study(name, &model, &part, &solution, alphas, &out)?;
+                            round_trip_study(name, &model, &part, &solution, alphas, &out, false)?;
                         }
                     }
                 }

@@ -82,19 +82,11 @@ pub struct RoundTrip {
     pub simulation: Simulation,
 }
 
-/// Simulates the solution's inputs (linear between their input times, held outside) from the
-/// motion's first position and velocity and the muscle states the inverse found at the first
-/// sample, and compares the positions with the motion's at the motion's own times: the
-/// simulation runs on a uniform grid at the motion's shortest sample interval, read at each
-/// motion time by cubic Hermite interpolation of its positions and velocities (exact at grid
-/// times, error O(h^4) between), so a non-uniformly sampled motion is compared where it was
-/// measured. The simulation returned is the grid one.
-///
-/// With constraint elements: contacts are simulated as unilateral constraints, and every
-/// unknown the forward model has no law for ([`unknowns_without_law`], e.g. the conoid's
-/// tension) is prescribed as the solution found it (linear between its samples), so the round
-/// trip asks whether the inputs and those forces reproduce the motion.
-pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
+/// What [`round_trip`] simulates: the solution's inputs (clamped to [0, 1]) and the options
+/// (the motion's grid and start, the inverse's first muscle states, the unknowns without a
+/// forward law prescribed from the solution). For studies of the forward simulation itself,
+/// e.g. its sensitivity to the start (examples/09_shoulder.rs).
+pub fn round_trip_set_up(model: &Model, solution: &Solution, motion: &Motion) -> Result<(Inputs, SimulationOptions)> {
     // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
     // inputs in [0, 1] only
     let mut table = solution.inputs_table();
@@ -146,6 +138,24 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
             .prescribed
             .push(PrescribedForce::new(name, &solution.time, &values)?);
     }
+    Ok((inputs, options))
+}
+
+/// Simulates the solution's inputs (linear between their input times, held outside) from the
+/// motion's first position and velocity and the muscle states the inverse found at the first
+/// sample, and compares the positions with the motion's at the motion's own times: the
+/// simulation runs on a uniform grid at the motion's shortest sample interval, read at each
+/// motion time by cubic Hermite interpolation of its positions and velocities (exact at grid
+/// times, error O(h^4) between), so a non-uniformly sampled motion is compared where it was
+/// measured. The simulation returned is the grid one.
+///
+/// With constraint elements: contacts are simulated as unilateral constraints, and every
+/// unknown the forward model has no law for ([`unknowns_without_law`], e.g. the conoid's
+/// tension) is prescribed as the solution found it (linear between its samples), so the round
+/// trip asks whether the inputs and those forces reproduce the motion.
+pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
+    let (inputs, options) = round_trip_set_up(model, solution, motion)?;
+    let s = motion.samples();
     let simulation = simulate(model, &inputs, &options)?;
     let grid = &simulation.motion;
     let m = motion.dofs();

@@ -246,6 +246,9 @@ fn execute(command: Command) -> Result<Outcome> {
             prescribe,
         } => {
             let model = load_model(&model)?;
+            // first what the model needs besides its inputs (the unknowns without a law)
+            let prescribe = prescribe.map(|p| Table::read(&p)).transpose()?;
+            let prescribed = simulate::prescribed_from(prescribe.as_ref(), &model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
@@ -254,8 +257,7 @@ fn execute(command: Command) -> Result<Outcome> {
                 simulate::initial_from(&motion_file::read_motion(path, &model)?, &model, &mut options)?;
             }
             options.duration = duration.unwrap_or(end - inputs.time[0].min(options.start));
-            let prescribe = prescribe.map(|p| Table::read(&p)).transpose()?;
-            options.prescribed = simulate::prescribed_from(prescribe.as_ref(), &model)?;
+            options.prescribed = prescribed;
             let sim = simulate(&model, &inputs, &options)?;
             sim.to_table().write(&output)?;
             println!(
