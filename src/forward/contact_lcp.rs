@@ -12,8 +12,8 @@ pub(crate) const MAX_CONTACTS: usize = 12;
 /// stabilised normal accelerations without contact force (m/s^2)).
 ///
 /// The active sets are tried from all contacts down to none; the first whose multipliers are
-/// >= 0 and whose released contacts do not accelerate into each other wins (for a positive
-/// definite A there is exactly one). Where rounding leaves none exact, the set with the smallest
+/// all non-negative and whose released contacts do not accelerate into their surfaces wins
+/// (for a positive definite A there is exactly one). Where rounding leaves none exact, the set with the smallest
 /// violation is taken and `Ok(false)` says so. Writes lambda (N) and the active flags.
 pub(crate) fn solve_contacts(a: &[f64], b: &[f64], k: usize, lambda: &mut [f64], active: &mut [bool]) -> Result<bool> {
     if k > MAX_CONTACTS {
