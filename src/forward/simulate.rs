@@ -29,7 +29,8 @@ pub struct SimulationOptions {
     pub tolerances: Tolerances,
     /// Magnitudes over time of the constraint elements' unknowns that have no law in the
     /// forward model (a ligament's unknown tension), by `element.action`; default none. A
-    /// model with such an unknown not given here is an error, not a simulation without it.
+    /// model with such an unknown not given here is an error, not a simulation without it. A
+    /// contact's normal force named here acts as given instead of as a constraint.
     pub prescribed: Vec<PrescribedForce>,
     /// Baumgarte's rate omega (1/s) of the contacts: an active contact's gap follows
     /// gap'' + 2 omega gap' + omega^2 gap = 0 (critically damped, time constant 1/omega); default
