@@ -1,7 +1,9 @@
 //! The DAS3 shoulder's constraint elements (docs/shoulder.md): on a reduced shoulder (ten DAS3
 //! elements, the scapulothoracic contacts, the conoid and the glenohumeral cone, made from the
 //! bundled model's spec) the solution is checked against equilibria computed here by hand, and
-//! the bundled shoulder solves the start of the bundled anteflexion feasibly.
+//! the bundled shoulder solves the start of the bundled anteflexion feasibly. In the forward
+//! model: the contact Jacobian against finite differences of the gap, a reduced shoulder's
+//! forward run against inverse dynamics, and the round trip of the anteflexion's start.
 
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::model::spec::SkeletonSpec;
