@@ -349,3 +349,43 @@ fn bad_properties_are_errors_at_their_line_and_column() {
     let e = Model::from_ron(&t, "bad.ron").unwrap_err().to_string();
     assert!(e.contains("greater than zero"), "{e}");
 }
+
+/// A target closer to a bound than the load sharing resolves (BOUND_SNAP_RELATIVE of F_max) is
+/// that bound: its states, no search (DAS3's abduction asked for 7e-9 N above a lower bound of
+/// 0 N, where the force does not depend on the activation and the search found no root); a
+/// target ten times further in is searched for and met.
+#[test]
+fn a_target_within_the_force_resolution_of_a_bound_is_that_bound() {
+    use myoinverse::muscle::{BOUND_SNAP, BOUND_SNAP_RELATIVE};
+    let model = synergists("power(p: 2.0)");
+    let muscle = &model.muscles[0].dynamics;
+    let fmax = muscle.max_isometric_force();
+    let mut work = muscle.new_work();
+    let mut history = [0.0; 2];
+    muscle.stationary_state(0.3, 0.30, &mut history);
+    let interval = Interval {
+        history: &history,
+        lengths: [0.30, 0.30],
+        dt: 0.01,
+    };
+    let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
+    let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * fmax;
+    let (mut at_lower, mut at_upper, mut next) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    muscle.discrete_step(&interval, 0.0, &mut work, &mut at_lower).unwrap();
+    muscle.discrete_step(&interval, 1.0, &mut work, &mut at_upper).unwrap();
+    for (force, states, input) in [
+        (bounds.lower + 0.5 * snap, at_lower, 0.0),
+        (bounds.upper - 0.5 * snap, at_upper, 1.0),
+    ] {
+        let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
+        let step = muscle.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
+        assert_eq!((step.iterations, step.input), (0, input), "F = {force} N");
+        assert_eq!(next, states, "F = {force} N: the bound's states");
+    }
+    let force = bounds.lower + 10.0 * snap;
+    let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
+    let step = muscle.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
+    assert!(step.iterations > 0 && step.input > 0.0, "F = {force} N is searched for: {step:?}");
+    let met = muscle.discrete_step(&interval, step.input, &mut work, &mut next).unwrap();
+    assert!((met - force).abs() < 1e-9 * fmax, "{met} vs {force}");
+}

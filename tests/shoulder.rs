@@ -320,3 +320,62 @@ fn series_figures_are_written_and_bad_series_are_errors() {
     assert!(!dir.join("bad.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The bundled motions are smooth fits of the source rhythm (models/das3/make_motions.py): the
+/// scapula's TS and AI must still lie on the thorax ellipsoid, within 0.5 mm of it along the
+/// ellipsoid's radius (|F| = |sum ((x - c) / r)^2 - 1| below 2 x 0.5 mm / 94 mm, the smallest
+/// radius), on every sample (measured: |F| <= 3.6e-3, about 0.17 mm).
+#[test]
+fn bundled_motions_keep_the_scapula_on_the_thorax() {
+    let model = shoulder::shoulder().unwrap();
+    let scapula = tree_of(&shoulder::shoulder_spec().unwrap())
+        .body_index("scapula_r")
+        .unwrap();
+    let points = [[-0.1274, -0.0228, -0.0346], [-0.1257, -0.1223, -0.0275]];
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA).unwrap();
+        let n = motion.dof_names.len();
+        let mut worst = 0.0f64;
+        for j in 0..motion.samples() {
+            let q = &motion.position[j * n..(j + 1) * n];
+            for p in points {
+                let x = world(&model, q, scapula, p);
+                let f: f64 = (0..3).map(|i| ((x[i] - THORAX_CENTRE[i]) / THORAX_RADII[i]).powi(2)).sum();
+                worst = worst.max((f - 1.0).abs());
+            }
+        }
+        assert!(worst < 2.0 * 0.0005 / 0.0944, "{name}: |F| up to {worst}");
+    }
+}
+
+/// Both bundled motions with muscle dynamics, whole: every sample feasible without reserves
+/// (the issue asks for 95 %), torque residual below 1e-6 N m, contact and conoid forces >= 0,
+/// the GH reaction inside its cone.
+#[test]
+fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA).unwrap();
+        let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+        let d = &solution.diagnostics;
+        assert!(d.infeasible.is_empty(), "{name}: {:?}", d.infeasible);
+        assert!(d.max_residual < 1e-6, "{name}: residual {}", d.max_residual);
+        let u = solution.constraint_names.len();
+        for j in 0..solution.samples() {
+            let lambda = &solution.constraint_force[j * u..(j + 1) * u];
+            assert!(lambda.iter().all(|&l| l >= -1e-9), "{name} sample {j}: {lambda:?}");
+            let r = cone_reading(solution.cone(j, 0), alphas).unwrap();
+            assert!(r.axial > 0.0 && r.usage <= 1.0 + 1e-6, "{name} sample {j}: {r:?}");
+        }
+        // a fault is a recovered inversion (force moved to its bound); at most a few in 13,938
+        assert!(d.faults.len() <= 3, "{name}: {} faults", d.faults.len());
+    }
+}

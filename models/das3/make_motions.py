@@ -7,8 +7,18 @@ de Groot and Brand (2001) regression that DAS3 uses, with the acromioclavicular 
 so that TS and AI lie on the thorax ellipsoid; DAS3: Chadwick et al. 2014, Apache-2.0).
 
 Each coordinate is taken as a function of the thoracohumeral elevation (column TH_elev_deg,
-strictly increasing in both files) by a natural cubic spline through the source samples, and
-evaluated along a minimum-jerk elevation profile (Flash and Hogan 1985)
+strictly increasing in both files) and evaluated along a minimum-jerk elevation profile (Flash
+and Hogan 1985). The source is not smooth in the acromioclavicular angles and the clavicle's
+axial rotation: the contact re-solve trades SC_x against AC_z and AC_x (nearly redundant for TS
+and AI), jumps between its solution branches for one to three rows (abduction 64-66 deg: SC_x
++0.07 rad, AC_z -0.05 rad; anteflexion 53 deg: +0.08 / -0.06 rad) and zig-zags by about 0.015
+rad elsewhere. Splined through as it is, a branch jump re-timed to 0.6 s is an acceleration
+spike (the torque at the sternoclavicular joint went from -1 to -18 to +11 N m on successive
+samples) and the zig-zags a sawtooth in the muscle forces. So each coordinate is a least-squares
+polynomial of degree DEGREE in elevation over [e0 - MARGIN, e1 + MARGIN], refitted without the
+rows whose residual is above OUTLIER times the fit's RMS; the fit's RMS and the rows dropped are
+written into the header. The points TS and AI then stay within a few tenths of a millimetre of
+the thorax ellipsoid (tests/shoulder.rs checks every sample):
 
     e(t) = e0 + (e1 - e0) (10 s^3 - 15 s^4 + 6 s^5),  s = (t - T_HOLD) / T_MOVE in [0, 1],
 
@@ -37,40 +47,54 @@ COORDINATES = ["SC_y", "SC_z", "SC_x", "AC_y", "AC_z", "AC_x",
 E0, E1 = 30.0, 90.0          # elevation at start and end (deg)
 T_HOLD, T_MOVE = 0.2, 0.6    # hold before and after, movement time (s)
 RATE = 100.0                 # samples per second (Hz)
+DEGREE = 5                   # polynomial degree of each coordinate in elevation
+MARGIN = 8.0                 # elevation beyond [E0, E1] the fit uses (deg)
+OUTLIER = 3.0                # rows with a residual above this times the fit's RMS are dropped
 EL_X, PS_Y = 20.0, 45.0      # elbow flexion and forearm rotation, held (deg)
 
 
-def natural_spline(x, y):
-    """Second derivatives of the natural cubic spline through (x, y) (tridiagonal solve)."""
-    n = len(x)
-    m = [0.0] * n
+def least_squares_polynomial(x, y, degree):
+    """Coefficients (in powers of x) of the least-squares polynomial (normal equations, x scaled)."""
+    n = degree + 1
+    a = [[sum(v ** (i + j) for v in x) for j in range(n)] + [sum(w * v ** i for v, w in zip(x, y))]
+         for i in range(n)]
+    for i in range(n):
+        p = max(range(i, n), key=lambda k: abs(a[k][i]))
+        a[i], a[p] = a[p], a[i]
+        for k in range(i + 1, n):
+            f = a[k][i] / a[i][i]
+            for j in range(i, n + 1):
+                a[k][j] -= f * a[i][j]
     c = [0.0] * n
-    d = [0.0] * n
-    for i in range(1, n - 1):
-        h0, h1 = x[i] - x[i - 1], x[i + 1] - x[i]
-        a, b = h0 / 6.0, (h0 + h1) / 3.0
-        r = (y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0
-        den = b - a * c[i - 1]
-        c[i] = (h1 / 6.0) / den
-        d[i] = (r - a * d[i - 1]) / den
-    for i in range(n - 2, 0, -1):
-        m[i] = d[i] - c[i] * m[i + 1]
-    return m
+    for i in reversed(range(n)):
+        c[i] = (a[i][n] - sum(a[i][j] * c[j] for j in range(i + 1, n))) / a[i][i]
+    return c
 
 
-def evaluate(x, y, m, t):
-    """The spline at t (x increasing, t within [x[0], x[-1]])."""
-    lo, hi = 0, len(x) - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if x[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    h = x[hi] - x[lo]
-    a, b = (x[hi] - t) / h, (t - x[lo]) / h
-    return (a * y[lo] + b * y[hi]
-            + ((a ** 3 - a) * m[lo] + (b ** 3 - b) * m[hi]) * h * h / 6.0)
+def polynomial(c, x):
+    return sum(ci * x ** i for i, ci in enumerate(c))
+
+
+def scaled(e):
+    """Elevation (deg) mapped to [-1, 1] over the fitted span."""
+    mid, half = 0.5 * (E0 + E1), 0.5 * (E1 - E0) + MARGIN
+    return (e - mid) / half
+
+
+def robust_fit(e, q):
+    """The polynomial of q in elevation over the span, without outlying rows; (coefficients,
+    RMS of the residual, elevations of the dropped rows)."""
+    rows = [k for k in range(len(e)) if E0 - MARGIN <= e[k] <= E1 + MARGIN]
+    while True:
+        x = [scaled(e[k]) for k in rows]
+        c = least_squares_polynomial(x, [q[k] for k in rows], DEGREE)
+        residual = [q[k] - polynomial(c, v) for k, v in zip(rows, x)]
+        rms = math.sqrt(sum(r * r for r in residual) / len(residual))
+        keep = [k for k, r in zip(rows, residual) if abs(r) <= OUTLIER * rms or rms < 1e-9]
+        if len(keep) == len(rows):
+            dropped = sorted(set(k for k in range(len(e)) if E0 - MARGIN <= e[k] <= E1 + MARGIN) - set(rows))
+            return c, rms, [round(e[k], 1) for k in dropped]
+        rows = keep
 
 
 def elevation(t):
@@ -90,19 +114,22 @@ def make(source, target, name):
             q = [math.radians(PS_Y)] * len(q)
         if c == "GH_y":
             q = [v - 2.0 * math.pi if v > math.pi else v for v in q]
-        columns[c] = (q, natural_spline(e, q))
+        columns[c] = robust_fit(e, q)
+    fits = "; ".join(f"{c} RMS {columns[c][1]:.4f} rad" + (f" without {columns[c][2]} deg" if columns[c][2] else "")
+                     for c in COORDINATES if columns[c][1] > 1e-9)
     n = int(round((2 * T_HOLD + T_MOVE) * RATE)) + 1
     with open(target, "w", newline="\n") as f:
         f.write(f"{name}\nversion=1\nnRows={n}\nnColumns={len(COORDINATES) + 1}\n")
         f.write("inDegrees=no\n")
         f.write(f"made by models/das3/make_motions.py from {os.path.basename(source)}: "
                 f"elevation {E0:g} -> {E1:g} deg, minimum jerk over {T_MOVE:g} s, "
-                f"held {T_HOLD:g} s before and after\nendheader\n")
+                f"held {T_HOLD:g} s before and after; degree-{DEGREE} polynomials in elevation: {fits}\n"
+                "endheader\n")
         f.write("\t".join(["time"] + COORDINATES) + "\n")
         for k in range(n):
             t = k / RATE
             el = elevation(t)
-            values = [evaluate(e, q, m, el) for q, m in (columns[c] for c in COORDINATES)]
+            values = [polynomial(columns[c][0], scaled(el)) for c in COORDINATES]
             f.write("\t".join([f"{t:.2f}"] + [f"{v:.10f}" for v in values]) + "\n")
 
 

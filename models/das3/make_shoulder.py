@@ -5,10 +5,21 @@ das3.ron stays exactly what `myoinverse import das3.osim` writes; this script ap
 (Chadwick et al. 2014, Apache-2.0) and the Delft model state outside the .osim. Numbers and
 assumptions: docs/shoulder.md. Standard library only.
 
-Usage: python3 make_shoulder.py   (reads and writes beside this file)
+Usage: python3 make_shoulder.py DAS3_DATA
+    DAS3_DATA: the folder with DAS3's muscle table muscles_osim_dasproject.csv and the
+    default-pose musculotendon lengths das3_default_pose_lengths.csv (../shared/peers/das3 here).
+    Reads das3.ron beside this file and writes das3_shoulder.ron beside it.
+
+Besides the constraint elements, each element's passive force-length curve (the .osim's generic
+curve, slack at l_ce = l_opt for all 138) is shifted to start at its PEE slack length: DAS3's own
+PEEslack (its muscle table; the .osim drops it) or the element's fibre length in DAS3's default
+pose, whichever is longer, so that no element carries passive force in the neutral pose.
 """
+import csv
 import math
 import os
+import re
+import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -50,14 +61,69 @@ CONSTRAINTS = f"""constraints: [
     ],"""
 
 
+def pee_slack(data):
+    """Per element: (PEE slack length / l_opt, DAS3's PEEslack, default-pose fibre length / l_opt)."""
+    table = {row["name"]: row for row in csv.DictReader(open(os.path.join(data, "muscles_osim_dasproject.csv")))}
+    lines = [l for l in open(os.path.join(data, "das3_default_pose_lengths.csv")).read().split("\n") if l.strip()]
+    names = lines[0].lstrip("# ").split(",")
+    lengths = dict(zip(names, (float(v) for v in lines[1:])))
+    slack = {}
+    for name, row in table.items():
+        lopt, lslack, pennation = float(row["lceopt_m"]), float(row["lslack_m"]), float(row["pennopt_rad"])
+        # fibre length with the tendon at its slack length and the fibre at constant width
+        along = lengths[name] - lslack
+        width = lopt * math.sin(pennation)
+        neutral = math.sqrt(along * along + width * width) / lopt
+        das3 = float(row["PEEslack_rel"])
+        slack[name] = (max(das3, neutral), das3, neutral)
+    return slack
+
+
+PASSIVE = re.compile(r"(passive_force_length_curve: Some\(SimmSpline\(\s*x: \[)([^\]]*)(\])")
+
+
+def shift_passive_curves(text, slack):
+    """Shift each element's passive curve (slack at 1.0 in the .osim) to start at its PEE slack."""
+    blocks = re.split(r'(name: "[^"]+",)', text)
+    out, shifted = [blocks[0]], []
+    for head, body in zip(blocks[1::2], blocks[2::2]):
+        name = head[len('name: "') : -2]
+        if name in slack and slack[name][0] > 1.0:
+            offset = slack[name][0] - 1.0
+            def move(m):
+                xs = [float(v) + offset for v in m.group(2).split(",")]
+                return m.group(1) + ", ".join(f"{x:.6f}" for x in xs) + m.group(3)
+            body, n = PASSIVE.subn(move, body, count=1)
+            if n != 1:
+                raise SystemExit(f"{name}: no passive force-length curve to shift")
+            shifted.append(name)
+        out += [head, body]
+    missing = set(slack) - {h[len('name: "') : -2] for h in blocks[1::2]}
+    if missing:
+        raise SystemExit(f"elements of the DAS3 table not in das3.ron: {sorted(missing)}")
+    return "".join(out), shifted
+
+
 def main():
+    if len(sys.argv) != 2:
+        raise SystemExit(__doc__)
+    slack = pee_slack(sys.argv[1])
     text = open(os.path.join(HERE, "das3.ron")).read()
+    text, shifted = shift_passive_curves(text, slack)
     tail = "    constraints: [],\n)"
     if not text.rstrip().endswith(tail.rstrip()):
         raise SystemExit("das3.ron does not end with an empty constraints list")
     body = text.rstrip()[: -len(tail.rstrip())] + "    " + CONSTRAINTS + "\n)\n"
+    table = "".join(
+        f"//   {name:<13} {slack[name][0]:.4f} (DAS3 {slack[name][1]:.1f}, neutral {slack[name][2]:.4f})\n"
+        for name in shifted
+    )
+    header = HEADER + (
+        f"// PEE slack lengths (/ l_opt) of the {len(shifted)} elements whose passive curve starts above 1.0\n"
+        "// (DAS3's PEEslack or the fibre length in DAS3's default pose, whichever is longer):\n" + table
+    )
     with open(os.path.join(HERE, "das3_shoulder.ron"), "w") as f:
-        f.write(HEADER + body)
+        f.write(header + body)
 
 
 if __name__ == "__main__":

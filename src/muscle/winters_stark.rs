@@ -294,7 +294,7 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(step) = on_bound(bounds, force, work, next) {
+        if let Some(step) = on_bound(bounds, force, self.fmax, work, next) {
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
@@ -326,7 +326,7 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(step) = on_bound(bounds, force, work, next) {
+        if let Some(step) = on_bound(bounds, force, self.fmax, work, next) {
             return Ok(step);
         }
         let mut state = [0.0; 3];
@@ -362,15 +362,15 @@ impl MuscleModel for WintersStarkMuscle {
     }
 }
 
-/// The states of a force within [`BOUND_SNAP`] of a bound: that bound's, no search.
-fn on_bound(bounds: &ForceBounds, force: f64, work: &WintersStarkWork, next: &mut [f64]) -> Option<InverseStep> {
-    let side = if force <= bounds.lower + BOUND_SNAP {
-        0
-    } else if force >= bounds.upper - BOUND_SNAP {
-        1
-    } else {
-        return None;
-    };
+/// The states of a force on a bound ([`ForceBounds::side_of`]): that bound's, no search.
+fn on_bound(
+    bounds: &ForceBounds,
+    force: f64,
+    fmax: f64,
+    work: &WintersStarkWork,
+    next: &mut [f64],
+) -> Option<InverseStep> {
+    let side = bounds.side_of(force, fmax)?;
     let [input, e, a, lce] = work.bound_states[side];
     next[E] = e;
     next[A] = a;

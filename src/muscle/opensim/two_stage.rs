@@ -8,7 +8,7 @@ use std::fmt;
 use super::ActivationStage;
 use crate::muscle::{
     increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo,
-    StateLayout, BOUND_SNAP,
+    StateLayout,
 };
 use crate::muscle::{ContractileElement, ContractionStep, ContractionWork};
 use crate::Result;
@@ -235,14 +235,7 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        let side = if force <= bounds.lower + BOUND_SNAP {
-            Some(0)
-        } else if force >= bounds.upper - BOUND_SNAP {
-            Some(1)
-        } else {
-            None
-        };
-        if let Some(side) = side {
+        if let Some(side) = bounds.side_of(force, self.fibre.max_isometric_force()) {
             let [input, a, lce] = work.bound_states[side];
             next[ACT] = a;
             next[LCE] = lce;
