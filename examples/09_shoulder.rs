@@ -26,7 +26,7 @@
 //!    DAS3 gives no PCSA; its Fmax is PCSA times one specific tension, so the stress F / PCSA
 //!    is F / Fmax up to a constant and `normalise: fmax` is the stress criterion.
 //!
-//! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study]` (default
+//! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study] [sensitivity]` (default
 //! out/tutorial9). With `study`, also both bundled motions in both modes (muscle dynamics and
 //! static), the round trip and the timings: the figures of docs/shoulder.md. The round trip
 //! (6.) simulates the inputs found forward, with TS and AI as unilateral contacts and the
@@ -228,6 +228,8 @@ fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let out = PathBuf::from(args.first().map_or("out/tutorial9", String::as_str));
     let study = args.iter().any(|a| a == "study");
+    // with `sensitivity` as well: the anteflexion's forward run again from a start 1e-4 rad off
+    let sensitivity = args.iter().any(|a| a == "sensitivity");
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
 
     // 1.-2. the model with its constraints, and the bundled anteflexion
@@ -338,7 +340,15 @@ fn main() -> Result<()> {
                         .first()
                         .map(|&(j, _, _)| solution.time[j]);
                     match end {
-                        None => round_trip_study(name, &model, &motion, &solution, alphas, &out, true)?,
+                        None => round_trip_study(
+                            name,
+                            &model,
+                            &motion,
+                            &solution,
+                            alphas,
+                            &out,
+                            sensitivity && name == "anteflexion",
+                        )?,
                         Some(t_end) => {
                             let part = motion.window(None, Some(t_end - 0.015))?;
                             println!("    round trip on the feasible part, to {:.2} s", t_end - 0.015);

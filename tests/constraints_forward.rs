@@ -193,8 +193,9 @@ fn the_command_line_simulates_a_model_with_contacts_and_asks_for_an_unknown_tens
     std::fs::write(&bar, MODEL.replace("TIE", "")).unwrap();
     std::fs::write(&tied, MODEL.replace("TIE", TIE)).unwrap();
     std::fs::write(dir.join("inputs.csv"), "time,lifter\n0,0\n0.1,0\n").unwrap();
-    // start 0.2 mm above the cushion, falling at 1 mm/s
-    let q0 = -0.2e-3 / 0.8;
+    // start 2 mm above the cushion (beyond the 1 mm in which a contact is in touch), falling
+    // at 1 mm/s
+    let q0 = -2e-3 / 0.8;
     std::fs::write(
         dir.join("start.csv"),
         format!("time,hinge,hinge.vel\n0,{q0},{}\n", 1e-3 / 0.8),
@@ -209,6 +210,7 @@ fn the_command_line_simulates_a_model_with_contacts_and_asks_for_an_unknown_tens
             .arg(dir.join("inputs.csv"))
             .arg("-o")
             .arg(dir.join("out.csv"))
+            .args(["--duration", "0.3"])
             .args(extra)
             .output()
             .unwrap()
@@ -222,7 +224,7 @@ fn the_command_line_simulates_a_model_with_contacts_and_asks_for_an_unknown_tens
         table.column("cushion.gap").unwrap(),
         table.column("cushion.normal.force").unwrap(),
     );
-    assert!((gap[0] - 0.2e-3).abs() < 1e-9 && force[0] == 0.0, "apart at the start");
+    assert!((gap[0] - 2e-3).abs() < 1e-8 && force[0] == 0.0, "apart at the start");
     let last = gap.len() - 1;
     assert!(gap[last].abs() < 1e-6 && force[last] > 5.0, "on the cushion at the end");
     // the tie's tension has no law: a clear error, then the solution's column is applied

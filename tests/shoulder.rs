@@ -377,8 +377,8 @@ fn the_contact_jacobian_is_the_gradient_of_the_gap() {
                     dense[k]
                 );
             }
-            // the motion keeps the points on the thorax (the rhythm was fitted to it)
-            assert!(gap(&q, c, &mut data).abs() < 1e-4);
+            // the motion keeps the points on the thorax (to 0.5 mm, the fit of the rhythm)
+            assert!(gap(&q, c, &mut data).abs() < 5e-4);
         }
     }
     eprintln!("largest |J - d gap/dq|: {worst:.2e} m/rad");
@@ -433,7 +433,7 @@ fn a_reduced_shoulder_moves_forward_with_its_contacts_held_by_the_equations_of_m
         assert_eq!(lambda[2], 20.0);
         for c in 0..2 {
             if sim.contact_active[j * 2 + c] {
-                assert!(sim.contact_gap[j * 2 + c].abs() < 1e-4, "sample {j}");
+                assert!(sim.contact_gap[j * 2 + c].abs() < 1e-3, "sample {j}");
             } else {
                 assert_eq!(lambda[c], 0.0);
             }
@@ -516,7 +516,8 @@ fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
         trip.constraint_rms
     );
     assert!(sim.contact_active.iter().all(|&a| a), "a contact released");
-    assert!(sim.contact_gap.iter().all(|g| g.abs() < 1e-4));
+    // the motion's start is within 0.5 mm of the thorax; the stabilisation takes it onto it
+    assert!(sim.contact_gap.iter().all(|g| g.abs() < 5e-4));
     for j in 0..sim.motion.samples() {
         let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
         assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
@@ -526,4 +527,65 @@ fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
          RMS {:?} N, {} evaluations",
         trip.max_position_error, trip.constraint_rms, sim.evaluations
     );
+}
+
+/// The bundled motions are smooth fits of the source rhythm (models/das3/make_motions.py): the
+/// scapula's TS and AI must still lie on the thorax ellipsoid, within 0.5 mm of it along the
+/// ellipsoid's radius (|F| = |sum ((x - c) / r)^2 - 1| below 2 x 0.5 mm / 94 mm, the smallest
+/// radius), on every sample (measured: |F| <= 3.6e-3, about 0.17 mm).
+#[test]
+fn bundled_motions_keep_the_scapula_on_the_thorax() {
+    let model = shoulder::shoulder().unwrap();
+    let scapula = tree_of(&shoulder::shoulder_spec().unwrap())
+        .body_index("scapula_r")
+        .unwrap();
+    let points = [[-0.1274, -0.0228, -0.0346], [-0.1257, -0.1223, -0.0275]];
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA).unwrap();
+        let n = motion.dof_names.len();
+        let mut worst = 0.0f64;
+        for j in 0..motion.samples() {
+            let q = &motion.position[j * n..(j + 1) * n];
+            for p in points {
+                let x = world(&model, q, scapula, p);
+                let f: f64 = (0..3)
+                    .map(|i| ((x[i] - THORAX_CENTRE[i]) / THORAX_RADII[i]).powi(2))
+                    .sum();
+                worst = worst.max((f - 1.0).abs());
+            }
+        }
+        assert!(worst < 2.0 * 0.0005 / 0.0944, "{name}: |F| up to {worst}");
+    }
+}
+
+/// Both bundled motions with muscle dynamics, whole: every sample feasible without reserves
+/// (the issue asks for 95 %), torque residual below 1e-6 N m, contact and conoid forces >= 0,
+/// the GH reaction inside its cone.
+#[test]
+fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA).unwrap();
+        let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+        let d = &solution.diagnostics;
+        assert!(d.infeasible.is_empty(), "{name}: {:?}", d.infeasible);
+        assert!(d.max_residual < 1e-6, "{name}: residual {}", d.max_residual);
+        let u = solution.constraint_names.len();
+        for j in 0..solution.samples() {
+            let lambda = &solution.constraint_force[j * u..(j + 1) * u];
+            assert!(lambda.iter().all(|&l| l >= -1e-9), "{name} sample {j}: {lambda:?}");
+            let r = cone_reading(solution.cone(j, 0), alphas).unwrap();
+            assert!(r.axial > 0.0 && r.usage <= 1.0 + 1e-6, "{name} sample {j}: {r:?}");
+        }
+        // a fault is a recovered inversion (force moved to its bound); at most a few in 13,938
+        assert!(d.faults.len() <= 3, "{name}: {} faults", d.faults.len());
+    }
 }

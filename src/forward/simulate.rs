@@ -37,7 +37,9 @@ pub struct SimulationOptions {
     /// 100 1/s.
     pub contact_stabilisation: f64,
     /// A contact takes part in the complementarity problem (held or released) while its gap is
-    /// at most this (m); beyond, it is apart. Default 1e-4 m.
+    /// at most this (m); beyond, it is apart. Default 1e-3 m: a measured motion keeps the points
+    /// on the surface only to its own accuracy (the bundled shoulder motions to 0.5 mm), and a
+    /// point that close is held (pushed, never pulled) onto the surface at the Baumgarte rate.
     pub contact_tolerance: f64,
 }
 
@@ -59,7 +61,7 @@ impl SimulationOptions {
             },
             prescribed: Vec::new(),
             contact_stabilisation: 100.0,
-            contact_tolerance: 1e-4,
+            contact_tolerance: 1e-3,
         }
     }
 }
