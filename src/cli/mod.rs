@@ -92,7 +92,7 @@ enum Command {
         one_stage: bool,
         /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
         /// model's: `paper` (Table 1, the default) or `switching` (through the E = A switch).
-        #[arg(long, value_parser = ["paper", "switching"])]
+        #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]

@@ -24,6 +24,11 @@ pub enum DiscreteAnalogue {
     /// slope of the last two excitations), the E = A crossing located inside it and T_act and T_deact used on their
     /// sides, solved exactly ([`ActivationDynamics::next_active_state_through_switch`]).
     Switching,
+    /// The paper's excitation and active-state stages, and the CE/SE stage along the active
+    /// state's continuous path over its interval for the input held
+    /// ([`super::ActiveStatePath`]) instead of A held: exact for a held input between input
+    /// changes, so the inverse's inputs carry no bias there (docs/validation.md).
+    Path,
 }
 
 impl DiscreteAnalogue {
@@ -32,14 +37,16 @@ impl DiscreteAnalogue {
         match self {
             Self::Paper => "paper",
             Self::Switching => "switching",
+            Self::Path => "path",
         }
     }
 
-    /// `paper` or `switching`.
+    /// `paper`, `switching` or `path`.
     pub fn parse(name: &str) -> Option<Self> {
         match name {
             "paper" => Some(Self::Paper),
             "switching" => Some(Self::Switching),
+            "path" => Some(Self::Path),
             _ => None,
         }
     }
@@ -56,7 +63,7 @@ impl DiscreteAnalogue {
     ) -> (f64, f64) {
         let next = dynamics.next_excitation(excitation, input, dt);
         let active = match self {
-            Self::Paper => dynamics.next_active_state(active_state, next, dt),
+            Self::Paper | Self::Path => dynamics.next_active_state(active_state, next, dt),
             Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
         };
         (next, active)
@@ -74,7 +81,7 @@ impl DiscreteAnalogue {
         dt: f64,
     ) -> (f64, f64) {
         let next = match self {
-            Self::Paper => dynamics.excitation_for(active_state, next_active_state, dt),
+            Self::Paper | Self::Path => dynamics.excitation_for(active_state, next_active_state, dt),
             Self::Switching => dynamics.excitation_through_switch(active_state, next_active_state, excitation, dt),
         };
         (next, dynamics.input_for(excitation, next, dt))

@@ -17,6 +17,7 @@
 //! `examples/06_custom_muscle.rs` defines a rigid-tendon Hill muscle outside the crate.
 
 mod activation;
+mod active_state_path;
 mod active_state_switch;
 mod contraction;
 mod discrete_analogue;
@@ -33,6 +34,7 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
+pub use active_state_path::{ActiveStatePath, AlongPath};
 pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
     ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE,

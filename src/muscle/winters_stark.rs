@@ -6,8 +6,8 @@ use std::sync::Arc;
 use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use super::root::increasing_root;
 use super::{
-    ActivationDynamics, ActiveForceLength, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval, InverseStep,
-    MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
+    ActivationDynamics, ActiveForceLength, AlongPath, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval,
+    InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
 };
 use crate::Result;
 
@@ -170,6 +170,66 @@ impl WintersStarkMuscle {
         }
     }
 
+    /// The CE/SE stage's element and step: the muscle with A held, or along A's path
+    /// ([`DiscreteAnalogue::Path`]).
+    fn along_path<'a>(&'a self, interval: &Interval) -> (AlongPath<'a, Self>, ContractionStep) {
+        AlongPath::new(
+            self,
+            &self.activation,
+            interval.history[E],
+            interval.history[A],
+            Self::contraction(interval),
+        )
+    }
+
+    /// [`ContractionStep::simulate`] of the CE/SE stage at (middle) active state `active_state`.
+    fn contraction_simulate(
+        &self,
+        interval: &Interval,
+        active_state: f64,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<(f64, f64)> {
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
+            return step.simulate(&element, active_state, &mut work.contraction, counters);
+        }
+        Self::contraction(interval).simulate(self, active_state, &mut work.contraction, counters)
+    }
+
+    /// [`ContractionStep::bounds`] of the CE/SE stage.
+    fn contraction_bounds(
+        &self,
+        interval: &Interval,
+        a_lo: f64,
+        a_hi: f64,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<((f64, f64), (f64, f64))> {
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
+            return step.bounds(&element, a_lo, a_hi, &mut work.contraction, counters);
+        }
+        Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)
+    }
+
+    /// [`ContractionStep::search_active_state`] of the CE/SE stage.
+    fn contraction_search(
+        &self,
+        interval: &Interval,
+        force: f64,
+        lower: (f64, f64),
+        upper: (f64, f64),
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<(f64, f64, usize)> {
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
+            return step.search_active_state(&element, force, lower, upper, &mut work.contraction, counters);
+        }
+        Self::contraction(interval).search_active_state(self, force, lower, upper, &mut work.contraction, counters)
+    }
+
     /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
     fn activation_step(&self, history: &[f64], input: f64, dt: f64) -> (f64, f64) {
         self.discrete.step(&self.activation, history[E], history[A], input, dt)
@@ -185,8 +245,7 @@ impl WintersStarkMuscle {
         next: &mut [f64],
     ) -> Result<f64> {
         let (excitation, active_state) = self.activation_step(interval.history, input, interval.dt);
-        let (contractile_length, force) =
-            Self::contraction(interval).simulate(self, active_state, &mut work.contraction, counters)?;
+        let (contractile_length, force) = self.contraction_simulate(interval, active_state, work, counters)?;
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
@@ -273,8 +332,7 @@ impl MuscleModel for WintersStarkMuscle {
             self.activation_step(interval.history, 0.0, interval.dt),
             self.activation_step(interval.history, 1.0, interval.dt),
         );
-        let ((lce_lo, lower), (lce_hi, upper)) =
-            Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)?;
+        let ((lce_lo, lower), (lce_hi, upper)) = self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         work.bound_states = [[0.0, e_lo, a_lo, lce_lo], [1.0, e_hi, a_hi, lce_hi]];
         Ok(ForceBounds {
             lower,
@@ -298,12 +356,12 @@ impl MuscleModel for WintersStarkMuscle {
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
-        let (active_state, contractile_length, iterations) = Self::contraction(interval).search_active_state(
-            self,
+        let (active_state, contractile_length, iterations) = self.contraction_search(
+            interval,
             force,
             (bounds.activation[0], bounds.lower),
             (bounds.activation[1], bounds.upper),
-            &mut work.contraction,
+            work,
             counters,
         )?;
         // stages 2 and 3: active state and excitation, analytically
@@ -357,7 +415,7 @@ impl MuscleModel for WintersStarkMuscle {
         // the grid of the interval comes from the bounds, as in the inverse
         let (_, a_lo) = self.activation_step(interval.history, 0.0, interval.dt);
         let (_, a_hi) = self.activation_step(interval.history, 1.0, interval.dt);
-        Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)?;
+        self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         self.step_on_grid(interval, input, work, counters, next)
     }
 }
@@ -513,6 +571,98 @@ pub(crate) mod tests {
                 let f = MuscleDynamics::discrete_step(&m, &interval, u, &mut work, &mut next).unwrap();
                 assert!(f >= b.lower - 1e-9 && f <= b.upper + 1e-9, "u {u} f {f} not in {b:?}");
             }
+        }
+    }
+
+    /// Every discrete analogue keeps the inverse exact: the bounds are bit-equal to the
+    /// discrete step at u = 0 and 1, and the stage inverse of a discrete step's force gives back
+    /// its states to 1e-10 (and its input), over rises, falls, stretch, shortening, rest and
+    /// DT from 0.25 to 20 ms, with both CE/SE integrators.
+    #[test]
+    fn every_analogue_inverts_its_discrete_step_and_is_bounded_by_u_0_and_1() {
+        let mut checked = 0;
+        for analogue in [
+            DiscreteAnalogue::Paper,
+            DiscreteAnalogue::Switching,
+            DiscreteAnalogue::Path,
+        ] {
+            let m = WintersStarkMuscle {
+                discrete: analogue,
+                ..paper_muscle()
+            };
+            for method in [ContractionMethod::KuttaMerson, ContractionMethod::ExponentialRosenbrock] {
+                let mut work = MuscleDynamics::new_work_with(&m, method);
+                let (mut next, mut inv) = ([0.0; 3], [0.0; 3]);
+                for dt in [0.25e-3, 1e-3, 5e-3, 0.02] {
+                    for (e, a, dl) in [
+                        (0.0, 0.0, 0.0),
+                        (0.6, 0.2, -0.003),
+                        (0.2, 0.7, 0.002),
+                        (1.0, 1.0, 0.0),
+                        (0.35, 0.3, 0.001),
+                    ] {
+                        let h = history(&m, e, a, 0.3);
+                        let interval = Interval {
+                            history: &h,
+                            lengths: [0.3, 0.3 + dl * dt / 0.01],
+                            dt,
+                        };
+                        let label = format!("{analogue:?} {method:?} dt {dt} e {e} a {a} dl {dl}");
+                        let b = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work).unwrap();
+                        for (u, bound) in [(0.0, b.lower), (1.0, b.upper)] {
+                            let f = MuscleDynamics::discrete_step(&m, &interval, u, &mut work, &mut next).unwrap();
+                            assert_eq!(f.to_bits(), bound.to_bits(), "{label} u {u}");
+                        }
+                        for u in [0.1, 0.45, 0.8] {
+                            let f = MuscleDynamics::discrete_step(&m, &interval, u, &mut work, &mut next).unwrap();
+                            let b = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work).unwrap();
+                            if f <= b.lower + 1e-6 || f >= b.upper - 1e-6 {
+                                continue; // too close to a bound to resolve the input
+                            }
+                            let step = MuscleDynamics::invert(&m, &interval, &b, f, &mut work, &mut inv).unwrap();
+                            // A and l_ce to the search's 1e-10; E = A_k + (A_k+1 - A_k) / c_a
+                            // carries that times T_a / DT
+                            let tolerances = [1e-10 * (1.0 + 0.05 / dt), 1e-10, 1e-10];
+                            for k in 0..3 {
+                                assert!(
+                                    (inv[k] - next[k]).abs() < tolerances[k],
+                                    "{label} u {u}: {inv:?} vs {next:?}"
+                                );
+                            }
+                            assert!((step.input - u).abs() < 1e-5, "{label} u {u}: {}", step.input);
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 200, "{checked}");
+    }
+
+    /// The path analogue's CE/SE stage follows A(t) instead of holding it: at the same history
+    /// and input its force differs from the paper analogue's while A changes, and not at rest.
+    #[test]
+    fn the_path_analogue_differs_from_the_held_active_state_only_while_a_moves() {
+        let (paper, path) = (
+            paper_muscle(),
+            WintersStarkMuscle {
+                discrete: DiscreteAnalogue::Path,
+                ..paper_muscle()
+            },
+        );
+        let (mut w0, mut w1) = (MuscleDynamics::new_work(&paper), MuscleDynamics::new_work(&path));
+        let mut next = [0.0; 3];
+        let dt = 1e-3;
+        for (e, a, u, moves) in [(0.0, 0.0, 0.0, false), (0.4, 0.4, 0.4, false), (0.3, 0.1, 0.9, true)] {
+            let h = history(&paper, e, a, 0.3);
+            let interval = Interval {
+                history: &h,
+                lengths: [0.3, 0.3],
+                dt,
+            };
+            let f0 = MuscleDynamics::discrete_step(&paper, &interval, u, &mut w0, &mut next).unwrap();
+            let f1 = MuscleDynamics::discrete_step(&path, &interval, u, &mut w1, &mut next).unwrap();
+            assert_eq!((f1 - f0).abs() > 1e-6, moves, "e {e} a {a} u {u}: {f0} vs {f1}");
         }
     }
 
