@@ -153,12 +153,16 @@ fn main() -> Result<()> {
     let figure = std::env::args().skip_while(|a| a != "--figure").nth(1);
     let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper)?;
     let switching = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching)?;
+    let path = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Path)?;
     let names = paper.muscle_names();
     println!(
-        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
-        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
+        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
+        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
     );
-    println!("{:<15} {:>7} | {:^22} | {:^22}", "", "", "paper", "switching");
+    println!(
+        "{:<15} {:>7} | {:^22} | {:^22} | {:^22}",
+        "", "", "paper", "switching", "path"
+    );
     for (label, duration, inputs) in movements(&names)? {
         for dt_ms in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
             let dt = dt_ms * 1e-3;
@@ -166,7 +170,7 @@ fn main() -> Result<()> {
             let motion = &simulation.motion;
             let mut row = format!("{label:<15} {dt_ms:>7} |");
             let mut notes = String::from(" spikes (input time/muscle/error):");
-            for model in [&paper, &switching] {
+            for model in [&paper, &switching, &path] {
                 let solution = solve(model, motion, &InverseOptions::default())?;
                 let (infeasible, spikes, rms) = measure(&solution, &inputs);
                 row += &format!(" {infeasible:>6} {:>6} {rms:>7.4} |", spikes.len());
@@ -179,8 +183,10 @@ fn main() -> Result<()> {
                 if let (Some(path), "bundled (demo)", true) = (&figure, label, dt_ms == 0.25) {
                     let analogue = if std::ptr::eq(model, &paper) {
                         "paper"
-                    } else {
+                    } else if std::ptr::eq(model, &switching) {
                         "switching"
+                    } else {
+                        "path"
                     };
                     let path = path.replace(".png", &format!("_{analogue}.png"));
                     myoinverse::plot::plot_solution(

@@ -168,7 +168,11 @@ fn input_precision_against_the_time_step_and_the_one_stage_inversion() {
 
 #[test]
 fn movements_made_at_every_dt_solve_at_that_dt_without_infeasibility_or_spikes() {
-    for analogue in [DiscreteAnalogue::Paper, DiscreteAnalogue::Switching] {
+    for analogue in [
+        DiscreteAnalogue::Paper,
+        DiscreteAnalogue::Switching,
+        DiscreteAnalogue::Path,
+    ] {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         for (label, inputs) in [("bursts", bursts(&model)), ("reverse", reverse(&model))] {
             let label = format!("{label} ({})", analogue.name());
@@ -256,8 +260,13 @@ fn maximal_effort_the_inputs_bias_is_small_and_shrinks_with_dt_and_never_cascade
     );
     // at u = 1: feasible at 10 ms; at 0.5 ms the infeasible samples stay inside the maximal
     // effort, and after it the inverse is back on the continuous trajectory (no cascade), with
-    // either analogue (the paper's misses the retroflexor's E = A switch near 0.237 s by 0.025)
-    for (analogue, tolerance) in [(DiscreteAnalogue::Paper, 0.04), (DiscreteAnalogue::Switching, 0.02)] {
+    // every analogue (the paper's and the path one, with the paper's active-state stage, miss the
+    // retroflexor's E = A switch near 0.237 s by 0.025)
+    for (analogue, tolerance) in [
+        (DiscreteAnalogue::Paper, 0.04),
+        (DiscreteAnalogue::Switching, 0.02),
+        (DiscreteAnalogue::Path, 0.04),
+    ] {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         let maximal = effort(&model, 1.0);
         let coarse = simulated_and_solved(&model, &maximal, 10e-3, 0.4);
@@ -289,6 +298,343 @@ fn maximal_effort_the_inputs_bias_is_small_and_shrinks_with_dt_and_never_cascade
                     );
                 }
             }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The maximal-effort diagnosis, on one muscle held isometric (no skeleton, no length
+// interpolation): where the inverse's input bias comes from, and why the closed-form analogue
+// exact for an input held over each interval is no cure. docs/validation.md, "Maximal effort:
+// the diagnosis".
+// ---------------------------------------------------------------------------------------------
+
+mod one_muscle {
+    use myoinverse::integrate::{KuttaMerson, Tolerances};
+    use myoinverse::muscle::{ActivationDynamics, Interval, MuscleDynamics, Musculotendon};
+
+    /// The isometric musculotendon length (m).
+    pub const LENGTH: f64 = 0.30;
+
+    pub fn integrator(n: usize) -> KuttaMerson {
+        KuttaMerson::new(
+            n,
+            Tolerances {
+                abs_tol: 1e-13,
+                rel_tol: 1e-13,
+                min_step: 1e-16,
+                max_steps: 100_000_000,
+            },
+        )
+    }
+
+    /// The paper's activation dynamics (the bundled arm's, models/happee1994_arm.ron).
+    pub fn activation() -> ActivationDynamics {
+        ActivationDynamics {
+            excitation_time: 0.040,
+            activation_time: 0.010,
+            deactivation_time: 0.050,
+            minimal_active_state: 0.005,
+        }
+    }
+
+    /// The agonist at `level` from 0.101 s to 0.15 s (1 ms edges), else 0.
+    pub fn input(level: f64, t: f64) -> f64 {
+        level
+            * if t <= 0.1 || t >= 0.151 {
+                0.0
+            } else if t < 0.101 {
+                (t - 0.1) / 0.001
+            } else if t <= 0.15 {
+                1.0
+            } else {
+                (0.151 - t) / 0.001
+            }
+    }
+
+    /// The continuous model at every sample: states [E, A, l_ce] and forces (N), from rest.
+    pub fn continuous(mu: &dyn MuscleDynamics, level: f64, dt: f64, samples: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+        let still = Musculotendon::still(LENGTH);
+        let mut x = [0.0; 3];
+        mu.stationary_state(0.0, LENGTH, &mut x);
+        let mut km = integrator(3);
+        let (mut states, mut forces) = (vec![x], vec![mu.force(still, &x)]);
+        for j in 1..samples {
+            let (a, b) = ((j - 1) as f64 * dt, j as f64 * dt);
+            let mut start = a;
+            let kinks = [0.1, 0.101, 0.15, 0.151].into_iter().filter(|&k| k > a && k < b);
+            for end in kinks.chain(std::iter::once(b)) {
+                km.integrate(
+                    |t, y, d| mu.derivatives(input(level, t), still, y, d),
+                    start,
+                    end,
+                    &mut x,
+                    dt / 10.0,
+                )
+                .unwrap();
+                start = end;
+            }
+            states.push(x);
+            forces.push(mu.force(still, &x));
+        }
+        (states, forces)
+    }
+
+    /// The library's inverse sample by sample on the continuous forces (clamped to the bounds):
+    /// (input time, input, infeasible) per sample from the fourth.
+    pub fn inverse(mu: &dyn MuscleDynamics, forces: &[f64], initial: [f64; 3], dt: f64) -> Vec<(f64, f64, bool)> {
+        let n = forces.len();
+        let mut work = mu.new_work();
+        // E_k, A_k, l_ce,k stored at k + 3 (the history of the first samples is the initial state)
+        let (mut e, mut a, mut l) = (
+            vec![initial[0]; n + 3],
+            vec![initial[1]; n + 3],
+            vec![initial[2]; n + 3],
+        );
+        let mut out = Vec::new();
+        for i in 1..n {
+            let history = [e[i], a[i + 1], l[i + 2]];
+            let interval = Interval {
+                history: &history,
+                lengths: [LENGTH, LENGTH],
+                dt,
+            };
+            let bounds = mu.dynamic_bounds(&interval, &mut work).unwrap();
+            let force = forces[i].clamp(bounds.lower, bounds.upper);
+            let mut next = [0.0; 3];
+            let step = mu.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
+            (e[i + 1], a[i + 2], l[i + 3]) = (next[0], next[1], next[2]);
+            let infeasible = forces[i] > bounds.upper + 1e-9 || forces[i] < bounds.lower - 1e-9;
+            if i >= 3 {
+                out.push(((i - 3) as f64 * dt + 1.5 * dt, step.input, infeasible));
+            }
+        }
+        out
+    }
+}
+
+/// Maximal effort on one isometric muscle: the library's inverse (every analogue) declares the
+/// plateau at u = 1 infeasible at 1 ms as on the arm, so the cause is in the muscle's discrete
+/// analogue, not in the movement or the musculotendon length's interpolation.
+#[test]
+fn one_muscle_isometric_maximal_effort_reproduces_the_infeasibility() {
+    for analogue in [
+        DiscreteAnalogue::Paper,
+        DiscreteAnalogue::Switching,
+        DiscreteAnalogue::Path,
+    ] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let mu = model.muscles[0].dynamics.as_ref();
+        let dt = 1e-3;
+        let (states, forces) = one_muscle::continuous(mu, 1.0, dt, 301);
+        let found = one_muscle::inverse(mu, &forces, states[0], dt);
+        let infeasible: Vec<f64> = found.iter().filter(|s| s.2).map(|s| s.0).collect();
+        // measured: paper and switching 46 at u = 1 (0.1045 to 0.1495 s), path 47; then at
+        // u = 0 the decay's force falls below the lower bound to the end (0.2 N of 190 N at
+        // 0.29 s): one muscle alone has no antagonist to take it, and at u = 0 nothing lets the
+        // states catch up until the input rises again
+        let plateau = infeasible.iter().filter(|t| (0.1..0.151).contains(*t)).count();
+        assert!(plateau > 40, "{analogue:?}: {plateau} infeasible at u = 1");
+        assert!(infeasible.iter().all(|t| *t > 0.1), "{analogue:?}: {infeasible:?}");
+        for &(t, u, _) in found.iter().filter(|s| s.0 > 0.2) {
+            assert!(
+                (u - one_muscle::input(1.0, t)).abs() < 0.02,
+                "{analogue:?}: u({t}) = {u}"
+            );
+        }
+    }
+}
+
+/// Where the bias comes from: from the continuous active state at the middle of each interval,
+/// the paper's two activation stages inverted give the constant input of the plateau exactly;
+/// from the active state that the CE/SE stage, holding A over the interval, needs to reach the
+/// continuous l_ce, they give an input biased upwards. So the excitation and active-state stages
+/// are exact for a held input and the bias is the CE/SE stage's held A (Jensen: l_ce is convex
+/// in A along a rising A, so a held A must sit above the middle one).
+#[test]
+fn the_input_bias_is_the_contraction_stage_holding_the_active_state() {
+    let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper).unwrap();
+    let mu = model.muscles[0].dynamics.as_ref();
+    let still = myoinverse::muscle::Musculotendon::still(one_muscle::LENGTH);
+    let act = one_muscle::activation();
+    let dt = 1e-3;
+    let (states, _) = one_muscle::continuous(mu, 0.9, dt, 141);
+    let (mut km1, mut km3) = (one_muscle::integrator(1), one_muscle::integrator(3));
+    // A at the middle of [t_k, t_k+1], and the held A whose CE/SE simulation joins the
+    // continuous l_ce,k to l_ce,k+1
+    let mut middle = Vec::new();
+    let mut held = Vec::new();
+    for k in 0..140 {
+        let t0 = k as f64 * dt;
+        let mut x = states[k];
+        km3.integrate(
+            |t, y, d| mu.derivatives(one_muscle::input(0.9, t), still, y, d),
+            t0,
+            t0 + 0.5 * dt,
+            &mut x,
+            dt / 10.0,
+        )
+        .unwrap();
+        middle.push(x[1]);
+        let end = |a: f64, km: &mut myoinverse::integrate::KuttaMerson| {
+            let mut y = [states[k][2]];
+            km.integrate(
+                |_, y, d| {
+                    let mut rates = [0.0; 3];
+                    mu.derivatives(0.0, still, &[0.0, a, y[0]], &mut rates);
+                    d[0] = rates[2];
+                },
+                0.0,
+                dt,
+                &mut y,
+                dt / 10.0,
+            )
+            .unwrap();
+            y[0]
+        };
+        let (mut lo, mut hi) = (-0.004, 1.2);
+        for _ in 0..90 {
+            let mid = 0.5 * (lo + hi);
+            if end(mid, &mut km1) > states[k + 1][2] {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        held.push(0.5 * (lo + hi));
+    }
+    // u_{k-1} from A_{k-1}, A_k, A_{k+1} by the paper's stage inverses
+    let input = |a: &[f64], k: usize| {
+        let e0 = act.excitation_for(a[k - 1], a[k], dt);
+        let e1 = act.excitation_for(a[k], a[k + 1], dt);
+        act.input_for(e0, e1, dt)
+    };
+    let (mut exact, mut biased, mut above) = (0.0f64, 0.0f64, f64::INFINITY);
+    for k in 106..138 {
+        // input times t_{k-1} + 1.5 DT inside the plateau (0.101 to 0.15 s)
+        exact = exact.max((input(&middle, k) - 0.9).abs());
+        biased = biased.max(input(&held, k) - 0.9);
+        above = above.min(held[k] - middle[k]);
+    }
+    // measured 4e-12, 1.2e-3 and 1.3e-4 (A_eq - A_mid from 2.4e-4 down)
+    assert!(exact < 1e-9, "the activation stages are not exact: {exact}");
+    assert!(biased > 5e-4, "the held A gives no bias: {biased}");
+    assert!(above > 5e-5, "the held A is not above the middle one: {above}");
+}
+
+/// The closed-form analogue exact for an input held over [t_{i-1}, t_i] (E, A and l_ce
+/// integrated together over the interval, no lags) cannot be inverted sample by sample: its
+/// inverse has the sampling zero of a relative-degree-3 system (-2 - sqrt 3 = -3.73 as DT falls),
+/// so an error of rounding grows by about 3.7 per sample with alternating sign.
+#[test]
+fn the_exact_held_input_analogue_has_an_unstable_inverse() {
+    let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper).unwrap();
+    let mu = model.muscles[0].dynamics.as_ref();
+    let still = myoinverse::muscle::Musculotendon::still(one_muscle::LENGTH);
+    let dt = 1e-3;
+    let (states, forces) = one_muscle::continuous(mu, 1.0, dt, 20);
+    let mut km = one_muscle::integrator(3);
+    let mut x = states[0];
+    let mut errors = Vec::new();
+    for (i, &force) in forces.iter().enumerate().skip(1) {
+        let (a, b) = ((i - 1) as f64 * dt, i as f64 * dt);
+        let mut step = |u: f64| {
+            let mut y = x;
+            km.integrate(|_, s, d| mu.derivatives(u, still, s, d), a, b, &mut y, dt / 10.0)
+                .unwrap();
+            (mu.force(still, &y), y)
+        };
+        let (mut lo, mut hi) = (-0.5, 1.5);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if step(mid).0 < force {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let u = 0.5 * (lo + hi);
+        x = step(u).1;
+        errors.push(u); // the input used is 0 before 0.1 s
+    }
+    // measured -2.7e-12, +5.8e-12, -2.3e-11, ... -4.4e-6 at the 15th sample
+    assert!(errors[1].abs() < 1e-9, "{errors:?}");
+    let growth = (errors[16].abs() / errors[2].abs()).powf(1.0 / 14.0);
+    assert!(growth > 2.5, "error growth per sample {growth}: {errors:?}");
+    assert!(
+        (2..16).all(|k| errors[k] * errors[k + 1] < 0.0),
+        "no alternation: {errors:?}"
+    );
+}
+
+/// The path analogue removes the bias: on one isometric muscle at u = 0.9, from a few samples
+/// after the input's edge the paper analogue's inputs stay above 0.9 by up to 1.2e-3 for tens of
+/// ms; the path analogue's are 0.9 to 2e-5. What is left is the edge itself: the staggered
+/// analogue can answer an input change only a sample and a half late, so its inputs around an
+/// edge swing (0.047, 0.440, 0.846, 0.922, 0.905 for 0, 0.45, 0.9, 0.9, 0.9), and at u = 1 the
+/// swing above 1 is clipped and never made up: still infeasible (the test above).
+#[test]
+fn the_path_analogue_has_no_input_bias_between_input_edges() {
+    let mut largest = Vec::new();
+    for analogue in [DiscreteAnalogue::Paper, DiscreteAnalogue::Path] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let mu = model.muscles[0].dynamics.as_ref();
+        let dt = 1e-3;
+        let (states, forces) = one_muscle::continuous(mu, 0.9, dt, 150);
+        let found = one_muscle::inverse(mu, &forces, states[0], dt);
+        assert!(
+            found.iter().all(|s| !s.2),
+            "{analogue:?}: an infeasible sample at u = 0.9"
+        );
+        largest.push(
+            found
+                .iter()
+                .filter(|s| (0.1065..0.148).contains(&s.0))
+                .map(|s| (s.1 - 0.9).abs())
+                .fold(0.0f64, f64::max),
+        );
+    }
+    // measured 1.17e-3 and 6e-6
+    assert!(largest[0] > 5e-4 && largest[1] < 2e-5, "{largest:?}");
+}
+
+/// On the demo movement and the tests' triphasic one, simulated and solved at DT, the path
+/// analogue's inputs are more precise than the paper analogue's at every DT from 0.5 to 10 ms,
+/// with no more spikes. (Its round trip on the triphasic movement is not: docs/validation.md.)
+#[test]
+fn the_path_analogues_inputs_are_more_precise_than_the_papers_at_every_dt() {
+    let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper).unwrap();
+    let path = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Path).unwrap();
+    let names = paper.muscle_names();
+    let demo = Inputs::from_table(
+        &Table::read(Path::new("models/happee1994_arm.reference_inputs.csv")).unwrap(),
+        &names,
+    )
+    .unwrap();
+    let triphasic = Inputs::from_table(
+        &Table::read(Path::new("models/happee1994_arm.triphasic_inputs.csv")).unwrap(),
+        &names,
+    )
+    .unwrap();
+    for (label, inputs, duration) in [("demo", &demo, 0.7), ("triphasic", &triphasic, 0.7)] {
+        // at 20 ms the path analogue spikes once on the triphasic movement (0.31 s), where the
+        // paper's does not: its held-input extrapolation over a 20 ms interval misses the 10 ms
+        // edges of the triphasic blocks (docs/validation.md)
+        for dt in &SMALL_TO_LARGE[1..6] {
+            let old = simulated_and_solved(&paper, inputs, *dt, duration);
+            let new = simulated_and_solved(&path, inputs, *dt, duration);
+            assert!(new.diagnostics.infeasible.is_empty(), "{label}, DT = {dt}");
+            let (found, before) = (spikes(&new, inputs), spikes(&old, inputs));
+            assert!(
+                found.len() <= before.len(),
+                "{label}, DT = {dt}: spikes at {found:?}, the paper's at {before:?}"
+            );
+            let (rms_old, rms_new) = (input_rms(&old, inputs).unwrap(), input_rms(&new, inputs).unwrap());
+            // demo at 10 ms: 0.0185 against 0.0256; triphasic 0.0295 against 0.0354
+            assert!(
+                rms_new < rms_old,
+                "{label}, DT = {dt}: RMS {rms_new} against the paper's {rms_old}"
+            );
         }
     }
 }
