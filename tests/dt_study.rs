@@ -429,8 +429,8 @@ fn one_muscle_isometric_maximal_effort_reproduces_the_infeasibility() {
         let (states, forces) = one_muscle::continuous(mu, 1.0, dt, 301);
         let found = one_muscle::inverse(mu, &forces, states[0], dt);
         let infeasible: Vec<f64> = found.iter().filter(|s| s.2).map(|s| s.0).collect();
-        // measured: paper and switching 46 at u = 1 (0.1045 to 0.1495 s), path 47; then at
-        // u = 0 the decay's force falls below the lower bound to the end (0.2 N of 190 N at
+        // measured: paper and switching 46 at u = 1 (0.1045 to 0.1495 s), path 49; then at
+        // u = 0 the decay's force falls below the lower bound to the end (3.1 N of 355 N at
         // 0.29 s): one muscle alone has no antagonist to take it, and at u = 0 nothing lets the
         // states catch up until the input rises again
         let plateau = infeasible.iter().filter(|t| (0.1..0.151).contains(*t)).count();
@@ -516,7 +516,7 @@ fn the_input_bias_is_the_contraction_stage_holding_the_active_state() {
         biased = biased.max(input(&held, k) - 0.9);
         above = above.min(held[k] - middle[k]);
     }
-    // measured 4e-12, 1.2e-3 and 1.3e-4 (A_eq - A_mid from 2.4e-4 down)
+    // measured 9e-12, 1.16e-3 and 1.16e-4 (A_eq - A_mid from 2.2e-4 down)
     assert!(exact < 1e-9, "the activation stages are not exact: {exact}");
     assert!(biased > 5e-4, "the held A gives no bias: {biased}");
     assert!(above > 5e-5, "the held A is not above the middle one: {above}");
@@ -525,7 +525,8 @@ fn the_input_bias_is_the_contraction_stage_holding_the_active_state() {
 /// The closed-form analogue exact for an input held over [t_{i-1}, t_i] (E, A and l_ce
 /// integrated together over the interval, no lags) cannot be inverted sample by sample: its
 /// inverse has the sampling zero of a relative-degree-3 system (-2 - sqrt 3 = -3.73 as DT falls),
-/// so an error of rounding grows by about 3.7 per sample with alternating sign.
+/// so an error of rounding grows with alternating sign, by about 2.8 per sample at 1 ms (3.8 at
+/// 0.25 ms).
 #[test]
 fn the_exact_held_input_analogue_has_an_unstable_inverse() {
     let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper).unwrap();
@@ -557,7 +558,7 @@ fn the_exact_held_input_analogue_has_an_unstable_inverse() {
         x = step(u).1;
         errors.push(u); // the input used is 0 before 0.1 s
     }
-    // measured -2.7e-12, +5.8e-12, -2.3e-11, ... -4.4e-6 at the 15th sample
+    // measured -2.7e-12, +5.8e-12, -2.3e-11, ... -4.4e-6 at the 15th sample: 2.75 per sample
     assert!(errors[1].abs() < 1e-9, "{errors:?}");
     let growth = (errors[16].abs() / errors[2].abs()).powf(1.0 / 14.0);
     assert!(growth > 2.5, "error growth per sample {growth}: {errors:?}");
@@ -594,7 +595,7 @@ fn the_path_analogue_has_no_input_bias_between_input_edges() {
                 .fold(0.0f64, f64::max),
         );
     }
-    // measured 1.17e-3 and 6e-6
+    // measured 1.16e-3 and 5.7e-6
     assert!(largest[0] > 5e-4 && largest[1] < 2e-5, "{largest:?}");
 }
 

@@ -90,8 +90,9 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
-        /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
-        /// model's: `paper` (Table 1, the default) or `switching` (through the E = A switch).
+        /// Discrete analogue of the Winters-Stark muscles, overriding the model's: `paper`
+        /// (Table 1, the default), `switching` (through the E = A switch) or `path` (the CE/SE
+        /// stage along A's path).
         #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.
@@ -259,7 +260,7 @@ fn execute(command: Command) -> Result<Outcome> {
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
                 Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
-                Some(None) => return Err(Error::invalid("--discrete is `paper` or `switching`")),
+                Some(None) => return Err(Error::invalid("--discrete is `paper`, `switching` or `path`")),
                 None => load_model(&model)?,
             };
             if let Some(text) = criterion {

@@ -186,8 +186,8 @@ pub struct WintersStarkSpec {
     /// Parallel elastic element, default none (F_pe = 0).
     #[serde(default)]
     pub parallel_elastic: Option<ParallelElasticSpec>,
-    /// The discrete analogue of the activation dynamics the inverse inverts: `paper` (default,
-    /// Table 1) or `switching` (through the E = A switch).
+    /// The discrete analogue the inverse inverts: `paper` (default, Table 1), `switching`
+    /// (through the E = A switch) or `path` (the CE/SE stage along A's path).
     #[serde(default)]
     pub discrete: crate::muscle::DiscreteAnalogue,
 }

@@ -4,7 +4,7 @@
 //! In the paper's discrete analogue the state A_{i-1} is held over the CE/SE interval
 //! [t_{i-1}, t_i]. For a held input the excitation and active-state stages are exact when
 //! A_{i-1} is read as the continuous A at the interval's middle (checked in tests/dt_study.rs:
-//! from the continuous A at the middles they return a constant input to 4e-12). The CE/SE
+//! from the continuous A at the middles they return a constant input to 1e-11). The CE/SE
 //! stage is not: the CE velocity is not linear in A, and the CE/SE relaxation weighs the end of
 //! the interval more, so the A that, held, reaches the continuous l_ce,i lies above the middle A
 //! while A rises and below it while A falls (by 1e-4 at DT = 1 ms in a fast rise). The inverse

@@ -1,23 +1,23 @@
-//! Which discrete analogue of the activation dynamics the inverse method inverts: the paper's
-//! (Table 1, right column) or the one that follows the continuous model through the E = A
-//! switch.
+//! Which discrete analogue of the muscle the inverse method inverts: the paper's (Table 1,
+//! right column), the one that follows the continuous model through the E = A switch, or the one
+//! whose CE/SE stage follows the active state's path.
 
 use serde::{Deserialize, Serialize};
 
 use super::ActivationDynamics;
 
-/// The discrete analogue of the excitation and active-state stages.
+/// The discrete analogue of the excitation, active-state and CE/SE stages.
 ///
-/// Both share the excitation stage E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne (the input held over
+/// All share the excitation stage E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne (the input held over
 /// the interval, exact for the linear equation) and the meaning of each state, so the lags, the
-/// bounds (u = 0 and 1) and the input time t_k + 1.5 DT are the same. They differ in the
-/// active-state stage.
+/// bounds (u = 0 and 1) and the input time t_k + 1.5 DT are the same. `Switching` differs in the
+/// active-state stage, `Path` in the CE/SE stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DiscreteAnalogue {
     /// The paper's: E held over the interval, one time constant chosen by the sign of E - A at
-    /// its start. The default: the switching analogue's round trip is worse on some movements
-    /// (docs/validation.md).
+    /// its start. The default: the switching and path analogues' round trips are worse on some
+    /// movements (docs/validation.md).
     #[default]
     Paper,
     /// E linear over the interval (through the interval's excitation at its middle, with the
