@@ -3,8 +3,8 @@
 //! A user who samples at 100 Hz to 4 kHz solves at that rate. This example makes movements as
 //! such a user would test the method: inputs of its own (dynamic-optimisation-like bursts, a
 //! maximal-effort burst, a slow movement, a reverse movement, co-contraction), forward-simulated
-//! by the continuous model at DT, and solved at the same DT, once with each discrete analogue of
-//! the activation dynamics ([`DiscreteAnalogue::Paper`] and [`DiscreteAnalogue::Switching`]).
+//! by the continuous model at DT, and solved at the same DT, once with each discrete analogue
+//! ([`DiscreteAnalogue::Paper`], [`DiscreteAnalogue::Switching`] and [`DiscreteAnalogue::Path`]).
 //! The bundled reference inputs (the demo's) come first, for comparison. The movements are feasible by construction (inputs in [0, 1]), so every infeasible sample
 //! and every spike is the discrete analogue's.
 //!
@@ -12,8 +12,8 @@
 //! 0.15 above or below both neighbours where the input used is not; `rms` the input RMS against
 //! the inputs used, each estimate at its input time t_k + 1.5 DT.
 //!
-//! With `--figure OUT.png` it also draws both analogues' inputs of the first movement (the demo's) at
-//! 0.25 ms over the inputs used.
+//! With `--figure OUT.png` it also draws each analogue's inputs of the first movement (the demo's)
+//! at 0.25 ms over the inputs used (OUT_paper.png, OUT_switching.png, OUT_path.png).
 //!
 //! Run: `cargo run --release --example 10_small_time_steps [-- --figure out/inputs_0.25ms.png]`
 
