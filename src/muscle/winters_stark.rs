@@ -666,6 +666,74 @@ pub(crate) mod tests {
         }
     }
 
+    /// The path analogue over the same low active states, long intervals, stretch and slack
+    /// histories: finite bounds, ordered while the tendon is taut, and the lower bound equal to
+    /// an independent fine integration of the CE along A's path at u = 0.
+    #[test]
+    fn the_path_analogues_bounds_never_fail_and_meet_a_fine_integration_along_the_path() {
+        let m = WintersStarkMuscle {
+            discrete: DiscreteAnalogue::Path,
+            ..paper_muscle()
+        };
+        let mut work = MuscleWork::new(WintersStarkWork::default());
+        let mut checked = 0;
+        for &dt in &[0.00025, 0.001, 0.01, 0.02] {
+            for &a in &[0.0, 0.001, 0.05, 0.6] {
+                for &e in &[0.0, 0.01, 1.0] {
+                    for &dl in &[-0.02, 0.0, 0.02] {
+                        for &offset in &[-0.003, 0.0, 0.007] {
+                            let mut h = history(&m, e, a, 0.3);
+                            h[LCE] += offset;
+                            let interval = Interval {
+                                history: &h,
+                                lengths: [0.3, 0.3 + dl * dt / 0.01],
+                                dt,
+                            };
+                            let label = format!("dt {dt} a {a} e {e} dl {dl} {offset}");
+                            let b = MuscleDynamics::dynamic_bounds(&m, &interval, &mut work)
+                                .unwrap_or_else(|err| panic!("{label}: {err}"));
+                            let taut = m.force_at(0.3, h[LCE]) > 0.0 && b.lower > 0.0;
+                            assert!(
+                                b.lower.is_finite() && b.upper.is_finite() && (b.lower <= b.upper || !taut),
+                                "{label}: {b:?}"
+                            );
+                            let (_, a_lo) = m.activation_step(&h, 0.0, dt);
+                            let path = super::super::ActiveStatePath::new(&m.activation, h[E], h[A], a_lo, dt);
+                            let mut reference = crate::integrate::KuttaMerson::new(
+                                1,
+                                crate::integrate::Tolerances {
+                                    abs_tol: 1e-12,
+                                    rel_tol: 1e-12,
+                                    min_step: 1e-14,
+                                    max_steps: 10_000_000,
+                                },
+                            );
+                            let [l0, l1] = interval.lengths;
+                            let mut y = [h[LCE]];
+                            reference
+                                .integrate(
+                                    |t, y, d| d[0] = m.contractile_velocity(path.at(t), l0 + (l1 - l0) * t / dt, y[0]),
+                                    0.0,
+                                    dt,
+                                    &mut y,
+                                    dt / 100.0,
+                                )
+                                .unwrap();
+                            let exact = m.force_at(l1, y[0]);
+                            assert!(
+                                (b.lower - exact).abs() <= 1e-6 * m.fmax,
+                                "{label}: F_lb {} vs {exact}",
+                                b.lower
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked >= 400, "{checked}");
+    }
+
     /// Low active states make the CE/SE equation stiff (A_r = A_min: 200 times the stiffness of
     /// A = 1); an explicit replay of the lower bound on the grid of the upper one can diverge.
     /// Every such interval must give finite bounds that are the forces of u = 0 and 1, and agree
