@@ -260,33 +260,40 @@ mod tests {
         assert_eq!(m.muscles[0].dynamics.max_isometric_force(), 2500.0);
     }
 
-    /// `discrete: switching` in the file and `load_with_discrete` give the same model, which
-    /// solves differently from the paper's analogue; an unknown name is a located error.
+    /// `discrete: switching` (or `path`) in the file and `load_with_discrete` give the same model,
+    /// which solves differently from the paper's analogue; an unknown name is a located error.
     #[test]
     fn the_discrete_analogue_is_read_from_the_file_or_set_on_loading() {
         use crate::inverse::{solve, InverseOptions};
         use crate::muscle::DiscreteAnalogue;
-        let text = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: switching,");
-        let from_file = Model::from_ron(&text, "switching.ron").unwrap();
-        let set = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching).unwrap();
         let paper = Model::happee1994_arm();
-        let sim = crate::forward::simulate(
-            &paper,
-            &crate::forward::Inputs {
-                muscle_names: paper.muscle_names(),
-                time: vec![0.0, 0.05, 0.06, 0.1, 0.11, 0.3],
-                values: vec![0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
-            },
-            &crate::forward::SimulationOptions::new(1, 0.002, 0.3),
-        )
-        .unwrap();
-        let [a, b, c] = [&from_file, &set, &paper].map(|m| solve(m, &sim.motion, &InverseOptions::default()).unwrap());
-        let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
-        assert!(same(&a.input, &b.input));
-        assert!(
-            !same(&a.input, &c.input),
-            "the switching analogue gave the paper's inputs"
-        );
+        for analogue in [DiscreteAnalogue::Switching, DiscreteAnalogue::Path] {
+            let text = HAPPEE1994_ARM.replace(
+                "fmax: 2500.0,",
+                &format!("fmax: 2500.0, discrete: {},", analogue.name()),
+            );
+            let from_file = Model::from_ron(&text, "analogue.ron").unwrap();
+            let set = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+            let sim = crate::forward::simulate(
+                &paper,
+                &crate::forward::Inputs {
+                    muscle_names: paper.muscle_names(),
+                    time: vec![0.0, 0.05, 0.06, 0.1, 0.11, 0.3],
+                    values: vec![0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0],
+                },
+                &crate::forward::SimulationOptions::new(1, 0.002, 0.3),
+            )
+            .unwrap();
+            let [a, b, c] =
+                [&from_file, &set, &paper].map(|m| solve(m, &sim.motion, &InverseOptions::default()).unwrap());
+            let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p == q || (p.is_nan() && q.is_nan()));
+            assert!(same(&a.input, &b.input));
+            assert!(
+                !same(&a.input, &c.input),
+                "the {} analogue gave the paper's inputs",
+                analogue.name()
+            );
+        }
         let wrong = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: held,");
         let err = Model::from_ron(&wrong, "wrong.ron").unwrap_err().to_string();
         assert!(err.contains("wrong.ron:") && err.contains("held"), "{err}");
