@@ -3,8 +3,8 @@
 //! A user who samples at 100 Hz to 4 kHz solves at that rate. This example makes movements as
 //! such a user would test the method: inputs of its own (dynamic-optimisation-like bursts, a
 //! maximal-effort burst, a slow movement, a reverse movement, co-contraction), forward-simulated
-//! by the continuous model at DT, and solved at the same DT, once with each discrete analogue of
-//! the activation dynamics ([`DiscreteAnalogue::Paper`] and [`DiscreteAnalogue::Switching`]).
+//! by the continuous model at DT, and solved at the same DT, once with each discrete analogue
+//! ([`DiscreteAnalogue::Paper`], [`DiscreteAnalogue::Switching`] and [`DiscreteAnalogue::Path`]).
 //! The bundled reference inputs (the demo's) come first, for comparison. The movements are feasible by construction (inputs in [0, 1]), so every infeasible sample
 //! and every spike is the discrete analogue's.
 //!
@@ -12,8 +12,8 @@
 //! 0.15 above or below both neighbours where the input used is not; `rms` the input RMS against
 //! the inputs used, each estimate at its input time t_k + 1.5 DT.
 //!
-//! With `--figure OUT.png` it also draws both analogues' inputs of the first movement (the demo's) at
-//! 0.25 ms over the inputs used.
+//! With `--figure OUT.png` it also draws each analogue's inputs of the first movement (the demo's)
+//! at 0.25 ms over the inputs used (OUT_paper.png, OUT_switching.png, OUT_path.png).
 //!
 //! Run: `cargo run --release --example 10_small_time_steps [-- --figure out/inputs_0.25ms.png]`
 
@@ -153,12 +153,16 @@ fn main() -> Result<()> {
     let figure = std::env::args().skip_while(|a| a != "--figure").nth(1);
     let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper)?;
     let switching = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching)?;
+    let path = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Path)?;
     let names = paper.muscle_names();
     println!(
-        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
-        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
+        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
+        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
     );
-    println!("{:<15} {:>7} | {:^22} | {:^22}", "", "", "paper", "switching");
+    println!(
+        "{:<15} {:>7} | {:^22} | {:^22} | {:^22}",
+        "", "", "paper", "switching", "path"
+    );
     for (label, duration, inputs) in movements(&names)? {
         for dt_ms in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
             let dt = dt_ms * 1e-3;
@@ -166,7 +170,7 @@ fn main() -> Result<()> {
             let motion = &simulation.motion;
             let mut row = format!("{label:<15} {dt_ms:>7} |");
             let mut notes = String::from(" spikes (input time/muscle/error):");
-            for model in [&paper, &switching] {
+            for model in [&paper, &switching, &path] {
                 let solution = solve(model, motion, &InverseOptions::default())?;
                 let (infeasible, spikes, rms) = measure(&solution, &inputs);
                 row += &format!(" {infeasible:>6} {:>6} {rms:>7.4} |", spikes.len());
@@ -179,8 +183,10 @@ fn main() -> Result<()> {
                 if let (Some(path), "bundled (demo)", true) = (&figure, label, dt_ms == 0.25) {
                     let analogue = if std::ptr::eq(model, &paper) {
                         "paper"
-                    } else {
+                    } else if std::ptr::eq(model, &switching) {
                         "switching"
+                    } else {
+                        "path"
                     };
                     let path = path.replace(".png", &format!("_{analogue}.png"));
                     myoinverse::plot::plot_solution(
