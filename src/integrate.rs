@@ -9,6 +9,10 @@
 //! dA/dt = 0 from both sides), so no event location and no hysteresis are needed: the error
 //! control sees at most a kink and shortens the step there.
 
+mod relaxation;
+
+pub use relaxation::{relax, Relaxed, NODE_COUNTS};
+
 use crate::{Error, Result};
 
 /// Tolerances and limits of the adaptive integrator.

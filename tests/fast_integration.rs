@@ -10,9 +10,9 @@ use myoinverse::inverse::{solve, InverseOptions, Solution};
 use myoinverse::muscle::ContractionMethod;
 use myoinverse::{Model, Motion};
 
-/// The exponential method's solve and the reference's; the default's worst relative force
-/// difference from the reference is printed.
-fn both(model: &Model, motion: &Motion) -> (Solution, Solution) {
+/// The exponential method's solve, the stretch quadrature's and the reference's; the
+/// default's worst relative force difference from the reference is printed.
+fn all(model: &Model, motion: &Motion) -> (Solution, Solution, Solution) {
     let run = |contraction: Option<ContractionMethod>| {
         solve(
             model,
@@ -34,7 +34,11 @@ fn both(model: &Model, motion: &Motion) -> (Solution, Solution) {
         default.diagnostics.muscle_simulations as f64 / samples,
         default.diagnostics.muscle_integration_steps as f64 / samples
     );
-    (run(Some(ContractionMethod::ExponentialRosenbrock)), reference)
+    (
+        run(Some(ContractionMethod::ExponentialRosenbrock)),
+        run(Some(ContractionMethod::StretchQuadrature)),
+        reference,
+    )
 }
 
 /// Largest |fast - reference| / max(|reference|, floor) over a column set, with where.
@@ -111,9 +115,11 @@ fn report(name: &str, model: &Model, fast: &Solution, reference: &Solution) {
 fn fast_and_reference_forces_agree_on_the_paper_arm() {
     let model = Model::happee1994_arm();
     let (_, motion, _) = common::reference_movement();
-    let (fast, reference) = both(&model, &motion);
+    let (fast, quadrature, reference) = all(&model, &motion);
     let worst = agreement("paper arm", &model, &fast, &reference);
     assert!(worst <= 1.0, "paper arm: {worst} of the allowance");
+    let worst = agreement("paper arm, quadrature", &model, &quadrature, &reference);
+    assert!(worst <= 1.0, "paper arm, quadrature: {worst} of the allowance");
 }
 
 #[test]
@@ -121,9 +127,12 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
     for copies in [1, 23] {
         let model = synergists::planar_arm_copies(copies, 0.003, 11);
         let motion = synergists::fast_reach(&model);
-        let (fast, reference) = both(&model, &motion);
+        let (fast, quadrature, reference) = all(&model, &motion);
         let name = format!("planar arm x{copies}");
         let worst = agreement(&name, &model, &fast, &reference);
+        assert!(worst <= 1.0, "{name}: {worst} of the allowance");
+        let name = format!("planar arm x{copies}, quadrature");
+        let worst = agreement(&name, &model, &quadrature, &reference);
         assert!(worst <= 1.0, "{name}: {worst} of the allowance");
     }
 }

@@ -3,8 +3,8 @@
 //! element with a series elastic tendon.
 
 use super::root::increasing_root;
-use super::MuscleCounters;
-use crate::integrate::{ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances};
+use super::{ForceVelocity, MuscleCounters, SeriesElastic};
+use crate::integrate::{relax, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -22,6 +22,63 @@ pub trait ContractileElement {
     /// with analytic curves gives them exactly.
     fn contractile_velocity_linearised(&self, active_state: f64, length: f64, contractile_length: f64) -> [f64; 3] {
         linearised_by_differences(self, active_state, length, contractile_length)
+    }
+
+    /// The CE velocity as a function of the series elastic stretch alone at active state
+    /// `active_state` (-), where it is one (a force-velocity relation driven by the SE force,
+    /// no force-length relation, no parallel element): what
+    /// [`ContractionMethod::StretchQuadrature`] needs. By default None (that method then
+    /// integrates as [`ContractionMethod::ExponentialRosenbrock`]).
+    fn stretch_equation(&self, active_state: f64) -> Option<StretchEquation<'_>> {
+        let _ = active_state;
+        None
+    }
+}
+
+/// dl_ce/dt = v(F_se(l_m - l_ce) / F_iso): a CE whose velocity depends on the SE stretch
+/// s = l_m - l_ce (m) alone. With l_m linear in time over an interval at rate r (m/s), the
+/// stretch obeys the autonomous ds/dt = r - v(F_se(s) / F_iso), which relaxes monotonically to
+/// the stretch where the CE moves with the musculotendon, F_se(s*) = F_iso f_v^-1(r).
+#[derive(Debug, Clone, Copy)]
+pub struct StretchEquation<'a> {
+    /// The CE force-velocity relation.
+    pub force_velocity: &'a dyn ForceVelocity,
+    /// The series elastic element.
+    pub series_elastic: &'a dyn SeriesElastic,
+    /// The CE's isometric force at the active state, A_r Fmax (N).
+    pub isometric_force: f64,
+}
+
+impl StretchEquation<'_> {
+    /// dl_ce/dt (m/s) at SE stretch `stretch` (m).
+    pub fn velocity(&self, stretch: f64) -> f64 {
+        self.force_velocity
+            .velocity(self.series_elastic.force(stretch) / self.isometric_force)
+    }
+
+    /// The stretch (m) at which dl_ce/dt = `velocity` (m/s), and the time constant (s) of the
+    /// relaxation to it, 1 / (dv/ds) there.
+    pub fn equilibrium(&self, velocity: f64) -> (f64, f64) {
+        let relative = self.force_velocity.relative_force(velocity);
+        let stretch = self.series_elastic.stretch(relative * self.isometric_force);
+        let slope = self.force_velocity.velocity_slope(relative) * self.series_elastic.stiffness(stretch)
+            / self.isometric_force;
+        (stretch, 1.0 / slope)
+    }
+
+    /// Whether both curves are one analytic formula over the stretches between `a` and `b` (m)
+    /// (no change of formula strictly between or at either end); false where a curve does not
+    /// say where it changes.
+    pub fn analytic_between(&self, a: f64, b: f64) -> bool {
+        let (Some(stretches), Some(forces)) = (self.series_elastic.pieces(), self.force_velocity.pieces()) else {
+            return false;
+        };
+        let apart = |x: f64, y: f64, at: f64| (x - at) * (y - at) > 0.0 || at.is_infinite();
+        let (fa, fb) = (
+            self.series_elastic.force(a) / self.isometric_force,
+            self.series_elastic.force(b) / self.isometric_force,
+        );
+        stretches.iter().all(|&at| apart(a, b, at)) && forces.iter().all(|&at| apart(fa, fb, at))
     }
 }
 
@@ -56,6 +113,14 @@ pub enum ContractionMethod {
     ExponentialRosenbrock,
     /// Kutta-Merson at tolerances 1e-12: the reference the other methods are tested against.
     Reference,
+    /// For an element with a [`StretchEquation`] (the Winters-Stark muscle without force-length
+    /// relation or parallel element): the stretch's autonomous equation solved through the time
+    /// it takes ([`crate::integrate::relax`]: a Chebyshev quadrature of 12, 24 or 48
+    /// evaluations, chosen at the bounds from its error estimate against
+    /// [`QUADRATURE_STRETCH_TOLERANCE`]). Elsewhere (other elements, an interval whose
+    /// stretches cross a change of formula of a curve, a quadrature that does not converge)
+    /// it integrates as [`ContractionMethod::ExponentialRosenbrock`].
+    StretchQuadrature,
 }
 
 /// Local error estimate per step (m of l_ce) allowed to the exponential method: what the
@@ -65,6 +130,16 @@ pub enum ContractionMethod {
 /// motions against the reference: forces within 1e-8 relative plus the search's resolution
 /// (tests/fast_integration.rs); 1e-9 m gave 1.2e-7 relative, 1e-12 m no better than 1e-10.
 pub const FAST_LENGTH_TOLERANCE: f64 = 1e-10;
+
+/// Largest error estimate (m of SE stretch, hence of l_ce) of the quadrature's end at the
+/// bounds of an interval; above it at 48 points the interval is integrated as
+/// [`ContractionMethod::ExponentialRosenbrock`]. The forces need 1e-8 |F| / k_se: 6e-12 m at
+/// the paper's muscle at rest, more above it.
+pub const QUADRATURE_STRETCH_TOLERANCE: f64 = 1e-14;
+
+/// Offsets from the equilibrium stretch (m) below which the quadrature relaxes along the
+/// linearisation (an error of the order of the offset squared times k_se / F, 1e-22 m).
+const LINEAR_STRETCH_OFFSET: f64 = 1e-12;
 
 /// Work memory of the CE/SE simulations of one muscle: the integrators and the grid of the
 /// current interval.
@@ -80,6 +155,9 @@ pub struct ContractionWork {
     /// The integration grid of the current interval (s from its start; the last is DT).
     pub grid: Vec<f64>,
     grid_other: Vec<f64>,
+    /// [`ContractionMethod::StretchQuadrature`]: the Chebyshev points of the current interval
+    /// (0: integrated on `grid` instead).
+    pub nodes: usize,
 }
 
 impl ContractionWork {
@@ -104,6 +182,7 @@ impl ContractionWork {
             ),
             grid: Vec::with_capacity(64),
             grid_other: Vec::with_capacity(64),
+            nodes: 0,
         }
     }
 }
@@ -173,6 +252,12 @@ impl ContractionStep {
         work: &mut ContractionWork,
         counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
+        work.nodes = 0;
+        if work.method == ContractionMethod::StretchQuadrature {
+            if let Some(found) = self.quadrature_bounds(muscle, a_lo, a_hi, work, counters) {
+                return Ok(found);
+            }
+        }
         work.grid.clear();
         let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
         if let Ok((lower, worst)) = self.replay(muscle, a_lo, work, counters) {
@@ -192,6 +277,76 @@ impl ContractionStep {
         ))
     }
 
+    /// The musculotendon's rate of lengthening over the interval (m/s).
+    fn rate(&self) -> f64 {
+        (self.lengths[1] - self.lengths[0]) / self.dt
+    }
+
+    /// The bounds by the quadrature with the fewest points whose error estimates meet
+    /// [`QUADRATURE_STRETCH_TOLERANCE`] at both; None where it does not apply (no stretch
+    /// equation, a change of a curve's formula between the start and an equilibrium, no
+    /// convergence at 48 points). The stretches from the start to the equilibrium of any active
+    /// state between `a_lo` and `a_hi` lie within those of the two (the equilibrium's relative
+    /// force does not depend on A, the start's falls with it), so the check at the two holds
+    /// for the search between them.
+    fn quadrature_bounds<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a_lo: f64,
+        a_hi: f64,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Option<((f64, f64), (f64, f64))> {
+        let start = self.lengths[0] - self.start_length;
+        for a in [a_lo, a_hi] {
+            let equation = muscle.stretch_equation(a)?;
+            let (equilibrium, _) = equation.equilibrium(self.rate());
+            if !equation.analytic_between(start, equilibrium) {
+                return None;
+            }
+        }
+        for nodes in NODE_COUNTS {
+            let (lower, lower_error) = self.relaxation(muscle, a_lo, nodes, counters).ok()?;
+            let (upper, upper_error) = self.relaxation(muscle, a_hi, nodes, counters).ok()?;
+            if lower_error.max(upper_error) <= QUADRATURE_STRETCH_TOLERANCE {
+                work.nodes = nodes;
+                return Some((lower, upper));
+            }
+        }
+        None
+    }
+
+    /// (l_ce, F) at the end of the interval with A = `a` held, by the quadrature on `nodes`
+    /// points, with its error estimate (m).
+    fn relaxation<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a: f64,
+        nodes: usize,
+        counters: &mut MuscleCounters,
+    ) -> Result<((f64, f64), f64)> {
+        let equation = muscle
+            .stretch_equation(a)
+            .ok_or_else(|| Error::invalid("the contractile element has no stretch equation"))?;
+        let rate = self.rate();
+        let (equilibrium, time_constant) = equation.equilibrium(rate);
+        let start = self.lengths[0] - self.start_length;
+        let relaxed = relax(
+            |s| rate - equation.velocity(s),
+            equilibrium,
+            time_constant,
+            start,
+            self.dt,
+            nodes,
+            LINEAR_STRETCH_OFFSET,
+        )
+        .map_err(|e| Error::invalid(format!("CE/SE relaxation with A = {a:.6}: {e}")))?;
+        counters.simulations += 1;
+        counters.integration_steps += relaxed.evaluations as u64;
+        let end = self.lengths[1] - relaxed.end;
+        Ok(((end, muscle.force_at(self.lengths[1], end)), relaxed.error))
+    }
+
     /// An adaptive simulation that records its steps into `work.grid` (or `work.grid_other`).
     fn adaptive<C: ContractileElement + ?Sized>(
         &self,
@@ -209,6 +364,7 @@ impl ContractionStep {
             fast,
             grid,
             grid_other,
+            ..
         } = work;
         let points = if other { grid_other } else { grid };
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}"));
@@ -228,7 +384,7 @@ impl ContractionStep {
                 counters.integration_steps += (steps.accepted + steps.rejected) as u64;
                 y[0]
             }
-            ContractionMethod::ExponentialRosenbrock => {
+            ContractionMethod::ExponentialRosenbrock | ContractionMethod::StretchQuadrature => {
                 let (linearised, value) = self.equation(muscle, a);
                 let (y, steps) = fast
                     .integrate_recording(linearised, value, 0.0, dt, self.start_length, points)
@@ -269,6 +425,11 @@ impl ContractionStep {
         work: &mut ContractionWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
+        if work.nodes > 0 {
+            return self
+                .relaxation(muscle, active_state, work.nodes, counters)
+                .map(|(end, _)| end);
+        }
         self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
     }
 
@@ -303,7 +464,7 @@ impl ContractionStep {
                     .map_err(failed)?;
                 (y[0], worst)
             }
-            ContractionMethod::ExponentialRosenbrock => {
+            ContractionMethod::ExponentialRosenbrock | ContractionMethod::StretchQuadrature => {
                 let (linearised, value) = self.equation(muscle, active_state);
                 fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)
                     .map_err(failed)?
@@ -346,21 +507,17 @@ mod tests {
     use crate::muscle::winters_stark::tests::paper_muscle;
     use crate::muscle::{Interval, MuscleModel};
 
-    /// The exponential method keeps the contracts of the default: the bounds are bit-equal to
-    /// the discrete step at u = 0 and 1, the inverse recovers the input of a discrete step, and
-    /// the bounds agree with the reference to 1e-8 relative (floor 1 N), over rest, rises,
-    /// falls, stretch and shortening, low active states and long intervals.
-    #[test]
-    fn the_exponential_method_keeps_the_contracts_and_meets_the_reference() {
+    /// The fast methods keep the contracts of the default: the bounds are bit-equal to the
+    /// discrete step at u = 0 and 1, the inverse recovers the input of a discrete step, and the
+    /// bounds agree with the reference, over rest, rises, falls, stretch and shortening, low
+    /// active states and long intervals.
+    fn check_contracts(method: ContractionMethod, against: Against, relative: f64, allowance: f64) -> (usize, usize) {
         let m = paper_muscle();
         let work_of = |method| m.new_work_with(method);
-        let (mut fast, mut reference) = (
-            work_of(ContractionMethod::ExponentialRosenbrock),
-            work_of(ContractionMethod::Reference),
-        );
+        let (mut fast, mut reference) = (work_of(method), work_of(ContractionMethod::Reference));
         let mut c = MuscleCounters::default();
         let (mut next, mut inv) = ([0.0; 3], [0.0; 3]);
-        let mut checked = 0;
+        let (mut checked, mut by_quadrature, mut worst) = (0, 0, 0.0_f64);
         for &dt in &[0.002, 0.01, 0.02] {
             for &(e, a) in &[(0.0, 0.0), (0.6, 0.2), (0.2, 0.7), (1.0, 1.0), (0.01, 0.001)] {
                 for &dl in &[-0.004, 0.0, 0.003] {
@@ -373,14 +530,17 @@ mod tests {
                         dt,
                     };
                     let b = m.dynamic_bounds(&interval, &mut fast, &mut c).unwrap();
+                    by_quadrature += usize::from(fast.contraction.nodes > 0);
                     let r = m.dynamic_bounds(&interval, &mut reference, &mut c).unwrap();
-                    // 1e-8 relative plus 1e-10 Fmax (0.25 uN): the worst measured is 9e-8 N at
-                    // 7.4 N (the lower bound from rest, shortening, DT = 2 ms), 1.3e-8 relative,
-                    // and halving the tolerance does not reduce it (open)
-                    for (x, y) in [(b.lower, r.lower), (b.upper, r.upper)] {
+                    let r = match against {
+                        Against::Reference => [r.lower, r.upper],
+                        Against::FineSteps => r.activation.map(|a| fine_steps_at(&m, &interval, a, 20_000)),
+                    };
+                    for (x, y) in [(b.lower, r[0]), (b.upper, r[1])] {
+                        worst = worst.max((x - y).abs() / y.abs());
                         assert!(
-                            (x - y).abs() <= 1e-8 * y.abs() + 1e-10 * m.fmax,
-                            "dt {dt} e {e} a {a} dl {dl}: {x} vs reference {y}"
+                            (x - y).abs() <= relative * y.abs() + allowance * m.fmax,
+                            "{method:?} dt {dt} e {e} a {a} dl {dl}: {x} vs reference {y}"
                         );
                     }
                     for (u, bound) in [(0.0, b.lower), (1.0, b.upper)] {
@@ -396,7 +556,7 @@ mod tests {
                         m.invert(&interval, &b, f, &mut fast, &mut c, &mut inv).unwrap();
                         assert!(
                             (inv[1] - next[1]).abs() < 1e-10,
-                            "dt {dt} e {e} a {a} dl {dl} u {u}: A {} vs {}",
+                            "{method:?} dt {dt} e {e} a {a} dl {dl} u {u}: A {} vs {}",
                             inv[1],
                             next[1]
                         );
@@ -405,6 +565,63 @@ mod tests {
                 }
             }
         }
+        eprintln!("{method:?}: {by_quadrature} of 45 intervals by the quadrature, worst bound {worst:.2e} relative");
+        (checked, by_quadrature)
+    }
+
+    /// What the bounds are compared with.
+    enum Against {
+        /// [`ContractionMethod::Reference`].
+        Reference,
+        /// [`fine_steps_at`] with 20,000 steps.
+        FineSteps,
+    }
+
+    /// The force at the end of `interval` with A = `a` held, by the classical Runge-Kutta
+    /// method on `steps` equal steps (h |J| < 0.01 at 20,000 steps of the longest interval
+    /// here): independent of the error estimates of the adaptive methods (the reference mode
+    /// replays the lower bound on the upper's grid, and Merson's estimate is exact only for
+    /// linear equations).
+    fn fine_steps_at(m: &crate::muscle::WintersStarkMuscle, interval: &Interval, a: f64, steps: usize) -> f64 {
+        let [l0, l1] = interval.lengths;
+        let dt = interval.dt;
+        let f = |t: f64, y: f64| m.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y);
+        let h = dt / steps as f64;
+        let mut y = interval.history[2];
+        for i in 0..steps {
+            let t = i as f64 * h;
+            let k1 = f(t, y);
+            let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
+            let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
+            let k4 = f(t + h, y + h * k3);
+            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        m.force_at(l1, y)
+    }
+
+    /// The exponential method against the reference: 1e-8 relative plus 1e-10 Fmax (0.25 uN):
+    /// the worst is 9e-8 N at 7.4 N (the lower bound from rest, shortening, DT = 2 ms), 1.3e-8
+    /// relative, which is the reference's own error there (it replays the lower bound on the
+    /// upper bound's grid; against the fine steps it is 1.2e-8 off, the quadrature 5e-12).
+    #[test]
+    fn the_exponential_method_keeps_the_contracts_and_meets_the_reference() {
+        let (checked, _) = check_contracts(
+            ContractionMethod::ExponentialRosenbrock,
+            Against::Reference,
+            1e-8,
+            1e-10,
+        );
         assert!(checked > 60, "{checked}");
+    }
+
+    /// The quadrature against 20,000 classical Runge-Kutta steps (which agree with 40,000 to
+    /// 5e-11 relative at worst): 1e-10 relative, on the quadrature in nearly every interval
+    /// (measured: 5.7e-11 at worst, the fine steps' own resolution).
+    #[test]
+    fn the_stretch_quadrature_keeps_the_contracts_and_meets_fine_steps() {
+        let (checked, by_quadrature) =
+            check_contracts(ContractionMethod::StretchQuadrature, Against::FineSteps, 1e-10, 0.0);
+        assert!(checked > 60, "{checked}");
+        assert!(by_quadrature >= 40, "{by_quadrature} of 45 intervals by the quadrature");
     }
 }

@@ -15,6 +15,12 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
         (self.force(stretch), self.stiffness(stretch))
     }
+    /// The two stretches (m) at which the curve may change its formula: between and beyond
+    /// them it is analytic (infinite for fewer changes). None, the default: not known (the
+    /// quadrature of the CE/SE relaxation is then not used).
+    fn pieces(&self) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// Force-length relation of the parallel elastic element, a function of the CE length.
@@ -68,6 +74,11 @@ impl SeriesElastic for ExponentialSeriesElastic {
         } else {
             (scale * k * stretch, scale * k)
         }
+    }
+
+    /// The exponential from zero stretch, its tangent below.
+    fn pieces(&self) -> Option<[f64; 2]> {
+        Some([0.0, f64::INFINITY])
     }
 
     fn stretch(&self, force: f64) -> f64 {

@@ -20,6 +20,12 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_and_slope(&self, relative_force: f64) -> (f64, f64) {
         (self.velocity(relative_force), self.velocity_slope(relative_force))
     }
+    /// The two relative forces at which the curve may change its formula: between and beyond
+    /// them it is analytic (infinite for fewer changes). None, the default: not known (the
+    /// quadrature of the CE/SE relaxation is then not used).
+    fn pieces(&self) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// The paper's smooth curve `v = P4 (tan(F_r / P2 - P1) - P3)` (Table 1 as reconstructed).
@@ -94,6 +100,11 @@ impl ForceVelocity for TangentForceVelocity {
         // one tangent for both: d tan(x) / dx = 1 + tan^2 x
         let tan = (fr / self.p2 - self.p1).tan();
         (self.p4 * (tan - self.p3), self.p4 / self.p2 * (1.0 + tan * tan))
+    }
+
+    /// The tangent between F_r = 0 and F_hi, lines beyond.
+    fn pieces(&self) -> Option<[f64; 2]> {
+        Some([0.0, self.force_high()])
     }
 
     fn relative_force(&self, v: f64) -> f64 {

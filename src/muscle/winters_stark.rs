@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
+use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork, StretchEquation};
 use super::root::increasing_root;
 use super::{
     ActivationDynamics, ActiveForceLength, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval, InverseStep,
@@ -101,6 +101,17 @@ impl ContractileElement for WintersStarkMuscle {
         let (velocity, slope) = self.force_velocity.velocity_and_slope(force / isometric);
         let slope = slope * stiffness / isometric;
         [velocity, -slope, slope]
+    }
+
+    fn stretch_equation(&self, active_state: f64) -> Option<StretchEquation<'_>> {
+        if self.parallel_elastic.is_some() || self.force_length.is_some() {
+            return None;
+        }
+        Some(StretchEquation {
+            force_velocity: &*self.force_velocity,
+            series_elastic: &*self.series_elastic,
+            isometric_force: self.activation.rescaled(active_state) * self.fmax,
+        })
     }
 }
 

@@ -1,0 +1,251 @@
+//! The end of a relaxation by quadrature: an autonomous scalar equation dy/dt = g(y) with a
+//! stable equilibrium y* (g(y*) = 0, g'(y*) = -1/tau < 0), solved over a span T not by steps
+//! in time but through the time it takes to get anywhere, t(y) = integral dy / g(y).
+//!
+//! Between y(0) and y* the solution is monotone, so with delta = y - y* and
+//! q(delta) = -delta / g(y* + delta) (> 0, tending to tau at the equilibrium)
+//!
+//! T = tau ln(delta_0 / delta_T) + integral_{delta_T}^{delta_0} p(delta) d delta,
+//! p(delta) = (q(delta) - tau) / delta,
+//!
+//! where the logarithm carries the whole singularity of 1/g at y* and p is as smooth as g
+//! (analytic where g is). p is interpolated at Chebyshev points of [0, delta_0] (the only
+//! evaluations of g), its Chebyshev series integrated exactly, and T = span solved for
+//! delta_T = delta_0 e^{-w} by Newton's method in w, which costs no further evaluation of g.
+//! A stiff relaxation (T / tau large) is no harder than a slow one: the stiffness is in the
+//! logarithm, and the accuracy follows the smoothness of g alone (the last Chebyshev
+//! coefficients estimate it).
+
+use std::sync::OnceLock;
+
+use crate::{Error, Result};
+
+/// The Chebyshev point counts the caller may ask for (coarse to fine).
+pub const NODE_COUNTS: [usize; 3] = [12, 24, 48];
+const MOST_NODES: usize = 48;
+
+/// Per point count: the points x_j in (0, 1) and the table cos(k theta_j) by k then j.
+struct Table {
+    points: Vec<f64>,
+    cosines: Vec<f64>,
+}
+
+fn tables() -> &'static [Table; 3] {
+    static TABLES: OnceLock<[Table; 3]> = OnceLock::new();
+    TABLES.get_or_init(|| {
+        NODE_COUNTS.map(|n| {
+            let theta = |j: usize| std::f64::consts::PI * (j as f64 + 0.5) / n as f64;
+            Table {
+                points: (0..n).map(|j| 0.5 * (1.0 + theta(j).cos())).collect(),
+                cosines: (0..n)
+                    .flat_map(|k| (0..n).map(move |j| (k as f64 * theta(j)).cos()))
+                    .collect(),
+            }
+        })
+    })
+}
+
+/// The end of one relaxation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Relaxed {
+    /// y(span), in the units of y.
+    pub end: f64,
+    /// Estimate of the error of `end` from the truncated Chebyshev series (units of y).
+    pub error: f64,
+    /// Evaluations of g.
+    pub evaluations: usize,
+}
+
+/// y(span) of dy/dt = `rate`(y) from y(0) = `start`, where `rate` has the stable equilibrium
+/// `equilibrium` with time constant `time_constant` (s; -1 / rate'(equilibrium)), by the
+/// quadrature above on `nodes` Chebyshev points (one of [`NODE_COUNTS`]). `rate` must be
+/// analytic between `start` and the equilibrium, and of the sign of `equilibrium - y` there.
+///
+/// An offset |start - equilibrium| at most `linear_offset` is relaxed along the linearisation,
+/// delta_T = delta_0 e^{-T/tau} (its error is of the order of the offset squared times the
+/// curvature of g over its slope); 0 uses the quadrature for every nonzero offset.
+/// Errors: no positive time constant, or `rate` not finite or of the wrong sign (not a
+/// relaxation towards `equilibrium`).
+pub fn relax<G>(
+    mut rate: G,
+    equilibrium: f64,
+    time_constant: f64,
+    start: f64,
+    span: f64,
+    nodes: usize,
+    linear_offset: f64,
+) -> Result<Relaxed>
+where
+    G: FnMut(f64) -> f64,
+{
+    let tau = time_constant;
+    if !(tau > 0.0 && tau.is_finite() && span >= 0.0 && equilibrium.is_finite() && start.is_finite()) {
+        return Err(Error::invalid(format!(
+            "relaxation with time constant {tau:e} s over {span:e} s from {start} to {equilibrium}"
+        )));
+    }
+    let d0 = start - equilibrium;
+    if d0.abs() <= linear_offset || span == 0.0 {
+        return Ok(Relaxed {
+            end: equilibrium + d0 * (-span / tau).exp(),
+            error: 0.0,
+            evaluations: 0,
+        });
+    }
+    let level = NODE_COUNTS
+        .iter()
+        .position(|&k| k == nodes)
+        .ok_or_else(|| Error::invalid(format!("{nodes} Chebyshev points: not one of {NODE_COUNTS:?}")))?;
+    let table = &tables()[level];
+    let n = nodes;
+    // p at the points
+    let mut values = [0.0; MOST_NODES];
+    for (value, &x) in values.iter_mut().zip(&table.points) {
+        let delta = d0 * x;
+        let g = rate(equilibrium + delta);
+        let q = -delta / g;
+        if !(q > 0.0 && q.is_finite()) {
+            return Err(Error::invalid(format!(
+                "not a relaxation towards {equilibrium}: rate {g} at {}",
+                equilibrium + delta
+            )));
+        }
+        *value = (q - tau) / delta;
+    }
+    // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
+    let mut a = [0.0; MOST_NODES + 2];
+    for (k, coefficient) in a.iter_mut().take(n).enumerate() {
+        let row = &table.cosines[k * n..(k + 1) * n];
+        let sum: f64 = row.iter().zip(&values[..n]).map(|(c, v)| c * v).sum();
+        *coefficient = 2.0 * sum / n as f64;
+    }
+    a[0] *= 0.5;
+    // the antiderivative in t, B = sum_k b_k T_k: b_k = (a_{k-1} - a_{k+1}) / (2k), with a_0
+    // counted twice in b_1 (the usual series halves it)
+    let mut b = [0.0; MOST_NODES + 1];
+    b[1] = a[0] - 0.5 * a[2];
+    for k in 2..=n {
+        b[k] = (a[k - 1] - a[k + 1]) / (2.0 * k as f64);
+    }
+    let b_at_one: f64 = b[..=n].iter().sum();
+    // integral over [x, 1] of p(d0 x') dx' = (B(1) - B(2x - 1)) / 2; solve
+    // psi(w) = tau w + d0 (B(1) - B(2 e^{-w} - 1)) / 2 - span = 0, psi' = q(d0 e^{-w}) > 0
+    let (mut w, mut low, mut high) = (span / tau, 0.0_f64, f64::INFINITY);
+    let mut converged = false;
+    for _ in 0..100 {
+        let x = (-w).exp();
+        let t = 2.0 * x - 1.0;
+        let psi = tau * w + 0.5 * d0 * (b_at_one - clenshaw(&b[..=n], t)) - span;
+        let slope = tau + d0 * x * clenshaw(&a[..n], t);
+        if psi < 0.0 {
+            low = w;
+        } else {
+            high = w;
+        }
+        if !(slope > 0.0 && slope.is_finite()) || psi == 0.0 {
+            converged = psi == 0.0;
+            break;
+        }
+        let mut next = w - psi / slope;
+        if !(next > low && next < high) {
+            next = if high.is_finite() {
+                0.5 * (low + high)
+            } else {
+                2.0 * low.max(w) + 1.0
+            };
+        }
+        let done = (next - w).abs() <= 1e-14 * (1.0 + w);
+        w = next;
+        if done {
+            converged = true;
+            break;
+        }
+    }
+    let x = (-w).exp();
+    let end_offset = d0 * x;
+    let q_end = tau + d0 * x * clenshaw(&a[..n], 2.0 * x - 1.0);
+    if !converged || !(q_end > 0.0) || !end_offset.is_finite() {
+        return Err(Error::invalid(format!(
+            "relaxation from {start} towards {equilibrium}: the time equation did not converge"
+        )));
+    }
+    // an error e in the integral moves w by e / q(delta_T), and delta_T by delta_T times that
+    let tail = a[n - 1].abs() + a[n - 2].abs() + 1e-16 * a[0].abs();
+    Ok(Relaxed {
+        end: equilibrium + end_offset,
+        error: end_offset.abs() * d0.abs() * tail / q_end,
+        evaluations: n,
+    })
+}
+
+/// sum_k c_k T_k(t) by Clenshaw's recurrence.
+fn clenshaw(c: &[f64], t: f64) -> f64 {
+    let (mut b1, mut b2) = (0.0, 0.0);
+    for &ck in c.iter().skip(1).rev() {
+        let b0 = ck + 2.0 * t * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    c[0] + t * b1 - b2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// dy/dt = -l y (1 - y / K): the logistic relaxation to 0, exact solution
+    /// y = K y0 e^{-l t} / (K - y0 + y0 e^{-l t}); 1/g has its pole at y = K.
+    fn logistic(l: f64, k: f64, y0: f64, t: f64) -> f64 {
+        let e = (-l * t).exp();
+        k * y0 * e / (k - y0 + y0 * e)
+    }
+
+    #[test]
+    fn a_logistic_relaxation_is_exact_to_rounding_from_slow_to_stiff() {
+        let k = 3.0;
+        for &l in &[0.5, 10.0, 1e3] {
+            for &y0 in &[-2.0, -0.4, 1e-7, 0.7, 1.8] {
+                for &span in &[1e-4, 0.01, 0.3, 2.0] {
+                    let exact = logistic(l, k, y0, span);
+                    let r = relax(|y| -l * y * (1.0 - y / k), 0.0, 1.0 / l, y0, span, 24, 0.0).unwrap();
+                    assert!(
+                        (r.end - exact).abs() <= 1e-14 * y0.abs() + 1e-300,
+                        "l {l} y0 {y0} T {span}: {} vs {exact} (estimate {:e})",
+                        r.end,
+                        r.error
+                    );
+                    assert!(r.error <= 1e-13 * y0.abs(), "{r:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_error_estimate_falls_with_the_points_and_bounds_the_error() {
+        // the pole of 1/g at y = K close to the start: slow convergence, honestly estimated
+        let (l, k, y0, span) = (20.0, 1.0, 0.8, 0.05);
+        let exact = logistic(l, k, y0, span);
+        let mut last = f64::INFINITY;
+        for n in NODE_COUNTS {
+            let r = relax(|y| -l * y * (1.0 - y / k), 0.0, 1.0 / l, y0, span, n, 0.0).unwrap();
+            let error = (r.end - exact).abs();
+            assert!(
+                error <= 10.0 * r.error + 1e-15,
+                "{n}: error {error:e}, estimate {:e}",
+                r.error
+            );
+            assert!(r.error < last, "{n}: {:e} after {last:e}", r.error);
+            last = r.error;
+        }
+        assert!(last < 1e-9, "{last:e}");
+    }
+
+    #[test]
+    fn an_equation_that_does_not_relax_is_an_error() {
+        assert!(relax(|y| y, 0.0, 1.0, 0.5, 1.0, 12, 0.0).is_err());
+        assert!(relax(|y| -y, 0.0, -1.0, 0.5, 1.0, 12, 0.0).is_err());
+        assert!(relax(|y| -y, 0.0, 1.0, 0.5, 1.0, 13, 0.0).is_err());
+        let at_rest = relax(|y| -y, 0.25, 1.0, 0.25, 1.0, 12, 0.0).unwrap();
+        assert_eq!(at_rest.end, 0.25);
+    }
+}
