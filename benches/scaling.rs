@@ -43,7 +43,7 @@ fn bench(c: &mut Criterion) {
 
 /// The CE/SE integrators against each other in one process (ratios robust to the machine's
 /// load), at 138 muscles: the default Kutta-Merson (1e-9), the exponential Rosenbrock method
-/// (1e-10 m), the reference Kutta-Merson (1e-12), and static mode.
+/// (1e-10 m), the stretch quadrature, the reference Kutta-Merson (1e-12), and static mode.
 fn integrators(c: &mut Criterion) {
     let mut group = c.benchmark_group("integrators_138_muscles_fast_reach_91_samples");
     group.sample_size(10).measurement_time(Duration::from_secs(5));
@@ -55,6 +55,13 @@ fn integrators(c: &mut Criterion) {
             "exponential_rosenbrock",
             InverseOptions {
                 contraction: Some(ContractionMethod::ExponentialRosenbrock),
+                ..Default::default()
+            },
+        ),
+        (
+            "stretch_quadrature",
+            InverseOptions {
+                contraction: Some(ContractionMethod::StretchQuadrature),
                 ..Default::default()
             },
         ),

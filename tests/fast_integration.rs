@@ -136,3 +136,30 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
         assert!(worst <= 1.0, "{name}: {worst} of the allowance");
     }
 }
+
+/// DAS3's 138 Schutte1993 elements over the first samples of the bundled anteflexion. They
+/// have no stretch equation, so the quadrature method integrates them as the default
+/// Kutta-Merson does, bit for bit; the default's and the exponential method's differences from
+/// the reference are printed (measured: 2.9e-5 and 3.3e-4 relative, the latter on a lower
+/// bound at 7.2 N: the exponential method on a linearisation by differences is not accurate
+/// there).
+#[test]
+fn the_quadrature_leaves_das3_to_the_default_integrator() {
+    use myoinverse::shoulder;
+    let model = shoulder::shoulder().unwrap();
+    let motion = shoulder::motion_from_storage(
+        &model,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
+    let (fast, quadrature, reference) = all(&model, &motion);
+    let default = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    assert_eq!(default.force, quadrature.force, "DAS3");
+    assert_eq!(default.force_lb, quadrature.force_lb, "DAS3");
+    report("DAS3, exponential", &model, &fast, &reference);
+    // the option reaches OpenSim's muscles: the reference differs from the default
+    assert_ne!(default.force_lb, reference.force_lb);
+}

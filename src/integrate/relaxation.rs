@@ -21,7 +21,7 @@ use std::sync::OnceLock;
 use crate::{Error, Result};
 
 /// The Chebyshev point counts the caller may ask for (coarse to fine).
-pub const NODE_COUNTS: [usize; 3] = [12, 24, 48];
+pub const NODE_COUNTS: [usize; 3] = [16, 24, 48];
 const MOST_NODES: usize = 48;
 
 /// Per point count: the points x_j in (0, 1) and the table cos(k theta_j) by k then j.
@@ -56,10 +56,13 @@ pub struct Relaxed {
     pub evaluations: usize,
 }
 
-/// y(span) of dy/dt = `rate`(y) from y(0) = `start`, where `rate` has the stable equilibrium
-/// `equilibrium` with time constant `time_constant` (s; -1 / rate'(equilibrium)), by the
-/// quadrature above on `nodes` Chebyshev points (one of [`NODE_COUNTS`]). `rate` must be
-/// analytic between `start` and the equilibrium, and of the sign of `equilibrium - y` there.
+/// y(span) of dy/dt = g(y) from y(0) = `start`, where g has the stable equilibrium
+/// `equilibrium` with time constant `time_constant` (s; -1 / g'(equilibrium)), by the
+/// quadrature above on `nodes` Chebyshev points (one of [`NODE_COUNTS`]). `rate(delta)` is
+/// g(equilibrium + delta), best computed as a difference from g(equilibrium) = 0 without
+/// cancellation (the quadrature divides it by delta twice, and the error estimate sees its
+/// rounding near the equilibrium); g must be analytic between `start` and the equilibrium,
+/// and of the sign of -delta there.
 ///
 /// An offset |start - equilibrium| at most `linear_offset` is relaxed along the linearisation,
 /// delta_T = delta_0 e^{-T/tau} (its error is of the order of the offset squared times the
@@ -102,7 +105,7 @@ where
     let mut values = [0.0; MOST_NODES];
     for (value, &x) in values.iter_mut().zip(&table.points) {
         let delta = d0 * x;
-        let g = rate(equilibrium + delta);
+        let g = rate(delta);
         let q = -delta / g;
         if !(q > 0.0 && q.is_finite()) {
             return Err(Error::invalid(format!(
@@ -207,7 +210,7 @@ mod tests {
             for &y0 in &[-2.0, -0.4, 1e-7, 0.7, 1.8] {
                 for &span in &[1e-4, 0.01, 0.3, 2.0] {
                     let exact = logistic(l, k, y0, span);
-                    let r = relax(|y| -l * y * (1.0 - y / k), 0.0, 1.0 / l, y0, span, 24, 0.0).unwrap();
+                    let r = relax(|d| -l * d * (1.0 - d / k), 0.0, 1.0 / l, y0, span, 24, 0.0).unwrap();
                     assert!(
                         (r.end - exact).abs() <= 1e-14 * y0.abs() + 1e-300,
                         "l {l} y0 {y0} T {span}: {} vs {exact} (estimate {:e})",
@@ -227,7 +230,7 @@ mod tests {
         let exact = logistic(l, k, y0, span);
         let mut last = f64::INFINITY;
         for n in NODE_COUNTS {
-            let r = relax(|y| -l * y * (1.0 - y / k), 0.0, 1.0 / l, y0, span, n, 0.0).unwrap();
+            let r = relax(|d| -l * d * (1.0 - d / k), 0.0, 1.0 / l, y0, span, n, 0.0).unwrap();
             let error = (r.end - exact).abs();
             assert!(
                 error <= 10.0 * r.error + 1e-15,
@@ -242,10 +245,10 @@ mod tests {
 
     #[test]
     fn an_equation_that_does_not_relax_is_an_error() {
-        assert!(relax(|y| y, 0.0, 1.0, 0.5, 1.0, 12, 0.0).is_err());
-        assert!(relax(|y| -y, 0.0, -1.0, 0.5, 1.0, 12, 0.0).is_err());
-        assert!(relax(|y| -y, 0.0, 1.0, 0.5, 1.0, 13, 0.0).is_err());
-        let at_rest = relax(|y| -y, 0.25, 1.0, 0.25, 1.0, 12, 0.0).unwrap();
+        assert!(relax(|d| d, 0.0, 1.0, 0.5, 1.0, 16, 0.0).is_err());
+        assert!(relax(|d| -d, 0.0, -1.0, 0.5, 1.0, 16, 0.0).is_err());
+        assert!(relax(|d| -d, 0.0, 1.0, 0.5, 1.0, 13, 0.0).is_err());
+        let at_rest = relax(|d| -d, 0.25, 1.0, 0.25, 1.0, 16, 0.0).unwrap();
         assert_eq!(at_rest.end, 0.25);
     }
 }

@@ -28,7 +28,7 @@ pub trait ContractileElement {
     /// `active_state` (-), where it is one (a force-velocity relation driven by the SE force,
     /// no force-length relation, no parallel element): what
     /// [`ContractionMethod::StretchQuadrature`] needs. By default None (that method then
-    /// integrates as [`ContractionMethod::ExponentialRosenbrock`]).
+    /// integrates as [`ContractionMethod::KuttaMerson`]).
     fn stretch_equation(&self, active_state: f64) -> Option<StretchEquation<'_>> {
         let _ = active_state;
         None
@@ -56,14 +56,22 @@ impl StretchEquation<'_> {
             .velocity(self.series_elastic.force(stretch) / self.isometric_force)
     }
 
-    /// The stretch (m) at which dl_ce/dt = `velocity` (m/s), and the time constant (s) of the
-    /// relaxation to it, 1 / (dv/ds) there.
-    pub fn equilibrium(&self, velocity: f64) -> (f64, f64) {
+    /// The stretch (m) at which dl_ce/dt = `velocity` (m/s), the relative force there (-), and
+    /// the time constant (s) of the relaxation to it, 1 / (dv/ds) there.
+    pub fn equilibrium(&self, velocity: f64) -> (f64, f64, f64) {
         let relative = self.force_velocity.relative_force(velocity);
         let stretch = self.series_elastic.stretch(relative * self.isometric_force);
         let slope = self.force_velocity.velocity_slope(relative) * self.series_elastic.stiffness(stretch)
             / self.isometric_force;
-        (stretch, 1.0 / slope)
+        (stretch, relative, 1.0 / slope)
+    }
+
+    /// v(stretch + change) - v(stretch) (m/s) at `stretch` (m) of relative force `relative`
+    /// (-), through the curves' differences (no cancellation for a small change).
+    pub fn velocity_difference(&self, stretch: f64, relative: f64, change: f64) -> f64 {
+        let force = self.series_elastic.force_difference(stretch, change);
+        self.force_velocity
+            .velocity_difference(relative, force / self.isometric_force)
     }
 
     /// Whether both curves are one analytic formula over the stretches between `a` and `b` (m)
@@ -115,11 +123,11 @@ pub enum ContractionMethod {
     Reference,
     /// For an element with a [`StretchEquation`] (the Winters-Stark muscle without force-length
     /// relation or parallel element): the stretch's autonomous equation solved through the time
-    /// it takes ([`crate::integrate::relax`]: a Chebyshev quadrature of 12, 24 or 48
+    /// it takes ([`crate::integrate::relax`]: a Chebyshev quadrature of 16, 24 or 48
     /// evaluations, chosen at the bounds from its error estimate against
-    /// [`QUADRATURE_STRETCH_TOLERANCE`]). Elsewhere (other elements, an interval whose
-    /// stretches cross a change of formula of a curve, a quadrature that does not converge)
-    /// it integrates as [`ContractionMethod::ExponentialRosenbrock`].
+    /// [`QUADRATURE_STRETCH_TOLERANCE`]). Elsewhere (other elements such as OpenSim's, an
+    /// interval whose stretches cross a change of formula of a curve, a quadrature that does
+    /// not converge) it integrates as [`ContractionMethod::KuttaMerson`], bit for bit.
     StretchQuadrature,
 }
 
@@ -133,9 +141,10 @@ pub const FAST_LENGTH_TOLERANCE: f64 = 1e-10;
 
 /// Largest error estimate (m of SE stretch, hence of l_ce) of the quadrature's end at the
 /// bounds of an interval; above it at 48 points the interval is integrated as
-/// [`ContractionMethod::ExponentialRosenbrock`]. The forces need 1e-8 |F| / k_se: 6e-12 m at
-/// the paper's muscle at rest, more above it.
-pub const QUADRATURE_STRETCH_TOLERANCE: f64 = 1e-14;
+/// [`ContractionMethod::KuttaMerson`]. The forces need 1e-8 |F| / k_se: 6e-12 m at
+/// the paper's muscle at rest, more above it. (1e-14 gave the same forces on the bundled
+/// motions with 10 % more evaluations: more intervals needed a second quadrature.)
+pub const QUADRATURE_STRETCH_TOLERANCE: f64 = 1e-13;
 
 /// Offsets from the equilibrium stretch (m) below which the quadrature relaxes along the
 /// linearisation (an error of the order of the offset squared times k_se / F, 1e-22 m).
@@ -300,15 +309,20 @@ impl ContractionStep {
         let start = self.lengths[0] - self.start_length;
         for a in [a_lo, a_hi] {
             let equation = muscle.stretch_equation(a)?;
-            let (equilibrium, _) = equation.equilibrium(self.rate());
+            let (equilibrium, _, _) = equation.equilibrium(self.rate());
             if !equation.analytic_between(start, equilibrium) {
                 return None;
             }
         }
         for nodes in NODE_COUNTS {
-            let (lower, lower_error) = self.relaxation(muscle, a_lo, nodes, counters).ok()?;
+            // the upper bound first: it has the larger offset from its equilibrium (the faster
+            // change of force) more often, and a failure there spares the lower's evaluations
             let (upper, upper_error) = self.relaxation(muscle, a_hi, nodes, counters).ok()?;
-            if lower_error.max(upper_error) <= QUADRATURE_STRETCH_TOLERANCE {
+            if upper_error > QUADRATURE_STRETCH_TOLERANCE {
+                continue;
+            }
+            let (lower, lower_error) = self.relaxation(muscle, a_lo, nodes, counters).ok()?;
+            if lower_error <= QUADRATURE_STRETCH_TOLERANCE {
                 work.nodes = nodes;
                 return Some((lower, upper));
             }
@@ -329,10 +343,11 @@ impl ContractionStep {
             .stretch_equation(a)
             .ok_or_else(|| Error::invalid("the contractile element has no stretch equation"))?;
         let rate = self.rate();
-        let (equilibrium, time_constant) = equation.equilibrium(rate);
+        let (equilibrium, relative, time_constant) = equation.equilibrium(rate);
         let start = self.lengths[0] - self.start_length;
+        // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*))
         let relaxed = relax(
-            |s| rate - equation.velocity(s),
+            |delta| -equation.velocity_difference(equilibrium, relative, delta),
             equilibrium,
             time_constant,
             start,
@@ -369,7 +384,7 @@ impl ContractionStep {
         let points = if other { grid_other } else { grid };
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}"));
         let end = match method {
-            ContractionMethod::KuttaMerson | ContractionMethod::Reference => {
+            ContractionMethod::KuttaMerson | ContractionMethod::Reference | ContractionMethod::StretchQuadrature => {
                 let mut y = [self.start_length];
                 let steps = integrator
                     .integrate_recording(
@@ -384,7 +399,7 @@ impl ContractionStep {
                 counters.integration_steps += (steps.accepted + steps.rejected) as u64;
                 y[0]
             }
-            ContractionMethod::ExponentialRosenbrock | ContractionMethod::StretchQuadrature => {
+            ContractionMethod::ExponentialRosenbrock => {
                 let (linearised, value) = self.equation(muscle, a);
                 let (y, steps) = fast
                     .integrate_recording(linearised, value, 0.0, dt, self.start_length, points)
@@ -452,7 +467,7 @@ impl ContractionStep {
         } = work;
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"));
         let (end, worst) = match method {
-            ContractionMethod::KuttaMerson | ContractionMethod::Reference => {
+            ContractionMethod::KuttaMerson | ContractionMethod::Reference | ContractionMethod::StretchQuadrature => {
                 let mut y = [self.start_length];
                 let worst = integrator
                     .integrate_on_grid(
@@ -464,7 +479,7 @@ impl ContractionStep {
                     .map_err(failed)?;
                 (y[0], worst)
             }
-            ContractionMethod::ExponentialRosenbrock | ContractionMethod::StretchQuadrature => {
+            ContractionMethod::ExponentialRosenbrock => {
                 let (linearised, value) = self.equation(muscle, active_state);
                 fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)
                     .map_err(failed)?
@@ -616,12 +631,12 @@ mod tests {
 
     /// The quadrature against 20,000 classical Runge-Kutta steps (which agree with 40,000 to
     /// 5e-11 relative at worst): 1e-10 relative, on the quadrature in nearly every interval
-    /// (measured: 5.7e-11 at worst, the fine steps' own resolution).
+    /// (measured: 3e-11 at worst, the fine steps' own resolution; all 45 intervals by the quadrature).
     #[test]
     fn the_stretch_quadrature_keeps_the_contracts_and_meets_fine_steps() {
         let (checked, by_quadrature) =
             check_contracts(ContractionMethod::StretchQuadrature, Against::FineSteps, 1e-10, 0.0);
         assert!(checked > 60, "{checked}");
-        assert!(by_quadrature >= 40, "{by_quadrature} of 45 intervals by the quadrature");
+        assert_eq!(by_quadrature, 45, "intervals by the quadrature");
     }
 }

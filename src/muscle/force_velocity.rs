@@ -20,6 +20,11 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_and_slope(&self, relative_force: f64) -> (f64, f64) {
         (self.velocity(relative_force), self.velocity_slope(relative_force))
     }
+    /// velocity(relative_force + change) - velocity(relative_force) (m/s); by default by
+    /// subtraction, a curve may give it without the cancellation.
+    fn velocity_difference(&self, relative_force: f64, change: f64) -> f64 {
+        self.velocity(relative_force + change) - self.velocity(relative_force)
+    }
     /// The two relative forces at which the curve may change its formula: between and beyond
     /// them it is analytic (infinite for fewer changes). None, the default: not known (the
     /// quadrature of the CE/SE relaxation is then not used).
@@ -102,6 +107,17 @@ impl ForceVelocity for TangentForceVelocity {
         (self.p4 * (tan - self.p3), self.p4 / self.p2 * (1.0 + tan * tan))
     }
 
+    /// On the tangent, tan(x + h) - tan(x) = sin h / (cos(x + h) cos x): no cancellation.
+    fn velocity_difference(&self, fr: f64, change: f64) -> f64 {
+        let inside = |f: f64| (0.0..=self.force_high()).contains(&f);
+        if inside(fr) && inside(fr + change) {
+            let (x, h) = (fr / self.p2 - self.p1, change / self.p2);
+            self.p4 * h.sin() / ((x + h).cos() * x.cos())
+        } else {
+            self.velocity(fr + change) - self.velocity(fr)
+        }
+    }
+
     /// The tangent between F_r = 0 and F_hi, lines beyond.
     fn pieces(&self) -> Option<[f64; 2]> {
         Some([0.0, self.force_high()])
@@ -146,6 +162,14 @@ mod tests {
             );
             assert!(fv.velocity_slope(fr) > 0.0);
             let (v2, slope2) = fv.velocity_and_slope(fr);
+            for change in [-0.3, -1e-9, 1e-12, 0.01] {
+                let by_subtraction = fv.velocity(fr + change) - v;
+                let difference = fv.velocity_difference(fr, change);
+                assert!(
+                    (difference - by_subtraction).abs() <= 1e-14 + 1e-12 * by_subtraction.abs(),
+                    "fr {fr} change {change}: {difference} vs {by_subtraction}"
+                );
+            }
             assert!((v2 - v).abs() <= 1e-14 && (slope2 - fv.velocity_slope(fr)).abs() <= 1e-13 * slope2);
         }
     }

@@ -10,7 +10,7 @@ use crate::muscle::{
     increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo,
     StateLayout, BOUND_SNAP,
 };
-use crate::muscle::{ContractileElement, ContractionStep, ContractionWork};
+use crate::muscle::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use crate::Result;
 
 /// The states: the activation at lag 1, the fibre length at lag 0; the input at lag 2, held
@@ -149,6 +149,13 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
 
     fn new_work(&self) -> OpenSimMuscleWork {
         OpenSimMuscleWork::default()
+    }
+
+    fn new_work_with(&self, method: ContractionMethod) -> OpenSimMuscleWork {
+        OpenSimMuscleWork {
+            contraction: ContractionWork::with_method(method),
+            ..Default::default()
+        }
     }
 
     fn layout(&self) -> &StateLayout {
