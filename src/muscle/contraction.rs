@@ -49,6 +49,21 @@ pub struct StretchEquation<'a> {
     pub isometric_force: f64,
 }
 
+/// Where a [`StretchEquation`] is at rest, with the curves' values there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StretchEquilibrium {
+    /// The SE stretch s* (m).
+    pub stretch: f64,
+    /// The SE force there (N).
+    pub force: f64,
+    /// The CE's relative force there, F_se / F_iso (-).
+    pub relative: f64,
+    /// The CE velocity there (m/s): the musculotendon's.
+    pub velocity: f64,
+    /// The time constant of the relaxation to it, 1 / (dv/ds) (s).
+    pub time_constant: f64,
+}
+
 impl StretchEquation<'_> {
     /// dl_ce/dt (m/s) at SE stretch `stretch` (m).
     pub fn velocity(&self, stretch: f64) -> f64 {
@@ -56,22 +71,28 @@ impl StretchEquation<'_> {
             .velocity(self.series_elastic.force(stretch) / self.isometric_force)
     }
 
-    /// The stretch (m) at which dl_ce/dt = `velocity` (m/s), the relative force there (-), and
-    /// the time constant (s) of the relaxation to it, 1 / (dv/ds) there.
-    pub fn equilibrium(&self, velocity: f64) -> (f64, f64, f64) {
+    /// The equilibrium where dl_ce/dt = `velocity` (m/s): the CE moves with the musculotendon.
+    pub fn equilibrium(&self, velocity: f64) -> StretchEquilibrium {
         let relative = self.force_velocity.relative_force(velocity);
-        let stretch = self.series_elastic.stretch(relative * self.isometric_force);
+        let force = relative * self.isometric_force;
+        let stretch = self.series_elastic.stretch(force);
         let slope = self.force_velocity.velocity_slope(relative) * self.series_elastic.stiffness(stretch)
             / self.isometric_force;
-        (stretch, relative, 1.0 / slope)
+        StretchEquilibrium {
+            stretch,
+            force: self.series_elastic.force(stretch),
+            relative,
+            velocity: self.force_velocity.velocity(relative),
+            time_constant: 1.0 / slope,
+        }
     }
 
-    /// v(stretch + change) - v(stretch) (m/s) at `stretch` (m) of relative force `relative`
-    /// (-), through the curves' differences (no cancellation for a small change).
-    pub fn velocity_difference(&self, stretch: f64, relative: f64, change: f64) -> f64 {
-        let force = self.series_elastic.force_difference(stretch, change);
+    /// v(s* + change) - v(s*) (m/s) at the equilibrium `at`, through the curves' differences
+    /// (no cancellation for a small change).
+    pub fn velocity_difference(&self, at: &StretchEquilibrium, change: f64) -> f64 {
+        let force = self.series_elastic.force_difference(at.stretch, at.force, change);
         self.force_velocity
-            .velocity_difference(relative, force / self.isometric_force)
+            .velocity_difference(at.relative, at.velocity, force / self.isometric_force)
     }
 
     /// Whether both curves are one analytic formula over the stretches between `a` and `b` (m)
@@ -309,7 +330,7 @@ impl ContractionStep {
         let start = self.lengths[0] - self.start_length;
         for a in [a_lo, a_hi] {
             let equation = muscle.stretch_equation(a)?;
-            let (equilibrium, _, _) = equation.equilibrium(self.rate());
+            let equilibrium = equation.equilibrium(self.rate()).stretch;
             if !equation.analytic_between(start, equilibrium) {
                 return None;
             }
@@ -343,13 +364,13 @@ impl ContractionStep {
             .stretch_equation(a)
             .ok_or_else(|| Error::invalid("the contractile element has no stretch equation"))?;
         let rate = self.rate();
-        let (equilibrium, relative, time_constant) = equation.equilibrium(rate);
+        let at = equation.equilibrium(rate);
         let start = self.lengths[0] - self.start_length;
         // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*))
         let relaxed = relax(
-            |delta| -equation.velocity_difference(equilibrium, relative, delta),
-            equilibrium,
-            time_constant,
+            |delta| -equation.velocity_difference(&at, delta),
+            at.stretch,
+            at.time_constant,
             start,
             self.dt,
             nodes,

@@ -15,10 +15,10 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
         (self.force(stretch), self.stiffness(stretch))
     }
-    /// force(stretch + change) - force(stretch) (N); by default by subtraction, a curve may
-    /// give it without the cancellation.
-    fn force_difference(&self, stretch: f64, change: f64) -> f64 {
-        self.force(stretch + change) - self.force(stretch)
+    /// force(stretch + change) - force(stretch) (N), given `force` = force(stretch); by
+    /// default by subtraction, a curve may give it without the cancellation.
+    fn force_difference(&self, stretch: f64, force: f64, change: f64) -> f64 {
+        self.force(stretch + change) - force
     }
     /// The two stretches (m) at which the curve may change its formula: between and beyond
     /// them it is analytic (infinite for fewer changes). None, the default: not known (the
@@ -81,15 +81,15 @@ impl SeriesElastic for ExponentialSeriesElastic {
         }
     }
 
-    /// On the exponential, (F + scale) expm1(k change): no cancellation.
-    fn force_difference(&self, stretch: f64, change: f64) -> f64 {
+    /// On the exponential, (F + scale) expm1(k change): one exponential, no cancellation.
+    fn force_difference(&self, stretch: f64, force: f64, change: f64) -> f64 {
         let k = self.shape / self.stretch_at_fmax;
         if stretch >= 0.0 && stretch + change >= 0.0 {
-            (self.force(stretch) + self.scale()) * (k * change).exp_m1()
+            (force + self.scale()) * (k * change).exp_m1()
         } else if stretch < 0.0 && stretch + change < 0.0 {
             self.scale() * k * change
         } else {
-            self.force(stretch + change) - self.force(stretch)
+            self.force(stretch + change) - force
         }
     }
 
@@ -169,7 +169,7 @@ mod tests {
             assert!((numeric - se.stiffness(l)).abs() < 1e-4 * numeric, "l {l}");
             for change in [-0.01, -1e-9, 1e-13, 0.003] {
                 let by_subtraction = se.force(l + change) - se.force(l);
-                let difference = se.force_difference(l, change);
+                let difference = se.force_difference(l, se.force(l), change);
                 assert!(
                     (difference - by_subtraction).abs() <= 1e-11 + 1e-12 * by_subtraction.abs(),
                     "l {l} change {change}: {difference} vs {by_subtraction}"

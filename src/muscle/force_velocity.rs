@@ -20,10 +20,11 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_and_slope(&self, relative_force: f64) -> (f64, f64) {
         (self.velocity(relative_force), self.velocity_slope(relative_force))
     }
-    /// velocity(relative_force + change) - velocity(relative_force) (m/s); by default by
-    /// subtraction, a curve may give it without the cancellation.
-    fn velocity_difference(&self, relative_force: f64, change: f64) -> f64 {
-        self.velocity(relative_force + change) - self.velocity(relative_force)
+    /// velocity(relative_force + change) - velocity(relative_force) (m/s), given
+    /// `velocity` = velocity(relative_force); by default by subtraction, a curve may give it
+    /// without the cancellation.
+    fn velocity_difference(&self, relative_force: f64, velocity: f64, change: f64) -> f64 {
+        self.velocity(relative_force + change) - velocity
     }
     /// The two relative forces at which the curve may change its formula: between and beyond
     /// them it is analytic (infinite for fewer changes). None, the default: not known (the
@@ -107,14 +108,16 @@ impl ForceVelocity for TangentForceVelocity {
         (self.p4 * (tan - self.p3), self.p4 / self.p2 * (1.0 + tan * tan))
     }
 
-    /// On the tangent, tan(x + h) - tan(x) = sin h / (cos(x + h) cos x): no cancellation.
-    fn velocity_difference(&self, fr: f64, change: f64) -> f64 {
+    /// On the tangent, tan(x + h) - tan x = (1 + tan^2 x) tan h / (1 - tan x tan h), with
+    /// tan x = v / P4 + P3 from the velocity: one tangent, no cancellation.
+    fn velocity_difference(&self, fr: f64, velocity: f64, change: f64) -> f64 {
         let inside = |f: f64| (0.0..=self.force_high()).contains(&f);
         if inside(fr) && inside(fr + change) {
-            let (x, h) = (fr / self.p2 - self.p1, change / self.p2);
-            self.p4 * h.sin() / ((x + h).cos() * x.cos())
+            let t = velocity / self.p4 + self.p3;
+            let th = (change / self.p2).tan();
+            self.p4 * (1.0 + t * t) * th / (1.0 - t * th)
         } else {
-            self.velocity(fr + change) - self.velocity(fr)
+            self.velocity(fr + change) - velocity
         }
     }
 
@@ -164,7 +167,7 @@ mod tests {
             let (v2, slope2) = fv.velocity_and_slope(fr);
             for change in [-0.3, -1e-9, 1e-12, 0.01] {
                 let by_subtraction = fv.velocity(fr + change) - v;
-                let difference = fv.velocity_difference(fr, change);
+                let difference = fv.velocity_difference(fr, v, change);
                 assert!(
                     (difference - by_subtraction).abs() <= 1e-14 + 1e-12 * by_subtraction.abs(),
                     "fr {fr} change {change}: {difference} vs {by_subtraction}"

@@ -35,7 +35,7 @@ mod winters_stark;
 pub use activation::ActivationDynamics;
 pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
-    StretchEquation, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
+    StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
 };
 pub use discrete_analogue::DiscreteAnalogue;
 pub use dynamics::MuscleDynamics;
