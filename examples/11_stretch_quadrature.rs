@@ -34,7 +34,8 @@ fn main() -> myoinverse::Result<()> {
     };
     let reference = run(Some(ContractionMethod::Reference))?;
     let per_muscle_and_sample = (reference.samples() * model.muscles.len()) as f64;
-    let report = |name: &str, s: &Solution| {
+    // a Kutta-Merson step evaluates the curves five times; the quadrature counts evaluations
+    let report = |name: &str, s: &Solution, evaluations_per_step: f64| {
         let worst = s
             .force
             .iter()
@@ -44,11 +45,14 @@ fn main() -> myoinverse::Result<()> {
         println!(
             "{name:<20} simulations per muscle and sample {:.2}, evaluations {:>6.1}, worst force vs reference {worst:.1e}",
             s.diagnostics.muscle_simulations as f64 / per_muscle_and_sample,
-            s.diagnostics.muscle_integration_steps as f64 / per_muscle_and_sample,
+            evaluations_per_step * s.diagnostics.muscle_integration_steps as f64 / per_muscle_and_sample,
         );
     };
-    report("Kutta-Merson 1e-9", &run(None)?);
-    report("stretch quadrature", &run(Some(ContractionMethod::StretchQuadrature))?);
-    println!("(Kutta-Merson: an integration step is five evaluations; the quadrature counts evaluations)");
+    report("Kutta-Merson 1e-9", &run(None)?, 5.0);
+    report(
+        "stretch quadrature",
+        &run(Some(ContractionMethod::StretchQuadrature))?,
+        1.0,
+    );
     Ok(())
 }
