@@ -24,7 +24,7 @@ use crate::{Error, Result};
 pub const NODE_COUNTS: [usize; 3] = [16, 24, 48];
 const MOST_NODES: usize = 48;
 
-/// Per point count: the points x_j in (0, 1) and the table cos(k theta_j) by k then j.
+/// Per point count: the points x_j in (0, 1) and the table cos(k theta_j) by j then k.
 struct Table {
     points: Vec<f64>,
     cosines: Vec<f64>,
@@ -38,7 +38,7 @@ fn tables() -> &'static [Table; 3] {
             Table {
                 points: (0..n).map(|j| 0.5 * (1.0 + theta(j).cos())).collect(),
                 cosines: (0..n)
-                    .flat_map(|k| (0..n).map(move |j| (k as f64 * theta(j)).cos()))
+                    .flat_map(|j| (0..n).map(move |k| (k as f64 * theta(j)).cos()))
                     .collect(),
             }
         })
@@ -116,11 +116,16 @@ where
         *value = (q - tau) / delta;
     }
     // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
+    // (point by point into every coefficient: n independent sums, which the compiler
+    // vectorises, where one sum per coefficient would wait on each addition)
     let mut a = [0.0; MOST_NODES + 2];
-    for (k, coefficient) in a.iter_mut().take(n).enumerate() {
-        let row = &table.cosines[k * n..(k + 1) * n];
-        let sum: f64 = row.iter().zip(&values[..n]).map(|(c, v)| c * v).sum();
-        *coefficient = 2.0 * sum / n as f64;
+    for (row, &value) in table.cosines.chunks_exact(n).zip(&values[..n]) {
+        for (coefficient, &c) in a[..n].iter_mut().zip(row) {
+            *coefficient += c * value;
+        }
+    }
+    for coefficient in &mut a[..n] {
+        *coefficient *= 2.0 / n as f64;
     }
     a[0] *= 0.5;
     // the antiderivative in t, B = sum_k b_k T_k: b_k = (a_{k-1} - a_{k+1}) / (2k), with a_0
@@ -138,8 +143,9 @@ where
     for _ in 0..100 {
         let x = (-w).exp();
         let t = 2.0 * x - 1.0;
-        let psi = tau * w + 0.5 * d0 * (b_at_one - clenshaw(&b[..=n], t)) - span;
-        let slope = tau + d0 * x * clenshaw(&a[..n], t);
+        let (p, integral) = clenshaw_pair(&a[..=n], &b[..=n], t);
+        let psi = tau * w + 0.5 * d0 * (b_at_one - integral) - span;
+        let slope = tau + d0 * x * p;
         if psi < 0.0 {
             low = w;
         } else {
@@ -179,6 +185,18 @@ where
         error: end_offset.abs() * d0.abs() * tail / q_end,
         evaluations: n,
     })
+}
+
+/// sum_k c_k T_k(t) and sum_k d_k T_k(t) (c and d of one length) by Clenshaw's recurrence,
+/// the two interleaved.
+fn clenshaw_pair(c: &[f64], d: &[f64], t: f64) -> (f64, f64) {
+    let (mut c1, mut c2, mut d1, mut d2) = (0.0, 0.0, 0.0, 0.0);
+    for (&ck, &dk) in c.iter().zip(d).skip(1).rev() {
+        let c0 = ck + 2.0 * t * c1 - c2;
+        let d0 = dk + 2.0 * t * d1 - d2;
+        (c2, c1, d2, d1) = (c1, c0, d1, d0);
+    }
+    (c[0] + t * c1 - c2, d[0] + t * d1 - d2)
 }
 
 /// sum_k c_k T_k(t) by Clenshaw's recurrence.
