@@ -262,6 +262,9 @@ const MAX_SEARCH_ITERATIONS: usize = 60;
 impl ContractionStep {
     /// The bounds' simulations, and the integration grid of this interval in `work.grid`.
     ///
+    /// With [`ContractionMethod::StretchQuadrature`] where it applies, the bounds come from the
+    /// quadrature instead and `work.nodes` records its point count for the search; otherwise:
+    ///
     /// The adaptive method of `work.method` simulates the upper bound's active state `a_hi` (the
     /// fastest change of force) and records its steps: that grid, replayed, gives the same bits.
     /// The lower bound's `a_lo` is replayed on it, and its error estimate checked; where the grid
