@@ -20,6 +20,18 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_and_slope(&self, relative_force: f64) -> (f64, f64) {
         (self.velocity(relative_force), self.velocity_slope(relative_force))
     }
+    /// velocity(relative_force + change) - velocity(relative_force) (m/s), given
+    /// `velocity` = velocity(relative_force); by default by subtraction, a curve may give it
+    /// without the cancellation.
+    fn velocity_difference(&self, relative_force: f64, velocity: f64, change: f64) -> f64 {
+        self.velocity(relative_force + change) - velocity
+    }
+    /// The two relative forces at which the curve may change its formula: between and beyond
+    /// them it is analytic (infinite for fewer changes). None, the default: not known (the
+    /// quadrature of the CE/SE relaxation is then not used).
+    fn pieces(&self) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// The paper's smooth curve `v = P4 (tan(F_r / P2 - P1) - P3)` (Table 1 as reconstructed).
@@ -96,6 +108,24 @@ impl ForceVelocity for TangentForceVelocity {
         (self.p4 * (tan - self.p3), self.p4 / self.p2 * (1.0 + tan * tan))
     }
 
+    /// On the tangent, tan(x + h) - tan x = (1 + tan^2 x) tan h / (1 - tan x tan h), with
+    /// tan x = v / P4 + P3 from the velocity: one tangent, no cancellation.
+    fn velocity_difference(&self, fr: f64, velocity: f64, change: f64) -> f64 {
+        let inside = |f: f64| (0.0..=self.force_high()).contains(&f);
+        if inside(fr) && inside(fr + change) {
+            let t = velocity / self.p4 + self.p3;
+            let th = (change / self.p2).tan();
+            self.p4 * (1.0 + t * t) * th / (1.0 - t * th)
+        } else {
+            self.velocity(fr + change) - velocity
+        }
+    }
+
+    /// The tangent between F_r = 0 and F_hi, lines beyond.
+    fn pieces(&self) -> Option<[f64; 2]> {
+        Some([0.0, self.force_high()])
+    }
+
     fn relative_force(&self, v: f64) -> f64 {
         let (v0, vhi) = (self.v_inner(0.0), self.v_inner(self.force_high()));
         if v < v0 {
@@ -135,6 +165,14 @@ mod tests {
             );
             assert!(fv.velocity_slope(fr) > 0.0);
             let (v2, slope2) = fv.velocity_and_slope(fr);
+            for change in [-0.3, -1e-9, 1e-12, 0.01] {
+                let by_subtraction = fv.velocity(fr + change) - v;
+                let difference = fv.velocity_difference(fr, v, change);
+                assert!(
+                    (difference - by_subtraction).abs() <= 1e-14 + 1e-12 * by_subtraction.abs(),
+                    "fr {fr} change {change}: {difference} vs {by_subtraction}"
+                );
+            }
             assert!((v2 - v).abs() <= 1e-14 && (slope2 - fv.velocity_slope(fr)).abs() <= 1e-13 * slope2);
         }
     }

@@ -37,7 +37,7 @@ pub use activation::ActivationDynamics;
 pub use active_state_path::{ActiveStatePath, AlongPath};
 pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
-    ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE,
+    StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
 };
 pub use discrete_analogue::DiscreteAnalogue;
 pub use dynamics::MuscleDynamics;
