@@ -350,7 +350,7 @@ fn bad_properties_are_errors_at_their_line_and_column() {
     assert!(e.contains("greater than zero"), "{e}");
 }
 
-/// A target closer to a bound than the load sharing resolves (BOUND_SNAP_RELATIVE of F_max) is
+/// A target closer to a bound than the load sharing resolves (BOUND_SNAP_RELATIVE of the gap) is
 /// that bound: its states, no search (DAS3's abduction asked for 7e-9 N above a lower bound of
 /// 0 N, where the force does not depend on the activation and the search found no root); a
 /// target ten times further in is searched for and met.
@@ -369,7 +369,7 @@ fn a_target_within_the_force_resolution_of_a_bound_is_that_bound() {
         dt: 0.01,
     };
     let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
-    let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * fmax;
+    let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * (bounds.upper - bounds.lower);
     let (mut at_lower, mut at_upper, mut next) = ([0.0; 2], [0.0; 2], [0.0; 2]);
     muscle.discrete_step(&interval, 0.0, &mut work, &mut at_lower).unwrap();
     muscle.discrete_step(&interval, 1.0, &mut work, &mut at_upper).unwrap();
@@ -385,7 +385,12 @@ fn a_target_within_the_force_resolution_of_a_bound_is_that_bound() {
     let force = bounds.lower + 10.0 * snap;
     let bounds = muscle.dynamic_bounds(&interval, &mut work).unwrap();
     let step = muscle.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
-    assert!(step.iterations > 0 && step.input > 0.0, "F = {force} N is searched for: {step:?}");
-    let met = muscle.discrete_step(&interval, step.input, &mut work, &mut next).unwrap();
+    assert!(
+        step.iterations > 0 && step.input > 0.0,
+        "F = {force} N is searched for: {step:?}"
+    );
+    let met = muscle
+        .discrete_step(&interval, step.input, &mut work, &mut next)
+        .unwrap();
     assert!((met - force).abs() < 1e-9 * fmax, "{met} vs {force}");
 }

@@ -343,7 +343,9 @@ fn bundled_motions_keep_the_scapula_on_the_thorax() {
             let q = &motion.position[j * n..(j + 1) * n];
             for p in points {
                 let x = world(&model, q, scapula, p);
-                let f: f64 = (0..3).map(|i| ((x[i] - THORAX_CENTRE[i]) / THORAX_RADII[i]).powi(2)).sum();
+                let f: f64 = (0..3)
+                    .map(|i| ((x[i] - THORAX_CENTRE[i]) / THORAX_RADII[i]).powi(2))
+                    .sum();
                 worst = worst.max((f - 1.0).abs());
             }
         }

@@ -108,19 +108,21 @@ pub struct ForceBounds {
     pub previous_contractile_length: f64,
 }
 
-/// Part of F_max within which a chosen force counts as on its bound (-), beside the absolute
-/// [`BOUND_SNAP`]: the load sharing's solutions are exact only to about 1e-9 of the forces'
-/// scale, and a target closer to a bound than that is the bound. Below it the inverse's search
-/// can have no root to find: near the lower bound of a slack tendon the force does not depend on
-/// the activation at all (DAS3's abduction asked for 7e-9 N above a lower bound of 0 N).
-pub const BOUND_SNAP_RELATIVE: f64 = 1e-9;
+/// Part of the bounds' gap F_ub - F_lb within which a chosen force counts as on its bound (-),
+/// beside the absolute [`BOUND_SNAP`]: the load sharing's solutions are exact only to a few
+/// digits short of the forces' scale, and a target closer to a bound than that is the bound.
+/// Below it the inverse's search can have no root to find: near the lower bound of a slack
+/// tendon the force does not depend on the activation at all (DAS3's abduction asked for 1e-8 N
+/// above a lower bound of 0 N with a gap of tens of N). Relative to the gap, not to F_max: at a
+/// small DT the gap is small and the input maps the whole of it onto [0, 1], so a snap of
+/// 1e-7 of the gap moves the input by about 1e-7 at any DT.
+pub const BOUND_SNAP_RELATIVE: f64 = 1e-7;
 
 impl ForceBounds {
-    /// Which bound `force` (N) is on, for a muscle of maximal isometric force `fmax` (N): 0
-    /// (lower) or 1 (upper) when within [`BOUND_SNAP`] + [`BOUND_SNAP_RELATIVE`] `fmax` of it,
-    /// `None` strictly inside.
-    pub fn side_of(&self, force: f64, fmax: f64) -> Option<usize> {
-        let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * fmax;
+    /// Which bound `force` (N) is on: 0 (lower) or 1 (upper) when within [`BOUND_SNAP`] +
+    /// [`BOUND_SNAP_RELATIVE`] (F_ub - F_lb) of it, `None` strictly inside.
+    pub fn side_of(&self, force: f64) -> Option<usize> {
+        let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * (self.upper - self.lower).max(0.0);
         if force <= self.lower + snap {
             Some(0)
         } else if force >= self.upper - snap {

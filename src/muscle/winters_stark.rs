@@ -363,7 +363,7 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(step) = on_bound(bounds, force, self.fmax, work, next) {
+        if let Some(step) = on_bound(bounds, force, work, next) {
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
@@ -395,7 +395,7 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(step) = on_bound(bounds, force, self.fmax, work, next) {
+        if let Some(step) = on_bound(bounds, force, work, next) {
             return Ok(step);
         }
         let mut state = [0.0; 3];
@@ -432,14 +432,8 @@ impl MuscleModel for WintersStarkMuscle {
 }
 
 /// The states of a force on a bound ([`ForceBounds::side_of`]): that bound's, no search.
-fn on_bound(
-    bounds: &ForceBounds,
-    force: f64,
-    fmax: f64,
-    work: &WintersStarkWork,
-    next: &mut [f64],
-) -> Option<InverseStep> {
-    let side = bounds.side_of(force, fmax)?;
+fn on_bound(bounds: &ForceBounds, force: f64, work: &WintersStarkWork, next: &mut [f64]) -> Option<InverseStep> {
+    let side = bounds.side_of(force)?;
     let [input, e, a, lce] = work.bound_states[side];
     next[E] = e;
     next[A] = a;

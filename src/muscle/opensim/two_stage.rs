@@ -242,7 +242,7 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(side) = bounds.side_of(force, self.fibre.max_isometric_force()) {
+        if let Some(side) = bounds.side_of(force) {
             let [input, a, lce] = work.bound_states[side];
             next[ACT] = a;
             next[LCE] = lce;
