@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use myoinverse::inverse::{solve, InverseOptions};
+use myoinverse::inverse::{solve_into, InverseOptions};
 use myoinverse::{Error, Model, Result};
 use rayon::prelude::*;
 
@@ -51,12 +51,14 @@ pub(super) fn run(
             let start = Instant::now();
             let trial = (|| {
                 let (motion, reports) = smooth::solve_motion(motion, model, smoothing)?;
-                let mut solution = solve(model, &motion, options)?;
-                solution.diagnostics.smoothing = reports;
-                solution.to_table().write(output)?;
-                let d = &solution.diagnostics;
+                // streamed: a trial's memory does not grow with its samples
+                let mut writer = super::solution_file::SolutionWriter::new(output, options.static_mode);
+                let mut d = solve_into(model, &motion, options, &mut writer)?;
+                d.smoothing = reports;
+                let samples = writer.extent().0;
+                writer.commit()?;
                 Ok(Trial {
-                    samples: solution.samples(),
+                    samples,
                     infeasible: d.infeasible.len(),
                     faults: d.faults.len(),
                     max_residual: d.max_residual,

@@ -16,7 +16,7 @@ use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
-use myoinverse::inverse::{solve, InverseOptions, Inversion};
+use myoinverse::inverse::{solve, solve_into, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
 use myoinverse::muscle::DiscreteAnalogue;
 use myoinverse::plot::{plot_solution, PlotOptions};
@@ -101,6 +101,10 @@ enum Command {
         /// (classic static optimisation, the baseline of the method).
         #[arg(long = "static")]
         static_mode: bool,
+        /// Hold the whole solution in memory and write it at the end (the streamed output's
+        /// reference: the same bytes, memory growing with the samples).
+        #[arg(long, hide = true)]
+        in_memory: bool,
         #[command(flatten)]
         smoothing: smooth::SolveSmoothing,
     },
@@ -255,6 +259,7 @@ fn execute(command: Command) -> Result<Outcome> {
             discrete,
             timings,
             static_mode,
+            in_memory,
             smoothing,
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
@@ -279,31 +284,52 @@ fn execute(command: Command) -> Result<Outcome> {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
             let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
-            let mut solution = solve(&model, &motion, &options)?;
-            solution.diagnostics.smoothing = smoothing;
-            let written = solution_file::write_solution(&solution, &output, static_mode)?;
-            println!("{solution}");
+            let (diagnostics, written, (samples, first, last)) = if in_memory {
+                let mut solution = solve(&model, &motion, &options)?;
+                solution.diagnostics.smoothing = smoothing;
+                let written = solution_file::write_solution(&solution, &output, static_mode)?;
+                let extent = (
+                    solution.samples(),
+                    solution.time[0],
+                    solution.time[solution.samples() - 1],
+                );
+                (solution.diagnostics, written, extent)
+            } else {
+                // each row to the files as the solve finishes it: memory flat in the samples
+                let mut writer = solution_file::SolutionWriter::new(&output, static_mode);
+                let mut diagnostics = solve_into(&model, &motion, &options, &mut writer)?;
+                diagnostics.smoothing = smoothing;
+                let extent = writer.extent();
+                (diagnostics, writer.commit()?, extent)
+            };
+            let summary = Summary {
+                diagnostics: &diagnostics,
+                samples,
+                first,
+                last,
+            };
+            println!("{summary}");
             for path in written {
                 println!("wrote {}", path.display());
             }
             if timings {
-                print_timings(&solution.diagnostics.times, solution.samples());
+                print_timings(&diagnostics.times, samples);
             }
-            if !solution.diagnostics.infeasible.is_empty() {
+            if !diagnostics.infeasible.is_empty() {
                 eprintln!(
                     "warning: {}: the muscles' dynamic bounds cannot deliver the torque there; reserve torques \
                      are in `<dof>.residual`, the samples marked in the `status` column",
-                    infeasible_summary(&solution.diagnostics.infeasible)
+                    infeasible_summary(&diagnostics.infeasible)
                 );
             }
-            if !solution.diagnostics.faults.is_empty() {
+            if !diagnostics.faults.is_empty() {
                 eprintln!(
                     "warning: {} muscle-sample(s) had a fault (a bound or an inversion failed and was recovered); \
                      see the `status` column and the summary",
-                    solution.diagnostics.faults.len()
+                    diagnostics.faults.len()
                 );
             }
-            Ok(outcome_of(&solution.diagnostics))
+            Ok(outcome_of(&diagnostics))
         }
         Command::Geometry { model, motion, output } => {
             let model = load_model(&model)?;

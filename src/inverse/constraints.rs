@@ -5,7 +5,7 @@
 use crate::constraint::{ConstraintSet, SampleConstraints};
 use crate::geometry::PolylinePoint;
 use crate::skeleton::SkeletonData;
-use crate::{Model, Motion, Result};
+use crate::{Model, Result};
 
 /// The per-solve memory of a model's constraint elements.
 pub(crate) struct ConstraintStage<'a> {
@@ -19,8 +19,6 @@ pub(crate) struct ConstraintStage<'a> {
     /// `[F; lambda]` of the current sample (N), for the cones' values.
     pub variables: Vec<f64>,
     polylines: Vec<Vec<PolylinePoint>>,
-    data: SkeletonData,
-    tau: Vec<f64>,
 }
 
 impl<'a> ConstraintStage<'a> {
@@ -38,27 +36,17 @@ impl<'a> ConstraintStage<'a> {
             set,
             torque: vec![0.0; m],
             polylines: vec![Vec::new(); n],
-            data: model.skeleton.new_data(),
-            tau: vec![0.0; m],
         }))
     }
 
-    /// Fills the elements' numbers at sample j: inverse dynamics (the elements read the body
-    /// poses, the DOF twists and the transmitted forces), then each muscle's polyline.
-    pub fn fill(&mut self, model: &Model, motion: &Motion, j: usize) -> Result<()> {
-        let q = motion.q(j);
-        model.skeleton.inverse_dynamics(
-            q,
-            motion.qd(j),
-            motion.qdd(j),
-            motion.tau_ext(j),
-            &mut self.data,
-            &mut self.tau,
-        );
+    /// Fills the elements' numbers at the current sample from `skeleton`, the state the
+    /// geometry pass's inverse dynamics left (the elements read the body poses, the DOF twists
+    /// and the transmitted forces; kinematics once per sample), then each muscle's polyline.
+    pub fn fill(&mut self, model: &Model, skeleton: &SkeletonData) -> Result<()> {
         for (i, muscle) in model.muscles.iter().enumerate() {
-            muscle.path.polyline(&self.data, &mut self.polylines[i]);
+            muscle.path.polyline(skeleton, &mut self.polylines[i]);
         }
-        self.set.fill_sample(&self.data, &self.polylines, &mut self.sample)
+        self.set.fill_sample(skeleton, &self.polylines, &mut self.sample)
     }
 
     /// `C lambda + tau_known` of the current sample into `self.torque`.

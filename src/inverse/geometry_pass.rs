@@ -1,26 +1,34 @@
-//! The once-per-motion pass: inverse dynamics and muscle-path geometry at every sample,
-//! computed before the per-sample loop and reused by the bounds, the load sharing and the
-//! inverse muscle model (OpenSim's staged info, done once).
+//! Inverse dynamics and muscle-path geometry, sample by sample: the net torques, the
+//! musculotendon lengths, velocities and moment arms that the bounds, the load sharing and the
+//! inverse muscle model read (OpenSim's staged info, computed once per sample).
+//!
+//! The pass holds a window of rows: [`GeometryPass::run`] evaluates a whole motion into one row
+//! per sample; the solve keeps a window of two ([`GeometryPass::window`]: the current sample and
+//! the one before it, which the bounds read as the interval's start), so that its memory does
+//! not grow with the length of the motion. Sample j lives in row `j % capacity`.
 
 use crate::load_sharing::MomentArms;
+use crate::skeleton::SkeletonData;
 use crate::{Model, Motion};
 
-/// Net torques, musculotendon lengths and moment arms at every sample of a motion.
+/// Net torques, musculotendon lengths and moment arms over a window of samples of a motion.
 #[derive(Debug, Clone)]
 pub struct GeometryPass {
     dofs: usize,
     muscles: usize,
+    capacity: usize,
     spans: Vec<Vec<usize>>,
-    /// Net generalised forces per sample and DOF (N m or N).
+    skeleton: SkeletonData,
+    /// Net generalised forces per row and DOF (N m or N).
     pub torques: Vec<f64>,
-    /// Musculotendon length per sample and muscle (m).
+    /// Musculotendon length per row and muscle (m).
     pub lengths: Vec<f64>,
-    /// Musculotendon lengthening velocity per sample and muscle, dl_m/dt = -sum_k r_k dq_k/dt
+    /// Musculotendon lengthening velocity per row and muscle, dl_m/dt = -sum_k r_k dq_k/dt
     /// (m/s), from the moment arms and the motion's velocities.
     pub velocities: Vec<f64>,
-    /// Dense moment arms per sample, muscle and DOF (m).
+    /// Dense moment arms per row, muscle and DOF (m).
     pub moment_arms: Vec<f64>,
-    /// Inverse-dynamics evaluations of the skeleton (one per sample).
+    /// Inverse-dynamics evaluations of the skeleton (one per sample evaluated).
     pub limb_evaluations: u64,
     /// Time spent in kinematics and inverse dynamics.
     pub dynamics_time: std::time::Duration,
@@ -29,50 +37,68 @@ pub struct GeometryPass {
 }
 
 impl GeometryPass {
-    /// Runs inverse dynamics and the paths over the whole motion.
+    /// Runs inverse dynamics and the paths over the whole motion: one row per sample.
     pub fn run(model: &Model, motion: &Motion) -> Self {
-        let (m, n, samples) = (model.dof_names().len(), model.muscles.len(), motion.samples());
-        let mut data = model.skeleton.new_data();
-        let mut torques = vec![0.0; samples * m];
-        let mut lengths = vec![0.0; samples * n];
-        let mut velocities = vec![0.0; samples * n];
-        let mut moment_arms = vec![0.0; samples * n * m];
-        let (mut dynamics_time, mut path_time) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
-        for j in 0..samples {
-            let start = std::time::Instant::now();
-            let q = motion.q(j);
-            // (inverse dynamics leaves the kinematics of q in `data`: the Skeleton contract)
-            model.skeleton.inverse_dynamics(
-                q,
-                motion.qd(j),
-                motion.qdd(j),
-                motion.tau_ext(j),
-                &mut data,
-                &mut torques[j * m..(j + 1) * m],
-            );
-            let paths = std::time::Instant::now();
-            dynamics_time += paths - start;
-            for (i, muscle) in model.muscles.iter().enumerate() {
-                let arms = &mut moment_arms[(j * n + i) * m..(j * n + i + 1) * m];
-                lengths[j * n + i] = muscle.path.evaluate(q, &data, arms);
-                // r_k = -dl_m/dq_k
-                velocities[j * n + i] = -arms.iter().zip(motion.qd(j)).map(|(r, qd)| r * qd).sum::<f64>();
-            }
-            path_time += paths.elapsed();
+        let mut pass = Self::window(model, motion.samples().max(1));
+        for j in 0..motion.samples() {
+            pass.evaluate(model, motion, j);
         }
-        let spans = model.muscles.iter().map(|mu| mu.path.spanned_dofs().to_vec()).collect();
+        pass
+    }
+
+    /// An empty pass of `capacity` rows (at least one) for `model`: evaluate samples into it
+    /// with [`GeometryPass::evaluate`]; it holds the last `capacity` samples evaluated.
+    pub fn window(model: &Model, capacity: usize) -> Self {
+        let (m, n, rows) = (model.dof_names().len(), model.muscles.len(), capacity.max(1));
         Self {
             dofs: m,
             muscles: n,
-            spans,
-            torques,
-            lengths,
-            velocities,
-            moment_arms,
-            limb_evaluations: samples as u64,
-            dynamics_time,
-            path_time,
+            capacity: rows,
+            spans: model.muscles.iter().map(|mu| mu.path.spanned_dofs().to_vec()).collect(),
+            skeleton: model.skeleton.new_data(),
+            torques: vec![0.0; rows * m],
+            lengths: vec![0.0; rows * n],
+            velocities: vec![0.0; rows * n],
+            moment_arms: vec![0.0; rows * n * m],
+            limb_evaluations: 0,
+            dynamics_time: std::time::Duration::ZERO,
+            path_time: std::time::Duration::ZERO,
         }
+    }
+
+    /// Evaluates sample j of `motion` into its row (`j % capacity`): the skeleton's kinematics
+    /// and inverse dynamics once, then every muscle path on those kinematics, which stay in
+    /// [`GeometryPass::skeleton`] until the next evaluation. Allocates nothing.
+    pub fn evaluate(&mut self, model: &Model, motion: &Motion, j: usize) {
+        let (m, n, row) = (self.dofs, self.muscles, j % self.capacity);
+        let start = std::time::Instant::now();
+        let q = motion.q(j);
+        // (inverse dynamics leaves the kinematics of q in `skeleton`: the Skeleton contract)
+        model.skeleton.inverse_dynamics(
+            q,
+            motion.qd(j),
+            motion.qdd(j),
+            motion.tau_ext(j),
+            &mut self.skeleton,
+            &mut self.torques[row * m..(row + 1) * m],
+        );
+        let paths = std::time::Instant::now();
+        self.dynamics_time += paths - start;
+        for (i, muscle) in model.muscles.iter().enumerate() {
+            let at = row * n + i;
+            let arms = &mut self.moment_arms[at * m..(at + 1) * m];
+            self.lengths[at] = muscle.path.evaluate(q, &self.skeleton, arms);
+            // r_k = -dl_m/dq_k
+            self.velocities[at] = -arms.iter().zip(motion.qd(j)).map(|(r, qd)| r * qd).sum::<f64>();
+        }
+        self.path_time += paths.elapsed();
+        self.limb_evaluations += 1;
+    }
+
+    /// The skeleton's kinematics and transmitted forces of the last sample evaluated (what
+    /// constraint elements read; no second inverse dynamics).
+    pub fn skeleton(&self) -> &SkeletonData {
+        &self.skeleton
     }
 
     /// An empty moment-arm matrix with the model's sparsity.
@@ -83,27 +109,30 @@ impl GeometryPass {
 
     /// Fills `arms` with the moment arms of sample j.
     pub fn fill_arms(&self, j: usize, arms: &mut MomentArms) {
-        let (n, m) = (self.muscles, self.dofs);
+        let (n, m, row) = (self.muscles, self.dofs, j % self.capacity);
         for i in 0..n {
-            arms.set_column(i, &self.moment_arms[(j * n + i) * m..(j * n + i + 1) * m]);
+            let at = row * n + i;
+            arms.set_column(i, &self.moment_arms[at * m..(at + 1) * m]);
         }
     }
 
     /// Net torques at sample j (dim DOFs).
     pub fn torque(&self, j: usize) -> &[f64] {
-        &self.torques[j * self.dofs..(j + 1) * self.dofs]
+        let row = j % self.capacity;
+        &self.torques[row * self.dofs..(row + 1) * self.dofs]
     }
 
     /// Length of muscle i at sample j (m).
     pub fn length(&self, j: usize, i: usize) -> f64 {
-        self.lengths[j * self.muscles + i]
+        self.lengths[(j % self.capacity) * self.muscles + i]
     }
 
     /// Length (m) and lengthening velocity (m/s) of muscle i at sample j.
     pub fn musculotendon(&self, j: usize, i: usize) -> crate::muscle::Musculotendon {
+        let at = (j % self.capacity) * self.muscles + i;
         crate::muscle::Musculotendon {
-            length: self.lengths[j * self.muscles + i],
-            velocity: self.velocities[j * self.muscles + i],
+            length: self.lengths[at],
+            velocity: self.velocities[at],
         }
     }
 }

@@ -4,12 +4,17 @@
 mod constraints;
 mod data;
 mod geometry_pass;
+mod recorder;
+mod sink;
 mod solution;
 pub mod stages;
+mod summary;
 
 pub use data::{InverseData, StageTimes};
 pub use geometry_pass::GeometryPass;
+pub use sink::{SolutionLayout, SolutionRow, SolutionSink};
 pub use solution::{Diagnostics, Fault, FaultStage, SampleStatus, Solution};
+pub use summary::Summary;
 
 use crate::load_sharing::LoadSharingSettings;
 use crate::{Error, Model, Motion, Result};
@@ -48,7 +53,7 @@ pub struct InverseOptions {
     pub contraction: Option<crate::muscle::ContractionMethod>,
 }
 
-/// Solves the inverse problem for `motion` on `model`.
+/// Solves the inverse problem for `motion` on `model`, into an in-memory [`Solution`].
 ///
 /// Never aborts on a sample: a sample the muscles cannot deliver gets reserve torques and is
 /// marked [`SampleStatus::Infeasible`]; a muscle whose bounds or inversion fail at a sample is
@@ -56,10 +61,32 @@ pub struct InverseOptions {
 /// [`Diagnostics`] say how many and where. Errors are for what the caller must fix: a motion
 /// that does not fit the model, NaN in it, fewer than two samples.
 ///
-/// The loop is the paper's algorithm, stage by stage over the workspace [`InverseData`]:
-/// geometry and inverse dynamics once for the motion ([`GeometryPass`]), then per sample the
-/// dynamic bounds, the load-sharing programme, the inverse muscle model and the bookkeeping.
+/// The same solve as [`solve_into`] with a sink that keeps every row.
 pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result<Solution> {
+    let mut memory = solution::InMemory::new(model);
+    solve_into(model, motion, options, &mut memory)?;
+    memory
+        .solution
+        .ok_or_else(|| Error::invalid("the solve ended before its first row"))
+}
+
+/// Solves the inverse problem for `motion` on `model`, handing each finished row to `sink`
+/// (see [`SolutionSink`] for when a row is finished); returns the solve's diagnostics, which
+/// `sink` also receives at the end. Its memory does not grow with the number of samples beyond
+/// the motion itself and the diagnostics' lists of infeasible samples and faults: geometry and
+/// inverse dynamics are evaluated sample by sample into a window of two samples
+/// ([`GeometryPass::window`]), and the rows wait in a ring of the largest state lag plus one.
+///
+/// The loop is the paper's algorithm, stage by stage over the workspace [`InverseData`]: per
+/// sample the geometry and inverse dynamics (kinematics once, shared with the constraint
+/// elements), the dynamic bounds, the load-sharing programme, the inverse muscle model and the
+/// bookkeeping. Errors: those of [`solve`], and any error `sink` returns (the solve stops).
+pub fn solve_into(
+    model: &Model,
+    motion: &Motion,
+    options: &InverseOptions,
+    sink: &mut dyn SolutionSink,
+) -> Result<Diagnostics> {
     check_motion(model, motion)?;
     let resampled;
     let motion = match options.dt {
@@ -72,26 +99,31 @@ pub fn solve(model: &Model, motion: &Motion, options: &InverseOptions) -> Result
     if motion.samples() < 2 {
         return Err(Error::invalid("the motion needs at least two samples"));
     }
-    let geometry = GeometryPass::run(model, motion);
+    // the bounds read the interval's start: the current sample and the one before it
+    let mut geometry = GeometryPass::window(model, 2);
     let mut elements = constraints::ConstraintStage::new(model)?;
     let mut data = InverseData::new(model, &geometry, options, elements.as_ref().map(|e| e.set.layout()))?;
-    data.times.geometry = geometry.path_time;
-    data.times.inverse_dynamics = geometry.dynamics_time;
-    let mut solution = Solution::new(model, motion, &geometry, options.static_mode);
+    let mut recorder = recorder::Recorder::new(model, motion.samples(), options.static_mode);
     if let Some(e) = &elements {
-        solution.add_constraints(e.set.unknown_names());
-        solution.add_cones(e.set.cone_names(), e.set.layout().cone_dims.clone());
+        recorder.add_constraints(e.set.unknown_names());
+        recorder.add_cones(e.set.cone_names(), e.set.layout().cone_dims.clone());
     }
+    sink.begin(&recorder.layout)?;
     for j in 0..motion.samples() {
+        geometry.evaluate(model, motion, j);
         // in static mode every sample is shared over the muscles' static forces
         let static_mode = options.static_mode;
         stages::bounds(model, &geometry, motion, j, static_mode, &mut data);
         let sharing = stages::programme(model, &geometry, motion, j, static_mode, &mut data, elements.as_mut())?;
         stages::inverse_muscle(model, &geometry, motion, j, static_mode, options.inversion, &mut data);
-        stages::bookkeeping(model, j, &sharing, &mut data, elements.as_mut(), &mut solution);
+        stages::bookkeeping(model, &geometry, motion, j, &sharing, &mut data, elements.as_mut(), &mut recorder, sink)?;
     }
-    solution.finish(&data.works, data.sharing.solves, data.times);
-    Ok(solution)
+    recorder.flush(&motion.time, sink)?;
+    data.times.geometry = geometry.path_time;
+    data.times.inverse_dynamics = geometry.dynamics_time;
+    recorder.finish(&data.works, data.sharing.solves, data.times, geometry.limb_evaluations);
+    sink.finish(&recorder.diagnostics)?;
+    Ok(recorder.diagnostics)
 }
 
 fn check_motion(model: &Model, motion: &Motion) -> Result<()> {

@@ -3,11 +3,10 @@
 
 use std::fmt;
 
-use super::{GeometryPass, StageTimes};
+use super::{SolutionLayout, Summary, SolutionRow, SolutionSink, StageTimes};
 use crate::io::Table;
-use crate::load_sharing::MomentArms;
-use crate::muscle::{MuscleWork, StateLayout, StateSeries};
-use crate::{Model, Motion};
+use crate::muscle::{StateLayout, StateSeries};
+use crate::Model;
 
 /// How one sample's load sharing ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,51 +157,91 @@ pub struct Solution {
 }
 
 impl Solution {
-    pub(crate) fn new(model: &Model, motion: &Motion, geometry: &GeometryPass, static_mode: bool) -> Self {
-        let (s, n, m) = (motion.samples(), model.muscles.len(), model.dof_names().len());
-        // in static mode each input belongs to its own sample
-        let input_offsets: Vec<f64> = model
-            .muscles
-            .iter()
-            .map(|mu| {
-                if static_mode {
-                    0.0
-                } else {
-                    mu.dynamics.layout().input_time
-                }
-            })
-            .collect();
-        let input_time = input_times(&motion.time, input_offsets[0]);
+    /// An empty solution of `layout.samples` rows (NaN where a row has not been recorded),
+    /// the muscles' states as `states` (their layouts) say.
+    pub(crate) fn with_layout(layout: &SolutionLayout, states: &[&StateLayout]) -> Self {
+        let (s, n, m) = (layout.samples, layout.muscle_names.len(), layout.dof_names.len());
         let nan = vec![f64::NAN; s * n];
         Self {
-            dof_names: model.dof_names().to_vec(),
-            muscle_names: model.muscle_names(),
-            time: motion.time.clone(),
-            input_time,
-            input_offsets,
-            status: vec![SampleStatus::Ok; s],
-            torque: geometry.torques.clone(),
+            dof_names: layout.dof_names.clone(),
+            muscle_names: layout.muscle_names.clone(),
+            time: Vec::with_capacity(s),
+            input_time: Vec::with_capacity(s),
+            input_offsets: layout.input_offsets.clone(),
+            status: Vec::with_capacity(s),
+            torque: vec![0.0; s * m],
             residual: vec![0.0; s * m],
             force: nan.clone(),
             force_lb: nan.clone(),
             force_ub: nan.clone(),
             input: nan,
-            states: StateSeries::new(
-                &model.muscles.iter().map(|mu| mu.dynamics.layout()).collect::<Vec<_>>(),
-                s,
-            ),
-            static_mode,
-            constraint_names: Vec::new(),
-            constraint_force: Vec::new(),
-            cone_names: Vec::new(),
-            cone_dims: Vec::new(),
-            cone_values: Vec::new(),
+            states: StateSeries::new(states, s),
+            static_mode: layout.static_mode,
+            constraint_names: layout.constraint_names.clone(),
+            constraint_force: vec![f64::NAN; s * layout.constraint_names.len()],
+            cone_names: layout.cone_names.clone(),
+            cone_dims: layout.cone_dims.clone(),
+            cone_values: vec![f64::NAN; s * layout.cone_dims.iter().sum::<usize>()],
             search_iterations: vec![0; s * n],
-            diagnostics: Diagnostics {
-                limb_evaluations: geometry.limb_evaluations,
-                ..Default::default()
-            },
+            diagnostics: Diagnostics::default(),
         }
+    }
+
+    /// The layout of this solution's rows.
+    pub fn layout(&self) -> SolutionLayout {
+        SolutionLayout {
+            dof_names: self.dof_names.clone(),
+            muscle_names: self.muscle_names.clone(),
+            state_names: (0..self.muscles())
+                .map(|i| self.states.of_muscle(i).map(|(name, _)| name.to_string()).collect())
+                .collect(),
+            input_offsets: self.input_offsets.clone(),
+            static_mode: self.static_mode,
+            constraint_names: self.constraint_names.clone(),
+            cone_names: self.cone_names.clone(),
+            cone_dims: self.cone_dims.clone(),
+            samples: self.samples(),
+        }
+    }
+
+    /// Hands every row to `sink`, as the solve did: `begin`, the rows in order, `finish` with
+    /// the diagnostics.
+    pub fn replay(&self, sink: &mut dyn SolutionSink) -> crate::Result<()> {
+        let layout = self.layout();
+        sink.begin(&layout)?;
+        let (n, m) = (self.muscles(), self.dof_names.len());
+        let (u, c) = (self.constraint_names.len(), self.cone_dims.iter().sum::<usize>());
+        let mut offsets = vec![0];
+        for names in &layout.state_names {
+            offsets.push(offsets[offsets.len() - 1] + names.len());
+        }
+        let mut states = vec![f64::NAN; offsets[n]];
+        for j in 0..self.samples() {
+            for i in 0..n {
+                for (k, (_, values)) in self.states.of_muscle(i).enumerate() {
+                    states[offsets[i] + k] = values[j * n + i];
+                }
+            }
+            let row = SolutionRow {
+                sample: j,
+                time: self.time[j],
+                input_time: self.input_time[j],
+                status: &self.status[j],
+                torque: &self.torque[j * m..(j + 1) * m],
+                residual: &self.residual[j * m..(j + 1) * m],
+                constraint_force: &self.constraint_force[j * u..(j + 1) * u],
+                cone_values: &self.cone_values[j * c..(j + 1) * c],
+                force: &self.force[j * n..(j + 1) * n],
+                force_lb: &self.force_lb[j * n..(j + 1) * n],
+                force_ub: &self.force_ub[j * n..(j + 1) * n],
+                input: &self.input[j * n..(j + 1) * n],
+                states: &states,
+                state_offsets: &offsets,
+                search_iterations: &self.search_iterations[j * n..(j + 1) * n],
+            };
+            sink.row(&row)?;
+        }
+        sink.finish(&self.diagnostics)
     }
 
     /// Number of samples.
@@ -214,151 +253,11 @@ impl Solution {
         self.muscle_names.len()
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn record_sharing(
-        &mut self,
-        j: usize,
-        status: SampleStatus,
-        forces: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        arms: &MomentArms,
-        others: Option<&[f64]>,
-        iterations: u32,
-    ) {
-        let (n, m) = (self.muscles(), self.dof_names.len());
-        self.force[j * n..(j + 1) * n].copy_from_slice(forces);
-        self.force_lb[j * n..(j + 1) * n].copy_from_slice(lower);
-        self.force_ub[j * n..(j + 1) * n].copy_from_slice(upper);
-        // the muscles' torque goes straight into the residual row: no buffer per sample
-        let residual = &mut self.residual[j * m..(j + 1) * m];
-        arms.torque(forces, residual);
-        if let Some(others) = others {
-            for k in 0..m {
-                residual[k] += others[k];
-            }
-        }
-        for k in 0..m {
-            residual[k] = self.torque[j * m + k] - residual[k];
-        }
-        self.diagnostics.solver_iterations += iterations as u64;
-        match &status {
-            SampleStatus::Ok => {
-                let worst = self.residual[j * m..(j + 1) * m]
-                    .iter()
-                    .fold(0.0f64, |a, r| a.max(r.abs()));
-                self.diagnostics.max_residual = self.diagnostics.max_residual.max(worst);
-            }
-            SampleStatus::Infeasible { dofs } => {
-                let names = dofs.iter().map(|&k| self.dof_names[k].clone()).collect();
-                self.diagnostics.infeasible.push((j, self.time[j], names));
-            }
-            SampleStatus::Inaccurate(_) => self.diagnostics.inaccurate += 1,
-            SampleStatus::Fault { .. } => {}
-        }
-        self.status[j] = status;
-    }
-
-    /// Columns for the constraint elements' unknowns.
-    pub(crate) fn add_constraints(&mut self, names: Vec<String>) {
-        self.constraint_force = vec![f64::NAN; self.samples() * names.len()];
-        self.constraint_names = names;
-    }
-
-    /// Columns for the constraint elements' cones.
-    pub(crate) fn add_cones(&mut self, names: Vec<String>, dims: Vec<usize>) {
-        self.cone_values = vec![f64::NAN; self.samples() * dims.iter().sum::<usize>()];
-        self.cone_names = names;
-        self.cone_dims = dims;
-    }
-
-    /// The unknowns of sample j (N).
-    pub(crate) fn record_constraints(&mut self, j: usize, unknowns: &[f64]) {
-        let u = self.constraint_names.len();
-        self.constraint_force[j * u..(j + 1) * u].copy_from_slice(unknowns);
-    }
-
-    /// The cones' s at sample j for the variables `x` = [F; lambda] (N).
-    pub(crate) fn record_cones(&mut self, j: usize, cones: &[crate::constraint::ConeSample], x: &[f64]) {
-        let rows: usize = self.cone_dims.iter().sum();
-        let out = &mut self.cone_values[j * rows..(j + 1) * rows];
-        let mut at = 0;
-        for cone in cones {
-            let nv = x.len();
-            for r in 0..cone.dim {
-                let row = &cone.matrix[r * nv..(r + 1) * nv];
-                out[at] = cone.offset[r] - row.iter().zip(x).map(|(a, v)| a * v).sum::<f64>();
-                at += 1;
-            }
-        }
-    }
-
     /// Cone `c`'s s at sample j (see [`Solution::cone_values`]).
     pub fn cone(&self, j: usize, c: usize) -> &[f64] {
         let rows: usize = self.cone_dims.iter().sum();
         let start = j * rows + self.cone_dims[..c].iter().sum::<usize>();
         &self.cone_values[start..start + self.cone_dims[c]]
-    }
-
-    /// Counts an infeasible sample whose status says something else first (a fault).
-    pub(crate) fn note_infeasible(&mut self, j: usize, dofs: &[usize]) {
-        let names = dofs.iter().map(|&k| self.dof_names[k].clone()).collect();
-        self.diagnostics.infeasible.push((j, self.time[j], names));
-    }
-
-    /// Muscle i's states after sample j (`next`, its layout's order), each written at its own
-    /// lag (state s at row j - lag_s), and the input at row j - input lag.
-    pub(crate) fn record_states(
-        &mut self,
-        j: usize,
-        i: usize,
-        layout: &StateLayout,
-        next: &[f64],
-        input: f64,
-        iterations: usize,
-    ) {
-        let n = self.muscles();
-        if self.static_mode {
-            self.states.set_all(j, i, next);
-            self.input[j * n + i] = input;
-            self.search_iterations[j * n + i] = iterations as u32;
-            return;
-        }
-        for (s, info) in layout.states.iter().enumerate() {
-            if let Some(row) = j.checked_sub(info.lag) {
-                self.states.set(row, i, s, next[s]);
-            }
-        }
-        if j > 0 {
-            if let Some(row) = j.checked_sub(layout.input_lag) {
-                self.input[row * n + i] = input;
-            }
-        }
-        self.search_iterations[j * n + i] = iterations as u32;
-    }
-
-    pub(crate) fn record_fault(&mut self, j: usize, muscle: &str, stage: FaultStage, message: String) {
-        self.diagnostics.faults.push(Fault {
-            sample: j,
-            time: self.time[j],
-            muscle: muscle.to_string(),
-            stage,
-            message,
-        });
-    }
-
-    pub(crate) fn finish(&mut self, works: &[MuscleWork], solves: u64, times: StageTimes) {
-        let d = &mut self.diagnostics;
-        d.load_sharing_solves = solves;
-        d.times = times;
-        for w in works {
-            let c = &w.counters;
-            d.muscle_simulations += c.simulations;
-            d.muscle_integration_steps += c.integration_steps;
-            d.searches += c.searches;
-            d.search_iterations += c.search_iterations;
-            d.max_search_iterations = d.max_search_iterations.max(c.max_search_iterations);
-        }
     }
 
     /// The samples x muscles matrix of state `name` (NaN where undetermined or where a muscle
@@ -370,18 +269,7 @@ impl Solution {
     /// The sample's status as written in the `status` column: `ok`, `infeasible(dof+dof)`,
     /// `inaccurate(reason)`.
     pub fn status_text(&self, j: usize) -> String {
-        match &self.status[j] {
-            SampleStatus::Ok => "ok".into(),
-            SampleStatus::Infeasible { dofs } => {
-                let names: Vec<&str> = dofs.iter().map(|&k| self.dof_names[k].as_str()).collect();
-                format!("infeasible({})", names.join("+"))
-            }
-            SampleStatus::Inaccurate(why) => format!("inaccurate({why})"),
-            SampleStatus::Fault { muscles } => {
-                let names: Vec<&str> = muscles.iter().map(|&i| self.muscle_names[i].as_str()).collect();
-                format!("fault({})", names.join("+"))
-            }
-        }
+        super::sink::status_text(&self.status[j], &self.dof_names, &self.muscle_names)
     }
 
     /// Value of per-muscle array `values` at sample j for muscle i.
@@ -423,82 +311,108 @@ impl Solution {
 
     /// The solution as the SOLUTION.csv table (format in docs/file-formats.md).
     pub fn to_table(&self) -> Table {
-        let mut names = vec!["time".to_string(), "input_time".to_string()];
-        for d in &self.dof_names {
-            names.extend([format!("{d}.torque"), format!("{d}.residual")]);
+        let mut table = TableSink::default();
+        // (a table sink never fails)
+        let _ = self.replay(&mut table);
+        table.table
+    }
+}
+
+/// The rows of a solve into the SOLUTION.csv table.
+#[derive(Default)]
+struct TableSink {
+    table: Table,
+    layout: Option<SolutionLayout>,
+    values: Vec<f64>,
+}
+
+impl SolutionSink for TableSink {
+    fn begin(&mut self, layout: &SolutionLayout) -> crate::Result<()> {
+        self.table = Table::with_names(&layout.column_names());
+        // `status` is the text column, second after `time`
+        self.table.text[1] = Some(Vec::with_capacity(layout.samples));
+        for c in &mut self.table.columns {
+            c.reserve(layout.samples);
         }
-        names.extend(self.constraint_names.iter().map(|c| format!("{c}.force")));
-        for (c, &dim) in self.cone_names.iter().zip(&self.cone_dims) {
-            names.extend((0..dim).map(|r| format!("{c}.cone_s{r}")));
+        self.layout = Some(layout.clone());
+        Ok(())
+    }
+
+    fn row(&mut self, row: &SolutionRow<'_>) -> crate::Result<()> {
+        let Some(layout) = &self.layout else {
+            return Err(crate::Error::invalid("a row before the layout"));
+        };
+        self.values.clear();
+        layout.row_values(row, &mut self.values);
+        let t = &mut self.table;
+        t.columns[0].push(self.values[0]);
+        t.columns[1].push(f64::NAN);
+        for (c, &v) in t.columns[2..].iter_mut().zip(&self.values[1..]) {
+            c.push(v);
         }
-        let fields = ["force", "force_lb", "force_ub", "input"];
-        // static mode: each muscle's activation (its input) beside its force, and a state of
-        // that name (the same number) not written twice
-        let own_state = |state: &str| !(self.static_mode && state == "activation");
-        for (i, mu) in self.muscle_names.iter().enumerate() {
-            names.push(format!("{mu}.force"));
-            if self.static_mode {
-                names.push(format!("{mu}.activation"));
-            }
-            names.extend(fields[1..].iter().map(|f| format!("{mu}.{f}")));
-            names.extend(
-                self.states
-                    .of_muscle(i)
-                    .filter(|(state, _)| own_state(state))
-                    .map(|(state, _)| format!("{mu}.{state}")),
-            );
+        if let Some(text) = &mut t.text[1] {
+            text.push(layout.status_text(row.status));
         }
-        let mut t = Table::with_names(&names);
-        let (n, m) = (self.muscles(), self.dof_names.len());
-        for j in 0..self.samples() {
-            let mut row = vec![self.time[j], self.input_time[j]];
-            for k in 0..m {
-                row.extend([self.torque[j * m + k], self.residual[j * m + k]]);
-            }
-            let u = self.constraint_names.len();
-            row.extend_from_slice(&self.constraint_force[j * u..(j + 1) * u]);
-            let rows: usize = self.cone_dims.iter().sum();
-            row.extend_from_slice(&self.cone_values[j * rows..(j + 1) * rows]);
-            for i in 0..n {
-                let ix = j * n + i;
-                row.push(self.force[ix]);
-                if self.static_mode {
-                    row.push(self.input[ix]);
-                }
-                row.extend([self.force_lb[ix], self.force_ub[ix], self.input[ix]]);
-                row.extend(
-                    self.states
-                        .of_muscle(i)
-                        .filter(|(state, _)| own_state(state))
-                        .map(|(_, values)| values[ix]),
-                );
-            }
-            t.push_row(&row);
+        Ok(())
+    }
+}
+
+/// The rows of a solve into an in-memory [`Solution`]: what [`super::solve`] collects.
+pub(crate) struct InMemory<'a> {
+    states: Vec<&'a StateLayout>,
+    pub solution: Option<Solution>,
+}
+
+impl<'a> InMemory<'a> {
+    pub fn new(model: &'a Model) -> Self {
+        Self {
+            states: model.muscles.iter().map(|mu| mu.dynamics.layout()).collect(),
+            solution: None,
         }
-        // `status` goes second, after `time`
-        let status: Vec<String> = (0..self.samples()).map(|j| self.status_text(j)).collect();
-        t.push_text_column("status", status);
-        let last = t.names.len() - 1;
-        move_to(&mut t.names, last, 1);
-        move_to(&mut t.columns, last, 1);
-        move_to(&mut t.text, last, 1);
-        t
+    }
+}
+
+impl SolutionSink for InMemory<'_> {
+    fn begin(&mut self, layout: &SolutionLayout) -> crate::Result<()> {
+        self.solution = Some(Solution::with_layout(layout, &self.states));
+        Ok(())
+    }
+
+    fn row(&mut self, row: &SolutionRow<'_>) -> crate::Result<()> {
+        let Some(s) = &mut self.solution else {
+            return Err(crate::Error::invalid("a row before the layout"));
+        };
+        let (j, n, m) = (row.sample, s.muscle_names.len(), s.dof_names.len());
+        let (u, c) = (s.constraint_names.len(), s.cone_dims.iter().sum::<usize>());
+        s.time.push(row.time);
+        s.input_time.push(row.input_time);
+        s.status.push(row.status.clone());
+        s.torque[j * m..(j + 1) * m].copy_from_slice(row.torque);
+        s.residual[j * m..(j + 1) * m].copy_from_slice(row.residual);
+        s.constraint_force[j * u..(j + 1) * u].copy_from_slice(row.constraint_force);
+        s.cone_values[j * c..(j + 1) * c].copy_from_slice(row.cone_values);
+        s.force[j * n..(j + 1) * n].copy_from_slice(row.force);
+        s.force_lb[j * n..(j + 1) * n].copy_from_slice(row.force_lb);
+        s.force_ub[j * n..(j + 1) * n].copy_from_slice(row.force_ub);
+        s.input[j * n..(j + 1) * n].copy_from_slice(row.input);
+        s.search_iterations[j * n..(j + 1) * n].copy_from_slice(row.search_iterations);
+        for i in 0..n {
+            s.states.set_all(j, i, row.states_of(i));
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self, diagnostics: &Diagnostics) -> crate::Result<()> {
+        if let Some(s) = &mut self.solution {
+            s.diagnostics = diagnostics.clone();
+        }
+        Ok(())
     }
 }
 
 /// t_k + c DT_k per sample (s), DT_k the interval after t_k (before it at the last sample).
 fn input_times(time: &[f64], c: f64) -> Vec<f64> {
-    let s = time.len();
-    (0..s)
-        .map(|k| {
-            let dt = if k + 1 < s {
-                time[k + 1] - time[k]
-            } else {
-                time[k] - time[k - 1]
-            };
-            time[k] + c * dt
-        })
-        .collect()
+    (0..time.len()).map(|k| super::recorder::input_time(time, k, c)).collect()
 }
 
 /// Linear interpolation of (times, values) at `at`; NaN outside, or next to a NaN value.
@@ -511,93 +425,15 @@ fn interpolate(times: &[f64], values: &[f64], at: f64) -> f64 {
     values[k - 1] + w * (values[k] - values[k - 1])
 }
 
-fn move_to<T>(v: &mut Vec<T>, from: usize, to: usize) {
-    let item = v.remove(from);
-    v.insert(to, item);
-}
-
 impl fmt::Display for Solution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let d = &self.diagnostics;
         let s = self.samples();
-        let dt = if s > 1 {
-            (self.time[s - 1] - self.time[0]) / (s - 1) as f64
-        } else {
-            0.0
+        let summary = Summary {
+            diagnostics: &self.diagnostics,
+            samples: s,
+            first: self.time.first().copied().unwrap_or(f64::NAN),
+            last: self.time.last().copied().unwrap_or(f64::NAN),
         };
-        writeln!(
-            f,
-            "samples            {s} at DT = {:.4} s ({:.3} .. {:.3} s)",
-            dt,
-            self.time[0],
-            self.time[s - 1]
-        )?;
-        writeln!(f, "max |residual|     {:.2e} N m on feasible samples", d.max_residual)?;
-        if d.infeasible.is_empty() {
-            writeln!(f, "infeasible         none")?;
-        } else {
-            let first: Vec<String> = d
-                .infeasible
-                .iter()
-                .take(5)
-                .map(|(j, t, dofs)| format!("#{j} t={t:.3}s ({})", dofs.join("+")))
-                .collect();
-            writeln!(
-                f,
-                "INFEASIBLE         {} sample(s) needed reserve torques: {}{}",
-                d.infeasible.len(),
-                first.join(", "),
-                if d.infeasible.len() > 5 { ", ..." } else { "" }
-            )?;
-        }
-        for (dof, report) in &d.smoothing {
-            writeln!(f, "smoothed           {dof}: {report}")?;
-        }
-        if d.faults.is_empty() {
-            writeln!(f, "faults             none")?;
-        } else {
-            let first: Vec<String> = d
-                .faults
-                .iter()
-                .take(3)
-                .map(|x| {
-                    format!(
-                        "#{} t={:.3}s {} ({:?}: {})",
-                        x.sample, x.time, x.muscle, x.stage, x.message
-                    )
-                })
-                .collect();
-            writeln!(
-                f,
-                "FAULTS             {} muscle-sample(s) recovered: {}{}",
-                d.faults.len(),
-                first.join("; "),
-                if d.faults.len() > 3 { "; ..." } else { "" }
-            )?;
-        }
-        if d.inaccurate > 0 {
-            writeln!(
-                f,
-                "INACCURATE         {} sample(s): the QP solver did not reach its tolerances",
-                d.inaccurate
-            )?;
-        }
-        writeln!(
-            f,
-            "active-state search {:.2} CE/SE simulations per search on average, {} at most ({} searches)",
-            d.mean_search_iterations(),
-            d.max_search_iterations,
-            d.searches
-        )?;
-        write!(
-            f,
-            "cost               {} limb evaluations, {} CE/SE simulations, {} load-sharing solves ({} by the \
-             exact active-set path, {} by clarabel)",
-            d.limb_evaluations,
-            d.muscle_simulations,
-            d.load_sharing_solves,
-            d.fast_path_solves,
-            d.load_sharing_solves - d.fast_path_solves
-        )
+        summary.fmt(f)
     }
 }

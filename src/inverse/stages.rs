@@ -13,7 +13,8 @@ use std::time::Instant;
 
 use super::constraints::ConstraintStage;
 use super::data::PendingFault;
-use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, Solution};
+use super::recorder::Recorder;
+use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, SolutionSink};
 use crate::load_sharing::{Sharing, SharingStatus};
 use crate::muscle::{ForceBounds, Interval};
 use crate::{Model, Motion, Result};
@@ -153,7 +154,7 @@ pub(crate) fn programme(
             &mut data.forces,
             &mut data.reserves,
         ),
-        Some(e) => e.fill(model, motion, j).and_then(|()| {
+        Some(e) => e.fill(model, geometry.skeleton()).and_then(|()| {
             data.sharing.solve_constrained(
                 &data.arms,
                 geometry.torque(j),
@@ -281,16 +282,21 @@ pub(crate) fn inverse_muscle(
 }
 
 /// Stage 4: the sample into the solution: forces, bounds, residual, status, states at their
-/// lags, inputs, faults.
+/// lags, inputs, faults; then the row this sample finished to `sink`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bookkeeping(
     model: &Model,
+    geometry: &GeometryPass,
+    motion: &Motion,
     j: usize,
     sharing: &Sharing,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
-    solution: &mut Solution,
-) {
+    recorder: &mut Recorder,
+    sink: &mut dyn SolutionSink,
+) -> Result<()> {
     let start = Instant::now();
+    let time = motion.time[j];
     let status = if data.faults.is_empty() {
         match &sharing.status {
             SharingStatus::Solved => SampleStatus::Ok,
@@ -304,23 +310,25 @@ pub(crate) fn bookkeeping(
     };
     if let SharingStatus::Infeasible { dofs } = &sharing.status {
         if !matches!(status, SampleStatus::Infeasible { .. }) {
-            solution.note_infeasible(j, dofs);
+            recorder.note_infeasible(j, time, dofs);
         }
     }
     let others = elements.map(|e| {
         e.delivered();
-        solution.record_constraints(j, &e.unknowns);
+        recorder.record_constraints(j, &e.unknowns);
         if !e.sample.cones.is_empty() {
             e.variables.clear();
             e.variables.extend_from_slice(&data.forces);
             e.variables.extend_from_slice(&e.unknowns);
-            solution.record_cones(j, &e.sample.cones, &e.variables);
+            recorder.record_cones(j, &e.sample.cones, &e.variables);
         }
         &e.torque[..]
     });
-    solution.record_sharing(
+    recorder.record_sharing(
         j,
+        time,
         status,
+        geometry.torque(j),
         &data.forces,
         &data.lower,
         &data.upper,
@@ -328,10 +336,10 @@ pub(crate) fn bookkeeping(
         others,
         sharing.iterations,
     );
-    solution.diagnostics.fast_path_solves += u64::from(sharing.fast);
+    recorder.diagnostics.fast_path_solves += u64::from(sharing.fast);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let layout = muscle.dynamics.layout();
-        solution.record_states(
+        recorder.record_states(
             j,
             i,
             layout,
@@ -341,7 +349,9 @@ pub(crate) fn bookkeeping(
         );
     }
     for fault in data.faults.drain(..) {
-        solution.record_fault(j, &model.muscles[fault.muscle].name, fault.stage, fault.message);
+        recorder.record_fault(j, time, &model.muscles[fault.muscle].name, fault.stage, fault.message);
     }
+    let sent = recorder.sample_done(j, &motion.time, sink);
     data.times.bookkeeping += start.elapsed();
+    sent
 }

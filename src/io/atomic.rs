@@ -48,7 +48,7 @@ pub fn write_through_temporary(path: &Path, write: impl FnOnce(&Path) -> Result<
 }
 
 /// A fresh temporary name in `path`'s folder (the same file system, so the rename is atomic).
-fn temporary_beside(path: &Path) -> Result<PathBuf> {
+pub(crate) fn temporary_beside(path: &Path) -> Result<PathBuf> {
     use std::sync::atomic::{AtomicU64, Ordering};
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = path.file_name().ok_or_else(|| {

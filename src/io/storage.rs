@@ -264,10 +264,31 @@ impl Storage {
     /// that reads back to the same `f64`; a missing value as `NaN`.
     pub fn to_text(&self) -> String {
         let t = &self.table;
+        let mut s = self.header_text(t.rows());
+        for r in 0..t.rows() {
+            for c in 0..t.names.len() {
+                if c > 0 {
+                    s.push('\t');
+                }
+                match &t.text[c] {
+                    Some(text) => s.push_str(&text[r]),
+                    None => push_storage_number(&mut s, t.columns[c][r]),
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The file's text up to its first row, for a file of `rows` rows: name, `version`,
+    /// `nRows`, `nColumns`, `inDegrees`, the description, `endheader` and the tab-separated
+    /// names (what [`Storage::to_text`] begins with; for writers that stream the rows).
+    pub fn header_text(&self, rows: usize) -> String {
+        let t = &self.table;
         let mut s = String::new();
         let _ = writeln!(s, "{}", self.name);
         let _ = writeln!(s, "version={}", self.version.unwrap_or(1));
-        let _ = writeln!(s, "nRows={}", t.rows());
+        let _ = writeln!(s, "nRows={rows}");
         let _ = writeln!(s, "nColumns={}", t.names.len());
         let _ = writeln!(s, "inDegrees={}", if self.degrees() { "yes" } else { "no" });
         for line in &self.description {
@@ -276,18 +297,6 @@ impl Storage {
         s.push_str("endheader\n");
         s.push_str(&t.names.join("\t"));
         s.push('\n');
-        for r in 0..t.rows() {
-            for c in 0..t.names.len() {
-                if c > 0 {
-                    s.push('\t');
-                }
-                match &t.text[c] {
-                    Some(text) => s.push_str(&text[r]),
-                    None => s.push_str(&exact_number(t.columns[c][r])),
-                }
-            }
-            s.push('\n');
-        }
         s
     }
 
@@ -384,6 +393,12 @@ fn parse_cell(cell: &str) -> Option<f64> {
         return Some(f64::NAN);
     }
     cell.parse::<f64>().ok()
+}
+
+/// Appends a storage cell for `v` to `out` (what [`Storage::to_text`] writes): the shortest
+/// form that parses back to the same bits, `NaN` for NaN.
+pub fn push_storage_number(out: &mut String, v: f64) {
+    out.push_str(&exact_number(v));
 }
 
 /// `v` in the shortest form that parses back to the same bits (exponent form outside

@@ -226,12 +226,7 @@ impl Table {
                 }
                 match &self.text[c] {
                     Some(text) => s.push_str(&text[r]),
-                    None => {
-                        let v = self.columns[c][r];
-                        if v.is_finite() {
-                            let _ = write!(s, "{}", format_number(v));
-                        }
-                    }
+                    None => push_csv_number(&mut s, self.columns[c][r]),
                 }
             }
             s.push('\n');
@@ -243,6 +238,14 @@ impl Table {
     /// (an existing file is replaced; a failed write leaves no partial file behind).
     pub fn write(&self, path: &Path) -> Result<()> {
         super::write_atomic(path, self.to_csv().as_bytes())
+    }
+}
+
+/// Appends a CSV cell for `v` to `out`: 12 significant digits, as short as that allows; empty
+/// for NaN or an infinity (what [`Table::to_csv`] writes).
+pub fn push_csv_number(out: &mut String, v: f64) {
+    if v.is_finite() {
+        let _ = write!(out, "{}", format_number(v));
     }
 }
 
