@@ -7,6 +7,7 @@
 //! the one before it, which the bounds read as the interval's start), so that its memory does
 //! not grow with the length of the motion. Sample j lives in row `j % capacity`.
 
+use super::MotionSample;
 use crate::load_sharing::MomentArms;
 use crate::skeleton::SkeletonData;
 use crate::{Model, Motion};
@@ -70,15 +71,27 @@ impl GeometryPass {
     /// and inverse dynamics once, then every muscle path on those kinematics, which stay in
     /// [`GeometryPass::skeleton`] until the next evaluation. Allocates nothing.
     pub fn evaluate(&mut self, model: &Model, motion: &Motion, j: usize) {
+        let sample = MotionSample {
+            time: motion.time[j],
+            q: motion.q(j),
+            qd: motion.qd(j),
+            qdd: motion.qdd(j),
+            tau_ext: motion.tau_ext(j),
+        };
+        self.evaluate_sample(model, j, &sample);
+    }
+
+    /// Evaluates `sample`, sample j of a motion, into its row (as [`GeometryPass::evaluate`]).
+    pub fn evaluate_sample(&mut self, model: &Model, j: usize, sample: &MotionSample<'_>) {
         let (m, n, row) = (self.dofs, self.muscles, j % self.capacity);
         let start = std::time::Instant::now();
-        let q = motion.q(j);
+        let q = sample.q;
         // (inverse dynamics leaves the kinematics of q in `skeleton`: the Skeleton contract)
         model.skeleton.inverse_dynamics(
             q,
-            motion.qd(j),
-            motion.qdd(j),
-            motion.tau_ext(j),
+            sample.qd,
+            sample.qdd,
+            sample.tau_ext,
             &mut self.skeleton,
             &mut self.torques[row * m..(row + 1) * m],
         );
@@ -89,7 +102,7 @@ impl GeometryPass {
             let arms = &mut self.moment_arms[at * m..(at + 1) * m];
             self.lengths[at] = muscle.path.evaluate(q, &self.skeleton, arms);
             // r_k = -dl_m/dq_k
-            self.velocities[at] = -arms.iter().zip(motion.qd(j)).map(|(r, qd)| r * qd).sum::<f64>();
+            self.velocities[at] = -arms.iter().zip(sample.qd).map(|(r, qd)| r * qd).sum::<f64>();
         }
         self.path_time += paths.elapsed();
         self.limb_evaluations += 1;

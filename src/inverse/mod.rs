@@ -7,6 +7,7 @@ mod geometry_pass;
 mod recorder;
 mod sink;
 mod solution;
+mod source;
 pub mod stages;
 mod summary;
 
@@ -14,6 +15,7 @@ pub use data::{InverseData, StageTimes};
 pub use geometry_pass::GeometryPass;
 pub use sink::{SolutionLayout, SolutionRow, SolutionSink};
 pub use solution::{Diagnostics, Fault, FaultStage, SampleStatus, Solution};
+pub use source::{ChunkedMotion, InMemoryMotion, MotionSample, MotionSource};
 pub use summary::Summary;
 
 use crate::load_sharing::LoadSharingSettings;
@@ -87,7 +89,7 @@ pub fn solve_into(
     options: &InverseOptions,
     sink: &mut dyn SolutionSink,
 ) -> Result<Diagnostics> {
-    check_motion(model, motion)?;
+    check_motion(model.dof_names(), motion)?;
     let resampled;
     let motion = match options.dt {
         Some(dt) => {
@@ -96,29 +98,56 @@ pub fn solve_into(
         }
         None => motion,
     };
-    if motion.samples() < 2 {
+    let options = InverseOptions { dt: None, ..*options };
+    solve_source(model, &mut InMemoryMotion(motion), &options, sink)
+}
+
+/// [`solve_into`] over samples read from `source` in order, each once (a long file read block
+/// by block, [`ChunkedMotion`]): the solve holds no more of the motion than `source` does.
+/// Errors: those of [`solve_into`], `options.dt` given (resampling needs the whole motion:
+/// use [`solve_into`]), the source's DOFs not the model's, any error of `source` or `sink`.
+pub fn solve_source(
+    model: &Model,
+    source: &mut dyn MotionSource,
+    options: &InverseOptions,
+    sink: &mut dyn SolutionSink,
+) -> Result<Diagnostics> {
+    if options.dt.is_some() {
+        return Err(Error::invalid(
+            "a motion read sample by sample cannot be resampled: solve it whole to use dt",
+        ));
+    }
+    check_dofs(model.dof_names(), source.dof_names())?;
+    let samples = source.samples();
+    if samples < 2 {
         return Err(Error::invalid("the motion needs at least two samples"));
     }
     // the bounds read the interval's start: the current sample and the one before it
     let mut geometry = GeometryPass::window(model, 2);
     let mut elements = constraints::ConstraintStage::new(model)?;
     let mut data = InverseData::new(model, &geometry, options, elements.as_ref().map(|e| e.set.layout()))?;
-    let mut recorder = recorder::Recorder::new(model, motion.samples(), options.static_mode);
+    let mut recorder = recorder::Recorder::new(model, samples, options.static_mode);
     if let Some(e) = &elements {
         recorder.add_constraints(e.set.unknown_names());
         recorder.add_cones(e.set.cone_names(), e.set.layout().cone_dims.clone());
     }
     sink.begin(&recorder.layout)?;
-    for j in 0..motion.samples() {
-        geometry.evaluate(model, motion, j);
+    let mut previous = f64::NAN;
+    for j in 0..samples {
+        let sample = source.sample(j)?;
+        let time = sample.time;
+        geometry.evaluate_sample(model, j, &sample);
+        // the sample interval ending at sample j (s); 0 at the first sample
+        let dt = if j == 0 { 0.0 } else { time - previous };
+        previous = time;
         // in static mode every sample is shared over the muscles' static forces
         let static_mode = options.static_mode;
-        stages::bounds(model, &geometry, motion, j, static_mode, &mut data);
-        let sharing = stages::programme(model, &geometry, motion, j, static_mode, &mut data, elements.as_mut())?;
-        stages::inverse_muscle(model, &geometry, motion, j, static_mode, options.inversion, &mut data);
-        stages::bookkeeping(model, &geometry, motion, j, &sharing, &mut data, elements.as_mut(), &mut recorder, sink)?;
+        stages::bounds(model, &geometry, j, dt, static_mode, &mut data);
+        let sharing = stages::programme(model, &geometry, j, dt, static_mode, &mut data, elements.as_mut())?;
+        stages::inverse_muscle(model, &geometry, j, dt, static_mode, options.inversion, &mut data);
+        stages::bookkeeping(model, &geometry, j, time, &sharing, &mut data, elements.as_mut(), &mut recorder, sink)?;
     }
-    recorder.flush(&motion.time, sink)?;
+    recorder.flush(sink)?;
     data.times.geometry = geometry.path_time;
     data.times.inverse_dynamics = geometry.dynamics_time;
     recorder.finish(&data.works, data.sharing.solves, data.times, geometry.limb_evaluations);
@@ -126,14 +155,21 @@ pub fn solve_into(
     Ok(recorder.diagnostics)
 }
 
-fn check_motion(model: &Model, motion: &Motion) -> Result<()> {
-    if motion.dof_names != model.dof_names() {
+fn check_dofs(model: &[String], motion: &[String]) -> Result<()> {
+    if motion != model {
         return Err(Error::invalid(format!(
             "the motion's DOFs ({}) are not the model's ({})",
-            motion.dof_names.join(", "),
-            model.dof_names().join(", ")
+            motion.join(", "),
+            model.join(", ")
         )));
     }
+    Ok(())
+}
+
+/// The checks of a motion before a solve: the model's DOFs, arrays of samples x DOFs, times
+/// strictly increasing, every number finite.
+pub(crate) fn check_motion(dofs: &[String], motion: &Motion) -> Result<()> {
+    check_dofs(dofs, &motion.dof_names)?;
     let n = motion.dofs() * motion.samples();
     if motion.position.len() != n
         || motion.velocity.len() != n

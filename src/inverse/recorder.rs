@@ -16,6 +16,10 @@ pub(crate) struct Recorder {
     ring: usize,
     /// Samples after which a row is finished.
     lag: usize,
+    /// The time of the sample in each slot (s).
+    times: Vec<f64>,
+    /// Samples recorded so far.
+    recorded: usize,
     offsets: Vec<usize>,
     status: Vec<SampleStatus>,
     torque: Vec<f64>,
@@ -38,10 +42,11 @@ impl Recorder {
             .iter()
             .map(|l| if static_mode { 0.0 } else { l.input_time })
             .collect();
+        // (at least one: a row's input time needs the next sample's time)
         let lag = if static_mode {
-            0
+            1
         } else {
-            layouts.iter().map(|l| l.max_lag()).max().unwrap_or(0)
+            layouts.iter().map(|l| l.max_lag()).max().unwrap_or(0).max(1)
         };
         let mut offsets = vec![0];
         for l in &layouts {
@@ -68,6 +73,8 @@ impl Recorder {
             diagnostics: Diagnostics::default(),
             ring,
             lag,
+            times: vec![f64::NAN; ring],
+            recorded: 0,
             status: vec![SampleStatus::Ok; ring],
             torque: vec![0.0; ring * m],
             residual: vec![0.0; ring * m],
@@ -227,33 +234,45 @@ impl Recorder {
         });
     }
 
-    /// Sample j is recorded: the row it finished (j - the largest lag), if any, to `sink`.
-    pub fn sample_done(&mut self, j: usize, time: &[f64], sink: &mut dyn SolutionSink) -> Result<()> {
+    /// Sample j, at `time` (s), is recorded: the row it finished (j - the largest lag), if any,
+    /// to `sink`.
+    pub fn sample_done(&mut self, j: usize, time: f64, sink: &mut dyn SolutionSink) -> Result<()> {
+        self.times[j % self.ring] = time;
+        self.recorded = j + 1;
         match j.checked_sub(self.lag) {
-            Some(row) => self.emit(row, time, sink),
+            Some(row) => self.emit(row, sink),
             None => Ok(()),
         }
     }
 
     /// After the last sample: the rows still open, in order, to `sink`.
-    pub fn flush(&mut self, time: &[f64], sink: &mut dyn SolutionSink) -> Result<()> {
-        let s = time.len();
+    pub fn flush(&mut self, sink: &mut dyn SolutionSink) -> Result<()> {
+        let s = self.recorded;
         for row in s.saturating_sub(self.lag)..s {
-            self.emit(row, time, sink)?;
+            self.emit(row, sink)?;
         }
         Ok(())
     }
 
     /// Row r to `sink`, then its slot cleared for row r + ring.
-    fn emit(&mut self, r: usize, time: &[f64], sink: &mut dyn SolutionSink) -> Result<()> {
+    fn emit(&mut self, r: usize, sink: &mut dyn SolutionSink) -> Result<()> {
         let (n, m, slot) = (self.muscles(), self.dofs(), r % self.ring);
         let (u, c, states) = (self.layout.constraint_names.len(), self.cone_rows(), self.offsets[n]);
         let muscles = slot * n..(slot + 1) * n;
         let dofs = slot * m..(slot + 1) * m;
+        // t_r + c DT_r, DT_r the interval after t_r (before it at the last sample), as
+        // `input_time` computes it over a whole motion
+        let at = |k: usize| self.times[k % self.ring];
+        let offset = self.layout.input_offsets.first().copied().unwrap_or(0.0);
+        let dt = if r + 1 < self.recorded {
+            at(r + 1) - at(r)
+        } else {
+            at(r) - at(r - 1)
+        };
         let row = SolutionRow {
             sample: r,
-            time: time[r],
-            input_time: input_time(time, r, self.layout.input_offsets.first().copied().unwrap_or(0.0)),
+            time: at(r),
+            input_time: at(r) + offset * dt,
             status: &self.status[slot],
             torque: &self.torque[dofs.clone()],
             residual: &self.residual[dofs],

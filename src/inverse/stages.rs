@@ -17,16 +17,7 @@ use super::recorder::Recorder;
 use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, SolutionSink};
 use crate::load_sharing::{Sharing, SharingStatus};
 use crate::muscle::{ForceBounds, Interval};
-use crate::{Model, Motion, Result};
-
-/// The sample interval ending at sample j (s); 0 at the first sample.
-fn interval_length(motion: &Motion, j: usize) -> f64 {
-    if j == 0 {
-        0.0
-    } else {
-        motion.time[j] - motion.time[j - 1]
-    }
-}
+use crate::{Model, Result};
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
 /// isometric muscle at u = 0 and u = 1; in static mode, its static force over its activation
@@ -34,15 +25,14 @@ fn interval_length(motion: &Motion, j: usize) -> f64 {
 pub(crate) fn bounds(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     data: &mut InverseData,
 ) {
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
         if static_mode {
@@ -120,8 +110,8 @@ pub(crate) fn bounds(
 pub(crate) fn programme(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
@@ -129,7 +119,6 @@ pub(crate) fn programme(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     data.terms.clear();
     for i in 0..model.muscles.len() {
         let mut terms = model.criterion_terms(i, data.lower[i], data.upper[i]);
@@ -176,8 +165,8 @@ pub(crate) fn programme(
 pub(crate) fn inverse_muscle(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     inversion: Inversion,
     data: &mut InverseData,
@@ -185,7 +174,6 @@ pub(crate) fn inverse_muscle(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
         data.inputs[i] = f64::NAN;
@@ -287,8 +275,8 @@ pub(crate) fn inverse_muscle(
 pub(crate) fn bookkeeping(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    time: f64,
     sharing: &Sharing,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
@@ -296,7 +284,6 @@ pub(crate) fn bookkeeping(
     sink: &mut dyn SolutionSink,
 ) -> Result<()> {
     let start = Instant::now();
-    let time = motion.time[j];
     let status = if data.faults.is_empty() {
         match &sharing.status {
             SharingStatus::Solved => SampleStatus::Ok,
@@ -351,7 +338,7 @@ pub(crate) fn bookkeeping(
     for fault in data.faults.drain(..) {
         recorder.record_fault(j, time, &model.muscles[fault.muscle].name, fault.stage, fault.message);
     }
-    let sent = recorder.sample_done(j, &motion.time, sink);
+    let sent = recorder.sample_done(j, time, sink);
     data.times.bookkeeping += start.elapsed();
     sent
 }

@@ -27,6 +27,12 @@ impl Rng {
 /// The planar arm with each muscle copied `copies` times: copy c of muscle `m` is `m_c`, its
 /// attachments moved by up to `jitter` (m) along each axis, its Fmax the original's / copies.
 pub fn planar_arm_copies(copies: usize, jitter: f64, seed: u64) -> Model {
+    Model::from_spec(planar_arm_copies_spec(copies, jitter, seed), PLANAR_ARM).unwrap()
+}
+
+/// The model file's contents of [`planar_arm_copies`] (its skeleton is the planar arm's URDF,
+/// `planar_arm.urdf` beside the file).
+pub fn planar_arm_copies_spec(copies: usize, jitter: f64, seed: u64) -> ModelSpec {
     let text = std::fs::read_to_string(PLANAR_ARM).unwrap();
     let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES);
     let mut spec: ModelSpec = options.from_str(&text).unwrap();
@@ -56,7 +62,7 @@ pub fn planar_arm_copies(copies: usize, jitter: f64, seed: u64) -> Model {
     }
     spec.muscles = muscles;
     spec.name = format!("planar_arm_x{copies}");
-    Model::from_spec(spec, PLANAR_ARM).unwrap()
+    spec
 }
 
 /// The slow motion of the issue: 10 s of 0.5 Hz flexion-extension of both joints at 100 Hz.
