@@ -4,7 +4,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use myoinverse::inverse::{solve, InverseOptions};
+#[allow(dead_code)]
+#[path = "common/synergists.rs"]
+mod synergists;
+
+use myoinverse::inverse::{solve, solve_into, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
 use myoinverse::{Model, Motion};
 
 struct Counting;
@@ -28,6 +32,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The tests of this binary count one global number: they run one at a time.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn count(model: &Model, motion: &Motion) -> u64 {
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let s = solve(model, motion, &InverseOptions::default()).unwrap();
@@ -38,6 +45,7 @@ fn count(model: &Model, motion: &Motion) -> u64 {
 
 #[test]
 fn a_longer_motion_costs_no_more_allocations() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     for model in [
         Model::happee1994_arm(),
         Model::from_file("models/planar_arm/planar_arm.ron").unwrap(),
@@ -59,6 +67,69 @@ fn a_longer_motion_costs_no_more_allocations() {
         assert!(
             b <= a + 20,
             "{}: {a} -> {b} allocations when the samples double",
+            model.name
+        );
+    }
+}
+
+/// A sink that only counts its rows.
+struct Count(usize);
+
+impl SolutionSink for Count {
+    fn begin(&mut self, _layout: &SolutionLayout) -> myoinverse::Result<()> {
+        Ok(())
+    }
+
+    fn row(&mut self, _row: &SolutionRow<'_>) -> myoinverse::Result<()> {
+        self.0 += 1;
+        Ok(())
+    }
+}
+
+fn count_streamed(model: &Model, motion: &Motion, options: &InverseOptions) -> u64 {
+    let mut sink = Count(0);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let d = solve_into(model, motion, options, &mut sink).unwrap();
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert_eq!(sink.0, motion.samples());
+    assert!(d.infeasible.is_empty() && d.faults.is_empty());
+    after - before
+}
+
+#[test]
+fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let static_mode = InverseOptions {
+        static_mode: true,
+        ..Default::default()
+    };
+    let planar = || Model::from_file("models/planar_arm/planar_arm.ron").unwrap();
+    let many = synergists::planar_arm_copies(23, 0.003, 11);
+    for (model, options) in [
+        (Model::happee1994_arm(), InverseOptions::default()),
+        (planar(), InverseOptions::default()),
+        (planar(), static_mode),
+        (many, static_mode),
+    ] {
+        let m = model.dof_names().len();
+        let make = |end: f64| {
+            let (mean, amplitude) = if m == 1 { (vec![0.5], vec![0.3]) } else { (vec![0.6, 0.9], vec![0.4, 0.5]) };
+            Motion::sinusoid(model.dof_names(), &mean, &amplitude, 0.5, 0.01, end).unwrap()
+        };
+        let (short, long) = (make(0.99), make(9.99));
+        let (a, b) = (count_streamed(&model, &short, &options), count_streamed(&model, &long, &options));
+        println!(
+            "{} ({} muscles, static {}): {a} allocations for {} samples, {b} for {}",
+            model.name,
+            model.muscles.len(),
+            options.static_mode,
+            short.samples(),
+            long.samples()
+        );
+        // nothing per sample: the count may differ only by clarabel's occasional own solves
+        assert!(
+            b <= a + 20,
+            "{}: {a} -> {b} allocations for ten times the samples",
             model.name
         );
     }

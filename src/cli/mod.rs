@@ -6,6 +6,7 @@ mod demo;
 mod draw;
 mod import;
 mod motion_file;
+mod motion_stream;
 mod optimise;
 mod smooth;
 mod solution_file;
@@ -16,7 +17,7 @@ use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
-use myoinverse::inverse::{solve, solve_into, InverseOptions, Inversion, Summary};
+use myoinverse::inverse::{solve, solve_into, solve_source, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
 use myoinverse::muscle::DiscreteAnalogue;
 use myoinverse::plot::{plot_solution, PlotOptions};
@@ -283,24 +284,41 @@ fn execute(command: Command) -> Result<Outcome> {
             if motion.len() > 1 {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
-            let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
-            let (diagnostics, written, (samples, first, last)) = if in_memory {
-                let mut solution = solve(&model, &motion, &options)?;
-                solution.diagnostics.smoothing = smoothing;
-                let written = solution_file::write_solution(&solution, &output, static_mode)?;
-                let extent = (
-                    solution.samples(),
-                    solution.time[0],
-                    solution.time[solution.samples() - 1],
-                );
-                (solution.diagnostics, written, extent)
+            // a plain CSV motion is read block by block and the rows written as they are
+            // solved: memory flat in the samples; anything else is read whole first
+            let plain = !in_memory
+                && dt.is_none()
+                && smoothing.is_plain()
+                && !myoinverse::io::is_storage_path(&motion[0]);
+            let streamed = if plain {
+                stream_solve(&model, &motion[0], &output, &options).ok()
             } else {
-                // each row to the files as the solve finishes it: memory flat in the samples
-                let mut writer = solution_file::SolutionWriter::new(&output, static_mode);
-                let mut diagnostics = solve_into(&model, &motion, &options, &mut writer)?;
-                diagnostics.smoothing = smoothing;
-                let extent = writer.extent();
-                (diagnostics, writer.commit()?, extent)
+                None
+            };
+            let (diagnostics, written, (samples, first, last)) = match streamed {
+                Some(done) => done,
+                // (also where the block-wise read failed: the whole file's error names its line)
+                None => {
+                    let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
+                    if in_memory {
+                        let mut solution = solve(&model, &motion, &options)?;
+                        solution.diagnostics.smoothing = smoothing;
+                        let written = solution_file::write_solution(&solution, &output, static_mode)?;
+                        let extent = (
+                            solution.samples(),
+                            solution.time[0],
+                            solution.time[solution.samples() - 1],
+                        );
+                        (solution.diagnostics, written, extent)
+                    } else {
+                        // each row to the files as the solve finishes it
+                        let mut writer = solution_file::SolutionWriter::new(&output, static_mode);
+                        let mut diagnostics = solve_into(&model, &motion, &options, &mut writer)?;
+                        diagnostics.smoothing = smoothing;
+                        let extent = writer.extent();
+                        (diagnostics, writer.commit()?, extent)
+                    }
+                }
             };
             let summary = Summary {
                 diagnostics: &diagnostics,
@@ -381,6 +399,33 @@ fn execute(command: Command) -> Result<Outcome> {
             demo::DemoModel::Shoulder => demo::run_shoulder(&out, dt).map(|d| outcome_of(&d)),
         },
     }
+}
+
+/// `solve` of a CSV motion read block by block into the streamed files: the diagnostics, the
+/// files written, and the samples with the first and last time (s). Prints the warning about
+/// ignored columns once the solve has succeeded (on an error the caller reads the file whole,
+/// which warns itself).
+fn stream_solve(
+    model: &Model,
+    motion: &Path,
+    output: &Path,
+    options: &InverseOptions,
+) -> Result<(myoinverse::inverse::Diagnostics, Vec<PathBuf>, (usize, f64, f64))> {
+    let file = motion_stream::CsvMotion::open(motion, model)?;
+    let ignored = Motion::ignored_columns(&file.names(), model.dof_names(), &model.muscle_names());
+    let mut source = file.into_source();
+    let mut writer = solution_file::SolutionWriter::new(output, options.static_mode);
+    let diagnostics = solve_source(model, &mut source, options, &mut writer)?;
+    let extent = writer.extent();
+    let written = writer.commit()?;
+    if !ignored.is_empty() {
+        eprintln!(
+            "warning: {}: column(s) {} name no DOF or muscle of the model and are ignored (a misspelt DOF?)",
+            motion.display(),
+            ignored.join(", ")
+        );
+    }
+    Ok((diagnostics, written, extent))
 }
 
 /// "13 sample(s) are infeasible, from t = 0.110 s to 0.290 s, at shoulder (13)": how many,

@@ -124,6 +124,14 @@ pub struct SolveSmoothing {
     options: MethodOptions,
 }
 
+impl SolveSmoothing {
+    /// True when the motion is solved as given: no smoothing, no time range (then `solve` may
+    /// read it block by block).
+    pub fn is_plain(&self) -> bool {
+        self.start.is_none() && self.end.is_none() && self.smooth.is_none() && self.lowpass.is_none() && !self.options.any()
+    }
+}
+
 /// The motion of `solve`: read as given, or its positions smoothed (with each DOF's report).
 pub fn solve_motion(
     path: &Path,
