@@ -7,15 +7,18 @@
 //! is solved again with a reserve torque per DOF (at the criterion's reserve weights, else a
 //! large default), and reported as infeasible with the DOFs that needed it.
 //!
-//! clarabel's answer is polished: an exact active-set solution for quadratic criteria, a
-//! projection onto the torque equality within the bounds for the others; both meet the torque
-//! to rounding error.
+//! clarabel's answer is polished: an exact active-set solution for quadratic criteria, the
+//! simplex's optimal vertex for linear ones (p = 1), a projection onto the torque equality
+//! within the bounds for the others; all meet the torque to rounding error. The fast path
+//! answers from the previous sample's active set (quadratic) or basis (linear) without
+//! clarabel, where that answer passes every KKT check.
 
 mod element_rows;
 mod moment_arms;
 mod polish;
 mod programme;
 mod project;
+mod simplex;
 mod smooth;
 
 pub use moment_arms::MomentArms;
@@ -23,6 +26,7 @@ pub use moment_arms::MomentArms;
 use polish::{Polish, Quadratic};
 use programme::Programme;
 use project::Projection;
+use simplex::Simplex;
 use smooth::Smooth;
 
 use crate::constraint::{ConstraintLayout, SampleConstraints};
@@ -38,12 +42,14 @@ pub struct LoadSharingSettings {
     /// A reserve torque below this (N m) does not count as used.
     pub reserve_threshold: f64,
     /// Polish clarabel's answer: the exact active-set solution where it passes the KKT checks
-    /// (quadratic criteria), else a projection onto the torque equality within the bounds.
+    /// (quadratic criteria) or the simplex's optimal vertex (linear criteria), else a
+    /// projection onto the torque equality within the bounds.
     pub polish: bool,
     /// Try an exact solution from the previous sample first and call clarabel only where it
     /// fails its KKT checks (the same optimum): for quadratic criteria the active-set solution
-    /// from the previous sample's active set, for smooth ones (power terms, p > 1) Newton on
-    /// the KKT conditions from the previous sample's forces.
+    /// from the previous sample's active set, for linear ones (p = 1) the simplex from the
+    /// previous sample's optimal basis, for smooth ones (power terms, p > 1) Newton on the KKT
+    /// conditions from the previous sample's forces.
     pub fast_path: bool,
 }
 
@@ -95,6 +101,7 @@ pub struct LoadSharing {
     relaxed: Programme,
     polish: Polish,
     projection: Projection,
+    simplex: Simplex,
     smooth: Smooth,
     /// The QP's view with the elements' unknowns as extra columns: [R C], bounds, costs of
     /// [F; lambda] (dim muscles + unknowns); the right-hand side T - tau_known.
@@ -171,6 +178,7 @@ impl LoadSharing {
             layout: layout.clone(),
             polish: Polish::new(nv, m),
             projection: Projection::new(nv, m),
+            simplex: Simplex::new(nv, m),
             smooth: Smooth::new(nv),
             arms: MomentArms::with_pattern(m, &spans),
             lower: zeros.clone(),
@@ -283,6 +291,8 @@ impl LoadSharing {
         let weight = self.settings.reserve_weight;
         let form = &self.form;
         let quadratic = form.is_quadratic() && self.hessian.iter().all(|&h| h > 0.0);
+        // a linear criterion (p = 1): a linear programme, answered by the simplex
+        let linear = form.is_quadratic() && self.hessian.iter().all(|&h| h == 0.0);
         let problem = Quadratic {
             arms: &self.arms,
             torque: &self.rhs,
@@ -292,7 +302,13 @@ impl LoadSharing {
             gradient: &self.gradient,
         };
         let x = &mut self.x;
-        let mut fast = self.settings.fast_path && quadratic && self.polish.run_warm(&problem, x) && inside(sample, x);
+        let mut fast = self.settings.fast_path
+            && if quadratic {
+                self.polish.run_warm(&problem, x)
+            } else {
+                linear && self.simplex.run_warm(&problem, x)
+            }
+            && inside(sample, x);
         if self.settings.fast_path && !quadratic && self.has_previous && Smooth::applies(form) {
             // smooth criteria: Newton on the KKT conditions from the previous sample's forces
             for i in 0..x.len() {
@@ -324,6 +340,8 @@ impl LoadSharing {
             let mut exact = self.settings.polish
                 && if quadratic {
                     self.polish.run(&problem, x)
+                } else if linear {
+                    self.simplex.run(&problem, x)
                 } else {
                     Smooth::applies(form) && self.smooth.run(&mut self.polish, &problem, &form.powers, x)
                 };
