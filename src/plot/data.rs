@@ -81,6 +81,8 @@ pub(crate) struct Figure {
     pub time: (f64, f64),
     /// The panels, top to bottom.
     pub panels: Vec<Panel>,
+    /// The x-axis label (`time (s)` but for [`super::plot_curves`]).
+    pub x_label: String,
 }
 
 impl Panel {

@@ -80,7 +80,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     for (i, (panel, area)) in figure.panels.iter().zip(&areas).enumerate() {
         let (chart_area, legend_area) = area.split_horizontally(width.saturating_sub(legend_width));
         let letter = char::from(b'A' + (i % 26) as u8);
-        draw_panel(&chart_area, panel, figure.time, letter, scale)?;
+        draw_panel(&chart_area, panel, figure.time, &figure.x_label, letter, scale)?;
         legend::draw(&legend_area, &panel.legend, text(17.0), px(14.0) as i32)?;
     }
     Ok(())
@@ -91,6 +91,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     time: (f64, f64),
+    x_desc: &str,
     letter: char,
     scale: f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
@@ -113,7 +114,7 @@ fn draw_panel<DB: DrawingBackend>(
         .max_light_lines(1)
         .x_label_formatter(&x_label)
         .y_label_formatter(&y_label)
-        .x_desc("time (s)")
+        .x_desc(x_desc)
         .y_desc(panel.y_label.as_str())
         .axis_desc_style((FAMILY, text(21.0)))
         .label_style((FAMILY, text(17.0)))

@@ -156,6 +156,13 @@ pub struct SeriesPanel {
 /// of another length than `time`, no panels, a bad size or extension, a file that cannot be
 /// written.
 pub fn plot_series(time: &[f64], panels: &[SeriesPanel], out: &Path, options: &PlotOptions) -> Result<()> {
+    plot_curves("time (s)", time, panels, out, options)
+}
+
+/// [`plot_series`] over another x axis than time: `x` (one value per point of each series,
+/// increasing) labelled `x_label` with its unit, e.g. `log10 muscles` for a log-log figure of
+/// log10 values.
+pub fn plot_curves(x_label: &str, time: &[f64], panels: &[SeriesPanel], out: &Path, options: &PlotOptions) -> Result<()> {
     let format = ImageFormat::from_path(out)?;
     options.check()?;
     font::ensure_registered()?;
@@ -193,6 +200,7 @@ pub fn plot_series(time: &[f64], panels: &[SeriesPanel], out: &Path, options: &P
         notes: Vec::new(),
         time: (lo, if hi > lo { hi } else { lo + 1.0 }),
         panels: figure_panels,
+        x_label: x_label.to_string(),
     };
     render(&figure, format, out, options)
 }

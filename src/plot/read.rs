@@ -340,6 +340,7 @@ pub(crate) fn describe(solution: &Table, reference: Option<&Table>, options: &su
         notes,
         time: sources.range,
         panels,
+        x_label: "time (s)".into(),
     })
 }
 
