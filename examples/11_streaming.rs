@@ -68,8 +68,11 @@ fn main() -> myoinverse::Result<()> {
 
     // (1) the model file (its skeleton, the planar arm's URDF, beside it) and two motions
     let spec = synergists::planar_arm_copies_spec(23, 0.003, 11);
-    let text = ron::ser::to_string_pretty(&spec, ron::ser::PrettyConfig::default().extensions(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES))
-        .map_err(|e| myoinverse::Error::invalid(format!("the model as RON: {e}")))?;
+    let text = ron::ser::to_string_pretty(
+        &spec,
+        ron::ser::PrettyConfig::default().extensions(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES),
+    )
+    .map_err(|e| myoinverse::Error::invalid(format!("the model as RON: {e}")))?;
     let model_path = out.join("planar_arm_x23.ron");
     myoinverse::io::write_atomic(&model_path, text.as_bytes())?;
     let urdf = out.join("planar_arm.urdf");
@@ -80,7 +83,12 @@ fn main() -> myoinverse::Result<()> {
         let motion = Motion::sinusoid(model.dof_names(), &[0.6, 0.9], &[0.4, 0.5], 0.5, 0.01, end)?;
         let path = out.join(format!("motion_{samples}.csv"));
         motion.to_table().write(&path)?;
-        println!("wrote {} ({} samples, {} muscles)", path.display(), motion.samples(), model.muscles.len());
+        println!(
+            "wrote {} ({} samples, {} muscles)",
+            path.display(),
+            motion.samples(),
+            model.muscles.len()
+        );
     }
 
     // (2) the short motion streamed into a sink of its own

@@ -14,7 +14,9 @@ use myoinverse::{Error, Result};
 
 /// The mean time (s) criterion estimated for `group/function/parameter`.
 fn estimate(group: &str, function: &str, parameter: usize) -> Result<f64> {
-    let path = PathBuf::from(format!("target/criterion/{group}/{function}/{parameter}/new/estimates.json"));
+    let path = PathBuf::from(format!(
+        "target/criterion/{group}/{function}/{parameter}/new/estimates.json"
+    ));
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
     // {"mean":{"confidence_interval":{...},"point_estimate":N,...},...}
     let mean = text
@@ -39,7 +41,13 @@ fn log_series(counts: &[usize], values: &[f64]) -> (Vec<f64>, Vec<f64>) {
     (logs, line)
 }
 
-fn figure(out: &Path, x_label: &str, counts: &[usize], panels: Vec<(&str, Vec<(String, Vec<f64>)>)>) -> Result<()> {
+fn figure(
+    out: &Path,
+    title: &str,
+    x_label: &str,
+    counts: &[usize],
+    panels: Vec<(&str, Vec<(String, Vec<f64>)>)>,
+) -> Result<()> {
     let x: Vec<f64> = counts.iter().map(|&c| (c as f64).log10()).collect();
     let panels: Vec<SeriesPanel> = panels
         .into_iter()
@@ -48,7 +56,8 @@ fn figure(out: &Path, x_label: &str, counts: &[usize], panels: Vec<(&str, Vec<(S
             series,
         })
         .collect();
-    plot_curves(x_label, &x, &panels, out, &PlotOptions::default().with_size(1100, 800))?;
+    let options = PlotOptions::default().with_size(1100, 700).with_title(title);
+    plot_curves(x_label, &x, &panels, out, &options)?;
     println!("wrote {}", out.display());
     Ok(())
 }
@@ -73,7 +82,9 @@ fn main() -> Result<()> {
         statics.push(s);
     }
     println!();
-    println!("| samples | 6 muscles with dynamics, per solve | per sample | 138 muscles static, per solve | per sample |");
+    println!(
+        "| samples | 6 muscles with dynamics, per solve | per sample | 138 muscles static, per solve | per sample |"
+    );
     println!("| --- | --- | --- | --- | --- |");
     let (mut six, mut many) = (Vec::new(), Vec::new());
     for &s in &samples {
@@ -93,24 +104,24 @@ fn main() -> Result<()> {
     let (s, s1) = log_series(&muscles, &statics);
     figure(
         Path::new("docs/img/scaling_muscles.png"),
+        "The inverse's cost per sample against the number of muscles (200 samples; log-log)",
         "log10 muscles (2, 6, 30, 138, 276)",
         &muscles,
-        vec![
-            (
-                "log10 s per sample",
-                vec![
-                    ("with muscle dynamics".into(), d),
-                    ("slope 1".into(), d1),
-                    ("static mode".into(), s),
-                    ("slope 1 ".into(), s1),
-                ],
-            ),
-        ],
+        vec![(
+            "log10 s per sample",
+            vec![
+                ("with muscle dynamics".into(), d),
+                ("slope 1".into(), d1),
+                ("static mode".into(), s),
+                ("slope 1 ".into(), s1),
+            ],
+        )],
     )?;
     let (a, a1) = log_series(&samples, &six);
     let (b, b1) = log_series(&samples, &many);
     figure(
         Path::new("docs/img/scaling_samples.png"),
+        "The inverse's cost per solve against the number of samples (log-log)",
         "log10 samples (100, 1,000, 10,000)",
         &samples,
         vec![(

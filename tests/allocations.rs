@@ -113,11 +113,18 @@ fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
     ] {
         let m = model.dof_names().len();
         let make = |end: f64| {
-            let (mean, amplitude) = if m == 1 { (vec![0.5], vec![0.3]) } else { (vec![0.6, 0.9], vec![0.4, 0.5]) };
+            let (mean, amplitude) = if m == 1 {
+                (vec![0.5], vec![0.3])
+            } else {
+                (vec![0.6, 0.9], vec![0.4, 0.5])
+            };
             Motion::sinusoid(model.dof_names(), &mean, &amplitude, 0.5, 0.01, end).unwrap()
         };
         let (short, long) = (make(0.99), make(9.99));
-        let (a, b) = (count_streamed(&model, &short, &options), count_streamed(&model, &long, &options));
+        let (a, b) = (
+            count_streamed(&model, &short, &options),
+            count_streamed(&model, &long, &options),
+        );
         println!(
             "{} ({} muscles, static {}): {a} allocations for {} samples, {b} for {}",
             model.name,

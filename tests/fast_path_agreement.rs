@@ -72,9 +72,19 @@ fn agree(criterion: &str, share: f64) {
             d.load_sharing_solves,
             100.0 * answered
         );
-        assert!(fast.diagnostics.infeasible.is_empty() && fast.diagnostics.faults.is_empty(), "{name}");
-        assert!(difference <= 1e-8, "{criterion}, {name}: the fast path and clarabel differ by {difference:.1e}");
-        assert!(answered >= share, "{criterion}, {name}: the fast path answered {:.1} %", 100.0 * answered);
+        assert!(
+            fast.diagnostics.infeasible.is_empty() && fast.diagnostics.faults.is_empty(),
+            "{name}"
+        );
+        assert!(
+            difference <= 1e-8,
+            "{criterion}, {name}: the fast path and clarabel differ by {difference:.1e}"
+        );
+        assert!(
+            answered >= share,
+            "{criterion}, {name}: the fast path answered {:.1} %",
+            100.0 * answered
+        );
     }
 }
 
@@ -93,7 +103,9 @@ fn p1_simplex_fast_path_and_clarabel_agree_on_every_sample() {
 #[test]
 fn p1_simplex_meets_unpolished_clarabel() {
     for (name, model, motion, static_mode) in cases() {
-        let model = model.with_criterion(CriterionSpec::parse("power(p: 1.0, normalise: fmax)").unwrap()).unwrap();
+        let model = model
+            .with_criterion(CriterionSpec::parse("power(p: 1.0, normalise: fmax)").unwrap())
+            .unwrap();
         let fast = solve_with(&model, &motion, true, true, static_mode);
         let raw = solve_with(&model, &motion, false, false, static_mode);
         let difference = worst(&fast, &raw);

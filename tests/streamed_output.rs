@@ -9,9 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use myoinverse::inverse::{
-    solve, solve_into, Diagnostics, InverseOptions, SolutionLayout, SolutionRow, SolutionSink,
-};
+use myoinverse::inverse::{solve, solve_into, Diagnostics, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
 use myoinverse::{Error, Model, Motion};
 
 fn folder(name: &str) -> PathBuf {
@@ -22,7 +20,10 @@ fn folder(name: &str) -> PathBuf {
 }
 
 fn myoinverse(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_myoinverse")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_myoinverse"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -51,12 +52,21 @@ fn same_both_ways(dir: &Path, model: &str, motion: &Path, name: &str, extra: &[&
     let (a, b) = (&runs[0], &runs[1]);
     assert_eq!(a.1, b.1, "{name}: the printed summaries differ");
     assert_eq!(a.2, b.2, "{name}: the warnings differ");
-    let mut files: Vec<_> = std::fs::read_dir(&a.0).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&a.0)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     files.sort();
     assert!(!files.is_empty());
     for file in files {
-        let (x, y) = (std::fs::read(a.0.join(&file)).unwrap(), std::fs::read(b.0.join(&file)).unwrap());
-        assert!(x == y, "{name}: {file:?} differs between the streamed and the in-memory solve");
+        let (x, y) = (
+            std::fs::read(a.0.join(&file)).unwrap(),
+            std::fs::read(b.0.join(&file)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{name}: {file:?} differs between the streamed and the in-memory solve"
+        );
     }
 }
 
@@ -126,7 +136,10 @@ fn a_bad_row_deep_in_a_long_file_is_reported_at_its_line() {
     assert_eq!(e1, e2);
     assert!(e1.contains("1400"), "the error does not name line 1400: {e1}");
     assert!(!output.exists(), "a failed solve left an output file");
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left.len(), 2, "a temporary file stayed: {left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

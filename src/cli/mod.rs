@@ -286,10 +286,8 @@ fn execute(command: Command) -> Result<Outcome> {
             }
             // a plain CSV motion is read block by block and the rows written as they are
             // solved: memory flat in the samples; anything else is read whole first
-            let plain = !in_memory
-                && dt.is_none()
-                && smoothing.is_plain()
-                && !myoinverse::io::is_storage_path(&motion[0]);
+            let plain =
+                !in_memory && dt.is_none() && smoothing.is_plain() && !myoinverse::io::is_storage_path(&motion[0]);
             let streamed = if plain {
                 stream_solve(&model, &motion[0], &output, &options).ok()
             } else {

@@ -128,7 +128,11 @@ impl SolveSmoothing {
     /// True when the motion is solved as given: no smoothing, no time range (then `solve` may
     /// read it block by block).
     pub fn is_plain(&self) -> bool {
-        self.start.is_none() && self.end.is_none() && self.smooth.is_none() && self.lowpass.is_none() && !self.options.any()
+        self.start.is_none()
+            && self.end.is_none()
+            && self.smooth.is_none()
+            && self.lowpass.is_none()
+            && !self.options.any()
     }
 }
 

@@ -170,7 +170,11 @@ impl SolutionWriter {
 
 /// `time` and per muscle the index of its first column `<muscle>.<field>` of `fields` in
 /// `names`, with the field used (what [`per_muscle`] reads from a whole table).
-fn per_muscle_columns<'a>(names: &[String], muscles: &[String], fields: &[&'a str]) -> (Vec<Option<usize>>, Vec<&'a str>) {
+fn per_muscle_columns<'a>(
+    names: &[String],
+    muscles: &[String],
+    fields: &[&'a str],
+) -> (Vec<Option<usize>>, Vec<&'a str>) {
     let find = |name: &str| names.iter().position(|n| n == name);
     let mut columns = vec![find("time")];
     let mut used = Vec::with_capacity(muscles.len());
@@ -207,7 +211,11 @@ impl SolutionSink for SolutionWriter {
                 Table::with_names(&outputs),
                 &which,
             );
-            let paths = [self.output.clone(), beside(&self.output, "force"), beside(&self.output, "activation")];
+            let paths = [
+                self.output.clone(),
+                beside(&self.output, "force"),
+                beside(&self.output, "activation"),
+            ];
             let columns = [all.unwrap_or_default(), force, activation];
             for ((storage, path), columns) in files.iter().zip(paths).zip(columns) {
                 let mut file = StreamedFile::create(&path)?;

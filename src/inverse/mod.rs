@@ -145,7 +145,17 @@ pub fn solve_source(
         stages::bounds(model, &geometry, j, dt, static_mode, &mut data);
         let sharing = stages::programme(model, &geometry, j, dt, static_mode, &mut data, elements.as_mut())?;
         stages::inverse_muscle(model, &geometry, j, dt, static_mode, options.inversion, &mut data);
-        stages::bookkeeping(model, &geometry, j, time, &sharing, &mut data, elements.as_mut(), &mut recorder, sink)?;
+        stages::bookkeeping(
+            model,
+            &geometry,
+            j,
+            time,
+            &sharing,
+            &mut data,
+            elements.as_mut(),
+            &mut recorder,
+            sink,
+        )?;
     }
     recorder.flush(sink)?;
     data.times.geometry = geometry.path_time;

@@ -116,12 +116,7 @@ impl SolutionLayout {
                 names.push(format!("{mu}.activation"));
             }
             names.extend(["force_lb", "force_ub", "input"].iter().map(|f| format!("{mu}.{f}")));
-            names.extend(
-                states
-                    .iter()
-                    .filter(|s| self.own_state(s))
-                    .map(|s| format!("{mu}.{s}")),
-            );
+            names.extend(states.iter().filter(|s| self.own_state(s)).map(|s| format!("{mu}.{s}")));
         }
         names
     }

@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use super::{SolutionLayout, Summary, SolutionRow, SolutionSink, StageTimes};
+use super::{SolutionLayout, SolutionRow, SolutionSink, StageTimes, Summary};
 use crate::io::Table;
 use crate::muscle::{StateLayout, StateSeries};
 use crate::Model;
@@ -412,7 +412,9 @@ impl SolutionSink for InMemory<'_> {
 
 /// t_k + c DT_k per sample (s), DT_k the interval after t_k (before it at the last sample).
 fn input_times(time: &[f64], c: f64) -> Vec<f64> {
-    (0..time.len()).map(|k| super::recorder::input_time(time, k, c)).collect()
+    (0..time.len())
+        .map(|k| super::recorder::input_time(time, k, c))
+        .collect()
 }
 
 /// Linear interpolation of (times, values) at `at`; NaN outside, or next to a NaN value.

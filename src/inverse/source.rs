@@ -113,9 +113,9 @@ impl<F: FnMut() -> Result<Option<Motion>>> MotionSource for ChunkedMotion<F> {
             self.last_time = chunk.time[chunk.samples() - 1];
             self.chunk = Some(chunk);
         }
-        let at = j.checked_sub(self.first).filter(|&k| {
-            self.chunk.as_ref().is_some_and(|c| k < c.samples())
-        });
+        let at = j
+            .checked_sub(self.first)
+            .filter(|&k| self.chunk.as_ref().is_some_and(|c| k < c.samples()));
         match (at, &self.chunk) {
             (Some(k), Some(m)) => Ok(MotionSample {
                 time: m.time[k],
@@ -124,7 +124,9 @@ impl<F: FnMut() -> Result<Option<Motion>>> MotionSource for ChunkedMotion<F> {
                 qdd: m.qdd(k),
                 tau_ext: m.tau_ext(k),
             }),
-            _ => Err(Error::invalid(format!("the motion's samples were not asked in order (sample {j})"))),
+            _ => Err(Error::invalid(format!(
+                "the motion's samples were not asked in order (sample {j})"
+            ))),
         }
     }
 }

@@ -42,13 +42,10 @@ impl StreamedFile {
     /// Finishes the file: flushes it and renames it over the target.
     pub fn commit(mut self) -> Result<()> {
         let written = match self.writer.take() {
-            Some(w) => w
-                .into_inner()
-                .map_err(|e| e.into_error())
-                .and_then(|file| {
-                    drop(file);
-                    std::fs::rename(&self.temp, &self.path)
-                }),
+            Some(w) => w.into_inner().map_err(|e| e.into_error()).and_then(|file| {
+                drop(file);
+                std::fs::rename(&self.temp, &self.path)
+            }),
             None => Ok(()),
         };
         written.map_err(|e| {
@@ -85,7 +82,10 @@ mod tests {
         dropped.write("partial").unwrap();
         drop(dropped);
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n1,2\n");
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(left.len(), 1, "a temporary file stayed: {left:?}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

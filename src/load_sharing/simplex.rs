@@ -77,7 +77,11 @@ impl Simplex {
             let below = if lo.is_finite() { x[i] - lo } else { f64::INFINITY };
             let above = if hi.is_finite() { hi - x[i] } else { f64::INFINITY };
             self.status[i] = if below <= above { -1 } else { 1 };
-            let range = if (hi - lo).is_finite() { (hi - lo).max(1e-9) } else { x[i].abs().max(1.0) };
+            let range = if (hi - lo).is_finite() {
+                (hi - lo).max(1e-9)
+            } else {
+                x[i].abs().max(1.0)
+            };
             self.values[i] = below.min(above) / range;
         }
         // greedy: the most interior variables whose columns stay independent (Gram-Schmidt
@@ -376,5 +380,9 @@ fn bound(p: &Quadratic, i: usize, side: i8) -> f64 {
 /// How far past a bound variable i may be at value v (N): 1e-9 of its range, at least 1e-9.
 fn feasibility_tolerance(p: &Quadratic, i: usize, v: f64) -> f64 {
     let range = p.upper[i] - p.lower[i];
-    1e-9 * if range.is_finite() { range.max(1.0) } else { v.abs().max(1.0) }
+    1e-9 * if range.is_finite() {
+        range.max(1.0)
+    } else {
+        v.abs().max(1.0)
+    }
 }

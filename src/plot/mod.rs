@@ -162,7 +162,13 @@ pub fn plot_series(time: &[f64], panels: &[SeriesPanel], out: &Path, options: &P
 /// [`plot_series`] over another x axis than time: `x` (one value per point of each series,
 /// increasing) labelled `x_label` with its unit, e.g. `log10 muscles` for a log-log figure of
 /// log10 values.
-pub fn plot_curves(x_label: &str, time: &[f64], panels: &[SeriesPanel], out: &Path, options: &PlotOptions) -> Result<()> {
+pub fn plot_curves(
+    x_label: &str,
+    time: &[f64],
+    panels: &[SeriesPanel],
+    out: &Path,
+    options: &PlotOptions,
+) -> Result<()> {
     let format = ImageFormat::from_path(out)?;
     options.check()?;
     font::ensure_registered()?;
