@@ -33,6 +33,9 @@ fn estimate(group: &str, function: &str, parameter: usize) -> Result<f64> {
     Ok(ns * 1e-9)
 }
 
+/// A panel's named curves.
+type Series = Vec<(String, Vec<f64>)>;
+
 /// log10 of each value, and the line of slope 1 through the first point.
 fn log_series(counts: &[usize], values: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let logs: Vec<f64> = values.iter().map(|v| v.log10()).collect();
@@ -41,13 +44,7 @@ fn log_series(counts: &[usize], values: &[f64]) -> (Vec<f64>, Vec<f64>) {
     (logs, line)
 }
 
-fn figure(
-    out: &Path,
-    title: &str,
-    x_label: &str,
-    counts: &[usize],
-    panels: Vec<(&str, Vec<(String, Vec<f64>)>)>,
-) -> Result<()> {
+fn figure(out: &Path, title: &str, x_label: &str, counts: &[usize], panels: Vec<(&str, Series)>) -> Result<()> {
     let x: Vec<f64> = counts.iter().map(|&c| (c as f64).log10()).collect();
     let panels: Vec<SeriesPanel> = panels
         .into_iter()

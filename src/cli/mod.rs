@@ -399,16 +399,15 @@ fn execute(command: Command) -> Result<Outcome> {
     }
 }
 
+/// What a single solve ended with: its diagnostics, the files written, and the number of
+/// samples with the first and last time (s).
+type Solved = (myoinverse::inverse::Diagnostics, Vec<PathBuf>, (usize, f64, f64));
+
 /// `solve` of a CSV motion read block by block into the streamed files: the diagnostics, the
 /// files written, and the samples with the first and last time (s). Prints the warning about
 /// ignored columns once the solve has succeeded (on an error the caller reads the file whole,
 /// which warns itself).
-fn stream_solve(
-    model: &Model,
-    motion: &Path,
-    output: &Path,
-    options: &InverseOptions,
-) -> Result<(myoinverse::inverse::Diagnostics, Vec<PathBuf>, (usize, f64, f64))> {
+fn stream_solve(model: &Model, motion: &Path, output: &Path, options: &InverseOptions) -> Result<Solved> {
     let file = motion_stream::CsvMotion::open(motion, model)?;
     let ignored = Motion::ignored_columns(&file.names(), model.dof_names(), &model.muscle_names());
     let mut source = file.into_source();

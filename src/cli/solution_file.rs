@@ -189,14 +189,14 @@ fn per_muscle_columns<'a>(
 impl SolutionSink for SolutionWriter {
     fn begin(&mut self, layout: &SolutionLayout) -> Result<()> {
         let names = layout.column_names();
-        let all = Some((0..names.len()).map(Some).collect::<Vec<_>>());
+        let all: Vec<Option<usize>> = (0..names.len()).map(Some).collect();
         if !self.storage {
             let mut file = StreamedFile::create(&self.output)?;
             file.write(&(names.join(",") + "\n"))?;
             self.streams.push(Stream {
                 path: self.output.clone(),
                 file,
-                columns: all.unwrap_or_default(),
+                columns: all,
             });
         } else {
             let mut outputs = vec!["time".to_string()];
@@ -216,7 +216,7 @@ impl SolutionSink for SolutionWriter {
                 beside(&self.output, "force"),
                 beside(&self.output, "activation"),
             ];
-            let columns = [all.unwrap_or_default(), force, activation];
+            let columns = [all, force, activation];
             for ((storage, path), columns) in files.iter().zip(paths).zip(columns) {
                 let mut file = StreamedFile::create(&path)?;
                 file.write(&storage.header_text(layout.samples))?;
