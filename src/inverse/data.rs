@@ -24,7 +24,8 @@ pub struct StageTimes {
     pub programme: Duration,
     /// The inverse muscle model: states and inputs from the chosen forces.
     pub inverse_muscle: Duration,
-    /// Recording the solution.
+    /// Recording the solution: the rows into their ring and each finished row to the sink (for
+    /// the CLI, writing it to its files).
     pub bookkeeping: Duration,
 }
 
