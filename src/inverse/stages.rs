@@ -13,19 +13,11 @@ use std::time::Instant;
 
 use super::constraints::ConstraintStage;
 use super::data::PendingFault;
-use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, Solution};
+use super::recorder::Recorder;
+use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, SolutionSink};
 use crate::load_sharing::{Sharing, SharingStatus};
 use crate::muscle::{ForceBounds, Interval};
-use crate::{Model, Motion, Result};
-
-/// The sample interval ending at sample j (s); 0 at the first sample.
-fn interval_length(motion: &Motion, j: usize) -> f64 {
-    if j == 0 {
-        0.0
-    } else {
-        motion.time[j] - motion.time[j - 1]
-    }
-}
+use crate::{Model, Result};
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
 /// isometric muscle at u = 0 and u = 1; in static mode, its static force over its activation
@@ -33,15 +25,14 @@ fn interval_length(motion: &Motion, j: usize) -> f64 {
 pub(crate) fn bounds(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     data: &mut InverseData,
 ) {
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
         if static_mode {
@@ -119,8 +110,8 @@ pub(crate) fn bounds(
 pub(crate) fn programme(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
@@ -128,7 +119,6 @@ pub(crate) fn programme(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     data.terms.clear();
     for i in 0..model.muscles.len() {
         let mut terms = model.criterion_terms(i, data.lower[i], data.upper[i]);
@@ -153,7 +143,7 @@ pub(crate) fn programme(
             &mut data.forces,
             &mut data.reserves,
         ),
-        Some(e) => e.fill(model, motion, j).and_then(|()| {
+        Some(e) => e.fill(model, geometry.skeleton()).and_then(|()| {
             data.sharing.solve_constrained(
                 &data.arms,
                 geometry.torque(j),
@@ -175,8 +165,8 @@ pub(crate) fn programme(
 pub(crate) fn inverse_muscle(
     model: &Model,
     geometry: &GeometryPass,
-    motion: &Motion,
     j: usize,
+    dt: f64,
     static_mode: bool,
     inversion: Inversion,
     data: &mut InverseData,
@@ -184,7 +174,6 @@ pub(crate) fn inverse_muscle(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let dt = interval_length(motion, j);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let range = data.states_of(i);
         data.inputs[i] = f64::NAN;
@@ -281,15 +270,19 @@ pub(crate) fn inverse_muscle(
 }
 
 /// Stage 4: the sample into the solution: forces, bounds, residual, status, states at their
-/// lags, inputs, faults.
+/// lags, inputs, faults; then the row this sample finished to `sink`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bookkeeping(
     model: &Model,
+    geometry: &GeometryPass,
     j: usize,
+    time: f64,
     sharing: &Sharing,
     data: &mut InverseData,
     elements: Option<&mut ConstraintStage>,
-    solution: &mut Solution,
-) {
+    recorder: &mut Recorder,
+    sink: &mut dyn SolutionSink,
+) -> Result<()> {
     let start = Instant::now();
     let status = if data.faults.is_empty() {
         match &sharing.status {
@@ -304,23 +297,25 @@ pub(crate) fn bookkeeping(
     };
     if let SharingStatus::Infeasible { dofs } = &sharing.status {
         if !matches!(status, SampleStatus::Infeasible { .. }) {
-            solution.note_infeasible(j, dofs);
+            recorder.note_infeasible(j, time, dofs);
         }
     }
     let others = elements.map(|e| {
         e.delivered();
-        solution.record_constraints(j, &e.unknowns);
+        recorder.record_constraints(j, &e.unknowns);
         if !e.sample.cones.is_empty() {
             e.variables.clear();
             e.variables.extend_from_slice(&data.forces);
             e.variables.extend_from_slice(&e.unknowns);
-            solution.record_cones(j, &e.sample.cones, &e.variables);
+            recorder.record_cones(j, &e.sample.cones, &e.variables);
         }
         &e.torque[..]
     });
-    solution.record_sharing(
+    recorder.record_sharing(
         j,
+        time,
         status,
+        geometry.torque(j),
         &data.forces,
         &data.lower,
         &data.upper,
@@ -328,10 +323,10 @@ pub(crate) fn bookkeeping(
         others,
         sharing.iterations,
     );
-    solution.diagnostics.fast_path_solves += u64::from(sharing.fast);
+    recorder.diagnostics.fast_path_solves += u64::from(sharing.fast);
     for (i, muscle) in model.muscles.iter().enumerate() {
         let layout = muscle.dynamics.layout();
-        solution.record_states(
+        recorder.record_states(
             j,
             i,
             layout,
@@ -341,7 +336,9 @@ pub(crate) fn bookkeeping(
         );
     }
     for fault in data.faults.drain(..) {
-        solution.record_fault(j, &model.muscles[fault.muscle].name, fault.stage, fault.message);
+        recorder.record_fault(j, time, &model.muscles[fault.muscle].name, fault.stage, fault.message);
     }
+    let sent = recorder.sample_done(j, time, sink);
     data.times.bookkeeping += start.elapsed();
+    sent
 }
