@@ -1,4 +1,4 @@
-//! # Tutorial 11: the CE/SE stage by quadrature instead of time steps
+//! # Tutorial 13: the CE/SE stage by quadrature instead of time steps
 //!
 //! Most of a dynamic solve is spent simulating each muscle's contractile and series elastic
 //! elements over one sample interval (the bounds at u = 0 and 1 and the active-state search).
@@ -13,7 +13,7 @@
 //! 1e-9, the quadrature, the reference Kutta-Merson at 1e-12) and prints the evaluations each
 //! needed and how far each force is from the reference's.
 //!
-//! Run: `cargo run --release --example 11_stretch_quadrature`.
+//! Run: `cargo run --release --example 13_stretch_quadrature`.
 
 use myoinverse::inverse::{solve, InverseOptions, Solution};
 use myoinverse::muscle::ContractionMethod;
