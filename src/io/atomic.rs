@@ -1,6 +1,8 @@
 //! Result files are written whole or not at all: to a temporary file in the target's folder,
 //! then renamed over the target (atomic on one file system), so an interrupted or failed write
 //! never leaves a truncated file that looks complete, and an existing file is replaced silently.
+//! A target that exists and is not a regular file (`/dev/null`, `/dev/stdout`, a named pipe) is
+//! written in place instead: renamed over, it would be replaced by a regular file.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -13,6 +15,13 @@ use crate::{Error, Result};
 /// killed; not synced to the disk (an fsync per file cost 6 ms here, three times a solve of
 /// arm26): durability across a power cut is left to the file system, as most tools do.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if written_in_place(path) {
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut file| file.write_all(bytes))
+            .map_err(|e| Error::io(path, e));
+    }
     let temp = temporary_beside(path)?;
     let written = (|| {
         let mut file = std::fs::File::create(&temp)?;
@@ -30,6 +39,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// given (with `path`'s extension kept last, for writers that choose the format by it, such as
 /// an image encoder): renamed over `path` when `write` succeeds, removed when it fails.
 pub fn write_through_temporary(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    if written_in_place(path) {
+        return write(path);
+    }
     let mut temp = temporary_beside(path)?.into_os_string();
     if let Some(extension) = path.extension() {
         temp.push(".");
@@ -45,6 +57,13 @@ pub fn write_through_temporary(path: &Path, write: impl FnOnce(&Path) -> Result<
         let _ = std::fs::remove_file(&temp);
     }
     written
+}
+
+/// Whether `path` exists and is not a regular file (a device such as `/dev/null`, a named
+/// pipe): such a target is written in place, never renamed over (a rename would put a regular
+/// file where the device was, for every later user of it).
+pub(crate) fn written_in_place(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// A fresh temporary name in `path`'s folder (the same file system, so the rename is atomic).
@@ -65,6 +84,29 @@ pub(crate) fn temporary_beside(path: &Path) -> Result<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `-o /dev/null` once replaced the device by a regular file (the rename of the temporary
+    /// file over it, run as root): a device is written in place, by each of the three writers.
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_in_place_and_stays_a_device() {
+        use std::os::unix::fs::FileTypeExt as _;
+        let null = Path::new("/dev/null");
+        if !std::fs::metadata(null).is_ok_and(|m| m.file_type().is_char_device()) {
+            return; // no /dev/null to check against here
+        }
+        assert!(written_in_place(null));
+        write_atomic(null, b"discarded\n").unwrap();
+        write_through_temporary(null, |p| std::fs::write(p, b"discarded\n").map_err(|e| Error::io(p, e))).unwrap();
+        let mut streamed = crate::io::StreamedFile::create(null).unwrap();
+        streamed.write("discarded\n").unwrap();
+        streamed.commit().unwrap();
+        assert!(std::fs::metadata(null).unwrap().file_type().is_char_device());
+        let regular = std::env::temp_dir().join(format!("myoinverse-in-place-{}", std::process::id()));
+        std::fs::write(&regular, b"x").unwrap();
+        assert!(!written_in_place(&regular) && !written_in_place(&regular.with_extension("absent")));
+        std::fs::remove_file(&regular).unwrap();
+    }
 
     #[test]
     fn a_file_is_replaced_whole_and_no_temporary_file_stays() {

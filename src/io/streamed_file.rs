@@ -2,7 +2,7 @@
 //! temporary file beside the target through a buffer, renamed over the target only when the
 //! writer commits (as [`super::write_atomic`] does for a file written at once). A writer dropped
 //! before it commits (an error on the way) removes its temporary file, and the target stays as
-//! it was.
+//! it was. A target that is not a regular file (`/dev/null`, a pipe) is written in place.
 
 use std::fs::File;
 use std::io::{BufWriter, Write as _};
@@ -22,6 +22,17 @@ impl StreamedFile {
     /// Starts writing `path`: creates the temporary file beside it. Errors: the folder cannot
     /// be written (with the system's reason).
     pub fn create(path: &Path) -> Result<Self> {
+        if super::atomic::written_in_place(path) {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(|e| Error::io(path, e))?;
+            return Ok(Self {
+                path: path.to_path_buf(),
+                temp: path.to_path_buf(),
+                writer: Some(BufWriter::with_capacity(1 << 16, file)),
+            });
+        }
         let temp = super::atomic::temporary_beside(path)?;
         let file = File::create(&temp).map_err(|e| Error::io(path, e))?;
         Ok(Self {
@@ -44,20 +55,31 @@ impl StreamedFile {
         let written = match self.writer.take() {
             Some(w) => w.into_inner().map_err(|e| e.into_error()).and_then(|file| {
                 drop(file);
-                std::fs::rename(&self.temp, &self.path)
+                if self.in_place() {
+                    Ok(())
+                } else {
+                    std::fs::rename(&self.temp, &self.path)
+                }
             }),
             None => Ok(()),
         };
         written.map_err(|e| {
-            let _ = std::fs::remove_file(&self.temp);
+            if !self.in_place() {
+                let _ = std::fs::remove_file(&self.temp);
+            }
             Error::io(&self.path, e)
         })
+    }
+
+    /// Written in place (a device or a pipe), not through a temporary file.
+    fn in_place(&self) -> bool {
+        self.temp == self.path
     }
 }
 
 impl Drop for StreamedFile {
     fn drop(&mut self) {
-        if self.writer.take().is_some() {
+        if self.writer.take().is_some() && !self.in_place() {
             let _ = std::fs::remove_file(&self.temp);
         }
     }
