@@ -6,6 +6,7 @@ mod demo;
 mod draw;
 mod import;
 mod motion_file;
+mod motion_stream;
 mod optimise;
 mod simulate;
 mod smooth;
@@ -17,7 +18,7 @@ use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
-use myoinverse::inverse::{solve, InverseOptions, Inversion};
+use myoinverse::inverse::{solve, solve_into, solve_source, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
 use myoinverse::muscle::DiscreteAnalogue;
 use myoinverse::plot::{plot_solution, PlotOptions};
@@ -100,9 +101,10 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
-        /// Discrete analogue of the Winters-Stark muscles' activation dynamics, overriding the
-        /// model's: `paper` (Table 1, the default) or `switching` (through the E = A switch).
-        #[arg(long, value_parser = ["paper", "switching"])]
+        /// Discrete analogue of the Winters-Stark muscles, overriding the model's: `paper`
+        /// (Table 1, the default), `switching` (through the E = A switch) or `path` (the CE/SE
+        /// stage along A's path).
+        #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
@@ -115,6 +117,10 @@ enum Command {
         /// write that simulation to this CSV; the position errors are printed.
         #[arg(long)]
         round_trip: Option<PathBuf>,
+        /// Hold the whole solution in memory and write it at the end (the streamed output's
+        /// reference: the same bytes, memory growing with the samples).
+        #[arg(long, hide = true)]
+        in_memory: bool,
         #[command(flatten)]
         smoothing: smooth::SolveSmoothing,
     },
@@ -278,12 +284,13 @@ fn execute(command: Command) -> Result<Outcome> {
             discrete,
             timings,
             static_mode,
+            in_memory,
             smoothing,
             round_trip,
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
                 Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
-                Some(None) => return Err(Error::invalid("--discrete is `paper` or `switching`")),
+                Some(None) => return Err(Error::invalid("--discrete is `paper`, `switching` or `path`")),
                 None => load_model(&model)?,
             };
             if let Some(text) = criterion {
@@ -308,35 +315,75 @@ fn execute(command: Command) -> Result<Outcome> {
             if motion.len() > 1 {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
-            let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
-            let mut solution = solve(&model, &motion, &options)?;
-            solution.diagnostics.smoothing = smoothing;
-            let written = solution_file::write_solution(&solution, &output, static_mode)?;
-            println!("{solution}");
+            // a plain CSV motion is read block by block and the rows written as they are
+            // solved: memory flat in the samples; anything else is read whole first
+            // (the round trip needs the whole solution: solved in memory)
+            let plain = !in_memory
+                && round_trip.is_none()
+                && dt.is_none()
+                && smoothing.is_plain()
+                && !myoinverse::io::is_storage_path(&motion[0]);
+            let streamed = if plain {
+                stream_solve(&model, &motion[0], &output, &options).ok()
+            } else {
+                None
+            };
+            let (diagnostics, written, (samples, first, last)) = match streamed {
+                Some(done) => done,
+                // (also where the block-wise read failed: the whole file's error names its line)
+                None => {
+                    let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
+                    if in_memory || round_trip.is_some() {
+                        let mut solution = solve(&model, &motion, &options)?;
+                        solution.diagnostics.smoothing = smoothing;
+                        let written = solution_file::write_solution(&solution, &output, static_mode)?;
+                        if let Some(path) = &round_trip {
+                            simulate::write_round_trip(&model, &solution, &motion, path)?;
+                        }
+                        let extent = (
+                            solution.samples(),
+                            solution.time[0],
+                            solution.time[solution.samples() - 1],
+                        );
+                        (solution.diagnostics, written, extent)
+                    } else {
+                        // each row to the files as the solve finishes it
+                        let mut writer = solution_file::SolutionWriter::new(&output, static_mode);
+                        let mut diagnostics = solve_into(&model, &motion, &options, &mut writer)?;
+                        diagnostics.smoothing = smoothing;
+                        let extent = writer.extent();
+                        (diagnostics, writer.commit()?, extent)
+                    }
+                }
+            };
+            let summary = Summary {
+                diagnostics: &diagnostics,
+                samples,
+                first,
+                last,
+            };
+            println!("{summary}");
             for path in written {
                 println!("wrote {}", path.display());
             }
             if timings {
-                print_timings(&solution.diagnostics.times, solution.samples());
+                print_timings(&diagnostics.times, samples);
             }
-            if let Some(path) = &round_trip {
-                simulate::write_round_trip(&model, &solution, &motion, path)?;
-            }
-            if !solution.diagnostics.infeasible.is_empty() {
+            if !diagnostics.infeasible.is_empty() {
                 eprintln!(
                     "warning: {}: the muscles' dynamic bounds cannot deliver the torque there; reserve torques \
                      are in `<dof>.residual`, the samples marked in the `status` column",
-                    infeasible_summary(&solution.diagnostics.infeasible)
+                    infeasible_summary(&diagnostics.infeasible)
                 );
             }
-            if !solution.diagnostics.faults.is_empty() {
+            if !diagnostics.faults.is_empty() {
                 eprintln!(
                     "warning: {} muscle-sample(s) had a fault (a bound or an inversion failed and was recovered); \
                      see the `status` column and the summary",
-                    solution.diagnostics.faults.len()
+                    diagnostics.faults.len()
                 );
             }
-            Ok(outcome_of(&solution.diagnostics))
+            Ok(outcome_of(&diagnostics))
         }
         Command::Geometry { model, motion, output } => {
             let model = load_model(&model)?;
@@ -388,6 +435,32 @@ fn execute(command: Command) -> Result<Outcome> {
             demo::DemoModel::Shoulder => demo::run_shoulder(&out, dt).map(|d| outcome_of(&d)),
         },
     }
+}
+
+/// What a single solve ended with: its diagnostics, the files written, and the number of
+/// samples with the first and last time (s).
+type Solved = (myoinverse::inverse::Diagnostics, Vec<PathBuf>, (usize, f64, f64));
+
+/// `solve` of a CSV motion read block by block into the streamed files: the diagnostics, the
+/// files written, and the samples with the first and last time (s). Prints the warning about
+/// ignored columns once the solve has succeeded (on an error the caller reads the file whole,
+/// which warns itself).
+fn stream_solve(model: &Model, motion: &Path, output: &Path, options: &InverseOptions) -> Result<Solved> {
+    let file = motion_stream::CsvMotion::open(motion, model)?;
+    let ignored = Motion::ignored_columns(&file.names(), model.dof_names(), &model.muscle_names());
+    let mut source = file.into_source();
+    let mut writer = solution_file::SolutionWriter::new(output, options.static_mode);
+    let diagnostics = solve_source(model, &mut source, options, &mut writer)?;
+    let extent = writer.extent();
+    let written = writer.commit()?;
+    if !ignored.is_empty() {
+        eprintln!(
+            "warning: {}: column(s) {} name no DOF or muscle of the model and are ignored (a misspelt DOF?)",
+            motion.display(),
+            ignored.join(", ")
+        );
+    }
+    Ok((diagnostics, written, extent))
 }
 
 /// "13 sample(s) are infeasible, from t = 0.110 s to 0.290 s, at shoulder (13)": how many,

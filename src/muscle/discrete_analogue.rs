@@ -1,29 +1,34 @@
-//! Which discrete analogue of the activation dynamics the inverse method inverts: the paper's
-//! (Table 1, right column) or the one that follows the continuous model through the E = A
-//! switch.
+//! Which discrete analogue of the muscle the inverse method inverts: the paper's (Table 1,
+//! right column), the one that follows the continuous model through the E = A switch, or the one
+//! whose CE/SE stage follows the active state's path.
 
 use serde::{Deserialize, Serialize};
 
 use super::ActivationDynamics;
 
-/// The discrete analogue of the excitation and active-state stages.
+/// The discrete analogue of the excitation, active-state and CE/SE stages.
 ///
-/// Both share the excitation stage E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne (the input held over
+/// All share the excitation stage E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne (the input held over
 /// the interval, exact for the linear equation) and the meaning of each state, so the lags, the
-/// bounds (u = 0 and 1) and the input time t_k + 1.5 DT are the same. They differ in the
-/// active-state stage.
+/// bounds (u = 0 and 1) and the input time t_k + 1.5 DT are the same. `Switching` differs in the
+/// active-state stage, `Path` in the CE/SE stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DiscreteAnalogue {
     /// The paper's: E held over the interval, one time constant chosen by the sign of E - A at
-    /// its start. The default: the switching analogue's round trip is worse on some movements
-    /// (docs/validation.md).
+    /// its start. The default: the switching and path analogues' round trips are worse on some
+    /// movements (docs/validation.md).
     #[default]
     Paper,
     /// E linear over the interval (through the interval's excitation at its middle, with the
     /// slope of the last two excitations), the E = A crossing located inside it and T_act and T_deact used on their
     /// sides, solved exactly ([`ActivationDynamics::next_active_state_through_switch`]).
     Switching,
+    /// The paper's excitation and active-state stages, and the CE/SE stage along the active
+    /// state's continuous path over its interval for the input held
+    /// ([`super::ActiveStatePath`]) instead of A held: exact for a held input between input
+    /// changes, so the inverse's inputs carry no bias there (docs/validation.md).
+    Path,
 }
 
 impl DiscreteAnalogue {
@@ -32,14 +37,16 @@ impl DiscreteAnalogue {
         match self {
             Self::Paper => "paper",
             Self::Switching => "switching",
+            Self::Path => "path",
         }
     }
 
-    /// `paper` or `switching`.
+    /// `paper`, `switching` or `path`.
     pub fn parse(name: &str) -> Option<Self> {
         match name {
             "paper" => Some(Self::Paper),
             "switching" => Some(Self::Switching),
+            "path" => Some(Self::Path),
             _ => None,
         }
     }
@@ -56,7 +63,7 @@ impl DiscreteAnalogue {
     ) -> (f64, f64) {
         let next = dynamics.next_excitation(excitation, input, dt);
         let active = match self {
-            Self::Paper => dynamics.next_active_state(active_state, next, dt),
+            Self::Paper | Self::Path => dynamics.next_active_state(active_state, next, dt),
             Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
         };
         (next, active)
@@ -74,7 +81,7 @@ impl DiscreteAnalogue {
         dt: f64,
     ) -> (f64, f64) {
         let next = match self {
-            Self::Paper => dynamics.excitation_for(active_state, next_active_state, dt),
+            Self::Paper | Self::Path => dynamics.excitation_for(active_state, next_active_state, dt),
             Self::Switching => dynamics.excitation_through_switch(active_state, next_active_state, excitation, dt),
         };
         (next, dynamics.input_for(excitation, next, dt))

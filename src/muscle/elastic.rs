@@ -15,6 +15,17 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
         (self.force(stretch), self.stiffness(stretch))
     }
+    /// force(stretch + change) - force(stretch) (N), given `force` = force(stretch); by
+    /// default by subtraction, a curve may give it without the cancellation.
+    fn force_difference(&self, stretch: f64, force: f64, change: f64) -> f64 {
+        self.force(stretch + change) - force
+    }
+    /// The two stretches (m) at which the curve may change its formula: between and beyond
+    /// them it is analytic (infinite for fewer changes). None, the default: not known (the
+    /// quadrature of the CE/SE relaxation is then not used).
+    fn pieces(&self) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// Force-length relation of the parallel elastic element, a function of the CE length.
@@ -68,6 +79,23 @@ impl SeriesElastic for ExponentialSeriesElastic {
         } else {
             (scale * k * stretch, scale * k)
         }
+    }
+
+    /// On the exponential, (F + scale) expm1(k change): one exponential, no cancellation.
+    fn force_difference(&self, stretch: f64, force: f64, change: f64) -> f64 {
+        let k = self.shape / self.stretch_at_fmax;
+        if stretch >= 0.0 && stretch + change >= 0.0 {
+            (force + self.scale()) * (k * change).exp_m1()
+        } else if stretch < 0.0 && stretch + change < 0.0 {
+            self.scale() * k * change
+        } else {
+            self.force(stretch + change) - force
+        }
+    }
+
+    /// The exponential from zero stretch, its tangent below.
+    fn pieces(&self) -> Option<[f64; 2]> {
+        Some([0.0, f64::INFINITY])
     }
 
     fn stretch(&self, force: f64) -> f64 {
@@ -139,6 +167,14 @@ mod tests {
             let h = 1e-8;
             let numeric = (se.force(l + h) - se.force(l - h)) / (2.0 * h);
             assert!((numeric - se.stiffness(l)).abs() < 1e-4 * numeric, "l {l}");
+            for change in [-0.01, -1e-9, 1e-13, 0.003] {
+                let by_subtraction = se.force(l + change) - se.force(l);
+                let difference = se.force_difference(l, se.force(l), change);
+                assert!(
+                    (difference - by_subtraction).abs() <= 1e-11 + 1e-12 * by_subtraction.abs(),
+                    "l {l} change {change}: {difference} vs {by_subtraction}"
+                );
+            }
         }
     }
 

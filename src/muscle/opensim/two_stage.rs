@@ -10,7 +10,7 @@ use crate::muscle::{
     increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo,
     StateLayout,
 };
-use crate::muscle::{ContractileElement, ContractionStep, ContractionWork};
+use crate::muscle::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use crate::Result;
 
 /// The states: the activation at lag 1, the fibre length at lag 0; the input at lag 2, held
@@ -151,6 +151,13 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         OpenSimMuscleWork::default()
     }
 
+    fn new_work_with(&self, method: ContractionMethod) -> OpenSimMuscleWork {
+        OpenSimMuscleWork {
+            contraction: ContractionWork::with_method(method),
+            ..Default::default()
+        }
+    }
+
     fn layout(&self) -> &StateLayout {
         &LAYOUT
     }
@@ -235,7 +242,7 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
-        if let Some(side) = bounds.side_of(force, self.fibre.max_isometric_force()) {
+        if let Some(side) = bounds.side_of(force) {
             let [input, a, lce] = work.bound_states[side];
             next[ACT] = a;
             next[LCE] = lce;
