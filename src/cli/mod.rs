@@ -8,6 +8,7 @@ mod import;
 mod motion_file;
 mod motion_stream;
 mod optimise;
+mod simulate;
 mod smooth;
 mod solution_file;
 
@@ -66,6 +67,15 @@ enum Command {
         /// Duration (s); default: up to the last input time.
         #[arg(long)]
         duration: Option<f64>,
+        /// Start from the first row of this motion (CSV, .mot or .sto: q from `<dof>`, q'
+        /// from `<dof>.vel` where present) at its time, instead of at rest at q = 0 from 0 s.
+        #[arg(long)]
+        initial: Option<PathBuf>,
+        /// A solution CSV of this model: the `<element>.<action>.force` columns of the
+        /// constraint unknowns with no forward law (a ligament's unknown tension) are applied
+        /// over time. Needed for such a model (the shoulder's conoid).
+        #[arg(long)]
+        prescribe: Option<PathBuf>,
     },
     /// Solve the inverse problem: forces, states and neural inputs from a motion.
     Solve {
@@ -103,6 +113,10 @@ enum Command {
         /// (classic static optimisation, the baseline of the method).
         #[arg(long = "static")]
         static_mode: bool,
+        /// Simulate the inputs found forward from the motion's start (the round trip) and
+        /// write that simulation to this CSV; the position errors are printed.
+        #[arg(long)]
+        round_trip: Option<PathBuf>,
         /// Hold the whole solution in memory and write it at the end (the streamed output's
         /// reference: the same bytes, memory growing with the samples).
         #[arg(long, hide = true)]
@@ -234,13 +248,22 @@ fn execute(command: Command) -> Result<Outcome> {
             output,
             dt,
             duration,
+            initial,
+            prescribe,
         } => {
             let model = load_model(&model)?;
+            // first what the model needs besides its inputs (the unknowns without a law)
+            let prescribe = prescribe.map(|p| Table::read(&p)).transpose()?;
+            let prescribed = simulate::prescribed_from(prescribe.as_ref(), &model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
-            let duration = duration.unwrap_or(end - inputs.time[0].min(0.0));
-            let options = SimulationOptions::new(model.dof_names().len(), dt, duration);
+            let mut options = SimulationOptions::new(model.dof_names().len(), dt, 1.0);
+            if let Some(path) = &initial {
+                simulate::initial_from(&motion_file::read_motion(path, &model)?, &model, &mut options)?;
+            }
+            options.duration = duration.unwrap_or(end - inputs.time[0].min(options.start));
+            options.prescribed = prescribed;
             let sim = simulate(&model, &inputs, &options)?;
             sim.to_table().write(&output)?;
             println!(
@@ -263,6 +286,7 @@ fn execute(command: Command) -> Result<Outcome> {
             static_mode,
             in_memory,
             smoothing,
+            round_trip,
         } => {
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
                 Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
@@ -282,13 +306,23 @@ fn execute(command: Command) -> Result<Outcome> {
                 static_mode,
                 ..Default::default()
             };
+            if round_trip.is_some() && (motion.len() > 1 || static_mode) {
+                return Err(Error::invalid(
+                    "--round-trip takes one motion solved with muscle dynamics (not --static: a static solution's \
+                     inputs have no dynamics to simulate)",
+                ));
+            }
             if motion.len() > 1 {
                 return batch::run(&model, &motion, &output, &options, &smoothing);
             }
             // a plain CSV motion is read block by block and the rows written as they are
             // solved: memory flat in the samples; anything else is read whole first
-            let plain =
-                !in_memory && dt.is_none() && smoothing.is_plain() && !myoinverse::io::is_storage_path(&motion[0]);
+            // (the round trip needs the whole solution: solved in memory)
+            let plain = !in_memory
+                && round_trip.is_none()
+                && dt.is_none()
+                && smoothing.is_plain()
+                && !myoinverse::io::is_storage_path(&motion[0]);
             let streamed = if plain {
                 stream_solve(&model, &motion[0], &output, &options).ok()
             } else {
@@ -299,10 +333,13 @@ fn execute(command: Command) -> Result<Outcome> {
                 // (also where the block-wise read failed: the whole file's error names its line)
                 None => {
                     let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
-                    if in_memory {
+                    if in_memory || round_trip.is_some() {
                         let mut solution = solve(&model, &motion, &options)?;
                         solution.diagnostics.smoothing = smoothing;
                         let written = solution_file::write_solution(&solution, &output, static_mode)?;
+                        if let Some(path) = &round_trip {
+                            simulate::write_round_trip(&model, &solution, &motion, path)?;
+                        }
                         let extent = (
                             solution.samples(),
                             solution.time[0],
