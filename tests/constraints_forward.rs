@@ -3,45 +3,15 @@
 //! contact's multiplier is the hand-computed normal force, the point stays on the surface, and
 //! a lifted bar leaves the cushion and lands on it again.
 
+mod common;
+
 use myoinverse::forward::{simulate, unknowns_without_law, Inputs, PrescribedForce, SimulationOptions};
 use myoinverse::Model;
 use nalgebra::Vector3;
 
-const G: f64 = 9.81;
+use common::bar::bar_on_a_cushion;
 
-/// The bar (2 kg, centre of mass 0.3 m out) horizontal at q = 0; the cushion's top at the bar's
-/// point (0.8, 0, 0) with its normal straight up; the muscle from (0, 0, 0.3) above the hinge to
-/// the bar's point (0.2, 0, 0); TIE is replaced by a ligament or nothing.
-const MODEL: &str = r#"(
-    name: "bar_on_a_cushion",
-    skeleton: Tree(
-        gravity: (0.0, 0.0, -9.81),
-        bodies: [
-            (name: "ground"),
-            (name: "bar", mass: 2.0, com: (0.3, 0.0, 0.0), inertia: (0.001, 0.0, 0.0, 0.05, 0.0, 0.05)),
-        ],
-        joints: [(name: "hinge", parent: "ground", child: "bar", kind: Revolute(axis: (0.0, 1.0, 0.0)))],
-    ),
-    muscles: [
-        (
-            name: "lifter",
-            path: ViaPoints(points: [(body: "ground", position: (0.0, 0.0, 0.3)), (body: "bar", position: (0.2, 0.0, 0.0))]),
-            dynamics: WintersStark(
-                fmax: 1000.0,
-                force_velocity: Tangent(max_shortening_velocity: 1.0),
-                series_elastic: Exponential(stretch_at_fmax: 0.02),
-            ),
-        ),
-    ],
-    constraints: [
-        Contact(
-            name: "cushion",
-            point: (body: "bar", position: (0.8, 0.0, 0.0)),
-            surface: (body: "ground", xyz: (0.8, 0.0, -0.1), radii: (0.3, 0.2, 0.1)),
-        ),
-        TIE
-    ],
-)"#;
+const G: f64 = 9.81;
 
 const TIE: &str = r#"Ligament(name: "tie", from: (body: "bar", position: (0.8, 0.0, 0.0)), to: (body: "ground", position: (0.0, 0.0, 0.5))),"#;
 
@@ -61,7 +31,7 @@ fn inputs(model: &Model, time: &[f64], u: &[f64]) -> Inputs {
 
 #[test]
 fn a_bar_resting_on_a_cushion_is_held_by_the_hand_computed_normal_force() {
-    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    let model = Model::from_ron(&bar_on_a_cushion(""), "bar.ron").unwrap();
     let options = SimulationOptions::new(1, 0.01, 0.3);
     let sim = simulate(&model, &inputs(&model, &[0.0], &[0.0]), &options).unwrap();
     assert_eq!(sim.constraint_names, ["cushion.normal"]);
@@ -89,7 +59,7 @@ fn a_bar_resting_on_a_cushion_is_held_by_the_hand_computed_normal_force() {
 #[test]
 fn a_start_off_the_surface_is_pulled_onto_it_at_the_baumgarte_rate() {
     // 0.5 mm into the cushion at rest (the bar's point at 0.8 m: q = 0.5e-3 / 0.8 lowers it)
-    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    let model = Model::from_ron(&bar_on_a_cushion(""), "bar.ron").unwrap();
     let mut options = SimulationOptions::new(1, 0.005, 0.1);
     options.initial_position = vec![0.5e-3 / 0.8];
     let sim = simulate(&model, &inputs(&model, &[0.0], &[0.0]), &options).unwrap();
@@ -110,7 +80,7 @@ fn a_start_off_the_surface_is_pulled_onto_it_at_the_baumgarte_rate() {
 
 #[test]
 fn a_lifted_bar_leaves_the_cushion_and_lands_on_it_again() {
-    let model = Model::from_ron(&MODEL.replace("TIE", ""), "bar.ron").unwrap();
+    let model = Model::from_ron(&bar_on_a_cushion(""), "bar.ron").unwrap();
     // a burst of full input lifts the bar; then it falls back
     let time = [0.0, 0.01, 0.011, 0.03, 0.031, 1.0];
     let u = [0.0, 0.0, 0.2, 0.2, 0.0, 0.0];
@@ -152,7 +122,7 @@ fn a_lifted_bar_leaves_the_cushion_and_lands_on_it_again() {
 
 #[test]
 fn an_unknown_tension_must_be_prescribed_and_then_acts_as_given() {
-    let model = Model::from_ron(&MODEL.replace("TIE", TIE), "bar.ron").unwrap();
+    let model = Model::from_ron(&bar_on_a_cushion(TIE), "bar.ron").unwrap();
     assert_eq!(unknowns_without_law(&model), ["tie.tension"]);
     let input = inputs(&model, &[0.0], &[0.0]);
     let mut options = SimulationOptions::new(1, 0.01, 0.1);
@@ -190,8 +160,8 @@ fn the_command_line_simulates_a_model_with_contacts_and_asks_for_an_unknown_tens
     let dir = std::env::temp_dir().join(format!("myoinverse-forward-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (bar, tied) = (dir.join("bar.ron"), dir.join("tied.ron"));
-    std::fs::write(&bar, MODEL.replace("TIE", "")).unwrap();
-    std::fs::write(&tied, MODEL.replace("TIE", TIE)).unwrap();
+    std::fs::write(&bar, bar_on_a_cushion("")).unwrap();
+    std::fs::write(&tied, bar_on_a_cushion(TIE)).unwrap();
     std::fs::write(dir.join("inputs.csv"), "time,lifter\n0,0\n0.1,0\n").unwrap();
     // start 2 mm above the cushion (beyond the 1 mm in which a contact is in touch), falling
     // at 1 mm/s

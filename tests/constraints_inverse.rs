@@ -2,47 +2,18 @@
 //! resting on a cushion (a point on an ellipsoid). The contact's normal force is an unknown of
 //! every sample's programme, written to the solution, and the equation of motion holds with it.
 
+mod common;
+
 use myoinverse::inverse::{solve, InverseOptions, SampleStatus};
 use myoinverse::{Model, Motion};
 
-const G: f64 = 9.81;
+use common::bar::{bar_alone, bar_on_a_cushion};
 
-/// The bar (2 kg, centre of mass 0.3 m out) horizontal at q = 0; the cushion's top at the bar's
-/// point (0.8, 0, 0) with its normal straight up; the muscle from (0, 0, 0.3) above the hinge to
-/// the bar's point (0.2, 0, 0).
-const MODEL: &str = r#"(
-    name: "bar_on_a_cushion",
-    skeleton: Tree(
-        gravity: (0.0, 0.0, -9.81),
-        bodies: [
-            (name: "ground"),
-            (name: "bar", mass: 2.0, com: (0.3, 0.0, 0.0), inertia: (0.001, 0.0, 0.0, 0.05, 0.0, 0.05)),
-        ],
-        joints: [(name: "hinge", parent: "ground", child: "bar", kind: Revolute(axis: (0.0, 1.0, 0.0)))],
-    ),
-    muscles: [
-        (
-            name: "lifter",
-            path: ViaPoints(points: [(body: "ground", position: (0.0, 0.0, 0.3)), (body: "bar", position: (0.2, 0.0, 0.0))]),
-            dynamics: WintersStark(
-                fmax: 1000.0,
-                force_velocity: Tangent(max_shortening_velocity: 1.0),
-                series_elastic: Exponential(stretch_at_fmax: 0.02),
-            ),
-        ),
-    ],
-    constraints: [
-        Contact(
-            name: "cushion",
-            point: (body: "bar", position: (0.8, 0.0, 0.0)),
-            surface: (body: "ground", xyz: (0.8, 0.0, -0.1), radii: (0.3, 0.2, 0.1)),
-        ),
-    ],
-)"#;
+const G: f64 = 9.81;
 
 #[test]
 fn a_contact_force_is_solved_with_the_muscles_at_every_sample() {
-    let model = Model::from_ron(MODEL, "bar.ron").unwrap();
+    let model = Model::from_ron(&bar_on_a_cushion(""), "bar.ron").unwrap();
     // held still: inverse dynamics gives the gravity torque at every sample
     let motion = Motion::minimum_jerk(model.dof_names(), &[0.0], &[0.0], 0.1, 0.2, 0.01, 0.3).unwrap();
     let s = solve(&model, &motion, &InverseOptions::default()).unwrap();
@@ -79,11 +50,7 @@ fn a_contact_force_is_solved_with_the_muscles_at_every_sample() {
 
 #[test]
 fn without_the_cushion_the_muscle_carries_the_bar_alone() {
-    let text = MODEL.replace(
-        "    constraints: [\n        Contact(\n            name: \"cushion\",\n            point: (body: \"bar\", position: (0.8, 0.0, 0.0)),\n            surface: (body: \"ground\", xyz: (0.8, 0.0, -0.1), radii: (0.3, 0.2, 0.1)),\n        ),\n    ],\n",
-        "",
-    );
-    assert_ne!(text, MODEL);
+    let text = bar_alone();
     let model = Model::from_ron(&text, "bar.ron").unwrap();
     let motion = Motion::minimum_jerk(model.dof_names(), &[0.0], &[0.0], 0.1, 0.2, 0.01, 0.3).unwrap();
     let s = solve(&model, &motion, &InverseOptions::default()).unwrap();

@@ -25,21 +25,13 @@ import time
 
 import numpy as np
 
+from arm26_static_optimisation import read_sto  # the same storage reader, beside this file
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 BINARY = os.path.join(ROOT, "target", "release", "myoinverse")
 MOTION = os.path.join(ROOT, "models", "das3", "anteflexion.mot")
 DEFAULT_MODEL = os.path.join(os.path.dirname(ROOT), "shared", "peers", "das3", "das3.osim")
-
-
-def read_sto(path):
-    """Column names and rows of an OpenSim storage file."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    end = next(i for i, l in enumerate(lines) if l.strip() == "endheader")
-    names = lines[end + 1].split()
-    rows = np.array([[float(x) for x in l.split()] for l in lines[end + 2:] if l.strip()])
-    return names, rows
 
 
 SETUP = """<?xml version="1.0" encoding="UTF-8"?>

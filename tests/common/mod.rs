@@ -1,6 +1,7 @@
 //! Shared set-up of the integration tests: the bundled arm and its demo movement.
 #![allow(dead_code)]
 
+pub mod bar;
 pub mod synergists;
 
 use std::path::Path;
