@@ -20,7 +20,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
 use myoinverse::inverse::{solve, solve_into, solve_source, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
-use myoinverse::muscle::DiscreteAnalogue;
+use myoinverse::muscle::{ContractionMethod, DiscreteAnalogue};
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
 
@@ -106,6 +106,13 @@ enum Command {
         /// stage along A's path).
         #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
+        /// How the CE/SE simulations integrate over a sample interval: `kutta-merson` (the
+        /// paper's, tolerance 1e-9, the default), `stretch-quadrature` (the Winters-Stark
+        /// muscle without force-length relation or parallel element by quadrature: 6-10 times
+        /// faster, forces within 1e-8 of the reference; other muscles as the default),
+        /// `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
+        #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "exponential", "reference"])]
+        contraction: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
@@ -282,6 +289,7 @@ fn execute(command: Command) -> Result<Outcome> {
             criterion,
             one_stage,
             discrete,
+            contraction,
             timings,
             static_mode,
             in_memory,
@@ -304,6 +312,14 @@ fn execute(command: Command) -> Result<Outcome> {
                     Inversion::ThreeStage
                 },
                 static_mode,
+                contraction: match contraction.as_deref() {
+                    None => None,
+                    Some("kutta-merson") => Some(ContractionMethod::KuttaMerson),
+                    Some("stretch-quadrature") => Some(ContractionMethod::StretchQuadrature),
+                    Some("exponential") => Some(ContractionMethod::ExponentialRosenbrock),
+                    Some("reference") => Some(ContractionMethod::Reference),
+                    Some(other) => return Err(Error::invalid(format!("--contraction {other}: unknown method"))),
+                },
                 ..Default::default()
             };
             if round_trip.is_some() && (motion.len() > 1 || static_mode) {

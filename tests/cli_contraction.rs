@@ -1,0 +1,97 @@
+//! `solve --contraction`: the CE/SE method from the command line. The stretch quadrature meets
+//! the reference integrator's forces far closer than the default does, and an unknown method is
+//! a usage error.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn myoinverse() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_myoinverse"))
+}
+
+fn folder() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("myoinverse-cli-contraction-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The muscles' force columns of a solution CSV, row by row.
+fn forces(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let columns: Vec<usize> = (0..header.len()).filter(|&i| header[i].ends_with(".force")).collect();
+    assert!(!columns.is_empty());
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            columns.iter().map(|&i| cells[i].parse().unwrap()).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn the_contraction_method_is_chosen_on_the_command_line() {
+    let dir = folder();
+    let motion = dir.join("motion.csv");
+    let simulated = myoinverse()
+        .args([
+            "simulate",
+            "happee1994_arm",
+            "--inputs",
+            "models/happee1994_arm.triphasic_inputs.csv",
+            "-o",
+        ])
+        .arg(&motion)
+        .output()
+        .unwrap();
+    assert!(
+        simulated.status.success(),
+        "{}",
+        String::from_utf8_lossy(&simulated.stderr)
+    );
+    let solve = |method: &str| {
+        let out = dir.join(format!("{method}.csv"));
+        let run = myoinverse()
+            .args(["solve", "happee1994_arm"])
+            .arg(&motion)
+            .args(["--contraction", method, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        forces(&out)
+    };
+    let reference = solve("reference");
+    let worst = |rows: &[Vec<f64>]| {
+        rows.iter()
+            .zip(&reference)
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1.0)))
+            .fold(0.0f64, f64::max)
+    };
+    let (quadrature, default) = (worst(&solve("stretch-quadrature")), worst(&solve("kutta-merson")));
+    // the CSV keeps 12 digits; the default is off by 1e-5-1e-4 relative on this movement
+    assert!(
+        quadrature < 1e-7,
+        "stretch quadrature off the reference by {quadrature}"
+    );
+    assert!(
+        default > 10.0 * quadrature,
+        "default {default}, quadrature {quadrature}"
+    );
+
+    let bad = myoinverse()
+        .args(["solve", "happee1994_arm"])
+        .arg(&motion)
+        .args(["--contraction", "euler", "-o"])
+        .arg(dir.join("bad.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2), "an unknown method is a usage error");
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("stretch-quadrature"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
