@@ -54,14 +54,14 @@ def rms_against(result, standard):
 
 
 SETUP = """<?xml version="1.0" encoding="UTF-8"?>
-<OpenSimDocument Version="20302">
-  <AnalyzeTool name="arm26">
+<OpenSimDocument Version="{version}">
+  <AnalyzeTool name="{name}">
     <model_file>{model}</model_file>
     <replace_force_set>false</replace_force_set>
     <results_directory>{results}</results_directory>
     <output_precision>20</output_precision>
-    <initial_time>0.25</initial_time>
-    <final_time>0.75</final_time>
+    <initial_time>{initial}</initial_time>
+    <final_time>{final}</final_time>
     <solve_for_equilibrium_for_auxiliary_states>false</solve_for_equilibrium_for_auxiliary_states>
     <AnalysisSet name="Analyses">
       <objects>
@@ -70,7 +70,7 @@ SETUP = """<?xml version="1.0" encoding="UTF-8"?>
           <start_time>0</start_time>
           <end_time>1</end_time>
           <step_interval>1</step_interval>
-          <in_degrees>true</in_degrees>
+          <in_degrees>{in_degrees}</in_degrees>
           <use_model_force_set>true</use_model_force_set>
           <activation_exponent>2</activation_exponent>
           <use_muscle_physiology>true</use_muscle_physiology>
@@ -78,10 +78,20 @@ SETUP = """<?xml version="1.0" encoding="UTF-8"?>
       </objects>
     </AnalysisSet>
     <coordinates_file>{coordinates}</coordinates_file>
-    <lowpass_cutoff_frequency_for_coordinates>6</lowpass_cutoff_frequency_for_coordinates>
+    <lowpass_cutoff_frequency_for_coordinates>{cutoff}</lowpass_cutoff_frequency_for_coordinates>
   </AnalyzeTool>
 </OpenSimDocument>
 """
+
+
+def static_optimisation_setup(name, model, results, coordinates, initial, final, in_degrees, cutoff,
+                              version="20302"):
+    """An AnalyzeTool setup running OpenSim's StaticOptimization (activation exponent 2, muscle
+    physiology on, the model's force set): results `<results>/<name>_StaticOptimization_*.sto`;
+    `cutoff` -1 for no filter."""
+    return SETUP.format(version=version, name=name, model=model, results=results,
+                        coordinates=coordinates, initial=initial, final=final,
+                        in_degrees="true" if in_degrees else "false", cutoff=cutoff)
 
 
 def opensim_static_optimisation(model_file, work):
@@ -92,8 +102,9 @@ def opensim_static_optimisation(model_file, work):
     os.makedirs(work, exist_ok=True)
     setup = os.path.join(work, "setup.xml")
     with open(setup, "w") as f:
-        f.write(SETUP.format(model=model_file, results=work,
-                             coordinates=os.path.join(DATA, "arm26_InverseKinematics.mot")))
+        f.write(static_optimisation_setup("arm26", model_file, work,
+                                          os.path.join(DATA, "arm26_InverseKinematics.mot"),
+                                          0.25, 0.75, True, 6))
     tool = osim.AnalyzeTool(setup)
     start = time.perf_counter()
     tool.run()

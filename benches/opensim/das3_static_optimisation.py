@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from arm26_static_optimisation import read_sto  # the same storage reader, beside this file
+from arm26_static_optimisation import read_sto, static_optimisation_setup  # beside this file
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -34,35 +34,6 @@ MOTION = os.path.join(ROOT, "models", "das3", "anteflexion.mot")
 DEFAULT_MODEL = os.path.join(os.path.dirname(ROOT), "shared", "peers", "das3", "das3.osim")
 
 
-SETUP = """<?xml version="1.0" encoding="UTF-8"?>
-<OpenSimDocument Version="40000">
-  <AnalyzeTool name="das3">
-    <model_file>{model}</model_file>
-    <replace_force_set>false</replace_force_set>
-    <results_directory>{results}</results_directory>
-    <output_precision>20</output_precision>
-    <initial_time>0</initial_time>
-    <final_time>1</final_time>
-    <solve_for_equilibrium_for_auxiliary_states>false</solve_for_equilibrium_for_auxiliary_states>
-    <AnalysisSet name="Analyses">
-      <objects>
-        <StaticOptimization name="StaticOptimization">
-          <on>true</on>
-          <start_time>0</start_time>
-          <end_time>1</end_time>
-          <step_interval>1</step_interval>
-          <in_degrees>false</in_degrees>
-          <use_model_force_set>true</use_model_force_set>
-          <activation_exponent>2</activation_exponent>
-          <use_muscle_physiology>true</use_muscle_physiology>
-        </StaticOptimization>
-      </objects>
-    </AnalysisSet>
-    <coordinates_file>{coordinates}</coordinates_file>
-    <lowpass_cutoff_frequency_for_coordinates>-1</lowpass_cutoff_frequency_for_coordinates>
-  </AnalyzeTool>
-</OpenSimDocument>
-"""
 
 
 def opensim_static_optimisation(model_file, work):
@@ -72,7 +43,7 @@ def opensim_static_optimisation(model_file, work):
     os.makedirs(work, exist_ok=True)
     setup = os.path.join(work, "setup.xml")
     with open(setup, "w") as f:
-        f.write(SETUP.format(model=model_file, results=work, coordinates=MOTION))
+        f.write(static_optimisation_setup("das3", model_file, work, MOTION, 0, 1, False, -1, version="40000"))
     osim.AnalyzeTool(setup).run()
     return os.path.join(work, "das3_StaticOptimization_force.sto")
 
