@@ -50,7 +50,13 @@ fn integrators(c: &mut Criterion) {
     let model = synergists::planar_arm_copies(23, 0.003, 11);
     let motion = synergists::fast_reach(&model);
     for (name, options) in [
-        ("default_kutta_merson", InverseOptions::default()),
+        (
+            "kutta_merson",
+            InverseOptions {
+                contraction: Some(ContractionMethod::KuttaMerson),
+                ..Default::default()
+            },
+        ),
         (
             "exponential_rosenbrock",
             InverseOptions {

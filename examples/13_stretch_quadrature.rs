@@ -9,8 +9,8 @@
 //! with 16 evaluations of the curves instead of 45-80 Kutta-Merson steps of five
 //! (docs/performance.md).
 //!
-//! This tutorial solves the planar arm's fast reach three ways (the default Kutta-Merson at
-//! 1e-9, the quadrature, the reference Kutta-Merson at 1e-12) and prints the evaluations each
+//! This tutorial solves the planar arm's fast reach three ways (the paper's Kutta-Merson at
+//! 1e-9, the quadrature, which is the default, and the reference Kutta-Merson at 1e-12) and prints the evaluations each
 //! needed and how far each force is from the reference's.
 //!
 //! Run: `cargo run --release --example 13_stretch_quadrature`.
@@ -48,7 +48,7 @@ fn main() -> myoinverse::Result<()> {
             evaluations_per_step * s.diagnostics.muscle_integration_steps as f64 / per_muscle_and_sample,
         );
     };
-    report("Kutta-Merson 1e-9", &run(None)?, 5.0);
+    report("Kutta-Merson 1e-9", &run(Some(ContractionMethod::KuttaMerson))?, 5.0);
     report(
         "stretch quadrature",
         &run(Some(ContractionMethod::StretchQuadrature))?,

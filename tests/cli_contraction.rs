@@ -1,6 +1,6 @@
-//! `solve --contraction`: the CE/SE method from the command line. The stretch quadrature meets
-//! the reference integrator's forces far closer than the default does, and an unknown method is
-//! a usage error.
+//! `solve --contraction`: the CE/SE method from the command line. The stretch quadrature (the
+//! default) meets the reference integrator's forces far closer than Kutta-Merson at 1e-9 does,
+//! the default is the quadrature, and an unknown method is a usage error.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

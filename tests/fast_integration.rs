@@ -1,7 +1,8 @@
 //! The CE/SE integrators against the reference (Kutta-Merson at 1e-12,
 //! `ContractionMethod::Reference`) on the bundled motions: every force and bound of the solves.
 //! The exponential Rosenbrock method must agree to 1e-8 relative (plus the search's
-//! resolution); the default Kutta-Merson at 1e-9 is only reported (it is off by up to 2e-5).
+//! resolution); the paper's Kutta-Merson at 1e-9 (the default before the quadrature, and still
+//! for muscles it does not apply to) is only reported (it is off by up to 2e-5).
 
 mod common;
 
@@ -10,8 +11,8 @@ use myoinverse::inverse::{solve, InverseOptions, Solution};
 use myoinverse::muscle::ContractionMethod;
 use myoinverse::{Model, Motion};
 
-/// The exponential method's solve, the stretch quadrature's and the reference's; the
-/// default's worst relative force difference from the reference is printed.
+/// The exponential method's solve, the stretch quadrature's and the reference's; Kutta-Merson
+/// at 1e-9's worst relative force difference from the reference is printed.
 fn all(model: &Model, motion: &Motion) -> (Solution, Solution, Solution) {
     let run = |contraction: Option<ContractionMethod>| {
         solve(
@@ -25,11 +26,11 @@ fn all(model: &Model, motion: &Motion) -> (Solution, Solution, Solution) {
         .unwrap()
     };
     let reference = run(Some(ContractionMethod::Reference));
-    let default = run(None);
+    let default = run(Some(ContractionMethod::KuttaMerson));
     let (e, _) = worst(&default.force, &reference.force, 1.0);
     let samples = default.samples() as f64 * model.muscles.len() as f64;
     eprintln!(
-        "default Kutta-Merson 1e-9: force worst relative {e:.2e}; simulations per muscle and sample {:.2}, \
+        "Kutta-Merson 1e-9 (the paper's): force worst relative {e:.2e}; simulations per muscle and sample {:.2}, \
          integration steps {:.1}",
         default.diagnostics.muscle_simulations as f64 / samples,
         default.diagnostics.muscle_integration_steps as f64 / samples
@@ -156,7 +157,15 @@ fn the_quadrature_leaves_das3_to_the_default_integrator() {
     .unwrap();
     let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
     let (fast, quadrature, reference) = all(&model, &motion);
-    let default = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let default = solve(
+        &model,
+        &motion,
+        &InverseOptions {
+            contraction: Some(ContractionMethod::KuttaMerson),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!(default.force, quadrature.force, "DAS3");
     assert_eq!(default.force_lb, quadrature.force_lb, "DAS3");
     report("DAS3, exponential", &model, &fast, &reference);

@@ -106,10 +106,10 @@ enum Command {
         /// stage along A's path).
         #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
-        /// How the CE/SE simulations integrate over a sample interval: `kutta-merson` (the
-        /// paper's, tolerance 1e-9, the default), `stretch-quadrature` (the Winters-Stark
-        /// muscle without force-length relation or parallel element by quadrature: 6-10 times
-        /// faster, forces within 1e-8 of the reference; other muscles as the default),
+        /// How the CE/SE simulations integrate over a sample interval: `stretch-quadrature`
+        /// (the default: the Winters-Stark muscle without force-length relation or parallel
+        /// element by quadrature, forces within 1e-8 of the reference; other muscles by
+        /// Kutta-Merson), `kutta-merson` (the paper's, tolerance 1e-9, 6-10 times slower),
         /// `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
         #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "exponential", "reference"])]
         contraction: Option<String>,

@@ -131,10 +131,11 @@ pub fn linearised_by_differences<C: ContractileElement + ?Sized>(
 /// How the CE/SE simulations integrate dl_ce/dt over an interval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ContractionMethod {
-    /// The paper's adaptive Kutta-Merson method at tolerances 1e-9 (m and relative): the
-    /// default, as before. Its forces are off by up to 2e-5 relative on the paper's movement
-    /// (against [`ContractionMethod::Reference`], tests/fast_integration.rs).
-    #[default]
+    /// The paper's adaptive Kutta-Merson method at tolerances 1e-9 (m and relative): what the
+    /// stretch quadrature falls back to, and every element's method where it does not apply
+    /// (OpenSim's muscles, force-length relations, parallel elements). Its forces are off by up
+    /// to 2e-5 relative on the paper's movement (against [`ContractionMethod::Reference`],
+    /// tests/fast_integration.rs).
     KuttaMerson,
     /// The exponential Rosenbrock method of order four ([`ExponentialRosenbrock`]) on the
     /// analytic linearisation, to [`FAST_LENGTH_TOLERANCE`]: no stability limit, and forces
@@ -148,7 +149,10 @@ pub enum ContractionMethod {
     /// evaluations, chosen at the bounds from its error estimate against
     /// [`QUADRATURE_STRETCH_TOLERANCE`]). Elsewhere (other elements such as OpenSim's, an
     /// interval whose stretches cross a change of formula of a curve, a quadrature that does
-    /// not converge) it integrates as [`ContractionMethod::KuttaMerson`], bit for bit.
+    /// not converge) it integrates as [`ContractionMethod::KuttaMerson`], bit for bit. The
+    /// default: forces within 1e-8 relative of the reference where it applies, with 45-49
+    /// curve evaluations per muscle and sample against Kutta-Merson's 224-405.
+    #[default]
     StretchQuadrature,
 }
 
