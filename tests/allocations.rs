@@ -2,7 +2,7 @@
 //! twice as long allocates no more often (a counting global allocator in this test binary).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::cell::Cell;
 
 #[allow(dead_code)]
 #[path = "common/synergists.rs"]
@@ -13,18 +13,31 @@ use myoinverse::{Model, Motion};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+thread_local! {
+    /// Allocations made by this thread: a solve runs on its caller's thread, and the test
+    /// harness's own threads (printing the other test's result) must not count.
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn counted() {
+    // `try_with`: a thread being torn down may still allocate
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        counted();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        counted();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -36,9 +49,9 @@ static GLOBAL: Counting = Counting;
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 fn count(model: &Model, motion: &Motion) -> u64 {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let s = solve(model, motion, &InverseOptions::default()).unwrap();
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert!(s.diagnostics.infeasible.is_empty());
     after - before
 }
@@ -88,9 +101,9 @@ impl SolutionSink for Count {
 
 fn count_streamed(model: &Model, motion: &Motion, options: &InverseOptions) -> u64 {
     let mut sink = Count(0);
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let d = solve_into(model, motion, options, &mut sink).unwrap();
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert_eq!(sink.0, motion.samples());
     assert!(d.infeasible.is_empty() && d.faults.is_empty());
     after - before

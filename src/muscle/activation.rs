@@ -15,6 +15,16 @@ pub struct ActivationDynamics {
 }
 
 impl ActivationDynamics {
+    /// The paper's time constants (Table 2): T_ne 40 ms, T_act 10 ms, T_deact 50 ms, A_min 0.005.
+    pub fn happee1994() -> Self {
+        Self {
+            excitation_time: 0.040,
+            activation_time: 0.010,
+            deactivation_time: 0.050,
+            minimal_active_state: 0.005,
+        }
+    }
+
     /// dE/dt = (u - E) / T_ne (1/s).
     pub fn excitation_rate(&self, input: f64, excitation: f64) -> f64 {
         (input - excitation) / self.excitation_time
@@ -83,12 +93,7 @@ mod tests {
 
     #[test]
     fn each_discrete_stage_and_its_inverse_round_trip() {
-        let act = ActivationDynamics {
-            excitation_time: 0.040,
-            activation_time: 0.010,
-            deactivation_time: 0.050,
-            minimal_active_state: 0.005,
-        };
+        let act = ActivationDynamics::happee1994();
         for dt in [0.0005, 0.001, 0.01, 0.02] {
             for &(e, u) in &[(0.0, 1.0), (0.3, 0.1), (0.9, 0.0), (0.5, 0.5)] {
                 let next = act.next_excitation(e, u, dt);

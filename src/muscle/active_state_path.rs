@@ -197,12 +197,7 @@ mod tests {
     use super::*;
 
     fn paper() -> ActivationDynamics {
-        ActivationDynamics {
-            excitation_time: 0.040,
-            activation_time: 0.010,
-            deactivation_time: 0.050,
-            minimal_active_state: 0.005,
-        }
+        ActivationDynamics::happee1994()
     }
 
     /// The path solves dA/dt = (E - A) / T_a with E(t) the excitation of the held input, and

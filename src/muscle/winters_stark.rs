@@ -448,16 +448,38 @@ pub(crate) mod tests {
         ExponentialSeriesElastic, GaussianForceLength, MuscleDynamics, MuscleWork, TangentForceVelocity,
     };
 
+    /// The force at the end of `interval` from its l_ce (`interval.history[LCE]`) with A(t)
+    /// `active_state` (t in s from the interval's start): an independent reference, Kutta-Merson
+    /// at 1e-12 (1000 times finer than the default) on the continuous CE/SE equation.
+    fn fine_force(m: &WintersStarkMuscle, interval: &Interval, active_state: impl Fn(f64) -> f64) -> f64 {
+        let mut reference = crate::integrate::KuttaMerson::new(
+            1,
+            crate::integrate::Tolerances {
+                abs_tol: 1e-12,
+                rel_tol: 1e-12,
+                min_step: 1e-14,
+                max_steps: 10_000_000,
+            },
+        );
+        let ([l0, l1], dt) = (interval.lengths, interval.dt);
+        let mut y = [interval.history[LCE]];
+        reference
+            .integrate(
+                |t, y, d| d[0] = m.contractile_velocity(active_state(t), l0 + (l1 - l0) * t / dt, y[0]),
+                0.0,
+                dt,
+                &mut y,
+                dt / 100.0,
+            )
+            .unwrap();
+        m.force_at(l1, y[0])
+    }
+
     /// The paper's muscle (Table 2).
     pub(crate) fn paper_muscle() -> WintersStarkMuscle {
         WintersStarkMuscle {
             fmax: 2500.0,
-            activation: ActivationDynamics {
-                excitation_time: 0.040,
-                activation_time: 0.010,
-                deactivation_time: 0.050,
-                minimal_active_state: 0.005,
-            },
+            activation: ActivationDynamics::happee1994(),
             discrete: DiscreteAnalogue::default(),
             force_velocity: Arc::new(TangentForceVelocity::happee1994(1.0)),
             force_length: None,
@@ -704,27 +726,7 @@ pub(crate) mod tests {
                             );
                             let (_, a_lo) = m.activation_step(&h, 0.0, dt);
                             let path = super::super::ActiveStatePath::new(&m.activation, h[E], h[A], a_lo, dt);
-                            let mut reference = crate::integrate::KuttaMerson::new(
-                                1,
-                                crate::integrate::Tolerances {
-                                    abs_tol: 1e-12,
-                                    rel_tol: 1e-12,
-                                    min_step: 1e-14,
-                                    max_steps: 10_000_000,
-                                },
-                            );
-                            let [l0, l1] = interval.lengths;
-                            let mut y = [h[LCE]];
-                            reference
-                                .integrate(
-                                    |t, y, d| d[0] = m.contractile_velocity(path.at(t), l0 + (l1 - l0) * t / dt, y[0]),
-                                    0.0,
-                                    dt,
-                                    &mut y,
-                                    dt / 100.0,
-                                )
-                                .unwrap();
-                            let exact = m.force_at(l1, y[0]);
+                            let exact = fine_force(&m, &interval, |t| path.at(t));
                             assert!(
                                 (b.lower - exact).abs() <= 1e-6 * m.fmax,
                                 "{label}: F_lb {} vs {exact}",
@@ -773,27 +775,7 @@ pub(crate) mod tests {
                             );
                             // an independent reference: the same ODE at a tolerance 1000 times finer
                             let (_, a_lo) = m.activation_step(&h, 0.0, dt);
-                            let mut reference = crate::integrate::KuttaMerson::new(
-                                1,
-                                crate::integrate::Tolerances {
-                                    abs_tol: 1e-12,
-                                    rel_tol: 1e-12,
-                                    min_step: 1e-14,
-                                    max_steps: 10_000_000,
-                                },
-                            );
-                            let [l0, l1] = interval.lengths;
-                            let mut y = [h[LCE]];
-                            reference
-                                .integrate(
-                                    |t, y, d| d[0] = m.contractile_velocity(a_lo, l0 + (l1 - l0) * t / dt, y[0]),
-                                    0.0,
-                                    dt,
-                                    &mut y,
-                                    dt / 100.0,
-                                )
-                                .unwrap();
-                            let exact = m.force_at(l1, y[0]);
+                            let exact = fine_force(&m, &interval, |_| a_lo);
                             assert!(
                                 (b.lower - exact).abs() <= 1e-6 * m.fmax,
                                 "dt {dt} a {a} e {e} dl {dl}: F_lb {} vs {exact}",
