@@ -243,24 +243,99 @@ impl Table {
 
 /// Appends a CSV cell for `v` to `out`: 12 significant digits, as short as that allows; empty
 /// for NaN or an infinity (what [`Table::to_csv`] writes).
+///
+/// The text is the one Rust prints for the double nearest `v` rounded to 12 significant digits
+/// (plain for 1e-5 <= |v| < 1e15, with an exponent otherwise), built from the rounded digits
+/// themselves: for a normal double the 12-digit decimal is that double's shortest form, so no
+/// second formatting and no parse are needed, and nothing is allocated (writing the solution
+/// rows was a third of a solve of the paper's arm).
 pub fn push_csv_number(out: &mut String, v: f64) {
-    if v.is_finite() {
-        let _ = write!(out, "{}", format_number(v));
+    if !v.is_finite() {
+        return;
+    }
+    if v == 0.0 {
+        out.push('0');
+        return;
+    }
+    if v.abs() < 1e-290 {
+        // below it a double holds fewer than 12 digits: its shortest form is shorter
+        let mut text = StackText::default();
+        let _ = write!(text, "{v:.11e}");
+        let parsed: f64 = text.as_str().parse().unwrap_or(v);
+        let _ = write!(out, "{parsed:e}");
+        return;
+    }
+    let mut text = StackText::default();
+    let _ = write!(text, "{:.11e}", v.abs());
+    let (mantissa, exponent) = text.as_str().split_once('e').unwrap_or((text.as_str(), "0"));
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    let mut digits = [0u8; 12];
+    let mut n = 0;
+    for b in mantissa.bytes().filter(u8::is_ascii_digit) {
+        digits[n] = b;
+        n += 1;
+    }
+    while n > 1 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    let digits = &digits[..n];
+    if v < 0.0 {
+        out.push('-');
+    }
+    let push = |out: &mut String, d: &[u8]| d.iter().for_each(|&b| out.push(char::from(b)));
+    if (-5..15).contains(&exponent) {
+        if exponent < 0 {
+            out.push_str("0.");
+            (1..-exponent).for_each(|_| out.push('0'));
+            push(out, digits);
+        } else {
+            let whole = exponent as usize + 1;
+            if digits.len() <= whole {
+                push(out, digits);
+                (digits.len()..whole).for_each(|_| out.push('0'));
+            } else {
+                push(out, &digits[..whole]);
+                out.push('.');
+                push(out, &digits[whole..]);
+            }
+        }
+    } else {
+        push(out, &digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            push(out, &digits[1..]);
+        }
+        let _ = write!(out, "e{exponent}");
     }
 }
 
-/// A number with 12 significant digits, as short as that allows.
-fn format_number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
+/// A short text on the stack (a formatted number), so formatting allocates nothing.
+struct StackText {
+    bytes: [u8; 40],
+    len: usize,
+}
+
+impl Default for StackText {
+    fn default() -> Self {
+        Self { bytes: [0; 40], len: 0 }
     }
-    let s = format!("{v:.11e}");
-    // round-trip through parse to drop trailing zeros of the mantissa
-    let parsed: f64 = s.parse().unwrap_or(v);
-    if (1e-5..1e15).contains(&parsed.abs()) {
-        format!("{parsed}")
-    } else {
-        format!("{parsed:e}")
+}
+
+impl StackText {
+    fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl std::fmt::Write for StackText {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        if end > self.bytes.len() {
+            return Err(std::fmt::Error);
+        }
+        self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
     }
 }
 
@@ -299,12 +374,94 @@ mod tests {
         assert!(e.starts_with("m.csv:3:2:") && e.contains("1.2.3"), "{e}");
     }
 
+    fn format_number(v: f64) -> String {
+        let mut s = String::new();
+        push_csv_number(&mut s, v);
+        s
+    }
+
+    /// The text as first written: 12 significant digits by formatting, the parsed double
+    /// printed again. The fast form must give the same bytes.
+    fn by_two_formattings(v: f64) -> String {
+        if v == 0.0 {
+            return "0".into();
+        }
+        let parsed: f64 = format!("{v:.11e}").parse().unwrap();
+        if (1e-5..1e15).contains(&parsed.abs()) {
+            format!("{parsed}")
+        } else {
+            format!("{parsed:e}")
+        }
+    }
+
     #[test]
     fn numbers_keep_twelve_significant_digits() {
         assert_eq!(format_number(0.000610670606019), "0.000610670606019");
         assert_eq!(format_number(12.5), "12.5");
+        assert_eq!(format_number(-3e20), "-3e20");
+        assert_eq!(format_number(1.0 / 3.0), "0.333333333333");
+        assert_eq!(format_number(0.0), "0");
+        assert_eq!(format_number(f64::NAN), "");
         let v = std::f64::consts::PI;
         let back: f64 = format_number(v).parse().unwrap();
         assert!((back - v).abs() < 1e-11);
+    }
+
+    #[test]
+    fn the_fast_text_is_byte_for_byte_the_two_formattings_text() {
+        let mut specials = vec![
+            1e-5,
+            9.999999999995e-6,
+            9.9999999999949e-6,
+            1e15,
+            999999999999950.0,
+            999999999999949.0,
+            1e14,
+            123456789012345.0,
+            0.1,
+            0.2,
+            0.3,
+            1.0,
+            10.0,
+            100.0,
+            1e-300,
+            1e-290,
+            2e-290,
+            5e-324,
+            2.2e-308,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            0.1234567890125,
+            0.1234567890135,
+            299792458.0,
+            1e300,
+            7e-7,
+        ];
+        specials.extend(specials.clone().iter().map(|v| -v));
+        // every exponent, several mantissas, and a stream of arbitrary bit patterns
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for e in -323..=308 {
+            for _ in 0..20 {
+                let m = 1.0 + (next() >> 11) as f64 / (1u64 << 53) as f64 * 9.0;
+                specials.push(m * 10f64.powi(e));
+            }
+        }
+        for _ in 0..200_000 {
+            let v = f64::from_bits(next());
+            if v.is_finite() {
+                specials.push(v);
+            }
+        }
+        for v in specials {
+            if v.is_finite() {
+                assert_eq!(format_number(v), by_two_formattings(v), "{v:e}");
+            }
+        }
     }
 }
