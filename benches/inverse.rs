@@ -1,7 +1,9 @@
 //! The per-sample cost of the inverse method on the paper's arm (DT = 10 ms, 71 samples), next to
-//! its parts and to one forward simulation of the same movement, all in one process.
+//! its parts and to one forward simulation of the same movement, all in one process; and the same
+//! movement at DT = 1 ms (701 samples), where the speed issue asks for 200,000 samples/s, beside
+//! static mode on it as the baseline.
 //!
-//! `cargo bench --bench inverse`; per-sample figures = reported time / 71.
+//! `cargo bench --bench inverse`; per-sample figures = reported time / 71 (or / 701).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -39,6 +41,35 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("forward_simulation", |b| {
         b.iter(|| simulate(&model, black_box(&inputs), &options).unwrap())
+    });
+    group.finish();
+
+    let fine = SimulationOptions::new(1, 0.001, 0.7);
+    let sim_fine = simulate(&model, &inputs, &fine).unwrap();
+    assert_eq!(sim_fine.motion.samples(), 701);
+    let mut group = c.benchmark_group("arm_demo_movement_dt_1ms_701_samples");
+    group.bench_function("inverse_solve", |b| {
+        b.iter(|| {
+            solve(
+                black_box(&model),
+                black_box(&sim_fine.motion),
+                &InverseOptions::default(),
+            )
+            .unwrap()
+        })
+    });
+    group.bench_function("static_mode", |b| {
+        b.iter(|| {
+            solve(
+                black_box(&model),
+                black_box(&sim_fine.motion),
+                &InverseOptions {
+                    static_mode: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+        })
     });
     group.finish();
 
