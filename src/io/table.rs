@@ -267,44 +267,50 @@ pub fn push_csv_number(out: &mut String, v: f64) {
     }
     let mut text = StackText::default();
     let _ = write!(text, "{:.11e}", v.abs());
-    let (mantissa, exponent) = text.as_str().split_once('e').unwrap_or((text.as_str(), "0"));
-    let exponent: i32 = exponent.parse().unwrap_or(0);
+    // `{:.11e}` of a positive normal double is always `d.ddddddddddde<exponent>`
+    let t = &text.bytes[..text.len];
     let mut digits = [0u8; 12];
-    let mut n = 0;
-    for b in mantissa.bytes().filter(u8::is_ascii_digit) {
-        digits[n] = b;
-        n += 1;
-    }
+    digits[0] = t[0];
+    digits[1..].copy_from_slice(&t[2..13]);
+    let (negative, magnitude) = match t[14] {
+        b'-' => (true, &t[15..]),
+        _ => (false, &t[14..]),
+    };
+    let magnitude = magnitude.iter().fold(0i32, |e, &b| 10 * e + i32::from(b - b'0'));
+    let exponent = if negative { -magnitude } else { magnitude };
+    let mut n = 12;
     while n > 1 && digits[n - 1] == b'0' {
         n -= 1;
     }
     let digits = &digits[..n];
+    let mut cell = StackText::default();
     if v < 0.0 {
-        out.push('-');
+        cell.push(b"-");
     }
-    let push = |out: &mut String, d: &[u8]| d.iter().for_each(|&b| out.push(char::from(b)));
     if (-5..15).contains(&exponent) {
         if exponent < 0 {
-            out.push_str("0.");
-            (1..-exponent).for_each(|_| out.push('0'));
-            push(out, digits);
+            cell.push(b"0.");
+            cell.push(&b"0000"[..(-exponent - 1) as usize]);
+            cell.push(digits);
         } else {
             let whole = exponent as usize + 1;
-            if digits.len() <= whole {
-                push(out, digits);
-                (digits.len()..whole).for_each(|_| out.push('0'));
+            if n <= whole {
+                cell.push(digits);
+                cell.push(&b"00000000000000"[..whole - n]);
             } else {
-                push(out, &digits[..whole]);
-                out.push('.');
-                push(out, &digits[whole..]);
+                cell.push(&digits[..whole]);
+                cell.push(b".");
+                cell.push(&digits[whole..]);
             }
         }
+        out.push_str(cell.as_str());
     } else {
-        push(out, &digits[..1]);
-        if digits.len() > 1 {
-            out.push('.');
-            push(out, &digits[1..]);
+        cell.push(&digits[..1]);
+        if n > 1 {
+            cell.push(b".");
+            cell.push(&digits[1..]);
         }
+        out.push_str(cell.as_str());
         let _ = write!(out, "e{exponent}");
     }
 }
@@ -322,6 +328,13 @@ impl Default for StackText {
 }
 
 impl StackText {
+    /// Appends ASCII bytes (the caller's digits and signs; at most the 40 bytes it holds).
+    fn push(&mut self, ascii: &[u8]) {
+        let end = self.len + ascii.len();
+        self.bytes[self.len..end].copy_from_slice(ascii);
+        self.len = end;
+    }
+
     fn as_str(&self) -> &str {
         std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
     }
