@@ -38,7 +38,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use myoinverse::compare::{round_trip, round_trip_set_up};
+use myoinverse::compare::{round_trip_set_up, round_trip_with, Ties};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::simulate;
 use myoinverse::inverse::{solve, InverseOptions, Solution};
@@ -88,6 +88,7 @@ fn summarise(label: &str, model: &Model, solution: &Solution, alphas: (f64, f64)
 /// and AI as unilateral contacts, from the motion's start; the errors printed and a figure of
 /// the motion against the simulation, the contact forces and the GH cone usage, inverse
 /// against forward.
+#[allow(clippy::too_many_arguments)]
 fn round_trip_study(
     name: &str,
     model: &Model,
@@ -96,14 +97,15 @@ fn round_trip_study(
     alphas: (f64, f64),
     out: &std::path::Path,
     sensitivity: bool,
+    ties: Ties,
 ) -> Result<()> {
     let start = Instant::now();
-    let trip = round_trip(model, solution, motion)?;
+    let trip = round_trip_with(model, solution, motion, ties)?;
     let sim = &trip.simulation;
     let seconds = start.elapsed().as_secs_f64();
     let dofs = model.dof_names();
     println!(
-        "    round trip ({:.2} s of motion, {seconds:.0} s, {} evaluations): largest error {:.2} deg",
+        "    round trip, ties as {ties:?} ({:.2} s of motion, {seconds:.0} s, {} evaluations): largest error {:.2} deg",
         motion.time[motion.samples() - 1] - motion.time[0],
         sim.evaluations,
         trip.max_position_error.to_degrees()
@@ -160,7 +162,7 @@ fn round_trip_study(
     }
     let v = sim.constraint_names.len();
     let mut contacts = Vec::new();
-    for (i, c) in solution.constraint_names.iter().take(2).enumerate() {
+    for (i, c) in solution.constraint_names.iter().take(3).enumerate() {
         contacts.push((
             format!("{c} inverse"),
             (0..solution.samples())
@@ -181,7 +183,7 @@ fn round_trip_study(
             series: angles,
         },
         SeriesPanel {
-            y_label: "contact force (N)".into(),
+            y_label: "contact, conoid force (N)".into(),
             series: contacts,
         },
         SeriesPanel {
@@ -189,20 +191,29 @@ fn round_trip_study(
             series: vec![("inverse".into(), inverse_usage), ("forward".into(), forward_usage)],
         },
     ];
-    let file = out.join(format!("shoulder_round_trip_{name}.png"));
+    let file = match ties {
+        Ties::Length => out.join(format!("shoulder_round_trip_{name}.png")),
+        Ties::Force => out.join(format!("shoulder_round_trip_{name}_prescribed.png")),
+    };
     plot_series(
         &sim.motion.time,
         &panels,
         &file,
         &PlotOptions::default()
             .with_size(1200, 1100)
-            .with_title(format!("Round trip of the {name}: the inputs found, simulated forward")),
+            .with_title(format!(
+                "Round trip of the {name}: the inputs found, simulated forward (conoid: {})",
+                match ties {
+                    Ties::Length => "tie at its length in the motion",
+                    Ties::Force => "tension prescribed",
+                }
+            )),
     )?;
     println!("      wrote {}", file.display());
     if sensitivity {
         // the open loop's own amplification: the same inputs and conoid tension from a start
         // 1e-4 rad off in the clavicle's axial rotation (SC_x), against the round trip's run
-        let (inputs, mut options) = round_trip_set_up(model, solution, motion)?;
+        let (inputs, mut options) = round_trip_set_up(model, solution, motion, ties)?;
         let k = dofs.iter().position(|d| d == "SC_x").unwrap_or(0);
         options.initial_position[k] += 1e-4;
         let other = simulate(model, &inputs, &options)?;
@@ -231,6 +242,12 @@ fn main() -> Result<()> {
     // with `sensitivity` as well: the anteflexion's forward run again from a start 1e-4 rad off
     let sensitivity = args.iter().any(|a| a == "sensitivity");
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
+    // `round-trip`: only the round trips of both motions (with `prescribed` as well: the
+    // conoid's tension prescribed, for comparison)
+    if args.iter().any(|a| a == "round-trip") {
+        let prescribed = args.iter().any(|a| a == "prescribed");
+        return round_trips(&out, sensitivity, prescribed);
+    }
 
     // 1.-2. the model with its constraints, and the bundled anteflexion
     let model = shoulder::shoulder()?;
@@ -348,16 +365,38 @@ fn main() -> Result<()> {
                             alphas,
                             &out,
                             sensitivity && name == "anteflexion",
+                            Ties::Length,
                         )?,
                         Some(t_end) => {
                             let part = motion.window(None, Some(t_end - 0.015))?;
                             println!("    round trip on the feasible part, to {:.2} s", t_end - 0.015);
                             let solution = solve(&model, &part, &options)?;
-                            round_trip_study(name, &model, &part, &solution, alphas, &out, false)?;
+                            round_trip_study(name, &model, &part, &solution, alphas, &out, false, Ties::Length)?;
                         }
                     }
                 }
             }
+        }
+    }
+    Ok(())
+}
+
+/// The round trips of both bundled motions with muscle dynamics, the conoid as a tie at its
+/// length in the motion, and with `prescribed` also with its tension prescribed.
+fn round_trips(out: &std::path::Path, sensitivity: bool, prescribed: bool) -> Result<()> {
+    let model = shoulder::shoulder()?;
+    let alphas = shoulder::half_angles(&shoulder::shoulder_spec()?, "GH")?;
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA)?;
+        let solution = solve(&model, &motion, &InverseOptions::default())?;
+        println!("{name}: {} infeasible samples", solution.diagnostics.infeasible.len());
+        let check = sensitivity && name == "anteflexion";
+        round_trip_study(name, &model, &motion, &solution, alphas, out, check, Ties::Length)?;
+        if prescribed {
+            round_trip_study(name, &model, &motion, &solution, alphas, out, false, Ties::Force)?;
         }
     }
     Ok(())

@@ -1,7 +1,9 @@
 //! Checks of a solution against the data it came from: input RMS against known inputs, force
 //! ratios against known forces, and the round trip (forward simulation of the inputs found).
 
-use crate::forward::{simulate, unknowns_without_law, Inputs, PrescribedForce, Simulation, SimulationOptions};
+use crate::forward::{
+    simulate, unknowns_without_law, Inputs, LengthLimit, PrescribedForce, Simulation, SimulationOptions,
+};
 use crate::inverse::Solution;
 use crate::{Error, Model, Motion, Result};
 
@@ -75,18 +77,49 @@ pub struct RoundTrip {
     /// Per DOF: RMS of q_simulated - q_motion over the samples (rad or m).
     pub dof_rms_error: Vec<f64>,
     /// Per constraint unknown (the solution's `constraint_names`): RMS (N) of the forward
-    /// force (a contact's multiplier; a prescribed force is the inverse's by construction)
-    /// minus the inverse's, over the solution's samples with a finite value.
+    /// force (a contact's or a tie's multiplier; a prescribed force is the inverse's by
+    /// construction) minus the inverse's, over the solution's samples with a finite value.
     pub constraint_rms: Vec<f64>,
     /// The simulation of the estimated inputs.
     pub simulation: Simulation,
 }
 
+/// How the round trip's forward model treats a tie's tension that the inverse found as an
+/// unknown with no law (the shoulder's conoid): docs/shoulder.md, "The round trip".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Ties {
+    /// A tension-only, rheonomic length constraint `length(q) <= L(t)`, L(t) the tie's length
+    /// in the motion solved ([`LengthLimit::from_motion`]); the tension is its multiplier and
+    /// answers the pose. The default.
+    #[default]
+    Length,
+    /// The tension as the inverse found it, applied over time whatever the pose
+    /// ([`PrescribedForce`]): pose-blind, for comparison.
+    Force,
+}
+
+impl Ties {
+    /// `length` or `force` (the command line's `--ties`).
+    pub fn parse(text: &str) -> Option<Self> {
+        match text {
+            "length" => Some(Ties::Length),
+            "force" => Some(Ties::Force),
+            _ => None,
+        }
+    }
+}
+
 /// What [`round_trip`] simulates: the solution's inputs (clamped to [0, 1]) and the options
 /// (the motion's grid and start, the inverse's first muscle states, the unknowns without a
-/// forward law prescribed from the solution). For studies of the forward simulation itself,
-/// e.g. its sensitivity to the start (examples/09_shoulder.rs).
-pub fn round_trip_set_up(model: &Model, solution: &Solution, motion: &Motion) -> Result<(Inputs, SimulationOptions)> {
+/// forward law held at their length in the motion or prescribed from the solution, by
+/// `ties`). For studies of the forward simulation itself, e.g. its sensitivity to the start
+/// (examples/09_shoulder.rs).
+pub fn round_trip_set_up(
+    model: &Model,
+    solution: &Solution,
+    motion: &Motion,
+    ties: Ties,
+) -> Result<(Inputs, SimulationOptions)> {
     // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
     // inputs in [0, 1] only
     let mut table = solution.inputs_table();
@@ -122,6 +155,10 @@ pub fn round_trip_set_up(model: &Model, solution: &Solution, motion: &Motion) ->
     }
     let u = solution.constraint_names.len();
     for name in unknowns_without_law(model) {
+        if ties == Ties::Length {
+            options.length_limits.push(LengthLimit::from_motion(model, &name, motion)?);
+            continue;
+        }
         let i = solution
             .constraint_names
             .iter()
@@ -151,10 +188,17 @@ pub fn round_trip_set_up(model: &Model, solution: &Solution, motion: &Motion) ->
 ///
 /// With constraint elements: contacts are simulated as unilateral constraints, and every
 /// unknown the forward model has no law for ([`unknowns_without_law`], e.g. the conoid's
-/// tension) is prescribed as the solution found it (linear between its samples), so the round
-/// trip asks whether the inputs and those forces reproduce the motion.
+/// tension) is a tie held at its length in the motion ([`Ties::Length`]), so the round trip
+/// asks whether the inputs reproduce the motion; [`round_trip_with`] takes the other treatment.
 pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<RoundTrip> {
-    let (inputs, options) = round_trip_set_up(model, solution, motion)?;
+    round_trip_with(model, solution, motion, Ties::default())
+}
+
+/// [`round_trip`] with the ties treated as `ties` says: [`Ties::Force`] prescribes their
+/// tension as the solution found it (linear between its samples), so the round trip asks
+/// whether the inputs and those forces reproduce the motion.
+pub fn round_trip_with(model: &Model, solution: &Solution, motion: &Motion, ties: Ties) -> Result<RoundTrip> {
+    let (inputs, options) = round_trip_set_up(model, solution, motion, ties)?;
     let s = motion.samples();
     let simulation = simulate(model, &inputs, &options)?;
     let grid = &simulation.motion;

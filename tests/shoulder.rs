@@ -476,8 +476,9 @@ fn a_reduced_shoulder_moves_forward_with_its_contacts_held_by_the_equations_of_m
 #[test]
 fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
     // the bundled shoulder (138 elements): the inverse of the first 0.08 s with muscle
-    // dynamics, then its inputs (and the conoid's tension as found) simulated forward with TS
-    // and AI as unilateral contacts; the longer runs are in examples/09_shoulder.rs's study
+    // dynamics, then its inputs simulated forward with TS and AI as unilateral contacts and
+    // the conoid as a tie at its length in the motion; the longer runs are in
+    // examples/09_shoulder.rs's study
     use myoinverse::compare::round_trip;
     let model = shoulder::shoulder().unwrap();
     let spec = shoulder::shoulder_spec().unwrap();
@@ -588,4 +589,43 @@ fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
         // a fault is a recovered inversion (force moved to its bound); at most a few in 13,938
         assert!(d.faults.len() <= 3, "{name}: {} faults", d.faults.len());
     }
+}
+
+/// The round trip of a part of the abduction where the conoid is loaded (0.5-0.6 s, about 60-75
+/// deg of elevation, tension 100-300 N), solved by itself: with the conoid as a tie at its
+/// length in the motion the inputs reproduce the motion; prescribed, its pose-blind tension
+/// lets the girdle drift (docs/shoulder.md, "The round trip").
+#[test]
+fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
+    use myoinverse::compare::{round_trip_with, Ties};
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    let whole =
+        shoulder::motion_from_storage(&model, shoulder::ABDUCTION_MOT, "abduction.mot", shoulder::MOTION_LAMBDA)
+            .unwrap();
+    let motion = whole.window(Some(0.5), Some(0.6)).unwrap();
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    assert!(solution.diagnostics.infeasible.is_empty());
+    let trip = round_trip_with(&model, &solution, &motion, Ties::Length).unwrap();
+    let sim = &trip.simulation;
+    assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
+    let rms = trip.dof_rms_error.iter().cloned().fold(0.0f64, f64::max);
+    eprintln!(
+        "abduction 0.5-0.6 s, conoid as a tie: largest angle error {:.2e} rad, largest RMS {rms:.2e} rad, forces \
+         RMS {:?} N, {} switches, {} evaluations",
+        trip.max_position_error, trip.constraint_rms, sim.contact_switches, sim.evaluations
+    );
+    assert!(trip.max_position_error < 2e-2, "largest angle error {} rad", trip.max_position_error);
+    assert!(trip.constraint_rms.iter().all(|&r| r < 50.0), "{:?}", trip.constraint_rms);
+    assert!(sim.constraint_force.iter().all(|&l| l >= 0.0));
+    for j in 0..sim.motion.samples() {
+        let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
+        assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
+    }
+    let force = round_trip_with(&model, &solution, &motion, Ties::Force).unwrap();
+    eprintln!(
+        "prescribed: largest angle error {:.2e} rad, forces RMS {:?} N, {} evaluations",
+        force.max_position_error, force.constraint_rms, force.simulation.evaluations
+    );
 }

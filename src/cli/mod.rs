@@ -71,9 +71,16 @@ enum Command {
         /// from `<dof>.vel` where present) at its time, instead of at rest at q = 0 from 0 s.
         #[arg(long)]
         initial: Option<PathBuf>,
+        /// A motion of this model (CSV with `<dof>`, `<dof>.vel`, `<dof>.acc`, e.g. the one
+        /// solved): each constraint unknown with no forward law (a ligament's unknown tension,
+        /// the shoulder's conoid) becomes a tension-only tie no longer than its length in this
+        /// motion over time, its tension the multiplier (pose-aware). This or --prescribe is
+        /// needed for such a model.
+        #[arg(long)]
+        tie_lengths: Option<PathBuf>,
         /// A solution CSV of this model: the `<element>.<action>.force` columns of the
-        /// constraint unknowns with no forward law (a ligament's unknown tension) are applied
-        /// over time. Needed for such a model (the shoulder's conoid).
+        /// constraint unknowns with no forward law are applied over time as found, whatever the
+        /// pose (pose-blind; for comparison with --tie-lengths).
         #[arg(long)]
         prescribe: Option<PathBuf>,
     },
@@ -124,6 +131,12 @@ enum Command {
         /// write that simulation to this CSV; the position errors are printed.
         #[arg(long)]
         round_trip: Option<PathBuf>,
+        /// How the round trip treats a tie whose tension the inverse found as an unknown (the
+        /// shoulder's conoid): `length` (the default: a tension-only tie no longer than its
+        /// length in the motion, its tension answering the pose) or `force` (the tension found,
+        /// applied over time whatever the pose).
+        #[arg(long, value_parser = ["length", "force"], default_value = "length", requires = "round_trip")]
+        ties: String,
         /// Hold the whole solution in memory and write it at the end (the streamed output's
         /// reference: the same bytes, memory growing with the samples).
         #[arg(long, hide = true)]
@@ -256,12 +269,16 @@ fn execute(command: Command) -> Result<Outcome> {
             dt,
             duration,
             initial,
+            tie_lengths,
             prescribe,
         } => {
             let model = load_model(&model)?;
             // first what the model needs besides its inputs (the unknowns without a law)
             let prescribe = prescribe.map(|p| Table::read(&p)).transpose()?;
-            let prescribed = simulate::prescribed_from(prescribe.as_ref(), &model)?;
+            let lengths = tie_lengths
+                .map(|p| Motion::from_table(&motion_file::read_motion(&p, &model)?, model.dof_names()))
+                .transpose()?;
+            let (prescribed, length_limits) = simulate::ties_from(prescribe.as_ref(), lengths.as_ref(), &model)?;
             let table = Table::read(&inputs)?;
             let inputs = Inputs::from_table(&table, &model.muscle_names())?;
             let end = inputs.time[inputs.time.len() - 1];
@@ -271,6 +288,7 @@ fn execute(command: Command) -> Result<Outcome> {
             }
             options.duration = duration.unwrap_or(end - inputs.time[0].min(options.start));
             options.prescribed = prescribed;
+            options.length_limits = length_limits;
             let sim = simulate(&model, &inputs, &options)?;
             sim.to_table().write(&output)?;
             println!(
@@ -295,7 +313,10 @@ fn execute(command: Command) -> Result<Outcome> {
             in_memory,
             smoothing,
             round_trip,
+            ties,
         } => {
+            let ties = myoinverse::compare::Ties::parse(&ties)
+                .ok_or_else(|| Error::invalid(format!("--ties {ties}: expected `length` or `force`")))?;
             let mut model = match discrete.as_deref().map(DiscreteAnalogue::parse) {
                 Some(Some(analogue)) => Model::load_with_discrete_and(&model, analogue, &import_options())?,
                 Some(None) => return Err(Error::invalid("--discrete is `paper`, `switching` or `path`")),
@@ -354,7 +375,7 @@ fn execute(command: Command) -> Result<Outcome> {
                         solution.diagnostics.smoothing = smoothing;
                         let written = solution_file::write_solution(&solution, &output, static_mode)?;
                         if let Some(path) = &round_trip {
-                            simulate::write_round_trip(&model, &solution, &motion, path)?;
+                            simulate::write_round_trip(&model, &solution, &motion, path, ties)?;
                         }
                         let extent = (
                             solution.samples(),

@@ -1,10 +1,10 @@
-//! The forward paths of the command line with constraint elements: `simulate`'s start pose and
-//! prescribed forces, and `solve --round-trip`.
+//! The forward paths of the command line with constraint elements: `simulate`'s start pose,
+//! tie lengths and prescribed forces, and `solve --round-trip`.
 
 use std::path::Path;
 
-use myoinverse::compare::round_trip;
-use myoinverse::forward::{unknowns_without_law, PrescribedForce, SimulationOptions};
+use myoinverse::compare::{round_trip_with, Ties};
+use myoinverse::forward::{unknowns_without_law, LengthLimit, PrescribedForce, SimulationOptions};
 use myoinverse::inverse::Solution;
 use myoinverse::io::Table;
 use myoinverse::{Error, Model, Motion, Result};
@@ -22,19 +22,39 @@ pub fn initial_from(table: &Table, model: &Model, options: &mut SimulationOption
     Ok(())
 }
 
-/// The model's unknowns without a forward law (a ligament's unknown tension), each from the
-/// column `<element>.<action>.force` of a solution table (`solve`'s SOLUTION.csv); an error
-/// that says what to give when the model has such unknowns and no table is given.
-pub fn prescribed_from(table: Option<&Table>, model: &Model) -> Result<Vec<PrescribedForce>> {
+/// The model's unknowns without a forward law (a ligament's unknown tension): held at their
+/// length in `lengths` (a motion of the model, `--tie-lengths`), or prescribed from the column
+/// `<element>.<action>.force` of a solution table (`solve`'s SOLUTION.csv, `--prescribe`); an
+/// error that says what to give when the model has such unknowns and neither is given, or when
+/// both are.
+pub fn ties_from(
+    table: Option<&Table>,
+    lengths: Option<&Motion>,
+    model: &Model,
+) -> Result<(Vec<PrescribedForce>, Vec<LengthLimit>)> {
     let names = unknowns_without_law(model);
+    if table.is_some() && lengths.is_some() {
+        return Err(Error::invalid(
+            "give --tie-lengths MOTION (the ties' lengths as limits, pose-aware) or --prescribe SOLUTION.csv (their \
+             tensions over time, pose-blind), not both",
+        ));
+    }
     if names.is_empty() {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), Vec::new()));
+    }
+    if let Some(motion) = lengths {
+        let limits = names
+            .iter()
+            .map(|name| LengthLimit::from_motion(model, name, motion))
+            .collect::<Result<_>>()?;
+        return Ok((Vec::new(), limits));
     }
     let Some(table) = table else {
         return Err(Error::invalid(format!(
             "the model's constraint element(s) {} have an unknown force with no law in the forward model: give \
-             --prescribe SOLUTION.csv (a solution of this model, whose `<name>.force` columns are applied over \
-             time)",
+             --tie-lengths MOTION (a motion of this model with q, q' and q'', e.g. the one solved: each tie's \
+             length in it is its tension-only length limit) or --prescribe SOLUTION.csv (a solution of this \
+             model, whose `<name>.force` columns are applied over time)",
             names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
         )));
     };
@@ -46,13 +66,14 @@ pub fn prescribed_from(table: Option<&Table>, model: &Model) -> Result<Vec<Presc
             let values = table.require_numbers(&column, "(an unknown force to prescribe, from a solution)")?;
             PrescribedForce::new(name, time, values)
         })
-        .collect()
+        .collect::<Result<_>>()
+        .map(|p| (p, Vec::new()))
 }
 
 /// `solve --round-trip FILE`: the inputs found simulated forward from the motion's start,
-/// the simulation written to `path`, the errors printed.
-pub fn write_round_trip(model: &Model, solution: &Solution, motion: &Motion, path: &Path) -> Result<()> {
-    let trip = round_trip(model, solution, motion)?;
+/// the ties treated as `ties` says, the simulation written to `path`, the errors printed.
+pub fn write_round_trip(model: &Model, solution: &Solution, motion: &Motion, path: &Path, ties: Ties) -> Result<()> {
+    let trip = round_trip_with(model, solution, motion, ties)?;
     trip.simulation.to_table().write(path)?;
     println!(
         "round trip: largest position error {:.3e} (rad or m), wrote {}",
@@ -70,7 +91,8 @@ pub fn write_round_trip(model: &Model, solution: &Solution, motion: &Motion, pat
     }
     if !trip.simulation.contact_names.is_empty() {
         println!(
-            "  contacts: {} switch(es) between pressing and released",
+            "  contacts and ties ({}): {} switch(es) between held and released",
+            trip.simulation.contact_names.join(", "),
             trip.simulation.contact_switches
         );
     }

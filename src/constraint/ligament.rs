@@ -116,4 +116,10 @@ impl ConstraintElement for Ligament {
             value,
         };
     }
+
+    fn length(&self, data: &SkeletonData, action: usize) -> Option<f64> {
+        // the tension pulls `from` along d = (to - from) / l: C_k = -d . (dp_to/dq_k -
+        // dp_from/dq_k) = -dl/dq_k
+        (action == 0).then(|| Ligament::length(self, data))
+    }
 }

@@ -218,6 +218,16 @@ pub trait ConstraintElement: Send + Sync + fmt::Debug {
         let _ = (data, action);
         None
     }
+
+    /// For the forward model: the length (m) that action `action`'s tension shortens (a
+    /// ligament's), at the pose held in `data`, with d length / dt = -sum_k C_k q'_k for the
+    /// action's generalised-force column C, so that a tension-only tie `length <= L(t)` has the
+    /// tension as its multiplier ([`crate::forward::LengthLimit`]). `None` (the default): the
+    /// action has no such length.
+    fn length(&self, data: &SkeletonData, action: usize) -> Option<f64> {
+        let _ = (data, action);
+        None
+    }
 }
 
 /// `v / |v|`, or zero for a (near) zero vector.

@@ -1,7 +1,7 @@
-//! Constraint elements in the forward model: contacts as unilateral holonomic constraints with
-//! Baumgarte stabilisation, unknown actions without a law prescribed over time, known actions
-//! from their law, and cones read along the simulation (docs/constraints.md, "In the forward
-//! model").
+//! Constraint elements in the forward model: contacts and ties at a length limit as unilateral
+//! holonomic constraints with Baumgarte stabilisation, unknown actions without a law prescribed
+//! over time, known actions from their law, and cones read along the simulation
+//! (docs/constraints.md, "In the forward model").
 
 use crate::constraint::{ActionKind, ActionSample, ConstraintSet, SampleConstraints};
 use crate::geometry::PolylinePoint;
@@ -9,15 +9,16 @@ use crate::skeleton::SkeletonData;
 use crate::{Error, Model, Result};
 
 use super::contact_lcp::solve_contacts;
-use super::PrescribedForce;
+use super::{LengthLimit, PrescribedForce};
 
 /// How one action acts in the forward model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Role {
     /// A known action: its magnitude from the element's law at the pose.
     Known,
-    /// A contact's normal force: the multiplier of the unilateral constraint gap >= 0 (index
-    /// among the contacts).
+    /// The multiplier of a unilateral constraint gap >= 0 (index among the unilateral
+    /// constraints): a contact's normal force (gap: its distance from the surface) or a tie's
+    /// tension at a length limit (gap: L(t) - length).
     Contact(usize),
     /// An unknown with a magnitude given over time (index into the prescribed forces).
     Prescribed(usize),
@@ -26,7 +27,8 @@ enum Role {
 /// The names (`element.action`) of the model's unknown actions that the forward model has no
 /// law for: neither a contact (an element with a [`crate::constraint::ConstraintElement::gap`])
 /// nor a known action. A forward simulation needs each of them prescribed
-/// ([`super::SimulationOptions::prescribed`]).
+/// ([`super::SimulationOptions::prescribed`]) or, for a tie's tension, held at a length limit
+/// ([`super::SimulationOptions::length_limits`]).
 pub fn unknowns_without_law(model: &Model) -> Vec<String> {
     let mut names = Vec::new();
     let data = model.skeleton.new_data();
@@ -53,14 +55,20 @@ fn has_gap(e: &dyn crate::constraint::ConstraintElement, data: &SkeletonData, a:
 pub(crate) struct ForwardConstraints<'a> {
     model: &'a Model,
     prescribed: &'a [PrescribedForce],
+    limits: &'a [LengthLimit],
     set: ConstraintSet<'a>,
     sample: SampleConstraints,
     /// Role of every action, element by element.
     roles: Vec<Role>,
     /// First action of each element (and one past the last).
     action_start: Vec<usize>,
-    /// Flat action index of each contact.
+    /// Flat action index of each unilateral constraint (contacts and length limits).
     contact_action: Vec<usize>,
+    /// Per unilateral constraint: its length limit (index into the limits), or none (a contact).
+    limit_of: Vec<Option<usize>>,
+    /// Per unilateral constraint: the gap's partial derivatives in time, (dL/dt, d2L/dt2) of a
+    /// length limit (m/s, m/s^2), zero for a contact.
+    time_rates: Vec<(f64, f64)>,
     /// Baumgarte's rate omega (1/s): gap'' + 2 omega gap' + omega^2 gap = 0 on an active contact.
     omega: f64,
     /// A contact takes part in the complementarity problem while its gap is at most this (m).
@@ -91,37 +99,65 @@ pub(crate) struct ForwardConstraints<'a> {
 
 impl<'a> ForwardConstraints<'a> {
     /// The forward roles of `model`'s elements; an error names an unknown without a law that
-    /// `prescribed` does not give, or a prescribed name that is no unknown of the model.
-    pub(crate) fn new(model: &'a Model, prescribed: &'a [PrescribedForce], omega: f64, tolerance: f64) -> Result<Self> {
+    /// neither `prescribed` nor `limits` gives, a name given twice, or a given name that is no
+    /// unknown of the model (or, for a limit, has no length).
+    pub(crate) fn new(
+        model: &'a Model,
+        prescribed: &'a [PrescribedForce],
+        limits: &'a [LengthLimit],
+        omega: f64,
+        tolerance: f64,
+    ) -> Result<Self> {
         let m = model.dof_names().len();
         let set = ConstraintSet::new(&model.constraints, model.muscles.len(), m)?;
         let sample = set.new_sample();
         let mut data = model.skeleton.new_data();
         model.skeleton.kinematics(&vec![0.0; m], &mut data);
         let (mut roles, mut action_start, mut contact_action) = (Vec::new(), vec![0], Vec::new());
+        let mut limit_of = Vec::new();
         let mut missing = Vec::new();
         let mut used = vec![false; prescribed.len()];
+        let mut used_limit = vec![false; limits.len()];
         for e in &model.constraints {
             for (a, decl) in e.actions().iter().enumerate() {
                 let name = format!("{}.{}", e.name(), decl.name);
                 let given = prescribed.iter().position(|p| p.name == name);
-                let role = match (decl.kind, given) {
-                    (ActionKind::Known, Some(_)) => {
+                let limited = limits.iter().position(|p| p.name == name);
+                let role = match (decl.kind, given, limited) {
+                    (ActionKind::Known, None, None) => Role::Known,
+                    (ActionKind::Known, _, _) => {
                         return Err(Error::invalid(format!(
                             "forward simulation: `{name}` is a known action (its magnitude follows from its law): \
-                             it cannot be prescribed"
+                             it cannot be prescribed or held at a length limit"
                         )))
                     }
-                    (ActionKind::Known, None) => Role::Known,
-                    (_, Some(p)) => {
+                    (_, Some(_), Some(_)) => {
+                        return Err(Error::invalid(format!(
+                            "forward simulation: `{name}` is both prescribed and held at a length limit: give one"
+                        )))
+                    }
+                    (_, Some(p), None) => {
                         used[p] = true;
                         Role::Prescribed(p)
                     }
-                    (_, None) if has_gap(e.as_ref(), &data, a) => {
+                    (_, None, Some(p)) => {
+                        if e.length(&data, a).is_none() {
+                            return Err(Error::invalid(format!(
+                                "forward simulation: `{name}` has no length to limit (a length limit takes a \
+                                 ligament's tension)"
+                            )));
+                        }
+                        used_limit[p] = true;
                         contact_action.push(roles.len());
+                        limit_of.push(Some(p));
                         Role::Contact(contact_action.len() - 1)
                     }
-                    (_, None) => {
+                    (_, None, None) if has_gap(e.as_ref(), &data, a) => {
+                        contact_action.push(roles.len());
+                        limit_of.push(None);
+                        Role::Contact(contact_action.len() - 1)
+                    }
+                    (_, None, None) => {
                         missing.push(name);
                         Role::Known
                     }
@@ -133,17 +169,19 @@ impl<'a> ForwardConstraints<'a> {
         if !missing.is_empty() {
             return Err(Error::invalid(format!(
                 "forward simulation: the forward model has no law for {} (unknowns of the inverse that are \
-                 neither contacts nor known forces, e.g. a ligament's unknown tension): prescribe each over time \
-                 (SimulationOptions::prescribed; the round trip takes them from the solution's `<name>.force` \
-                 columns)",
+                 neither contacts nor known forces, e.g. a ligament's unknown tension): hold each at a length \
+                 limit (SimulationOptions::length_limits; the round trip takes the ligament's length in the \
+                 motion) or prescribe it over time (SimulationOptions::prescribed, from the solution's \
+                 `<name>.force` columns)",
                 missing.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
             )));
         }
-        if let Some(p) = prescribed.iter().zip(&used).find(|(_, &u)| !u) {
+        let unused = prescribed.iter().zip(&used).find(|(_, &u)| !u).map(|p| ("prescribed force", &p.0.name));
+        let unused_limit = limits.iter().zip(&used_limit).find(|(_, &u)| !u).map(|p| ("length limit", &p.0.name));
+        if let Some((what, name)) = unused.or(unused_limit) {
             return Err(Error::invalid(format!(
-                "forward simulation: the prescribed force `{}` is no unknown of the model's constraint elements \
+                "forward simulation: the {what} `{name}` is no unknown of the model's constraint elements \
                  (they are: {})",
-                p.0.name,
                 set.unknown_names().join(", ")
             )));
         }
@@ -158,12 +196,15 @@ impl<'a> ForwardConstraints<'a> {
         Ok(Self {
             model,
             prescribed,
+            limits,
             set,
             sample,
             actions: vec![ActionSample::default(); roles.len()],
             roles,
             action_start,
             contact_action,
+            limit_of,
+            time_rates: vec![(0.0, 0.0); k],
             omega,
             tolerance,
             aux: model.skeleton.new_data(),
@@ -189,7 +230,8 @@ impl<'a> ForwardConstraints<'a> {
         self.roles.is_empty()
     }
 
-    /// Names of the contacts (their elements).
+    /// Names of the unilateral constraints: the contacts and the ties at a length limit (their
+    /// elements).
     pub(crate) fn contact_names(&self) -> Vec<String> {
         self.contact_action
             .iter()
@@ -256,7 +298,14 @@ impl<'a> ForwardConstraints<'a> {
                     Role::Known => s.value,
                     Role::Prescribed(p) => self.prescribed[p].at(t),
                     Role::Contact(c) => {
-                        self.gaps[c] = element.gap(data, i).unwrap_or(f64::INFINITY);
+                        self.gaps[c] = match self.limit_of[c] {
+                            Some(p) => {
+                                let (limit, rate, acceleration) = self.limits[p].at(t);
+                                self.time_rates[c] = (rate, acceleration);
+                                limit - element.length(data, i).unwrap_or(f64::NEG_INFINITY)
+                            }
+                            None => element.gap(data, i).unwrap_or(f64::INFINITY),
+                        };
                         let row = &mut self.jacobian[c * m..(c + 1) * m];
                         for (k, tau) in decl.spanned_dofs().zip(decl.generalised_forces(s, data)) {
                             row[k] = tau;
@@ -326,8 +375,11 @@ impl<'a> ForwardConstraints<'a> {
             for s in 0..n {
                 a[r * n + s] = dot(&self.response[s * m..(s + 1) * m]);
             }
-            let (rate, gap) = (dot(qd), self.gaps[c]);
-            b[r] = dot(&self.qdd_free) + jdot[r] + 2.0 * self.omega * rate + self.omega * self.omega * gap;
+            // gap' = J q' + g_t and gap'' = J q'' + J' q' + g_tt, with g_t, g_tt the gap's
+            // partial derivatives in time (a length limit's L', L''; zero for a contact)
+            let (g_t, g_tt) = self.time_rates[c];
+            let (rate, gap) = (dot(qd) + g_t, self.gaps[c]);
+            b[r] = dot(&self.qdd_free) + jdot[r] + g_tt + 2.0 * self.omega * rate + self.omega * self.omega * gap;
         }
         let (mut lambda, mut active) = (vec![0.0; n], vec![false; n]);
         if !solve_contacts(&a, &b, n, &mut lambda, &mut active)? {

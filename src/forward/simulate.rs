@@ -7,7 +7,7 @@ use crate::skeleton::SkeletonData;
 use crate::{Error, Model, Motion, Result};
 
 use super::constraints::ForwardConstraints;
-use super::{Inputs, PrescribedForce};
+use super::{Inputs, LengthLimit, PrescribedForce};
 
 /// Options of a forward simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,6 +32,11 @@ pub struct SimulationOptions {
     /// model with such an unknown not given here is an error, not a simulation without it. A
     /// contact's normal force named here acts as given instead of as a constraint.
     pub prescribed: Vec<PrescribedForce>,
+    /// Tension-only length limits `length(q) <= L(t)` of the ties whose tension is an unknown
+    /// with no law (a ligament's), by `element.action`; default none. The tension is the
+    /// limit's multiplier, >= 0, found with the contacts' (same stabilisation and tolerance):
+    /// it answers the pose, where a prescribed tension does not.
+    pub length_limits: Vec<LengthLimit>,
     /// Baumgarte's rate omega (1/s) of the contacts: an active contact's gap follows
     /// gap'' + 2 omega gap' + omega^2 gap = 0 (critically damped, time constant 1/omega); default
     /// 100 1/s.
@@ -60,6 +65,7 @@ impl SimulationOptions {
                 max_steps: 10_000_000,
             },
             prescribed: Vec::new(),
+            length_limits: Vec::new(),
             contact_stabilisation: 100.0,
             contact_tolerance: 1e-3,
         }
@@ -88,11 +94,15 @@ pub struct Simulation {
     /// Per sample and unknown (N): a contact's normal force (its multiplier, 0 when released),
     /// a prescribed force's value.
     pub constraint_force: Vec<f64>,
-    /// The contacts (their elements' names).
+    /// The unilateral constraints (their elements' names): the contacts, then in the model's
+    /// order with them the ties held at a length limit
+    /// ([`SimulationOptions::length_limits`]).
     pub contact_names: Vec<String>,
-    /// Per sample and contact: its gap (m; > 0 apart, < 0 penetrating).
+    /// Per sample and unilateral constraint: its gap (m; a contact's: > 0 apart, < 0
+    /// penetrating; a tie's: L(t) - length, > 0 slack, < 0 over its limit).
     pub contact_gap: Vec<f64>,
-    /// Per sample and contact: pressing (held by its normal force) or released.
+    /// Per sample and unilateral constraint: held by its multiplier (a contact pressing, a tie
+    /// taut) or released.
     pub contact_active: Vec<bool>,
     /// How often a contact's state (pressing or released) changed from one output sample to
     /// the next, summed over the contacts.
@@ -257,6 +267,7 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
     let constraints = ForwardConstraints::new(
         model,
         &options.prescribed,
+        &options.length_limits,
         options.contact_stabilisation,
         options.contact_tolerance,
     )?;

@@ -8,6 +8,11 @@ pub fn bar_on_a_cushion(tie: &str) -> String {
     MODEL.replace("CONSTRAINTS", &format!("{CUSHION} {tie}"))
 }
 
+/// The same bar with only the constraint elements `elements` (RON, e.g. a ligament; no cushion).
+pub fn bar_with(elements: &str) -> String {
+    MODEL.replace("CONSTRAINTS", elements)
+}
+
 /// The same bar with no constraint element: the muscle alone holds it.
 pub fn bar_alone() -> String {
     MODEL.replace("CONSTRAINTS", "")
