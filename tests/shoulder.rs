@@ -511,12 +511,10 @@ fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
         "{:?}",
         trip.constraint_rms
     );
-    assert!(
-        trip.constraint_rms[2] < 1e-9,
-        "the conoid is prescribed: {:?}",
-        trip.constraint_rms
-    );
-    assert!(sim.contact_active.iter().all(|&a| a), "a contact released");
+    // the conoid, a tie at its length in the motion, carries what the inverse found (23-44 N)
+    assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
+    assert!(trip.constraint_rms[2] < 2.0, "conoid: {:?}", trip.constraint_rms);
+    assert!(sim.contact_active.iter().all(|&a| a), "a contact released or the conoid slack");
     // the motion's start is within 0.5 mm of the thorax; the stabilisation takes it onto it
     assert!(sim.contact_gap.iter().all(|g| g.abs() < 5e-4));
     for j in 0..sim.motion.samples() {
@@ -591,10 +589,13 @@ fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
     }
 }
 
-/// The round trip of a part of the abduction where the conoid is loaded (0.5-0.6 s, about 60-75
-/// deg of elevation, tension 100-300 N), solved by itself: with the conoid as a tie at its
-/// length in the motion the inputs reproduce the motion; prescribed, its pose-blind tension
-/// lets the girdle drift (docs/shoulder.md, "The round trip").
+/// The round trip of a part of the abduction where the prescribed conoid tension let the girdle
+/// drift (0.5-0.6 s, 60-75 deg of elevation), solved by itself: with the conoid as a tie at its
+/// length in the motion the inputs reproduce the motion. The bound, 1e-2 rad, is about twice
+/// the error measured (5.3e-3 rad, the start transient of a window solved from its own first
+/// sample and the open loop's bias) and a quarter of what the conoid's tension prescribed
+/// gives over the same window (3.6e-2 rad, docs/shoulder.md, "The round trip"): the test
+/// tells the two treatments apart.
 #[test]
 fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
     use myoinverse::compare::{round_trip_with, Ties};
@@ -616,16 +617,14 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
          RMS {:?} N, {} switches, {} evaluations",
         trip.max_position_error, trip.constraint_rms, sim.contact_switches, sim.evaluations
     );
-    assert!(trip.max_position_error < 2e-2, "largest angle error {} rad", trip.max_position_error);
-    assert!(trip.constraint_rms.iter().all(|&r| r < 50.0), "{:?}", trip.constraint_rms);
+    assert!(trip.max_position_error < 1e-2, "largest angle error {} rad", trip.max_position_error);
+    // TS, AI and the conoid carry 60-300 N here; forward within 10 N RMS of the inverse's
+    // (measured 4.4, 2.6 and 4.6 N)
+    assert!(trip.constraint_rms.iter().all(|&r| r < 10.0), "{:?}", trip.constraint_rms);
     assert!(sim.constraint_force.iter().all(|&l| l >= 0.0));
+    assert!(sim.contact_active.iter().all(|&a| a), "a contact released or the conoid slack");
     for j in 0..sim.motion.samples() {
         let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
         assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
     }
-    let force = round_trip_with(&model, &solution, &motion, Ties::Force).unwrap();
-    eprintln!(
-        "prescribed: largest angle error {:.2e} rad, forces RMS {:?} N, {} evaluations",
-        force.max_position_error, force.constraint_rms, force.simulation.evaluations
-    );
 }

@@ -5,6 +5,7 @@
 
 use crate::constraint::{ActionKind, ActionSample, ConstraintSet, SampleConstraints};
 use crate::geometry::PolylinePoint;
+use crate::linalg::solve_dense_in_place;
 use crate::skeleton::SkeletonData;
 use crate::{Error, Model, Result};
 
@@ -51,6 +52,13 @@ fn has_gap(e: &dyn crate::constraint::ConstraintElement, data: &SkeletonData, a:
     e.gap(data, a).is_some()
 }
 
+/// Solves `mass x = rhs` in place (rhs becomes x), factorising a copy of `mass` (m x m).
+fn solve_with_mass(mass: &[f64], factor: &mut [f64], rhs: &mut [f64], m: usize) -> Result<()> {
+    factor.copy_from_slice(mass);
+    solve_dense_in_place(factor, rhs, m)
+        .map_err(|_| Error::invalid("the mass matrix is singular: a body without mass or inertia moves freely"))
+}
+
 /// The model's constraint elements as the forward model uses them, with their work memory.
 pub(crate) struct ForwardConstraints<'a> {
     model: &'a Model,
@@ -82,6 +90,12 @@ pub(crate) struct ForwardConstraints<'a> {
     response: Vec<f64>,
     tau: Vec<f64>,
     probe: Vec<f64>,
+    /// The mass matrix (m x m, row-major) at the last evaluation with a constraint in touch,
+    /// and a copy to factorise.
+    mass: Vec<f64>,
+    factor: Vec<f64>,
+    gravity: Vec<f64>,
+    unit: Vec<f64>,
     qdd_free: Vec<f64>,
     qdd_probe: Vec<f64>,
     zero: Vec<f64>,
@@ -213,6 +227,10 @@ impl<'a> ForwardConstraints<'a> {
             response: vec![0.0; k * m],
             tau: vec![0.0; m],
             probe: vec![0.0; m],
+            mass: vec![0.0; m * m],
+            factor: vec![0.0; m * m],
+            gravity: vec![0.0; m],
+            unit: vec![0.0; m],
             qdd_free: vec![0.0; m],
             qdd_probe: vec![0.0; m],
             zero: vec![0.0; m],
@@ -319,25 +337,39 @@ impl<'a> ForwardConstraints<'a> {
             }
         }
         let skeleton = &model.skeleton;
-        skeleton.forward_dynamics(q, qd, &self.tau, &self.zero, data, &mut self.qdd_free)?;
         let touching: Vec<usize> = (0..self.contact_action.len())
             .filter(|&c| self.gaps[c] <= self.tolerance)
             .collect();
         self.lambda.iter_mut().for_each(|l| *l = 0.0);
         self.active.iter_mut().for_each(|a| *a = false);
-        qdd.copy_from_slice(&self.qdd_free);
         if touching.is_empty() {
+            skeleton.forward_dynamics(q, qd, &self.tau, &self.zero, data, &mut self.qdd_free)?;
+            qdd.copy_from_slice(&self.qdd_free);
             return Ok(());
         }
-        // M^-1 J_i^T from the forward dynamics' linearity in tau
+        // with constraints in touch: the mass matrix once, by inverse dynamics' linearity in
+        // q'' (M e_k = ID(q, 0, e_k) - ID(q, 0, 0)), then q''_free = M^-1 (tau - ID(q, q', 0))
+        // and every response M^-1 J_i^T with the same matrix: m + 2 inverse dynamics in all,
+        // where a forward dynamics per constraint took m + 2 each
+        skeleton.inverse_dynamics(q, &self.zero, &self.zero, &self.zero, data, &mut self.gravity);
+        for k in 0..m {
+            self.unit.iter_mut().for_each(|v| *v = 0.0);
+            self.unit[k] = 1.0;
+            skeleton.inverse_dynamics(q, &self.zero, &self.unit, &self.zero, data, &mut self.qdd_probe);
+            for r in 0..m {
+                self.mass[r * m + k] = self.qdd_probe[r] - self.gravity[r];
+            }
+        }
+        skeleton.inverse_dynamics(q, qd, &self.zero, &self.zero, data, &mut self.probe);
+        for k in 0..m {
+            self.qdd_free[k] = self.tau[k] - self.probe[k];
+        }
+        solve_with_mass(&self.mass, &mut self.factor, &mut self.qdd_free, m)?;
+        qdd.copy_from_slice(&self.qdd_free);
         for (r, &c) in touching.iter().enumerate() {
-            for k in 0..m {
-                self.probe[k] = self.tau[k] + self.jacobian[c * m + k];
-            }
-            skeleton.forward_dynamics(q, qd, &self.probe, &self.zero, data, &mut self.qdd_probe)?;
-            for k in 0..m {
-                self.response[r * m + k] = self.qdd_probe[k] - self.qdd_free[k];
-            }
+            let row = &mut self.response[r * m..(r + 1) * m];
+            row.copy_from_slice(&self.jacobian[c * m..(c + 1) * m]);
+            solve_with_mass(&self.mass, &mut self.factor, row, m)?;
         }
         // J' q' by a central difference of the gap rate J(q) q' along q'
         let speed = qd.iter().fold(0.0f64, |s, v| s.max(v.abs()));
