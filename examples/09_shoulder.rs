@@ -199,15 +199,13 @@ fn round_trip_study(
         &sim.motion.time,
         &panels,
         &file,
-        &PlotOptions::default()
-            .with_size(1200, 1100)
-            .with_title(format!(
-                "Round trip of the {name}: the inputs found, simulated forward (conoid: {})",
-                match ties {
-                    Ties::Length => "tie at its length in the motion",
-                    Ties::Force => "tension prescribed",
-                }
-            )),
+        &PlotOptions::default().with_size(1200, 1100).with_title(format!(
+            "Round trip of the {name}: the inputs found, simulated forward (conoid: {})",
+            match ties {
+                Ties::Length => "tie at its length in the motion",
+                Ties::Force => "tension prescribed",
+            }
+        )),
     )?;
     println!("      wrote {}", file.display());
     if sensitivity {

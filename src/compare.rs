@@ -156,7 +156,9 @@ pub fn round_trip_set_up(
     let u = solution.constraint_names.len();
     for name in unknowns_without_law(model) {
         if ties == Ties::Length {
-            options.length_limits.push(LengthLimit::from_motion(model, &name, motion)?);
+            options
+                .length_limits
+                .push(LengthLimit::from_motion(model, &name, motion)?);
             continue;
         }
         let i = solution

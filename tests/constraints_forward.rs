@@ -271,7 +271,10 @@ fn a_tie_shorter_than_its_limit_is_slack_and_carries_nothing() {
         assert!(!sim.contact_active[2 * j + 1] && sim.contact_active[2 * j]);
         assert!((sim.contact_gap[2 * j + 1] - 5e-4).abs() < 1e-9);
         let expected = (2.0 * G * 0.3 - r * sim.force[j]) / 0.8;
-        assert!((normal - expected).abs() < 1e-6 * expected, "sample {j}: {normal} vs {expected}");
+        assert!(
+            (normal - expected).abs() < 1e-6 * expected,
+            "sample {j}: {normal} vs {expected}"
+        );
     }
 }
 
@@ -362,7 +365,9 @@ fn a_length_limit_from_a_motion_has_the_hand_computed_length_rate_and_accelerati
     }
     // only a ligament's tension has a length; a contact's normal force has none
     let tied = Model::from_ron(&bar_on_a_cushion(TIE), "bar.ron").unwrap();
-    let err = LengthLimit::from_motion(&tied, "cushion.normal", &motion).unwrap_err().to_string();
+    let err = LengthLimit::from_motion(&tied, "cushion.normal", &motion)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("no length"), "{err}");
     assert!(LengthLimit::from_motion(&tied, "nothing.tension", &motion).is_err());
     // a limit must name a tie of the model, and a tie is limited or prescribed, not both

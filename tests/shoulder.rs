@@ -514,7 +514,18 @@ fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
     // the conoid, a tie at its length in the motion, carries what the inverse found (23-44 N)
     assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
     assert!(trip.constraint_rms[2] < 2.0, "conoid: {:?}", trip.constraint_rms);
-    assert!(sim.contact_active.iter().all(|&a| a), "a contact released or the conoid slack");
+    // AI pressed and the conoid taut throughout; TS, which the inverse unloads to about 0 N
+    // from 0.02 s, may lift off where the inverse's force is small
+    let u = solution.constraint_names.len();
+    for j in 0..sim.motion.samples() {
+        let active = &sim.contact_active[j * 3..j * 3 + 3];
+        assert!(active[1] && active[2], "sample {j}: AI released or the conoid slack");
+        let ts = solution.constraint_force[j * u];
+        assert!(
+            active[0] || ts < 2.0,
+            "sample {j}: TS released where the inverse has {ts} N"
+        );
+    }
     // the motion's start is within 0.5 mm of the thorax; the stabilisation takes it onto it
     assert!(sim.contact_gap.iter().all(|g| g.abs() < 5e-4));
     for j in 0..sim.motion.samples() {
@@ -602,9 +613,13 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
     let model = shoulder::shoulder().unwrap();
     let spec = shoulder::shoulder_spec().unwrap();
     let alphas = half_angles(&spec, "GH").unwrap();
-    let whole =
-        shoulder::motion_from_storage(&model, shoulder::ABDUCTION_MOT, "abduction.mot", shoulder::MOTION_LAMBDA)
-            .unwrap();
+    let whole = shoulder::motion_from_storage(
+        &model,
+        shoulder::ABDUCTION_MOT,
+        "abduction.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
     let motion = whole.window(Some(0.5), Some(0.6)).unwrap();
     let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
     assert!(solution.diagnostics.infeasible.is_empty());
@@ -617,12 +632,23 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
          RMS {:?} N, {} switches, {} evaluations",
         trip.max_position_error, trip.constraint_rms, sim.contact_switches, sim.evaluations
     );
-    assert!(trip.max_position_error < 1e-2, "largest angle error {} rad", trip.max_position_error);
+    assert!(
+        trip.max_position_error < 1e-2,
+        "largest angle error {} rad",
+        trip.max_position_error
+    );
     // TS, AI and the conoid carry 60-300 N here; forward within 10 N RMS of the inverse's
     // (measured 4.4, 2.6 and 4.6 N)
-    assert!(trip.constraint_rms.iter().all(|&r| r < 10.0), "{:?}", trip.constraint_rms);
+    assert!(
+        trip.constraint_rms.iter().all(|&r| r < 10.0),
+        "{:?}",
+        trip.constraint_rms
+    );
     assert!(sim.constraint_force.iter().all(|&l| l >= 0.0));
-    assert!(sim.contact_active.iter().all(|&a| a), "a contact released or the conoid slack");
+    assert!(
+        sim.contact_active.iter().all(|&a| a),
+        "a contact released or the conoid slack"
+    );
     for j in 0..sim.motion.samples() {
         let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
         assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");

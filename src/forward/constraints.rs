@@ -190,8 +190,16 @@ impl<'a> ForwardConstraints<'a> {
                 missing.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
             )));
         }
-        let unused = prescribed.iter().zip(&used).find(|(_, &u)| !u).map(|p| ("prescribed force", &p.0.name));
-        let unused_limit = limits.iter().zip(&used_limit).find(|(_, &u)| !u).map(|p| ("length limit", &p.0.name));
+        let unused = prescribed
+            .iter()
+            .zip(&used)
+            .find(|(_, &u)| !u)
+            .map(|p| ("prescribed force", &p.0.name));
+        let unused_limit = limits
+            .iter()
+            .zip(&used_limit)
+            .find(|(_, &u)| !u)
+            .map(|p| ("length limit", &p.0.name));
         if let Some((what, name)) = unused.or(unused_limit) {
             return Err(Error::invalid(format!(
                 "forward simulation: the {what} `{name}` is no unknown of the model's constraint elements \

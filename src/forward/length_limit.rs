@@ -27,7 +27,13 @@ pub struct LengthLimit {
 impl LengthLimit {
     /// The limit `name` through the breakpoints; an error when the series differ in length,
     /// are empty, hold a number that is not finite, or the times do not increase strictly.
-    pub fn new(name: impl Into<String>, time: &[f64], length: &[f64], rate: &[f64], acceleration: &[f64]) -> Result<Self> {
+    pub fn new(
+        name: impl Into<String>,
+        time: &[f64],
+        length: &[f64],
+        rate: &[f64],
+        acceleration: &[f64],
+    ) -> Result<Self> {
         let name = name.into();
         let n = time.len();
         if n == 0 || length.len() != n || rate.len() != n || acceleration.len() != n {
@@ -65,7 +71,10 @@ impl LengthLimit {
             .constraints
             .iter()
             .find_map(|e| {
-                let a = e.actions().iter().position(|d| format!("{}.{}", e.name(), d.name) == name)?;
+                let a = e
+                    .actions()
+                    .iter()
+                    .position(|d| format!("{}.{}", e.name(), d.name) == name)?;
                 Some((e, a))
             })
             .ok_or_else(|| Error::invalid(format!("length limit `{name}`: no such action in the model")))?;
