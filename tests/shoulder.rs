@@ -476,8 +476,9 @@ fn a_reduced_shoulder_moves_forward_with_its_contacts_held_by_the_equations_of_m
 #[test]
 fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
     // the bundled shoulder (138 elements): the inverse of the first 0.08 s with muscle
-    // dynamics, then its inputs (and the conoid's tension as found) simulated forward with TS
-    // and AI as unilateral contacts; the longer runs are in examples/09_shoulder.rs's study
+    // dynamics, then its inputs simulated forward with TS and AI as unilateral contacts and
+    // the conoid as a tie at its length in the motion; the longer runs are in
+    // examples/09_shoulder.rs's study
     use myoinverse::compare::round_trip;
     let model = shoulder::shoulder().unwrap();
     let spec = shoulder::shoulder_spec().unwrap();
@@ -510,12 +511,21 @@ fn the_round_trip_of_the_start_of_the_anteflexion_reproduces_it() {
         "{:?}",
         trip.constraint_rms
     );
-    assert!(
-        trip.constraint_rms[2] < 1e-9,
-        "the conoid is prescribed: {:?}",
-        trip.constraint_rms
-    );
-    assert!(sim.contact_active.iter().all(|&a| a), "a contact released");
+    // the conoid, a tie at its length in the motion, carries what the inverse found (23-44 N)
+    assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
+    assert!(trip.constraint_rms[2] < 2.0, "conoid: {:?}", trip.constraint_rms);
+    // AI pressed and the conoid taut throughout; TS, which the inverse unloads to about 0 N
+    // from 0.02 s, may lift off where the inverse's force is small
+    let u = solution.constraint_names.len();
+    for j in 0..sim.motion.samples() {
+        let active = &sim.contact_active[j * 3..j * 3 + 3];
+        assert!(active[1] && active[2], "sample {j}: AI released or the conoid slack");
+        let ts = solution.constraint_force[j * u];
+        assert!(
+            active[0] || ts < 2.0,
+            "sample {j}: TS released where the inverse has {ts} N"
+        );
+    }
     // the motion's start is within 0.5 mm of the thorax; the stabilisation takes it onto it
     assert!(sim.contact_gap.iter().all(|g| g.abs() < 5e-4));
     for j in 0..sim.motion.samples() {
@@ -587,5 +597,60 @@ fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
         }
         // a fault is a recovered inversion (force moved to its bound); at most a few in 13,938
         assert!(d.faults.len() <= 3, "{name}: {} faults", d.faults.len());
+    }
+}
+
+/// The round trip of a part of the abduction where the prescribed conoid tension let the girdle
+/// drift (0.5-0.6 s, 60-75 deg of elevation), solved by itself: with the conoid as a tie at its
+/// length in the motion the inputs reproduce the motion. The bound, 1e-2 rad, is about twice
+/// the error measured (5.3e-3 rad, the start transient of a window solved from its own first
+/// sample and the open loop's bias) and a quarter of what the conoid's tension prescribed
+/// gives over the same window (3.6e-2 rad, docs/shoulder.md, "The round trip"): the test
+/// tells the two treatments apart.
+#[test]
+fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
+    use myoinverse::compare::{round_trip_with, Ties};
+    let model = shoulder::shoulder().unwrap();
+    let spec = shoulder::shoulder_spec().unwrap();
+    let alphas = half_angles(&spec, "GH").unwrap();
+    let whole = shoulder::motion_from_storage(
+        &model,
+        shoulder::ABDUCTION_MOT,
+        "abduction.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    let motion = whole.window(Some(0.5), Some(0.6)).unwrap();
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    assert!(solution.diagnostics.infeasible.is_empty());
+    let trip = round_trip_with(&model, &solution, &motion, Ties::Length).unwrap();
+    let sim = &trip.simulation;
+    assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
+    let rms = trip.dof_rms_error.iter().cloned().fold(0.0f64, f64::max);
+    eprintln!(
+        "abduction 0.5-0.6 s, conoid as a tie: largest angle error {:.2e} rad, largest RMS {rms:.2e} rad, forces \
+         RMS {:?} N, {} switches, {} evaluations",
+        trip.max_position_error, trip.constraint_rms, sim.contact_switches, sim.evaluations
+    );
+    assert!(
+        trip.max_position_error < 1e-2,
+        "largest angle error {} rad",
+        trip.max_position_error
+    );
+    // TS, AI and the conoid carry 60-300 N here; forward within 10 N RMS of the inverse's
+    // (measured 4.4, 2.6 and 4.6 N)
+    assert!(
+        trip.constraint_rms.iter().all(|&r| r < 10.0),
+        "{:?}",
+        trip.constraint_rms
+    );
+    assert!(sim.constraint_force.iter().all(|&l| l >= 0.0));
+    assert!(
+        sim.contact_active.iter().all(|&a| a),
+        "a contact released or the conoid slack"
+    );
+    for j in 0..sim.motion.samples() {
+        let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
+        assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
     }
 }
