@@ -1,40 +1,26 @@
-//! OpenSim's muscles on the muscle seam: an activation stage and a fibre in series with a
+//! OpenSim's muscles on the muscle seam: activation stages and a fibre in series with a
 //! compliant tendon, in the two forms of docs/muscles.md — the dynamic one of the paper's
-//! method (activation at lag 1, fibre length at lag 0, the input two samples behind the force)
-//! and OpenSim's static optimisation.
+//! method (the activation stages' states, the last at lag 1, the fibre length at lag 0; the
+//! input two samples behind the force for OpenSim's one activation state, three for the
+//! paper's excitation and active state) and OpenSim's static optimisation.
 
 use std::fmt;
 
-use super::ActivationStage;
+use super::{ActivationStages, MAX_ACTIVATION_STATES};
 use crate::muscle::{
-    increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateInfo,
-    StateLayout,
+    increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateLayout,
 };
 use crate::muscle::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use crate::Result;
 
-/// The states: the activation at lag 1, the fibre length at lag 0; the input at lag 2, held
-/// over its interval (0.5) and its activation over the next (another 0.5).
-const LAYOUT: StateLayout = StateLayout::new(
-    &[
-        StateInfo {
-            name: "activation",
-            lag: 1,
-            unit: "-",
-        },
-        StateInfo {
-            name: "fiber_length",
-            lag: 0,
-            unit: "m",
-        },
-    ],
-    2,
-    1.0,
-);
 /// Largest error on the activation accepted by the inverse's search (-).
 const ACTIVATION_TOLERANCE: f64 = 1e-13;
-const ACT: usize = 0;
-const LCE: usize = 1;
+/// Simulations of the secant search before bisection takes over.
+const SEARCH_EVALUATIONS: usize = 60;
+/// Largest force error (per N of F_max) of a root found by bisection.
+const BISECTION_FORCE_TOLERANCE: f64 = 1e-9;
+/// The next history of one step: at most the activation states and the fibre length.
+type States = [f64; MAX_ACTIVATION_STATES + 1];
 
 /// A fibre in series with a compliant tendon, with OpenSim's static-optimisation force.
 pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
@@ -57,7 +43,10 @@ pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
     fn control_range(&self) -> [f64; 2];
 }
 
-/// An OpenSim muscle: activation stage `A`, fibre and tendon `F`.
+/// An OpenSim muscle: activation stages `A` (OpenSim's one activation state, any
+/// [`super::ActivationStage`], or the paper's excitation and active state,
+/// [`crate::muscle::ActivationDynamics`]), fibre and tendon `F`; the last activation state drives
+/// the fibre.
 #[derive(Debug, Clone)]
 pub struct OpenSimMuscle<A, F> {
     /// The activation dynamics.
@@ -66,13 +55,13 @@ pub struct OpenSimMuscle<A, F> {
     pub fibre: F,
 }
 
-/// Work memory: the fibre-tendon simulations and the states at the bounds ([u, a, l_ce] at
-/// u = 0 and u = 1).
+/// Work memory: the fibre-tendon simulations and the states at the bounds (the input, and the
+/// next history at u = 0 and u = 1).
 #[derive(Debug, Clone, Default)]
 pub struct OpenSimMuscleWork {
     /// The fibre-tendon integrator and grid.
     pub contraction: ContractionWork,
-    bound_states: [[f64; 3]; 2],
+    bound_states: [(f64, States); 2],
 }
 
 /// The fibre-tendon system seen by [`ContractionStep`].
@@ -87,18 +76,25 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
     }
 }
 
-impl<A: ActivationStage, F: FibreTendon> OpenSimMuscle<A, F> {
-    fn contraction(interval: &Interval) -> ContractionStep {
+impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
+    /// The number of activation states: the fibre length's index; the activation's is one less.
+    fn fibre_index(&self) -> usize {
+        self.activation.layout().len() - 1
+    }
+
+    fn contraction(&self, interval: &Interval) -> ContractionStep {
         ContractionStep {
-            start_length: interval.history[LCE],
+            start_length: interval.history[self.fibre_index()],
             lengths: interval.lengths,
             dt: interval.dt,
         }
     }
 
-    /// The activation of the next history (a_{i-1}) reached with input u_{i-2} = `input`.
-    fn activation_step(&self, history: &[f64], input: f64, dt: f64) -> f64 {
-        self.activation.next(history[ACT], input, dt)
+    /// The activation stages' next history reached with `input` held; returns the activation
+    /// (their last state) that drives the fibre over the interval.
+    fn activation_step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) -> f64 {
+        self.activation.step(history, input, dt, next);
+        next[self.fibre_index() - 1]
     }
 
     fn step_on_grid(
@@ -109,32 +105,37 @@ impl<A: ActivationStage, F: FibreTendon> OpenSimMuscle<A, F> {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<f64> {
-        let a = self.activation_step(interval.history, input, interval.dt);
+        let a = self.activation_step(interval.history, input, interval.dt, next);
         let (lce, force) =
-            Self::contraction(interval).simulate(&Contraction(&self.fibre), a, &mut work.contraction, counters)?;
-        next[ACT] = a;
-        next[LCE] = lce;
+            self.contraction(interval)
+                .simulate(&Contraction(&self.fibre), a, &mut work.contraction, counters)?;
+        next[self.fibre_index()] = lce;
         Ok(force)
     }
 
+    /// The bounds' forces on the grid of the interval: the next history and force at u = 0 and
+    /// at u = 1.
     fn bounds_grid(
         &self,
         interval: &Interval,
         work: &mut OpenSimMuscleWork,
         counters: &mut MuscleCounters,
-    ) -> Result<[(f64, f64, f64); 2]> {
+    ) -> Result<[(States, f64); 2]> {
+        let (mut lo, mut hi) = (States::default(), States::default());
         let (a_lo, a_hi) = (
-            self.activation_step(interval.history, 0.0, interval.dt),
-            self.activation_step(interval.history, 1.0, interval.dt),
+            self.activation_step(interval.history, 0.0, interval.dt, &mut lo),
+            self.activation_step(interval.history, 1.0, interval.dt, &mut hi),
         );
-        let ((lce_lo, lower), (lce_hi, upper)) = Self::contraction(interval).bounds(
+        let ((lce_lo, lower), (lce_hi, upper)) = self.contraction(interval).bounds(
             &Contraction(&self.fibre),
             a_lo,
             a_hi,
             &mut work.contraction,
             counters,
         )?;
-        Ok([(a_lo, lce_lo, lower), (a_hi, lce_hi, upper)])
+        let n = self.fibre_index();
+        (lo[n], hi[n]) = (lce_lo, lce_hi);
+        Ok([(lo, lower), (hi, upper)])
     }
 
     /// The tendon force (N) of the isometric equilibrium at activation `a` and length `l`.
@@ -144,7 +145,7 @@ impl<A: ActivationStage, F: FibreTendon> OpenSimMuscle<A, F> {
     }
 }
 
-impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<A, F> {
+impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<A, F> {
     type Work = OpenSimMuscleWork;
 
     fn new_work(&self) -> OpenSimMuscleWork {
@@ -159,7 +160,7 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
     }
 
     fn layout(&self) -> &StateLayout {
-        &LAYOUT
+        self.activation.layout()
     }
 
     fn max_isometric_force(&self) -> f64 {
@@ -167,17 +168,18 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
     }
 
     fn derivatives(&self, input: f64, mt: Musculotendon, state: &[f64], rates: &mut [f64]) {
-        rates[ACT] = self.activation.rate(input, state[ACT]);
-        rates[LCE] = self.fibre.fiber_velocity(state[ACT], mt.length, state[LCE]);
+        let n = self.fibre_index();
+        self.activation.rates(input, state, rates);
+        rates[n] = self.fibre.fiber_velocity(state[n - 1], mt.length, state[n]);
     }
 
     fn force(&self, mt: Musculotendon, state: &[f64]) -> f64 {
-        self.fibre.tendon_force(mt.length, state[LCE])
+        self.fibre.tendon_force(mt.length, state[self.fibre_index()])
     }
 
     fn stationary_state(&self, activation: f64, length: f64, state: &mut [f64]) {
-        state[ACT] = activation;
-        state[LCE] = self.fibre.equilibrium_fiber_length(activation, length);
+        self.activation.stationary(activation, state);
+        state[self.fibre_index()] = self.fibre.equilibrium_fiber_length(activation, length);
     }
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
@@ -202,8 +204,8 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
 
     fn static_force(&self, activation: f64, mt: Musculotendon, state: &mut [f64]) -> f64 {
         let (optimal, fiber_length) = self.fibre.static_optimal_force(mt);
-        state[ACT] = activation;
-        state[LCE] = fiber_length;
+        self.activation.stationary(activation, state);
+        state[self.fibre_index()] = fiber_length;
         activation * optimal
     }
 
@@ -222,14 +224,15 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         work: &mut OpenSimMuscleWork,
         counters: &mut MuscleCounters,
     ) -> Result<ForceBounds> {
-        let [(a_lo, lce_lo, lower), (a_hi, lce_hi, upper)] = self.bounds_grid(interval, work, counters)?;
-        work.bound_states = [[0.0, a_lo, lce_lo], [1.0, a_hi, lce_hi]];
+        let [(lo, lower), (hi, upper)] = self.bounds_grid(interval, work, counters)?;
+        work.bound_states = [(0.0, lo), (1.0, hi)];
+        let n = self.fibre_index();
         Ok(ForceBounds {
             lower,
             upper,
-            activation: [a_lo, a_hi],
-            contractile_length: [lce_lo, lce_hi],
-            previous_contractile_length: interval.history[LCE],
+            activation: [lo[n - 1], hi[n - 1]],
+            contractile_length: [lo[n], hi[n]],
+            previous_contractile_length: interval.history[n],
         })
     }
 
@@ -242,33 +245,48 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<InverseStep> {
+        let n = self.fibre_index();
         if let Some(side) = bounds.side_of(force) {
-            let [input, a, lce] = work.bound_states[side];
-            next[ACT] = a;
-            next[LCE] = lce;
+            let (input, states) = work.bound_states[side];
+            next[..=n].copy_from_slice(&states[..=n]);
             return Ok(InverseStep { input, iterations: 0 });
         }
-        // stage 1: the fibre-tendon system, iteratively (to 1e-13 in the activation: the
-        // activation stage's inverse multiplies its error by about tau / DT); stage 2: the
-        // activation's input
-        let step = Self::contraction(interval);
+        // stage 1: the fibre-tendon system, iteratively (to 1e-13 in the activation: each
+        // activation stage's inverse multiplies its error by about tau / DT); then the
+        // activation stages' inverses, to the input
+        let step = self.contraction(interval);
         let fibre = Contraction(&self.fibre);
-        let (a, lce, iterations) = increasing_root(
-            |a| {
-                step.simulate(&fibre, a, &mut work.contraction, counters)
-                    .map(|(lce, f)| (f, lce))
-            },
+        let search = |work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters, a: f64| {
+            step.simulate(&fibre, a, &mut work.contraction, counters)
+                .map(|(lce, f)| (f, lce))
+        };
+        let lower = (bounds.activation[0], bounds.lower);
+        let upper = (bounds.activation[1], bounds.upper);
+        let (a, lce, iterations) = match increasing_root(
+            |a| search(work, counters, a),
             force,
-            (bounds.activation[0], bounds.lower),
-            (bounds.activation[1], bounds.upper),
+            lower,
+            upper,
             ACTIVATION_TOLERANCE,
-            60,
-        )
-        .map_err(|e| crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}")))?;
+            SEARCH_EVALUATIONS,
+        ) {
+            Ok(found) => found,
+            // a force that only just leaves a slack tendon's zero: the force rises from zero
+            // so steeply past an activation threshold that the secant creeps; bisection
+            // halves the bracket down to the tolerance
+            Err(e) => bisect(
+                |a| search(work, counters, a),
+                force,
+                lower,
+                upper,
+                self.max_isometric_force(),
+            )
+            .map(|(a, lce, k)| (a, lce, SEARCH_EVALUATIONS + k))
+            .ok_or_else(|| crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}")))?,
+        };
         counters.count_search(iterations);
-        let input = self.activation.input_for(interval.history[ACT], a, interval.dt)?;
-        next[ACT] = a;
-        next[LCE] = lce;
+        let input = self.activation.invert(interval.history, a, interval.dt, next)?;
+        next[n] = lce;
         Ok(InverseStep { input, iterations })
     }
 
@@ -284,4 +302,37 @@ impl<A: ActivationStage + Clone + 'static, F: FibreTendon + Clone> MuscleModel f
         self.bounds_grid(interval, work, counters)?;
         self.step_on_grid(interval, input, work, counters, next)
     }
+}
+
+/// The activation (-) whose force `simulate(a) = (force, fibre length)` meets `target` (N), by
+/// bisection of the bracket `lower`, `upper` ((activation, force) at each end) down to
+/// [`ACTIVATION_TOLERANCE`]; with the fibre length and the simulations it took. `None` when
+/// the force there misses the target by more than [`BISECTION_FORCE_TOLERANCE`] F_max (a
+/// force that jumps over the target) or a simulation fails.
+fn bisect(
+    mut simulate: impl FnMut(f64) -> Result<(f64, f64)>,
+    target: f64,
+    lower: (f64, f64),
+    upper: (f64, f64),
+    max_isometric_force: f64,
+) -> Option<(f64, f64, usize)> {
+    let (mut lo, mut hi) = (lower.0, upper.0);
+    let mut best: Option<(f64, f64, f64)> = None;
+    for k in 1..=200 {
+        let mid = 0.5 * (lo + hi);
+        let (f, lce) = simulate(mid).ok()?;
+        if best.is_none_or(|(_, _, miss)| (f - target).abs() < miss) {
+            best = Some((mid, lce, (f - target).abs()));
+        }
+        if f < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= ACTIVATION_TOLERANCE || f == target {
+            let (a, lce, miss) = best?;
+            return (miss <= BISECTION_FORCE_TOLERANCE * max_isometric_force).then_some((a, lce, k));
+        }
+    }
+    None
 }

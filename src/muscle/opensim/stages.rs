@@ -1,0 +1,136 @@
+//! The activation stages in front of a fibre and tendon ([`super::OpenSimMuscle`]): one
+//! activation state (OpenSim's own activation dynamics, any [`ActivationStage`]) or the paper's
+//! two, excitation E and active state A ([`ActivationDynamics`] with the paper's discrete
+//! analogue). Each says its states and lags, its continuous model, its discrete step with the
+//! input held and the step's inverse from the activation the fibre stage found.
+
+use std::fmt;
+
+use super::ActivationStage;
+use crate::muscle::{ActivationDynamics, DiscreteAnalogue, StateInfo, StateLayout};
+use crate::Result;
+
+/// The most states a stage chain may have (the fibre length not counted).
+pub const MAX_ACTIVATION_STATES: usize = 3;
+
+/// One or more activation states driven by the input u in [0, 1], in front of a fibre: the last
+/// state is the activation that drives the fibre, held over the fibre's interval.
+pub trait ActivationStages: Send + Sync + fmt::Debug + Clone + 'static {
+    /// The muscle's states: these stages' (the activation last, at lag 1), then
+    /// `fiber_length` at lag 0; the input's lag and time. At most
+    /// [`MAX_ACTIVATION_STATES`] activation states.
+    fn layout(&self) -> &'static StateLayout;
+
+    /// Continuous model: the stages' rates (1/s) at input `input` (-), written into
+    /// `rates[..n]` for the stages' n states `state[..n]`.
+    fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]);
+
+    /// Discrete step with `input` held over an interval of `dt` (s): the stages' next history
+    /// from `history` (each state at sample i - 1 - lag), written into `next[..n]`.
+    fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]);
+
+    /// The step's inverse: from `history` and the activation `activation` (-) the fibre stage
+    /// found (the last state of the next history), the other next states into `next[..n]`
+    /// (`activation` included) and the input (-).
+    fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64>;
+
+    /// The stationary state at constant input `activation` (-): every state equal to it.
+    fn stationary(&self, activation: f64, state: &mut [f64]) {
+        let n = self.layout().len() - 1;
+        state[..n].fill(activation);
+    }
+}
+
+/// OpenSim's one activation state at lag 1, the fibre length at lag 0; the input at lag 2,
+/// held over its interval (0.5) and its activation over the next (another 0.5).
+const ONE_STATE: StateLayout = StateLayout::new(
+    &[
+        StateInfo {
+            name: "activation",
+            lag: 1,
+            unit: "-",
+        },
+        StateInfo {
+            name: "fiber_length",
+            lag: 0,
+            unit: "m",
+        },
+    ],
+    2,
+    1.0,
+);
+
+/// The paper's chain: E at lag 2, A at lag 1, the fibre length at lag 0; the input three
+/// samples behind the force, at t_k + 1.5 DT (the paper's muscle's layout).
+const PAPER: StateLayout = StateLayout::new(
+    &[
+        StateInfo {
+            name: "excitation",
+            lag: 2,
+            unit: "-",
+        },
+        StateInfo {
+            name: "active_state",
+            lag: 1,
+            unit: "-",
+        },
+        StateInfo {
+            name: "fiber_length",
+            lag: 0,
+            unit: "m",
+        },
+    ],
+    3,
+    1.5,
+);
+
+/// Any one-state activation: a at lag 1, its exact step for a held input and that step's
+/// inverse.
+impl<T: ActivationStage + Clone + 'static> ActivationStages for T {
+    fn layout(&self) -> &'static StateLayout {
+        &ONE_STATE
+    }
+
+    fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]) {
+        rates[0] = self.rate(input, state[0]);
+    }
+
+    fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) {
+        next[0] = self.next(history[0], input, dt);
+    }
+
+    fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
+        next[0] = activation;
+        self.input_for(history[0], activation, dt)
+    }
+}
+
+const E: usize = 0;
+const A: usize = 1;
+
+/// The paper's excitation and active-state stages (Table 1) with the paper's discrete analogue
+/// ([`DiscreteAnalogue::Paper`]): E_{i-2} from E_{i-3} and u_{i-3}, A_{i-1} from A_{i-2} and
+/// E_{i-2}, and A_{i-1} held as the fibre's activation over [t_{i-1}, t_i]. The fibre takes A
+/// itself: `minimal_active_state` is not used (OpenSim's fibres keep their own lowest
+/// activation, Schutte's is regular at a = 0 by its damping).
+impl ActivationStages for ActivationDynamics {
+    fn layout(&self) -> &'static StateLayout {
+        &PAPER
+    }
+
+    fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]) {
+        rates[E] = self.excitation_rate(input, state[E]);
+        rates[A] = self.active_state_rate(state[E], state[A]);
+    }
+
+    fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) {
+        (next[E], next[A]) = DiscreteAnalogue::Paper.step(self, history[E], history[A], input, dt);
+    }
+
+    fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
+        let (excitation, input) = DiscreteAnalogue::Paper.invert(self, history[E], history[A], activation, dt);
+        next[E] = excitation;
+        next[A] = activation;
+        Ok(input)
+    }
+}
