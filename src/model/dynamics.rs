@@ -26,7 +26,7 @@ pub(crate) fn compile_dynamics(
         DynamicsSpec::WintersStark(ws) => Ok(Box::new(winters_stark(ws, name, at)?)),
         DynamicsSpec::Thelen2003(t) => Ok(Box::new(super::opensim_muscles::thelen(t, name, at)?)),
         DynamicsSpec::Thelen2003Deprecated(t) => Ok(Box::new(super::opensim_muscles::thelen_deprecated(t, name, at)?)),
-        DynamicsSpec::Schutte1993(s) => Ok(Box::new(super::opensim_muscles::schutte(s, name, at)?)),
+        DynamicsSpec::Schutte1993(s) => super::opensim_muscles::schutte(s, name, at),
         DynamicsSpec::Custom { kind, parameters } => registry
             .build(kind, parameters.clone())
             .map_err(|e| at("Custom", format!("muscle `{name}` of kind `{kind}`: {e}"))),

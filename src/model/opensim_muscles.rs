@@ -1,14 +1,14 @@
 //! From the specs of OpenSim's muscles to the muscles, with OpenSim's own checks of the
 //! properties (and the few more that keep the equations regular), located in the file.
 
-use super::spec::{SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
+use super::spec::{ActivationSpec, SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
 use crate::muscle::opensim::{
     DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, Schutte1993Muscle, SchutteActivation, SchutteCurves,
     SchutteForceVelocity, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation, ThelenActiveForceLength,
     ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon,
     ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
 };
-use crate::muscle::FirstOrderActivation;
+use crate::muscle::{ActivationDynamics, FirstOrderActivation, MuscleDynamics};
 use crate::{Error, Result};
 
 use std::f64::consts::FRAC_PI_2;
@@ -183,8 +183,27 @@ pub(crate) fn thelen_deprecated(t: &ThelenDeprecatedSpec, name: &str, at: At) ->
     })
 }
 
-/// A `Schutte1993Muscle_Deprecated`: pennation in range, curves that build.
-pub(crate) fn schutte(s: &SchutteSpec, name: &str, at: At) -> Result<Schutte1993Muscle> {
+/// A `Schutte1993Muscle_Deprecated`: pennation in range, curves that build; with Schutte's
+/// activation or the paper's excitation and active state in front of its fibre
+/// (`activation`).
+pub(crate) fn schutte(s: &SchutteSpec, name: &str, at: At) -> Result<Box<dyn MuscleDynamics>> {
+    let muscle = schutte_own(s, name, at)?;
+    Ok(match s.activation {
+        ActivationSpec::OpenSim => Box::new(muscle),
+        ActivationSpec::Happee1994(h) => Box::new(OpenSimMuscle {
+            activation: ActivationDynamics {
+                excitation_time: h.excitation_time.0,
+                activation_time: h.activation_time.0,
+                deactivation_time: h.deactivation_time.0,
+                minimal_active_state: 0.0,
+            },
+            fibre: muscle.fibre,
+        }),
+    })
+}
+
+/// A `Schutte1993Muscle_Deprecated` as OpenSim has it.
+fn schutte_own(s: &SchutteSpec, name: &str, at: At) -> Result<Schutte1993Muscle> {
     pennation(s.pennation_angle_at_optimal.0, at, name)?;
     let curve = |field: &str, spec: &crate::skeleton::FunctionSpec| {
         spec.build()

@@ -216,6 +216,61 @@ pub struct SchutteSpec {
     /// (min_control, 1]; default 1.
     #[serde(default = "one")]
     pub max_control: Positive,
+    /// The activation stages in front of the fibre: `OpenSim` (the default, not written by the
+    /// importer) is Schutte's one activation state of `activation1`, `activation2` and
+    /// `time_scale`; `Happee1994(...)` the paper's excitation and active state instead.
+    #[serde(default, skip_serializing_if = "ActivationSpec::is_opensim")]
+    pub activation: ActivationSpec,
+}
+
+/// The activation stages of an OpenSim muscle in a model file.
+///
+/// RON: `activation: Happee1994(excitation_time: 0.04, activation_time: 0.0144,
+/// deactivation_time: 0.0535)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum ActivationSpec {
+    /// The class's own activation dynamics, as OpenSim has them (one state at lag 1; the input
+    /// two samples behind the force).
+    #[default]
+    OpenSim,
+    /// The paper's excitation and active-state stages (Happee 1994, Table 1: two first-order
+    /// systems in series, E at lag 2 and A at lag 1; the input three samples behind the force),
+    /// A the fibre's activation.
+    Happee1994(Happee1994ActivationSpec),
+}
+
+impl ActivationSpec {
+    /// True for the class's own activation (the default).
+    pub fn is_opensim(&self) -> bool {
+        *self == Self::OpenSim
+    }
+}
+
+/// The time constants of the paper's excitation and active-state stages (defaults: Happee
+/// 1994, Table 2).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Happee1994ActivationSpec {
+    /// Neural-excitation time constant T_ne (s), default 0.040.
+    #[serde(default = "default_excitation_time")]
+    pub excitation_time: Positive,
+    /// Active-state rise time constant T_act (s), used while E > A; default 0.010.
+    #[serde(default = "default_activation_time")]
+    pub activation_time: Positive,
+    /// Active-state decay time constant T_deact (s), used while E <= A; default 0.050.
+    #[serde(default = "default_deactivation_time")]
+    pub deactivation_time: Positive,
+}
+
+fn default_excitation_time() -> Positive {
+    Positive(crate::muscle::ActivationDynamics::happee1994().excitation_time)
+}
+fn default_activation_time() -> Positive {
+    Positive(crate::muscle::ActivationDynamics::happee1994().activation_time)
+}
+fn default_deactivation_time() -> Positive {
+    Positive(crate::muscle::ActivationDynamics::happee1994().deactivation_time)
 }
 
 impl Default for ThelenSpec {

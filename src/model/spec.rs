@@ -12,7 +12,9 @@ use crate::criterion::CriterionSpec;
 use crate::geometry::{ObstacleSpec, PathWrapSpec, PointSpec};
 use crate::skeleton::TreeSpec;
 
-pub use super::opensim_spec::{SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
+pub use super::opensim_spec::{
+    ActivationSpec, Happee1994ActivationSpec, SchutteSpec, ThelenDeprecatedSpec, ThelenSpec,
+};
 
 /// A whole model file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
