@@ -14,6 +14,11 @@ Besides the constraint elements, each element's passive force-length curve (the 
 curve, slack at l_ce = l_opt for all 138) is shifted to start at its PEE slack length: DAS3's own
 PEEslack (its muscle table; the .osim drops it) or the element's fibre length in DAS3's default
 pose, whichever is longer, so that no element carries passive force in the neutral pose.
+
+And each element gets the paper's excitation and active-state stages in front of its fibre
+(`activation: Happee1994(...)`) instead of Schutte's one activation state: T_act and T_deact are
+DAS3's tact_s and tdeact_s (its muscle table), T_ne the paper's 40 ms (DAS3 has no excitation
+stage: an assumption).
 """
 import csv
 import math
@@ -104,12 +109,43 @@ def shift_passive_curves(text, slack):
     return "".join(out), shifted
 
 
+# The paper's neural-excitation time constant (Happee 1994, Table 2), s: DAS3 has none.
+EXCITATION_TIME = 0.04
+
+MAX_CONTROL = re.compile(r"(\n( *)max_control: [^,\n]+,\n)")
+
+
+def add_activation_stages(text, data):
+    """Give each element the paper's excitation and active state: T_act, T_deact from DAS3's table."""
+    table = {row["name"]: row for row in csv.DictReader(open(os.path.join(data, "muscles_osim_dasproject.csv")))}
+    blocks = re.split(r'(name: "[^"]+",)', text)
+    out, staged = [blocks[0]], 0
+    for head, body in zip(blocks[1::2], blocks[2::2]):
+        name = head[len('name: "') : -2]
+        if name in table:
+            row = table[name]
+            def stages(m):
+                return m.group(1) + (
+                    f"{m.group(2)}activation: Happee1994(excitation_time: {EXCITATION_TIME}, "
+                    f"activation_time: {float(row['tact_s'])}, deactivation_time: {float(row['tdeact_s'])}),\n"
+                )
+            body, n = MAX_CONTROL.subn(stages, body, count=1)
+            if n != 1:
+                raise SystemExit(f"{name}: no max_control to put the activation stages after")
+            staged += 1
+        out += [head, body]
+    if staged != len(table):
+        raise SystemExit(f"{staged} elements staged, {len(table)} in DAS3's table")
+    return "".join(out), staged
+
+
 def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
     slack = pee_slack(sys.argv[1])
     text = open(os.path.join(HERE, "das3.ron")).read()
     text, shifted = shift_passive_curves(text, slack)
+    text, staged = add_activation_stages(text, sys.argv[1])
     tail = "    constraints: [],\n)"
     if not text.rstrip().endswith(tail.rstrip()):
         raise SystemExit("das3.ron does not end with an empty constraints list")
@@ -119,6 +155,8 @@ def main():
         for name in shifted
     )
     header = HEADER + (
+        f"// Activation: the paper's excitation and active-state stages for all {staged} elements, T_act and\n"
+        f"// T_deact DAS3's tact_s and tdeact_s, T_ne = {EXCITATION_TIME} s the paper's (DAS3 has no excitation stage).\n"
         f"// PEE slack lengths (/ l_opt) of the {len(shifted)} elements whose passive curve starts above 1.0\n"
         "// (DAS3's PEEslack or the fibre length in DAS3's default pose, whichever is longer):\n" + table
     )
