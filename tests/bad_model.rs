@@ -324,3 +324,45 @@ fn a_model_without_muscles_or_with_a_bad_criterion_is_rejected() {
         &["p must be a number >= 1"],
     );
 }
+
+/// The paper's excitation and active-state stages on an OpenSim muscle (`activation:
+/// Happee1994(...)` in a `Schutte1993` entry): a time constant that is not a positive number, an
+/// unknown stage kind and an unknown field are errors at their place, naming what was expected.
+#[test]
+fn bad_activation_stages_of_an_opensim_muscle_are_errors_at_their_place() {
+    let ws = "WintersStark(fmax: 500.0, force_velocity: Tangent(max_shortening_velocity: 1.0),\n                series_elastic: Exponential(stretch_at_fmax: 0.01))";
+    let stages = "activation: Happee1994(excitation_time: 0.04, activation_time: 0.0144, deactivation_time: 0.0535)";
+    let schutte = format!("Schutte1993(max_isometric_force: 118.0, optimal_fiber_length: 0.1446, {stages})");
+    let base = with(TREE, ws, &schutte);
+    Model::from_ron(&base, "arm.ron").unwrap();
+    for (from, to) in [
+        ("excitation_time: 0.04", "excitation_time: 0.0"),
+        ("activation_time: 0.0144", "activation_time: -0.0144"),
+        ("deactivation_time: 0.0535", "deactivation_time: inf"),
+    ] {
+        let text = with(&base, from, to);
+        let value_at = text.find(to).unwrap() + to.find(": ").unwrap() + 2;
+        let (line, column) = offset_place(&text, value_at);
+        expect(&text, line, column, &[POSITIVE, "got"]);
+    }
+    let text = with(&base, "Happee1994(", "Happee1995(");
+    let (line, column) = place(&text, "Happee1995");
+    expect(
+        &text,
+        line,
+        column,
+        &["`Happee1995`", "expected either `OpenSim` or `Happee1994`"],
+    );
+    let text = with(&base, "excitation_time", "excitation_tim");
+    let (line, column) = place(&text, "excitation_tim");
+    expect(
+        &text,
+        line,
+        column,
+        &[
+            "unknown field `excitation_tim` in `Happee1994`",
+            "expected one of",
+            "excitation_time, activation_time",
+        ],
+    );
+}

@@ -6,7 +6,7 @@
 //! forward run against inverse dynamics, and the round trip of the anteflexion's start.
 
 use myoinverse::inverse::{solve, InverseOptions};
-use myoinverse::model::spec::SkeletonSpec;
+use myoinverse::model::spec::{ActivationSpec, DynamicsSpec, SkeletonSpec};
 use myoinverse::shoulder::{self, cone_reading, half_angles};
 use myoinverse::skeleton::KinematicTree;
 use myoinverse::{Model, Motion};
@@ -563,10 +563,41 @@ fn bundled_motions_keep_the_scapula_on_the_thorax() {
 
 /// Both bundled motions with muscle dynamics, whole: every sample feasible without reserves
 /// (the issue asks for 95 %), torque residual below 1e-6 N m, contact and conoid forces >= 0,
-/// the GH reaction inside its cone.
+/// the GH reaction inside its cone; every one of the 138 elements with the paper's excitation
+/// and active-state stages (E at lag 2, A at lag 1, the fibre length at lag 0, the input three
+/// samples behind the force) and DAS3's activation time constants.
 #[test]
 fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
     let model = shoulder::shoulder().unwrap();
+    assert_eq!(model.muscles.len(), 138);
+    for muscle in &model.muscles {
+        let layout = muscle.dynamics.layout();
+        let states: Vec<_> = layout.states.iter().map(|s| (s.name, s.lag)).collect();
+        assert_eq!(
+            states,
+            [("excitation", 2), ("active_state", 1), ("fiber_length", 0)],
+            "{}",
+            muscle.name
+        );
+        assert_eq!((layout.input_lag, layout.input_time), (3, 1.5), "{}", muscle.name);
+    }
+    let spec = shoulder::shoulder_spec().unwrap();
+    let staged = spec
+        .muscles
+        .iter()
+        .filter(|m| match &m.dynamics {
+            DynamicsSpec::Schutte1993(s) => match s.activation {
+                ActivationSpec::Happee1994(h) => {
+                    h.excitation_time.0 == 0.04
+                        && (0.006..=0.027).contains(&h.activation_time.0)
+                        && (0.032..=0.084).contains(&h.deactivation_time.0)
+                }
+                ActivationSpec::OpenSim => false,
+            },
+            _ => false,
+        })
+        .count();
+    assert_eq!(staged, 138, "DAS3's tact 6.1-26.4 ms, tdeact 32.7-83.5 ms, T_ne 40 ms");
     let spec = shoulder::shoulder_spec().unwrap();
     let alphas = half_angles(&spec, "GH").unwrap();
     for (name, text) in [

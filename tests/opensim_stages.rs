@@ -1,0 +1,293 @@
+//! Schutte's fibre and tendon behind the paper's excitation and active-state stages
+//! (`Schutte1993(..., activation: Happee1994(...))`, the muscle of the bundled shoulder): its
+//! states and lags, the discrete step against its stage-by-stage inverse and its bounds, a step
+//! response of the discrete analogue against the continuous model integrated finely, and a
+//! dynamic solve with the states in the solution's table.
+
+use myoinverse::integrate::{KuttaMerson, Tolerances};
+use myoinverse::inverse::{solve, InverseOptions};
+use myoinverse::muscle::{Interval, MuscleDynamics, Musculotendon};
+use myoinverse::{Model, Motion};
+
+const DAS3_PASSIVE: &str = "Some(SimmSpline(x: [-5, 0.998, 0.999, 1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5], \
+                            y: [0, 0, 0, 0, 0.035, 0.12, 0.26, 0.55, 1.17, 2, 2, 2, 2]))";
+
+/// Four DAS3 elements (muscles_osim_dasproject.csv): (name, Fmax N, l_opt m, l_s m, pennation
+/// rad, activation1, activation2, tact s, tdeact s).
+const ELEMENTS: [(&str, f64, f64, f64, f64, f64, f64, f64, f64); 4] = [
+    (
+        "delt_scap_4",
+        117.0,
+        0.0666,
+        0.045,
+        0.0872664626,
+        25.90274,
+        11.97605,
+        0.0264,
+        0.0835,
+    ),
+    (
+        "infra_3", 194.0, 0.0677, 0.084, 0.0, 133.35339, 30.58104, 0.0061, 0.0327,
+    ),
+    ("supra_2", 113.0, 0.0591, 0.025, 0.0, 98.40426, 26.59574, 0.008, 0.0376),
+    (
+        "pect_maj_t_1",
+        125.0,
+        0.1884,
+        0.036,
+        0.0,
+        63.46917,
+        21.2766,
+        0.0118,
+        0.047,
+    ),
+];
+
+/// The RON dynamics of element `k` with the paper's stages (T_ne 40 ms).
+fn staged(k: usize) -> String {
+    let (_, fmax, lopt, ls, pennation, a1, a2, tact, tdeact) = ELEMENTS[k];
+    format!(
+        "Schutte1993(max_isometric_force: {fmax}, optimal_fiber_length: {lopt}, tendon_slack_length: {ls}, \
+         pennation_angle_at_optimal: {pennation}, activation1: {a1}, activation2: {a2}, \
+         passive_force_length_curve: {DAS3_PASSIVE}, \
+         activation: Happee1994(excitation_time: 0.04, activation_time: {tact}, deactivation_time: {tdeact}))"
+    )
+}
+
+/// The musculotendon length (m) of element `k` with the fibre at its optimum and the tendon
+/// stretched a little.
+fn length(k: usize) -> f64 {
+    let (_, _, lopt, ls, pennation, ..) = ELEMENTS[k];
+    1.01 * ls + lopt * pennation.cos()
+}
+
+/// A one-DOF model of the four staged elements, element k with moment arm `arms[k]` (m).
+fn model(arms: [f64; 4]) -> Model {
+    let muscles: Vec<String> = (0..4)
+        .map(|k| {
+            format!(
+                "(name: \"{}\", path: ConstantMomentArms(length_at_zero: {}, moment_arms: {{\"q\": {}}}), dynamics: {})",
+                ELEMENTS[k].0,
+                length(k),
+                arms[k],
+                staged(k)
+            )
+        })
+        .collect();
+    let text = format!(
+        "(name: \"staged\", skeleton: SingleJoint(dof: \"q\", inertia: 0.05), muscles: [{}], \
+         criterion: power(p: 2.0, normalise: activation))",
+        muscles.join(", ")
+    );
+    Model::from_ron(&text, "<staged test>").unwrap()
+}
+
+fn dynamics(model: &Model, k: usize) -> &dyn MuscleDynamics {
+    &*model.muscles[k].dynamics
+}
+
+#[test]
+fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags() {
+    let model = model([0.02; 4]);
+    for k in 0..4 {
+        let layout = dynamics(&model, k).layout();
+        let states: Vec<_> = layout.states.iter().map(|s| (s.name, s.lag, s.unit)).collect();
+        assert_eq!(
+            states,
+            [
+                ("excitation", 2, "-"),
+                ("active_state", 1, "-"),
+                ("fiber_length", 0, "m")
+            ]
+        );
+        assert_eq!((layout.input_lag, layout.input_time), (3, 1.5));
+    }
+    // the same element without the field keeps Schutte's one activation state
+    let own = staged(0).replace(
+        ", activation: Happee1994(excitation_time: 0.04, activation_time: 0.0264, deactivation_time: 0.0835)",
+        "",
+    );
+    let text = format!(
+        "(name: \"own\", skeleton: SingleJoint(dof: \"q\", inertia: 0.05), muscles: [(name: \"m\", \
+         path: ConstantMomentArms(length_at_zero: 0.1, moment_arms: {{\"q\": 0.02}}), dynamics: {own})])"
+    );
+    let own = Model::from_ron(&text, "<own>").unwrap();
+    let names: Vec<_> = own.muscles[0].dynamics.layout().states.iter().map(|s| s.name).collect();
+    assert_eq!(names, ["activation", "fiber_length"]);
+}
+
+/// The bounds are the discrete steps of u = 0 and u = 1 bit for bit, every step lies between
+/// them, and the stage-by-stage inverse (fibre stage by search, then the active state and the
+/// excitation in closed form) gives back each step's states and input to 1e-10, over rises,
+/// falls, rest, stretch and shortening and DT from 1 to 20 ms (E and the input to 1e-10 times
+/// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne).
+#[test]
+fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
+    let model = model([0.02; 4]);
+    let (mut inside, mut worst) = (0, 0.0f64);
+    for k in 0..4 {
+        let d = dynamics(&model, k);
+        let mut work = d.new_work();
+        let l0 = length(k);
+        for dt in [0.001, 0.005, 0.01, 0.02] {
+            for &(e, a, dl) in &[
+                (0.3, 0.3, 0.0),
+                (0.6, 0.2, -0.002),
+                (0.1, 0.7, 0.002),
+                (1.0, 0.9, 0.001),
+                (0.02, 0.05, -0.001),
+            ] {
+                let mut history = [0.0; 3];
+                d.stationary_state(a, l0, &mut history);
+                history[0] = e;
+                let interval = Interval {
+                    history: &history,
+                    lengths: [l0, l0 + dl * dt / 0.01],
+                    dt,
+                };
+                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].0);
+                let (mut next, mut back) = ([0.0; 3], [0.0; 3]);
+                let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
+                for (u, bound) in [(0.0, bounds.lower), (1.0, bounds.upper)] {
+                    let f = d.discrete_step(&interval, u, &mut work, &mut next).unwrap();
+                    assert_eq!(f.to_bits(), bound.to_bits(), "{label} u {u}");
+                }
+                for u in [0.05, 0.3, 0.55, 0.8, 0.97] {
+                    let force = d.discrete_step(&interval, u, &mut work, &mut next).unwrap();
+                    assert!(force >= bounds.lower && force <= bounds.upper, "{label} u {u}");
+                    let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
+                    if bounds.side_of(force).is_some() {
+                        continue; // a slack tendon: the bound's states, no search
+                    }
+                    let step = d.invert(&interval, &bounds, force, &mut work, &mut back).unwrap();
+                    // A and l_ce to the search's 1e-10; E = A_k + (A_k+1 - A_k) / c_a and
+                    // u = E_k + (E_k+1 - E_k) / c_ne carry that times about T / DT
+                    let fibre_stage = (back[1] - next[1]).abs().max((back[2] - next[2]).abs());
+                    let activation_stages = (back[0] - next[0]).abs().max((step.input - u).abs());
+                    assert!(
+                        fibre_stage < 1e-10 && activation_stages < 1e-10 * (1.0 + 0.1 / dt),
+                        "{label} u {u}: {back:?} vs {next:?}, input {}",
+                        step.input
+                    );
+                    worst = worst.max(fibre_stage.max(activation_stages * dt / (dt + 0.1)));
+                    inside += 1;
+                }
+            }
+        }
+    }
+    println!("{inside} inversions, largest miss {worst:.1e} (E and u scaled by DT / (DT + 0.1 s))");
+    assert!(inside >= 300, "only {inside} forces strictly inside their bounds");
+}
+
+/// The continuous model (E, A, l_ce; `myoinverse simulate`'s right-hand side) after a step of
+/// the input from 0.05 to 1 and back to 0, integrated with Kutta-Merson at 1e-11, against the
+/// discrete analogue at DT = 1 and 2 ms: the discrete input u_k acts in continuous time over
+/// [t_k + DT, t_k + 2 DT] (input time t_k + 1.5 DT), and the analogue holds each stage's input
+/// over an interval, so the forces differ by a term that vanishes with DT (about as DT^2 here).
+#[test]
+fn a_step_response_follows_the_continuous_model_and_converges_with_dt() {
+    let model = model([0.02; 4]);
+    for k in 0..4 {
+        let d = dynamics(&model, k);
+        let l0 = length(k);
+        let fmax = d.max_isometric_force();
+        let input = |t: f64| {
+            if t < 0.0 {
+                0.05
+            } else if t < 0.15 {
+                1.0
+            } else {
+                0.0
+            }
+        };
+        let mut misses = Vec::new();
+        for dt in [0.002f64, 0.001] {
+            let samples = (0.3 / dt).round() as usize;
+            // the discrete analogue: u_k = input(t_k + 1.5 DT), t_k = k DT
+            let mut history = [0.0; 3];
+            d.stationary_state(0.05, l0, &mut history);
+            let mut work = d.new_work();
+            let mut next = [0.0; 3];
+            let mut discrete = vec![d.force(Musculotendon::still(l0), &history)];
+            for i in 1..=samples {
+                let interval = Interval {
+                    history: &history,
+                    lengths: [l0, l0],
+                    dt,
+                };
+                let u = input((i as f64 - 3.0 + 1.5) * dt);
+                discrete.push(d.discrete_step(&interval, u, &mut work, &mut next).unwrap());
+                history = next;
+            }
+            // the continuous model from rest, each piece of the input integrated on its own
+            let mut km = KuttaMerson::new(
+                3,
+                Tolerances {
+                    abs_tol: 1e-11,
+                    rel_tol: 1e-11,
+                    min_step: 1e-14,
+                    max_steps: 10_000_000,
+                },
+            );
+            let mut y = [0.0; 3];
+            d.stationary_state(0.05, l0, &mut y);
+            let (mut t, mut miss) = (0.0f64, 0.0f64);
+            for (i, &f) in discrete.iter().enumerate().skip(1) {
+                let end = i as f64 * dt;
+                for (from, to) in [(t, end.min(0.15)), (t.max(0.15), end)] {
+                    if to > from {
+                        let u = input(0.5 * (from + to));
+                        km.integrate(
+                            |_, y, r| d.derivatives(u, Musculotendon::still(l0), y, r),
+                            from,
+                            to,
+                            &mut y,
+                            dt / 10.0,
+                        )
+                        .unwrap();
+                    }
+                }
+                t = end;
+                miss = miss.max((f - d.force(Musculotendon::still(l0), &y)).abs() / fmax);
+            }
+            misses.push(miss);
+        }
+        println!(
+            "{}: largest force miss {:.2e}, {:.2e} of Fmax at DT = 2, 1 ms",
+            ELEMENTS[k].0, misses[0], misses[1]
+        );
+        assert!(misses[1] < 3e-3, "{}: {misses:?}", ELEMENTS[k].0);
+        assert!(
+            misses[1] < 0.5 * misses[0],
+            "{}: does not converge: {misses:?}",
+            ELEMENTS[k].0
+        );
+    }
+}
+
+/// A dynamic solve of a sinusoid with the four staged elements: every sample feasible without a
+/// fault, the states in the solution's table by name, the inputs at t_k + 1.5 DT.
+#[test]
+fn a_dynamic_solve_writes_the_excitation_and_active_state() {
+    let model = model([0.03, -0.025, 0.02, -0.03]);
+    let motion = Motion::sinusoid(model.dof_names(), &[0.2], &[0.5], 0.5, 0.005, 1.5).unwrap();
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let d = &solution.diagnostics;
+    assert!(d.infeasible.is_empty() && d.faults.is_empty(), "{solution}");
+    assert!(d.max_residual < 1e-6, "{solution}");
+    let table = solution.to_table();
+    for name in ["excitation", "active_state", "fiber_length", "input"] {
+        for e in ELEMENTS {
+            let column = format!("{}.{name}", e.0);
+            assert!(table.names.contains(&column), "no column {column}");
+        }
+    }
+    let times = table.column("input_time").unwrap();
+    let t = table.column("time").unwrap();
+    assert!(
+        (times[10] - (t[10] + 1.5 * 0.005)).abs() < 1e-12,
+        "{} {}",
+        times[10],
+        t[10]
+    );
+}
