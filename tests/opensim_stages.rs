@@ -12,42 +12,73 @@ use myoinverse::{Model, Motion};
 const DAS3_PASSIVE: &str = "Some(SimmSpline(x: [-5, 0.998, 0.999, 1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5], \
                             y: [0, 0, 0, 0, 0.035, 0.12, 0.26, 0.55, 1.17, 2, 2, 2, 2]))";
 
-/// Four DAS3 elements (muscles_osim_dasproject.csv): (name, Fmax N, l_opt m, l_s m, pennation
-/// rad, activation1, activation2, tact s, tdeact s).
-const ELEMENTS: [(&str, f64, f64, f64, f64, f64, f64, f64, f64); 4] = [
-    (
+/// A DAS3 element's row of muscles_osim_dasproject.csv.
+#[derive(Clone, Copy)]
+struct Element {
+    name: &'static str,
+    /// Fmax (N), l_opt (m), l_s (m), pennation at optimum (rad).
+    fmax: f64,
+    lopt: f64,
+    slack: f64,
+    pennation: f64,
+    /// Schutte's activation1, activation2 (per time_scale).
+    a1: f64,
+    a2: f64,
+    /// DAS3's tact and tdeact (s).
+    tact: f64,
+    tdeact: f64,
+}
+
+const fn element(name: &'static str, numbers: [f64; 8]) -> Element {
+    let [fmax, lopt, slack, pennation, a1, a2, tact, tdeact] = numbers;
+    Element {
+        name,
+        fmax,
+        lopt,
+        slack,
+        pennation,
+        a1,
+        a2,
+        tact,
+        tdeact,
+    }
+}
+
+/// Four DAS3 elements: a pennated deltoid, two cuff muscles, a long pectoralis.
+const ELEMENTS: [Element; 4] = [
+    element(
         "delt_scap_4",
-        117.0,
-        0.0666,
-        0.045,
-        0.0872664626,
-        25.90274,
-        11.97605,
-        0.0264,
-        0.0835,
+        [117.0, 0.0666, 0.045, 0.0872664626, 25.90274, 11.97605, 0.0264, 0.0835],
     ),
-    (
-        "infra_3", 194.0, 0.0677, 0.084, 0.0, 133.35339, 30.58104, 0.0061, 0.0327,
+    element(
+        "infra_3",
+        [194.0, 0.0677, 0.084, 0.0, 133.35339, 30.58104, 0.0061, 0.0327],
     ),
-    ("supra_2", 113.0, 0.0591, 0.025, 0.0, 98.40426, 26.59574, 0.008, 0.0376),
-    (
+    element(
+        "supra_2",
+        [113.0, 0.0591, 0.025, 0.0, 98.40426, 26.59574, 0.008, 0.0376],
+    ),
+    element(
         "pect_maj_t_1",
-        125.0,
-        0.1884,
-        0.036,
-        0.0,
-        63.46917,
-        21.2766,
-        0.0118,
-        0.047,
+        [125.0, 0.1884, 0.036, 0.0, 63.46917, 21.2766, 0.0118, 0.047],
     ),
 ];
 
 /// The RON dynamics of element `k` with the paper's stages (T_ne 40 ms).
 fn staged(k: usize) -> String {
-    let (_, fmax, lopt, ls, pennation, a1, a2, tact, tdeact) = ELEMENTS[k];
+    let Element {
+        fmax,
+        lopt,
+        slack,
+        pennation,
+        a1,
+        a2,
+        tact,
+        tdeact,
+        ..
+    } = ELEMENTS[k];
     format!(
-        "Schutte1993(max_isometric_force: {fmax}, optimal_fiber_length: {lopt}, tendon_slack_length: {ls}, \
+        "Schutte1993(max_isometric_force: {fmax}, optimal_fiber_length: {lopt}, tendon_slack_length: {slack}, \
          pennation_angle_at_optimal: {pennation}, activation1: {a1}, activation2: {a2}, \
          passive_force_length_curve: {DAS3_PASSIVE}, \
          activation: Happee1994(excitation_time: 0.04, activation_time: {tact}, deactivation_time: {tdeact}))"
@@ -57,8 +88,8 @@ fn staged(k: usize) -> String {
 /// The musculotendon length (m) of element `k` with the fibre at its optimum and the tendon
 /// stretched a little.
 fn length(k: usize) -> f64 {
-    let (_, _, lopt, ls, pennation, ..) = ELEMENTS[k];
-    1.01 * ls + lopt * pennation.cos()
+    let e = ELEMENTS[k];
+    1.01 * e.slack + e.lopt * e.pennation.cos()
 }
 
 /// A one-DOF model of the four staged elements, element k with moment arm `arms[k]` (m).
@@ -67,7 +98,7 @@ fn model(arms: [f64; 4]) -> Model {
         .map(|k| {
             format!(
                 "(name: \"{}\", path: ConstantMomentArms(length_at_zero: {}, moment_arms: {{\"q\": {}}}), dynamics: {})",
-                ELEMENTS[k].0,
+                ELEMENTS[k].name,
                 length(k),
                 arms[k],
                 staged(k)
@@ -145,7 +176,7 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
                     lengths: [l0, l0 + dl * dt / 0.01],
                     dt,
                 };
-                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].0);
+                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
                 let (mut next, mut back) = ([0.0; 3], [0.0; 3]);
                 let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
                 for (u, bound) in [(0.0, bounds.lower), (1.0, bounds.upper)] {
@@ -254,13 +285,13 @@ fn a_step_response_follows_the_continuous_model_and_converges_with_dt() {
         }
         println!(
             "{}: largest force miss {:.2e}, {:.2e} of Fmax at DT = 2, 1 ms",
-            ELEMENTS[k].0, misses[0], misses[1]
+            ELEMENTS[k].name, misses[0], misses[1]
         );
-        assert!(misses[1] < 3e-3, "{}: {misses:?}", ELEMENTS[k].0);
+        assert!(misses[1] < 3e-3, "{}: {misses:?}", ELEMENTS[k].name);
         assert!(
             misses[1] < 0.5 * misses[0],
             "{}: does not converge: {misses:?}",
-            ELEMENTS[k].0
+            ELEMENTS[k].name
         );
     }
 }
@@ -278,7 +309,7 @@ fn a_dynamic_solve_writes_the_excitation_and_active_state() {
     let table = solution.to_table();
     for name in ["excitation", "active_state", "fiber_length", "input"] {
         for e in ELEMENTS {
-            let column = format!("{}.{name}", e.0);
+            let column = format!("{}.{name}", e.name);
             assert!(table.names.contains(&column), "no column {column}");
         }
     }
