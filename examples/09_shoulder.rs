@@ -8,7 +8,8 @@
 //! those three things as *constraint elements* (`models/das3/das3_shoulder.ron`,
 //! docs/shoulder.md):
 //!
-//! 1. **The model.** `myoinverse::shoulder::shoulder()`: 11 DOF, 138 Schutte1993 muscle elements,
+//! 1. **The model.** `myoinverse::shoulder::shoulder()`: 11 DOF, 138 muscle elements (the paper's
+//!    excitation and active-state stages in front of DAS3's Schutte1993 fibre and tendon),
 //!    the trigonum spinae (TS) and angulus inferior (AI) pressed on the thorax ellipsoid (normal
 //!    forces >= 0, unknowns of the load sharing), the conoid as a tension-only unknown, and the
 //!    GH reaction on the scapula inside an elliptic cone about the glenoid's axis.
