@@ -336,3 +336,39 @@ fn bisect(
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A force that is zero up to an activation threshold and then rises as the square root of
+    /// the excess (a slack tendon taken up within the interval): the secant search with false
+    /// position creeps towards a target just above zero and gives up after its 60 evaluations
+    /// (measured: all three targets); the bisection meets each in 41.
+    #[test]
+    fn bisection_meets_a_target_the_secant_search_gives_up_on() {
+        let force = |a: f64| 3.0 * (a - 0.0188).max(0.0).powf(0.5);
+        let simulate = |a: f64| Ok((force(a), 0.1 + a));
+        let (lower, upper) = ((1.7e-8, force(1.7e-8)), (0.125, force(0.125)));
+        let mut checked = 0;
+        for target in [1e-6, 1e-5, 1e-4] {
+            let secant = increasing_root(
+                |a| simulate(a),
+                target,
+                lower,
+                upper,
+                ACTIVATION_TOLERANCE,
+                SEARCH_EVALUATIONS,
+            );
+            let (a, lce, k) = bisect(simulate, target, lower, upper, 1000.0).expect("bisection");
+            assert!(
+                (force(a) - target).abs() <= BISECTION_FORCE_TOLERANCE * 1000.0,
+                "{target}: {a}"
+            );
+            assert_eq!(lce, 0.1 + a);
+            assert!(k <= 50, "{k} bisections");
+            checked += usize::from(secant.is_err());
+        }
+        assert_eq!(checked, 3, "the secant search met a target: no case for the bisection");
+    }
+}
