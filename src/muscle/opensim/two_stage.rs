@@ -353,7 +353,7 @@ mod tests {
         let mut checked = 0;
         for target in [1e-6, 1e-5, 1e-4] {
             let secant = increasing_root(
-                |a| simulate(a),
+                &simulate,
                 target,
                 lower,
                 upper,
