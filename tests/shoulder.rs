@@ -633,11 +633,12 @@ fn bundled_shoulder_solves_both_motions_with_muscle_dynamics() {
 
 /// The round trip of a part of the abduction where the prescribed conoid tension let the girdle
 /// drift (0.5-0.6 s, 60-75 deg of elevation), solved by itself: with the conoid as a tie at its
-/// length in the motion the inputs reproduce the motion. The bound, 1e-2 rad, is about twice
-/// the error measured (5.3e-3 rad, the start transient of a window solved from its own first
-/// sample and the open loop's bias) and a quarter of what the conoid's tension prescribed
-/// gives over the same window (3.6e-2 rad, docs/shoulder.md, "The round trip"): the test
-/// tells the two treatments apart.
+/// length in the motion the inputs reproduce the motion. The bound, 3e-2 rad, is about twice
+/// the error measured with the paper's stages in the muscles (1.7e-2 rad: the start transient of
+/// a window solved from stationary muscle states, whose first two samples need reserves, and the
+/// open loop's bias; 5.3e-3 with the one-stage activation) and a third of what the conoid's
+/// tension prescribed gives over the same window (9.3e-2 rad; docs/shoulder.md, "The round
+/// trip"): the test tells the two treatments apart.
 #[test]
 fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
     use myoinverse::compare::{round_trip_with, Ties};
@@ -653,7 +654,15 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
     .unwrap();
     let motion = whole.window(Some(0.5), Some(0.6)).unwrap();
     let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
-    assert!(solution.diagnostics.infeasible.is_empty());
+    // the window starts from stationary muscle states, and the paper's stages put the input
+    // three samples behind the force: the first two forces after the start can barely move,
+    // and the girdle's torques change faster there (the whole motion, started in its hold,
+    // has no such sample)
+    assert!(
+        solution.diagnostics.infeasible.iter().all(|(_, t, _)| *t < 0.5 + 0.025),
+        "{:?}",
+        solution.diagnostics.infeasible
+    );
     let trip = round_trip_with(&model, &solution, &motion, Ties::Length).unwrap();
     let sim = &trip.simulation;
     assert_eq!(sim.contact_names, ["TS", "AI", "conoid"]);
@@ -664,14 +673,15 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
         trip.max_position_error, trip.constraint_rms, sim.contact_switches, sim.evaluations
     );
     assert!(
-        trip.max_position_error < 1e-2,
+        trip.max_position_error < 3e-2,
         "largest angle error {} rad",
         trip.max_position_error
     );
-    // TS, AI and the conoid carry 60-300 N here; forward within 10 N RMS of the inverse's
-    // (measured 4.4, 2.6 and 4.6 N)
+    // TS, AI and the conoid carry about 50, 120 and 170-250 N here; forward within 60 N RMS
+    // of the inverse's (measured 13.6, 20.8 and 49.6 N, mostly the window's start, where the
+    // inverse needed reserves; 4.4, 2.6 and 4.6 N with the one-stage activation)
     assert!(
-        trip.constraint_rms.iter().all(|&r| r < 10.0),
+        trip.constraint_rms.iter().all(|&r| r < 60.0),
         "{:?}",
         trip.constraint_rms
     );
