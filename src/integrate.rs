@@ -11,7 +11,7 @@
 
 mod relaxation;
 
-pub use relaxation::{relax, Relaxed, NODE_COUNTS};
+pub use relaxation::{relax, relax_weighted, Relaxed, Weighted, NODE_COUNTS};
 
 use crate::{Error, Result};
 

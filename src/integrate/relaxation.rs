@@ -21,7 +21,7 @@ use std::sync::OnceLock;
 use crate::{Error, Result};
 
 /// The Chebyshev point counts the caller may ask for (coarse to fine).
-pub const NODE_COUNTS: [usize; 3] = [16, 24, 48];
+pub const NODE_COUNTS: [usize; 5] = [8, 12, 16, 24, 48];
 const MOST_NODES: usize = 48;
 
 /// Per point count: the points x_j in (0, 1) and the table cos(k theta_j) by j then k.
@@ -30,8 +30,8 @@ struct Table {
     cosines: Vec<f64>,
 }
 
-fn tables() -> &'static [Table; 3] {
-    static TABLES: OnceLock<[Table; 3]> = OnceLock::new();
+fn tables() -> &'static [Table; NODE_COUNTS.len()] {
+    static TABLES: OnceLock<[Table; NODE_COUNTS.len()]> = OnceLock::new();
     TABLES.get_or_init(|| {
         NODE_COUNTS.map(|n| {
             let theta = |j: usize| std::f64::consts::PI * (j as f64 + 0.5) / n as f64;
@@ -81,45 +81,81 @@ pub fn relax<G>(
 where
     G: FnMut(f64) -> f64,
 {
-    let tau = time_constant;
-    if !(tau > 0.0 && tau.is_finite() && span >= 0.0 && equilibrium.is_finite() && start.is_finite()) {
-        return Err(Error::invalid(format!(
-            "relaxation with time constant {tau:e} s over {span:e} s from {start} to {equilibrium}"
-        )));
-    }
-    let d0 = start - equilibrium;
-    if d0.abs() <= linear_offset || span == 0.0 {
-        return Ok(Relaxed {
-            end: equilibrium + d0 * (-span / tau).exp(),
-            error: 0.0,
-            evaluations: 0,
-        });
-    }
-    let level = NODE_COUNTS
-        .iter()
-        .position(|&k| k == nodes)
-        .ok_or_else(|| Error::invalid(format!("{nodes} Chebyshev points: not one of {NODE_COUNTS:?}")))?;
-    let table = &tables()[level];
-    let n = nodes;
-    // p at the points
-    let mut values = [0.0; MOST_NODES];
-    for (value, &x) in values.iter_mut().zip(&table.points) {
-        let delta = d0 * x;
-        let g = rate(delta);
-        let q = -delta / g;
-        if !(q > 0.0 && q.is_finite()) {
-            return Err(Error::invalid(format!(
-                "not a relaxation towards {equilibrium}: rate {g} at {}",
-                equilibrium + delta
-            )));
-        }
-        *value = (q - tau) / delta;
-    }
-    // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
-    // (point by point into every coefficient: n independent sums, which the compiler
-    // vectorises, where one sum per coefficient would wait on each addition)
-    let mut a = [0.0; MOST_NODES + 2];
-    for (row, &value) in table.cosines.chunks_exact(n).zip(&values[..n]) {
+    relax_core(
+        |delta| (rate(delta), 0.0),
+        None,
+        equilibrium,
+        time_constant,
+        start,
+        span,
+        nodes,
+        linear_offset,
+    )
+    .map(|(relaxed, _)| relaxed)
+}
+
+/// A weighted time integral of a relaxation, from [`relax_weighted`]: what the sensitivity of
+/// its end to a parameter of g needs (the CE/SE relaxation's dF/dA, in
+/// [`crate::muscle::ContractionStep`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weighted {
+    /// integral from y(span) to y(0) of w(y) / (-g(y)) dy (units of w times s).
+    pub integral: f64,
+    /// q at the start, -delta_0 / g(y(0)) (s); in the linear regime (and over a span of 0)
+    /// both factors are the time constant.
+    pub start_factor: f64,
+    /// q at the end, -delta_T / g(y(span)) (s).
+    pub end_factor: f64,
+    /// delta_T / delta_0 (-), in [0, 1].
+    pub end_fraction: f64,
+}
+
+/// [`relax`], with the weighted integral of the time it takes,
+/// integral from y(span) to y(0) of w(y) / (-g(y)) dy, on the same points at no further
+/// evaluation of g: `rate_and_weight(delta)` gives g(equilibrium + delta) and
+/// w(equilibrium + delta) - `weight_at_equilibrium` (w smooth; the difference is divided by
+/// delta, so rounding in it is amplified where delta is small, which an integral needed to a
+/// few digits can bear). The logarithm carries w(y*) / (-g)'s singularity as it carries 1/g's.
+#[allow(clippy::too_many_arguments)]
+pub fn relax_weighted<G>(
+    rate_and_weight: G,
+    weight_at_equilibrium: f64,
+    equilibrium: f64,
+    time_constant: f64,
+    start: f64,
+    span: f64,
+    nodes: usize,
+    linear_offset: f64,
+) -> Result<(Relaxed, Weighted)>
+where
+    G: FnMut(f64) -> (f64, f64),
+{
+    relax_core(
+        rate_and_weight,
+        Some(weight_at_equilibrium),
+        equilibrium,
+        time_constant,
+        start,
+        span,
+        nodes,
+        linear_offset,
+    )
+    .map(|(relaxed, weighted)| (relaxed, weighted.unwrap_or(NO_WEIGHT)))
+}
+
+const NO_WEIGHT: Weighted = Weighted {
+    integral: 0.0,
+    start_factor: 0.0,
+    end_factor: 0.0,
+    end_fraction: 0.0,
+};
+
+/// The Chebyshev coefficients a_0..a_{n-1} (a[..n]) of the values at the points of `table`.
+fn transform(table: &Table, values: &[f64], a: &mut [f64]) {
+    let n = values.len();
+    // point by point into every coefficient: n independent sums, which the compiler
+    // vectorises, where one sum per coefficient would wait on each addition
+    for (row, &value) in table.cosines.chunks_exact(n).zip(values) {
         for (coefficient, &c) in a[..n].iter_mut().zip(row) {
             *coefficient += c * value;
         }
@@ -128,13 +164,85 @@ where
         *coefficient *= 2.0 / n as f64;
     }
     a[0] *= 0.5;
-    // the antiderivative in t, B = sum_k b_k T_k: b_k = (a_{k-1} - a_{k+1}) / (2k), with a_0
-    // counted twice in b_1 (the usual series halves it)
-    let mut b = [0.0; MOST_NODES + 1];
+}
+
+/// The antiderivative's coefficients b_0..b_n (b[..=n]) of the series a (a[n], a[n + 1] zero).
+fn antiderivative(a: &[f64], b: &mut [f64], n: usize) {
+    // B = sum_k b_k T_k: b_k = (a_{k-1} - a_{k+1}) / (2k), with a_0 counted twice in b_1 (the
+    // usual series halves it)
     b[1] = a[0] - 0.5 * a[2];
     for k in 2..=n {
         b[k] = (a[k - 1] - a[k + 1]) / (2.0 * k as f64);
     }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn relax_core<G>(
+    mut rate: G,
+    weight: Option<f64>,
+    equilibrium: f64,
+    time_constant: f64,
+    start: f64,
+    span: f64,
+    nodes: usize,
+    linear_offset: f64,
+) -> Result<(Relaxed, Option<Weighted>)>
+where
+    G: FnMut(f64) -> (f64, f64),
+{
+    let tau = time_constant;
+    if !(tau > 0.0 && tau.is_finite() && span >= 0.0 && equilibrium.is_finite() && start.is_finite()) {
+        return Err(Error::invalid(format!(
+            "relaxation with time constant {tau:e} s over {span:e} s from {start} to {equilibrium}"
+        )));
+    }
+    let d0 = start - equilibrium;
+    if d0.abs() <= linear_offset || span == 0.0 {
+        // along the linearisation: q = tau, the integral w(y*) span
+        let fraction = (-span / tau).exp();
+        return Ok((
+            Relaxed {
+                end: equilibrium + d0 * fraction,
+                error: 0.0,
+                evaluations: 0,
+            },
+            weight.map(|w0| Weighted {
+                integral: w0 * span,
+                start_factor: tau,
+                end_factor: tau,
+                end_fraction: fraction,
+            }),
+        ));
+    }
+    let level = NODE_COUNTS
+        .iter()
+        .position(|&k| k == nodes)
+        .ok_or_else(|| Error::invalid(format!("{nodes} Chebyshev points: not one of {NODE_COUNTS:?}")))?;
+    let table = &tables()[level];
+    let n = nodes;
+    // p at the points, and the weighted integrand w p + tau (w - w*) / delta
+    let mut values = [0.0; MOST_NODES];
+    let mut weighted = [0.0; MOST_NODES];
+    for ((value, weighted), &x) in values.iter_mut().zip(&mut weighted).zip(&table.points) {
+        let delta = d0 * x;
+        let (g, w_change) = rate(delta);
+        let q = -delta / g;
+        if !(q > 0.0 && q.is_finite()) {
+            return Err(Error::invalid(format!(
+                "not a relaxation towards {equilibrium}: rate {g} at {}",
+                equilibrium + delta
+            )));
+        }
+        *value = (q - tau) / delta;
+        if let Some(w0) = weight {
+            *weighted = (w0 + w_change) * *value + tau * w_change / delta;
+        }
+    }
+    // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
+    let mut a = [0.0; MOST_NODES + 2];
+    transform(table, &values[..n], &mut a);
+    let mut b = [0.0; MOST_NODES + 1];
+    antiderivative(&a, &mut b, n);
     let b_at_one: f64 = b[..=n].iter().sum();
     // integral over [x, 1] of p(d0 x') dx' = (B(1) - B(2x - 1)) / 2; solve
     // psi(w) = tau w + d0 (B(1) - B(2 e^{-w} - 1)) / 2 - span = 0, psi' = q(d0 e^{-w}) > 0
@@ -180,11 +288,27 @@ where
     }
     // an error e in the integral moves w by e / q(delta_T), and delta_T by delta_T times that
     let tail = a[n - 1].abs() + a[n - 2].abs() + 1e-16 * a[0].abs();
-    Ok(Relaxed {
+    let relaxed = Relaxed {
         end: equilibrium + end_offset,
         error: end_offset.abs() * d0.abs() * tail / q_end,
         evaluations: n,
-    })
+    };
+    let weighted = weight.map(|w0| {
+        // w* tau ln(delta_0 / delta_T) + the integral of the smooth rest
+        let mut c = [0.0; MOST_NODES + 2];
+        transform(table, &weighted[..n], &mut c);
+        let mut e = [0.0; MOST_NODES + 1];
+        antiderivative(&c, &mut e, n);
+        let at_one: f64 = e[..=n].iter().sum();
+        let p_at_one: f64 = a[..n].iter().sum();
+        Weighted {
+            integral: w0 * tau * w + 0.5 * d0 * (at_one - clenshaw(&e[..=n], 2.0 * x - 1.0)),
+            start_factor: tau + d0 * p_at_one,
+            end_factor: q_end,
+            end_fraction: x,
+        }
+    });
+    Ok((relaxed, weighted))
 }
 
 /// sum_k c_k T_k(t) and sum_k d_k T_k(t) (c and d of one length) by Clenshaw's recurrence,
@@ -259,6 +383,70 @@ mod tests {
             last = r.error;
         }
         assert!(last < 1e-9, "{last:e}");
+    }
+
+    /// The weighted integral against the time integral of w along the exact solution,
+    /// integral_0^T w(y(t)) dt (it is the same integral, dy = g dt), by Simpson's rule on 20,000
+    /// intervals; slow to stiff, both sides of the equilibrium, and the linear regime.
+    #[test]
+    fn the_weighted_integral_is_the_time_integral_of_the_weight() {
+        let k = 3.0;
+        let weight = |y: f64| 1.0 / (1.5 + y);
+        for &l in &[0.5, 10.0, 1e3] {
+            for &y0 in &[-0.4, 1e-13, 0.7, 1.8] {
+                for &span in &[0.0, 1e-4, 0.01, 0.3] {
+                    let (r, weighted) = relax_weighted(
+                        |d| (-l * d * (1.0 - d / k), weight(d) - weight(0.0)),
+                        weight(0.0),
+                        0.0,
+                        1.0 / l,
+                        y0,
+                        span,
+                        24,
+                        1e-12,
+                    )
+                    .unwrap();
+                    let m = 20_000;
+                    let h = span / m as f64;
+                    let simpson: f64 = (0..=m)
+                        .map(|i| {
+                            let c = if i == 0 || i == m {
+                                1.0
+                            } else if i % 2 == 1 {
+                                4.0
+                            } else {
+                                2.0
+                            };
+                            c * weight(logistic(l, k, y0, i as f64 * h))
+                        })
+                        .sum::<f64>()
+                        * h
+                        / 3.0;
+                    assert!(
+                        (weighted.integral - simpson).abs() <= 1e-10 * simpson.abs().max(1e-300) + 1e-18,
+                        "l {l} y0 {y0} T {span}: {} vs {simpson}",
+                        weighted.integral
+                    );
+                    let fraction = (r.end / y0).abs();
+                    assert!(
+                        (weighted.end_fraction - fraction).abs() <= 1e-12,
+                        "{weighted:?} vs {fraction}"
+                    );
+                    if span == 0.0 || y0.abs() <= 1e-12 {
+                        // the linear regime: both factors tau
+                        assert_eq!(weighted.start_factor, weighted.end_factor);
+                        continue;
+                    }
+                    // q = -delta / g at both ends
+                    let q = |y: f64| 1.0 / (l * (1.0 - y / k));
+                    assert!((weighted.start_factor - q(y0)).abs() <= 1e-10 * q(y0), "{weighted:?}");
+                    assert!(
+                        (weighted.end_factor - q(r.end)).abs() <= 1e-10 * q(r.end),
+                        "{weighted:?}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

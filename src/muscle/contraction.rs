@@ -4,7 +4,9 @@
 
 use super::root::increasing_root;
 use super::{ForceVelocity, MuscleCounters, SeriesElastic};
-use crate::integrate::{relax, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS};
+use crate::integrate::{
+    relax, relax_weighted, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS,
+};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -47,6 +49,8 @@ pub struct StretchEquation<'a> {
     pub series_elastic: &'a dyn SeriesElastic,
     /// The CE's isometric force at the active state, A_r Fmax (N).
     pub isometric_force: f64,
+    /// d isometric_force / d A (N): (1 - A_min) Fmax for the Winters-Stark muscle.
+    pub isometric_force_slope: f64,
 }
 
 /// Where a [`StretchEquation`] is at rest, with the curves' values there.
@@ -171,6 +175,15 @@ pub const FAST_LENGTH_TOLERANCE: f64 = 1e-10;
 /// motions with 10 % more evaluations: more intervals needed a second quadrature.)
 pub const QUADRATURE_STRETCH_TOLERANCE: f64 = 1e-13;
 
+/// The first point count the quadrature tries at the bounds (an index into [`NODE_COUNTS`]) by
+/// the relative force the relaxation crosses, |F_se(s_0) - F_se(s*)| / (A_r Fmax) at the
+/// larger of the two bounds': below 0.3, 8 points; below 0.8, 12; else 16 (and more where the
+/// error estimate asks). Measured on the 138-muscle slow flexion (1,000 samples, every bound's
+/// fewest passing count): below 0.3 every bound passes at 8, between 0.3 and 0.8 all but 8 %
+/// at 12 (those at 8), between 0.8 and 1 95 % need 16, above 1 all. A count too small costs
+/// its evaluations; the estimate is checked whatever the first count.
+const FEWEST_POINTS: [(f64, usize); 2] = [(0.3, 0), (0.8, 1)];
+
 /// Offsets from the equilibrium stretch (m) below which the quadrature relaxes along the
 /// linearisation (an error of the order of the offset squared times k_se / F, 1e-22 m).
 const LINEAR_STRETCH_OFFSET: f64 = 1e-12;
@@ -192,6 +205,9 @@ pub struct ContractionWork {
     /// [`ContractionMethod::StretchQuadrature`]: the Chebyshev points of the current interval
     /// (0: integrated on `grid` instead).
     pub nodes: usize,
+    /// [`ContractionMethod::StretchQuadrature`]: dF/dA (N) at the lower and the upper bound's
+    /// active states of the current interval, for the search's first guess.
+    slopes: [f64; 2],
 }
 
 impl ContractionWork {
@@ -217,6 +233,7 @@ impl ContractionWork {
             grid: Vec::with_capacity(64),
             grid_other: Vec::with_capacity(64),
             nodes: 0,
+            slopes: [f64::NAN; 2],
         }
     }
 }
@@ -335,59 +352,147 @@ impl ContractionStep {
         counters: &mut MuscleCounters,
     ) -> Option<((f64, f64), (f64, f64))> {
         let start = self.lengths[0] - self.start_length;
-        for a in [a_lo, a_hi] {
-            let equation = muscle.stretch_equation(a)?;
-            let equilibrium = equation.equilibrium(self.rate()).stretch;
-            if !equation.analytic_between(start, equilibrium) {
+        let (lower_equation, upper_equation) = (muscle.stretch_equation(a_lo)?, muscle.stretch_equation(a_hi)?);
+        let (lower_at, upper_at) = (
+            lower_equation.equilibrium(self.rate()),
+            upper_equation.equilibrium(self.rate()),
+        );
+        let start_force = lower_equation.series_elastic.force(start);
+        let mut span: f64 = 0.0;
+        for (equation, at) in [(&lower_equation, &lower_at), (&upper_equation, &upper_at)] {
+            if !equation.analytic_between(start, at.stretch) {
                 return None;
             }
+            span = span.max((start_force - at.force).abs() / equation.isometric_force);
         }
-        for nodes in NODE_COUNTS {
+        // the first count tried, from the relative force the relaxation crosses
+        let first = FEWEST_POINTS
+            .iter()
+            .position(|&(below, _)| span < below)
+            .map_or(NODE_COUNTS.len() - 3, |k| FEWEST_POINTS[k].1);
+        for &nodes in &NODE_COUNTS[first..] {
             // the upper bound first: it has the larger offset from its equilibrium (the faster
             // change of force) more often, and a failure there spares the lower's evaluations
-            let (upper, upper_error) = self.relaxation(muscle, a_hi, nodes, counters).ok()?;
-            if upper_error > QUADRATURE_STRETCH_TOLERANCE {
+            let upper = self
+                .relaxation_at(muscle, &upper_equation, &upper_at, nodes, true, counters)
+                .ok()?;
+            if upper.error > QUADRATURE_STRETCH_TOLERANCE {
                 continue;
             }
-            let (lower, lower_error) = self.relaxation(muscle, a_lo, nodes, counters).ok()?;
-            if lower_error <= QUADRATURE_STRETCH_TOLERANCE {
+            let lower = self
+                .relaxation_at(muscle, &lower_equation, &lower_at, nodes, true, counters)
+                .ok()?;
+            if lower.error <= QUADRATURE_STRETCH_TOLERANCE {
                 work.nodes = nodes;
-                return Some((lower, upper));
+                work.slopes = [lower.slope, upper.slope];
+                return Some((lower.end, upper.end));
             }
         }
         None
     }
 
     /// (l_ce, F) at the end of the interval with A = `a` held, by the quadrature on `nodes`
-    /// points, with its error estimate (m).
+    /// points, with its error estimate (m) and, if `sensitive`, dF/dA (N; else NaN).
+    ///
+    /// dF/dA: with the isometric force phi = A_r Fmax, the stretch's rate
+    /// G(s) = v(F_se(s) / phi) - r has dG/dphi = -(rho / phi) dG/ds, rho = F_se / k_se, so
+    /// differentiating span = integral from s_T to s_0 of ds / G at a fixed span and
+    /// integrating by parts,
+    /// ds_T/dphi = (rho(s_T) - G(s_T) rho(s_0) / G(s_0) + G(s_T) integral from s_T to s_0 of
+    /// rho' / G ds) / phi, and the integral is the quadrature's weighted one on the same
+    /// points ([`relax_weighted`]); dF/dA = k_se(s_T) ds_T/dphi dphi/dA.
     fn relaxation<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
         nodes: usize,
+        sensitive: bool,
         counters: &mut MuscleCounters,
-    ) -> Result<((f64, f64), f64)> {
+    ) -> Result<Relaxation> {
         let equation = muscle
             .stretch_equation(a)
             .ok_or_else(|| Error::invalid("the contractile element has no stretch equation"))?;
-        let rate = self.rate();
-        let at = equation.equilibrium(rate);
+        let at = equation.equilibrium(self.rate());
+        self.relaxation_at(muscle, &equation, &at, nodes, sensitive, counters)
+            .map_err(|e| Error::invalid(format!("CE/SE relaxation with A = {a:.6}: {e}")))
+    }
+
+    /// [`ContractionStep::relaxation`] of the stretch equation `equation` with its equilibrium
+    /// `at`.
+    fn relaxation_at<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        equation: &StretchEquation<'_>,
+        at: &StretchEquilibrium,
+        nodes: usize,
+        sensitive: bool,
+        counters: &mut MuscleCounters,
+    ) -> Result<Relaxation> {
         let start = self.lengths[0] - self.start_length;
-        // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*))
-        let relaxed = relax(
-            |delta| -equation.velocity_difference(&at, delta),
-            at.stretch,
-            at.time_constant,
-            start,
-            self.dt,
-            nodes,
-            LINEAR_STRETCH_OFFSET,
-        )
-        .map_err(|e| Error::invalid(format!("CE/SE relaxation with A = {a:.6}: {e}")))?;
+        let failed = |e: Error| e;
+        let se = equation.series_elastic;
+        let (relaxed, weighted) = if sensitive {
+            let w_star = se.force_per_stiffness_slope(at.stretch, at.force);
+            let (relaxed, weighted) = relax_weighted(
+                |delta| {
+                    let force = se.force_difference(at.stretch, at.force, delta);
+                    let v = equation.force_velocity.velocity_difference(
+                        at.relative,
+                        at.velocity,
+                        force / equation.isometric_force,
+                    );
+                    (
+                        -v,
+                        se.force_per_stiffness_slope(at.stretch + delta, at.force + force) - w_star,
+                    )
+                },
+                w_star,
+                at.stretch,
+                at.time_constant,
+                start,
+                self.dt,
+                nodes,
+                LINEAR_STRETCH_OFFSET,
+            )
+            .map_err(failed)?;
+            (relaxed, Some(weighted))
+        } else {
+            // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*))
+            let relaxed = relax(
+                |delta| -equation.velocity_difference(at, delta),
+                at.stretch,
+                at.time_constant,
+                start,
+                self.dt,
+                nodes,
+                LINEAR_STRETCH_OFFSET,
+            )
+            .map_err(failed)?;
+            (relaxed, None)
+        };
         counters.simulations += 1;
         counters.integration_steps += relaxed.evaluations as u64;
         let end = self.lengths[1] - relaxed.end;
-        Ok(((end, muscle.force_at(self.lengths[1], end)), relaxed.error))
+        let force = muscle.force_at(self.lengths[1], end);
+        let (slope, stiffness) = match weighted {
+            Some(weighted) => {
+                let (end_force, stiffness) = se.force_and_stiffness(relaxed.end);
+                let (start_force, start_stiffness) = se.force_and_stiffness(start);
+                let ratio = weighted.start_factor / weighted.end_factor;
+                let end_offset = relaxed.end - at.stretch;
+                let by_phi = (end_force / stiffness - weighted.end_fraction * ratio * start_force / start_stiffness
+                    + end_offset / weighted.end_factor * weighted.integral)
+                    / equation.isometric_force;
+                (stiffness * by_phi * equation.isometric_force_slope, stiffness)
+            }
+            None => (f64::NAN, f64::NAN),
+        };
+        Ok(Relaxation {
+            end: (end, force),
+            error: relaxed.error,
+            slope,
+            stiffness,
+        })
     }
 
     /// An adaptive simulation that records its steps into `work.grid` (or `work.grid_other`).
@@ -470,8 +575,8 @@ impl ContractionStep {
     ) -> Result<(f64, f64)> {
         if work.nodes > 0 {
             return self
-                .relaxation(muscle, active_state, work.nodes, counters)
-                .map(|(end, _)| end);
+                .relaxation(muscle, active_state, work.nodes, false, counters)
+                .map(|r| r.end);
         }
         self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
     }
@@ -530,6 +635,13 @@ impl ContractionStep {
         work: &mut ContractionWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
+        if work.nodes > 0 && work.slopes.iter().all(|s| s.is_finite() && *s > 0.0) {
+            let found = self
+                .newton_search(muscle, force, lower, upper, work, counters)
+                .map_err(|e| Error::invalid(format!("the active-state search for F = {force:.6} N failed: {e}")))?;
+            counters.count_search(found.2);
+            return Ok(found);
+        }
         let found = increasing_root(
             |a| self.simulate(muscle, a, work, counters).map(|(lce, f)| (f, lce)),
             force,
@@ -542,6 +654,112 @@ impl ContractionStep {
         counters.count_search(found.2);
         Ok(found)
     }
+}
+
+/// One quadrature's end: (l_ce, F), the error estimate (m), dF/dA (N) and k_se at the end
+/// (N/m) where asked (else NaN).
+#[derive(Debug, Clone, Copy)]
+struct Relaxation {
+    end: (f64, f64),
+    error: f64,
+    slope: f64,
+    stiffness: f64,
+}
+
+/// The Newton search accepts its step when the step's own error, from the slope's (taken to
+/// be [`SLOPE_ERROR`] relative) and from the curvature of F(A), is below this (a tenth of
+/// [`ACTIVE_STATE_TOLERANCE`]).
+const NEWTON_ACCEPTANCE: f64 = 0.1 * ACTIVE_STATE_TOLERANCE;
+/// The relative error allowed for in a quadrature's dF/dA (the quadrature's own is near 1e-12).
+const SLOPE_ERROR: f64 = 1e-6;
+
+impl ContractionStep {
+    /// The active state whose quadrature ends at `force`, by Newton's method from the cubic
+    /// Hermite interpolant of F(A) through the bounds' forces and slopes (`work.slopes`): each
+    /// simulation gives F and dF/dA, and the search ends at the first step small enough that
+    /// its error, |step| (SLOPE_ERROR + 2 K |step|) with K the curvature of F over its slope
+    /// (from the bounds' slopes), is below [`NEWTON_ACCEPTANCE`]: the stepped active state is
+    /// returned, with l_ce moved by the step's force (F is exactly `force` to first order). A
+    /// step that leaves the bracket is replaced by false position in it.
+    fn newton_search<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        force: f64,
+        lower: (f64, f64),
+        upper: (f64, f64),
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<(f64, f64, usize)> {
+        let ((mut a_lo, mut f_lo), (mut a_hi, mut f_hi)) = (lower, upper);
+        let [s_lo, s_hi] = work.slopes;
+        let width = a_hi - a_lo;
+        let curvature = (s_hi - s_lo).abs() / (width * s_lo.min(s_hi));
+        let mut a = hermite_root(lower, upper, work.slopes, force);
+        for evaluation in 1..=MAX_SEARCH_ITERATIONS {
+            let r = self.relaxation(muscle, a, work.nodes, true, counters)?;
+            let (lce, f) = r.end;
+            let residual = f - force;
+            if residual < 0.0 {
+                (a_lo, f_lo) = (a, f);
+            } else {
+                (a_hi, f_hi) = (a, f);
+            }
+            let step = -residual / r.slope;
+            let stepped = a + step;
+            if residual == 0.0 {
+                return Ok((a, lce, evaluation));
+            }
+            if step.is_finite() && stepped >= a_lo && stepped <= a_hi {
+                let error = step.abs() * (SLOPE_ERROR + 2.0 * curvature * step.abs());
+                if error <= NEWTON_ACCEPTANCE {
+                    // F_se(l_m - l_ce) = force: l_ce moves by -residual / k_se
+                    return Ok((stepped, lce + residual / r.stiffness, evaluation));
+                }
+                a = stepped;
+            } else {
+                a = a_lo + (force - f_lo) * (a_hi - a_lo) / (f_hi - f_lo);
+            }
+        }
+        Err(Error::invalid(format!(
+            "no root to {NEWTON_ACCEPTANCE:.0e} in {MAX_SEARCH_ITERATIONS} evaluations"
+        )))
+    }
+}
+
+/// The a in [a_lo, a_hi] where the cubic Hermite interpolant through (a_lo, F_lo) and
+/// (a_hi, F_hi) with slopes `slopes` takes `force`: Newton's method on the cubic from the
+/// linear interpolant's root, kept in the bracket (the linear root where the cubic is not
+/// increasing).
+fn hermite_root(lower: (f64, f64), upper: (f64, f64), slopes: [f64; 2], force: f64) -> f64 {
+    let ((a_lo, f_lo), (a_hi, f_hi)) = (lower, upper);
+    let h = a_hi - a_lo;
+    let (m0, m1) = (slopes[0] * h, slopes[1] * h);
+    let linear = ((force - f_lo) / (f_hi - f_lo)).clamp(0.0, 1.0);
+    let mut t = linear;
+    for _ in 0..8 {
+        let (t2, t3) = (t * t, t * t * t);
+        let value = (2.0 * t3 - 3.0 * t2 + 1.0) * f_lo
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * f_hi
+            + (t3 - t2) * m1
+            - force;
+        let slope = (6.0 * t2 - 6.0 * t) * (f_lo - f_hi) + (3.0 * t2 - 4.0 * t + 1.0) * m0 + (3.0 * t2 - 2.0 * t) * m1;
+        if !(slope > 0.0) {
+            t = linear;
+            break;
+        }
+        let next = t - value / slope;
+        if !(0.0..=1.0).contains(&next) {
+            t = linear;
+            break;
+        }
+        let done = (next - t).abs() <= 1e-15;
+        t = next;
+        if done {
+            break;
+        }
+    }
+    a_lo + t * h
 }
 
 #[cfg(test)]
@@ -640,6 +858,49 @@ mod tests {
             y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         }
         m.force_at(l1, y)
+    }
+
+    /// The quadrature's dF/dA against central differences of its F(A) (the point count held, so
+    /// F is smooth in A): rest, rises and falls, stretch and shortening, short and long
+    /// intervals, and the linear regime at rest.
+    #[test]
+    fn the_quadrature_slope_is_the_derivative_of_its_force() {
+        let m = paper_muscle();
+        let mut c = MuscleCounters::default();
+        let mut checked = 0;
+        for &dt in &[0.002, 0.01, 0.02] {
+            for &(a_start, a) in &[(0.0, 0.0), (0.2, 0.6), (0.7, 0.2), (1.0, 1.0), (0.001, 0.01)] {
+                for &dl in &[-0.004, 0.0, 0.003] {
+                    let mut h = [0.0; 3];
+                    m.stationary_state(a_start, 0.3, &mut h);
+                    let step = ContractionStep {
+                        start_length: h[2],
+                        lengths: [0.3, 0.3 + dl * dt / 0.01],
+                        dt,
+                    };
+                    let equation = m.stretch_equation(a).unwrap();
+                    let start = step.lengths[0] - step.start_length;
+                    if !equation.analytic_between(start, equation.equilibrium(step.rate()).stretch) {
+                        continue; // the quadrature is not used across a change of formula
+                    }
+                    for nodes in [16, 24] {
+                        let r = step.relaxation(&m, a, nodes, true, &mut c).unwrap();
+                        let d = 1e-5;
+                        let mut f = |x: f64| step.relaxation(&m, x, nodes, false, &mut c).unwrap().end.1;
+                        let numeric = (f(a + d) - f(a - d)) / (2.0 * d);
+                        assert!(
+                            (r.slope - numeric).abs() <= 1e-6 * numeric.abs() + 1e-6,
+                            "dt {dt} from {a_start} at {a} dl {dl}, {nodes} points: {} vs {numeric}",
+                            r.slope
+                        );
+                        let k = m.series_elastic.stiffness(step.lengths[1] - r.end.0);
+                        assert!((r.stiffness - k).abs() <= 1e-9 * k, "{} vs {k}", r.stiffness);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked >= 70, "{checked}");
     }
 
     /// The exponential method against the reference: 1e-8 relative plus 1e-10 Fmax (0.25 uN):

@@ -26,6 +26,18 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn pieces(&self) -> Option<[f64; 2]> {
         None
     }
+    /// d(F / k_se) / d stretch (-) at `stretch` (m), given `force` = force(stretch): how the
+    /// CE/SE relaxation's end moves with the active state (the search's Newton steps). By
+    /// default by central differences of force / stiffness (steps of 1e-8 m).
+    fn force_per_stiffness_slope(&self, stretch: f64, force: f64) -> f64 {
+        let _ = force;
+        let h = 1e-8;
+        let ratio = |s: f64| {
+            let (f, k) = self.force_and_stiffness(s);
+            f / k
+        };
+        (ratio(stretch + h) - ratio(stretch - h)) / (2.0 * h)
+    }
 }
 
 /// Force-length relation of the parallel elastic element, a function of the CE length.
@@ -96,6 +108,17 @@ impl SeriesElastic for ExponentialSeriesElastic {
     /// The exponential from zero stretch, its tangent below.
     fn pieces(&self) -> Option<[f64; 2]> {
         Some([0.0, f64::INFINITY])
+    }
+
+    /// k_se = k (F + scale) on the exponential, so F / k_se has the slope scale / (F + scale);
+    /// 1 on the tangent below zero stretch.
+    fn force_per_stiffness_slope(&self, stretch: f64, force: f64) -> f64 {
+        if stretch >= 0.0 {
+            let scale = self.scale();
+            scale / (force + scale)
+        } else {
+            1.0
+        }
     }
 
     fn stretch(&self, force: f64) -> f64 {
@@ -174,6 +197,14 @@ mod tests {
                     (difference - by_subtraction).abs() <= 1e-11 + 1e-12 * by_subtraction.abs(),
                     "l {l} change {change}: {difference} vs {by_subtraction}"
                 );
+            }
+            if l.abs() > 1e-6 {
+                // the closed form against the trait's differences
+                let f = se.force(l);
+                let closed = se.force_per_stiffness_slope(l, f);
+                let ratio = |s: f64| se.force(s) / se.stiffness(s);
+                let numeric = (ratio(l + h) - ratio(l - h)) / (2.0 * h);
+                assert!((closed - numeric).abs() < 1e-6, "l {l}: {closed} vs {numeric}");
             }
         }
     }

@@ -111,6 +111,7 @@ impl ContractileElement for WintersStarkMuscle {
             force_velocity: &*self.force_velocity,
             series_elastic: &*self.series_elastic,
             isometric_force: self.activation.rescaled(active_state) * self.fmax,
+            isometric_force_slope: (1.0 - self.activation.minimal_active_state) * self.fmax,
         })
     }
 }
