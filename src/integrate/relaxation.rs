@@ -104,7 +104,8 @@ pub struct Weighted {
     /// q at the start, -delta_0 / g(y(0)) (s); in the linear regime (and over a span of 0)
     /// both factors are the time constant.
     pub start_factor: f64,
-    /// q at the end, -delta_T / g(y(span)) (s).
+    /// q at the end, -delta_T / g(y(span)) (s), to about 1e-8 relative (p from the last
+    /// Newton iterate of the time equation).
     pub end_factor: f64,
     /// delta_T / delta_0 (-), in [0, 1].
     pub end_fraction: f64,
@@ -246,10 +247,20 @@ where
     let b_at_one: f64 = b[..=n].iter().sum();
     // integral over [x, 1] of p(d0 x') dx' = (B(1) - B(2x - 1)) / 2; solve
     // psi(w) = tau w + d0 (B(1) - B(2 e^{-w} - 1)) / 2 - span = 0, psi' = q(d0 e^{-w}) > 0
-    let (mut w, mut low, mut high) = (span / tau, 0.0_f64, f64::INFINITY);
+    // the first guess: psi's root as x -> 0, exact up to d0 times the integral of p over
+    // [0, x] (a stiff relaxation's end); else the linear relaxation's
+    let b_at_minus_one: f64 = b[..=n].iter().rev().fold(0.0, |sum, &bk| bk - sum);
+    let asymptotic = (span - 0.5 * d0 * (b_at_one - b_at_minus_one)) / tau;
+    let mut w = if asymptotic > 0.0 && asymptotic.is_finite() {
+        asymptotic
+    } else {
+        span / tau
+    };
+    let (mut low, mut high) = (0.0_f64, f64::INFINITY);
+    let (mut x, mut p_end) = (1.0, 0.0);
     let mut converged = false;
     for _ in 0..100 {
-        let x = (-w).exp();
+        x = (-w).exp();
         let t = 2.0 * x - 1.0;
         let (p, integral) = clenshaw_pair(&a[..=n], &b[..=n], t);
         let psi = tau * w + 0.5 * d0 * (b_at_one - integral) - span;
@@ -261,26 +272,33 @@ where
         }
         if !(slope > 0.0 && slope.is_finite()) || psi == 0.0 {
             converged = psi == 0.0;
+            p_end = p;
             break;
         }
-        let mut next = w - psi / slope;
-        if !(next > low && next < high) {
-            next = if high.is_finite() {
+        let newton = w - psi / slope;
+        if newton > low && newton < high {
+            let step = newton - w;
+            if step.abs() <= 1e-8 * (1.0 + w) {
+                // Newton's error after a step s is near (psi'' / 2 psi') s^2, and
+                // |psi'' / psi'| = |delta q' / q| is of order one: 1e-16 (1 + w)^2 here; x
+                // follows the step by its series, p (for q at the end) needs no more digits
+                w = newton;
+                x *= 1.0 - step + 0.5 * step * step;
+                p_end = p;
+                converged = true;
+                break;
+            }
+            w = newton;
+        } else {
+            w = if high.is_finite() {
                 0.5 * (low + high)
             } else {
                 2.0 * low.max(w) + 1.0
             };
         }
-        let done = (next - w).abs() <= 1e-14 * (1.0 + w);
-        w = next;
-        if done {
-            converged = true;
-            break;
-        }
     }
-    let x = (-w).exp();
     let end_offset = d0 * x;
-    let q_end = tau + d0 * x * clenshaw(&a[..n], 2.0 * x - 1.0);
+    let q_end = tau + d0 * x * p_end;
     if !converged || !(q_end > 0.0) || !end_offset.is_finite() {
         return Err(Error::invalid(format!(
             "relaxation from {start} towards {equilibrium}: the time equation did not converge"
@@ -441,7 +459,7 @@ mod tests {
                     let q = |y: f64| 1.0 / (l * (1.0 - y / k));
                     assert!((weighted.start_factor - q(y0)).abs() <= 1e-10 * q(y0), "{weighted:?}");
                     assert!(
-                        (weighted.end_factor - q(r.end)).abs() <= 1e-10 * q(r.end),
+                        (weighted.end_factor - q(r.end)).abs() <= 1e-7 * q(r.end),
                         "{weighted:?}"
                     );
                 }
