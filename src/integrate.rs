@@ -11,6 +11,7 @@
 
 mod relaxation;
 
+pub(crate) use relaxation::relax_core;
 pub use relaxation::{relax, relax_weighted, Relaxed, Weighted, NODE_COUNTS};
 
 use crate::{Error, Result};

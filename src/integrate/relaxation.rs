@@ -82,7 +82,11 @@ where
     G: FnMut(f64) -> f64,
 {
     relax_core(
-        |delta| (rate(delta), 0.0),
+        |deltas, rates, _| {
+            for (g, &delta) in rates.iter_mut().zip(deltas) {
+                *g = rate(delta);
+            }
+        },
         None,
         equilibrium,
         time_constant,
@@ -119,7 +123,7 @@ pub struct Weighted {
 /// few digits can bear). The logarithm carries w(y*) / (-g)'s singularity as it carries 1/g's.
 #[allow(clippy::too_many_arguments)]
 pub fn relax_weighted<G>(
-    rate_and_weight: G,
+    mut rate_and_weight: G,
     weight_at_equilibrium: f64,
     equilibrium: f64,
     time_constant: f64,
@@ -132,7 +136,11 @@ where
     G: FnMut(f64) -> (f64, f64),
 {
     relax_core(
-        rate_and_weight,
+        |deltas, rates, changes| {
+            for ((g, change), &delta) in rates.iter_mut().zip(changes.iter_mut()).zip(deltas) {
+                (*g, *change) = rate_and_weight(delta);
+            }
+        },
         Some(weight_at_equilibrium),
         equilibrium,
         time_constant,
@@ -177,8 +185,12 @@ fn antiderivative(a: &[f64], b: &mut [f64], n: usize) {
     }
 }
 
+/// [`relax`] and [`relax_weighted`] with g evaluated at all the points in one call:
+/// `rate(deltas, rates, weight_changes)` fills g(equilibrium + delta) and, where `weight` (w at
+/// the equilibrium) is given, w(equilibrium + delta) - w(equilibrium), so that a curve can
+/// evaluate its points together (vectorised, one dynamic call for all).
 #[allow(clippy::too_many_arguments)]
-fn relax_core<G>(
+pub(crate) fn relax_core<G>(
     mut rate: G,
     weight: Option<f64>,
     equilibrium: f64,
@@ -189,7 +201,7 @@ fn relax_core<G>(
     linear_offset: f64,
 ) -> Result<(Relaxed, Option<Weighted>)>
 where
-    G: FnMut(f64) -> (f64, f64),
+    G: FnMut(&[f64], &mut [f64], &mut [f64]),
 {
     let tau = time_constant;
     if !(tau > 0.0 && tau.is_finite() && span >= 0.0 && equilibrium.is_finite() && start.is_finite()) {
@@ -222,22 +234,38 @@ where
     let table = &tables()[level];
     let n = nodes;
     // p at the points, and the weighted integrand w p + tau (w - w*) / delta
+    let mut deltas = [0.0; MOST_NODES];
+    for (delta, &x) in deltas[..n].iter_mut().zip(&table.points) {
+        *delta = d0 * x;
+    }
+    let (mut rates, mut changes) = ([0.0; MOST_NODES], [0.0; MOST_NODES]);
+    rate(&deltas[..n], &mut rates[..n], &mut changes[..n]);
     let mut values = [0.0; MOST_NODES];
     let mut weighted = [0.0; MOST_NODES];
-    for ((value, weighted), &x) in values.iter_mut().zip(&mut weighted).zip(&table.points) {
-        let delta = d0 * x;
-        let (g, w_change) = rate(delta);
+    let mut relaxes = true;
+    for (((value, weighted), &delta), (&g, &w_change)) in values[..n]
+        .iter_mut()
+        .zip(&mut weighted[..n])
+        .zip(&deltas[..n])
+        .zip(rates[..n].iter().zip(&changes[..n]))
+    {
         let q = -delta / g;
-        if !(q > 0.0 && q.is_finite()) {
-            return Err(Error::invalid(format!(
-                "not a relaxation towards {equilibrium}: rate {g} at {}",
-                equilibrium + delta
-            )));
-        }
+        relaxes &= q > 0.0 && q.is_finite();
         *value = (q - tau) / delta;
         if let Some(w0) = weight {
             *weighted = (w0 + w_change) * *value + tau * w_change / delta;
         }
+    }
+    if !relaxes {
+        let (g, delta) = rates[..n]
+            .iter()
+            .zip(&deltas[..n])
+            .find(|(&g, &delta)| !(-delta / g > 0.0 && (-delta / g).is_finite()))
+            .map_or((f64::NAN, 0.0), |(&g, &delta)| (g, delta));
+        return Err(Error::invalid(format!(
+            "not a relaxation towards {equilibrium}: rate {g} at {}",
+            equilibrium + delta
+        )));
     }
     // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
     let mut a = [0.0; MOST_NODES + 2];

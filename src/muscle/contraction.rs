@@ -4,9 +4,7 @@
 
 use super::root::increasing_root;
 use super::{ForceVelocity, MuscleCounters, SeriesElastic};
-use crate::integrate::{
-    relax, relax_weighted, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS,
-};
+use crate::integrate::{relax_core, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -431,45 +429,41 @@ impl ContractionStep {
         let start = self.lengths[0] - self.start_length;
         let failed = |e: Error| e;
         let se = equation.series_elastic;
-        let (relaxed, weighted) = if sensitive {
-            let w_star = se.force_per_stiffness_slope(at.stretch, at.force);
-            let (relaxed, weighted) = relax_weighted(
-                |delta| {
-                    let force = se.force_difference(at.stretch, at.force, delta);
-                    let v = equation.force_velocity.velocity_difference(
-                        at.relative,
-                        at.velocity,
-                        force / equation.isometric_force,
-                    );
-                    (
-                        -v,
-                        se.force_per_stiffness_slope(at.stretch + delta, at.force + force) - w_star,
-                    )
-                },
-                w_star,
-                at.stretch,
-                at.time_constant,
-                start,
-                self.dt,
-                nodes,
-                LINEAR_STRETCH_OFFSET,
-            )
-            .map_err(failed)?;
-            (relaxed, Some(weighted))
+        let w_star = if sensitive {
+            Some(se.force_per_stiffness_slope(at.stretch, at.force))
         } else {
-            // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*))
-            let relaxed = relax(
-                |delta| -equation.velocity_difference(at, delta),
-                at.stretch,
-                at.time_constant,
-                start,
-                self.dt,
-                nodes,
-                LINEAR_STRETCH_OFFSET,
-            )
-            .map_err(failed)?;
-            (relaxed, None)
+            None
         };
+        let inverse = 1.0 / equation.isometric_force;
+        // ds/dt = r - v(s* + delta) = -(v(s* + delta) - v(s*)), every point in one call of each
+        // curve
+        let (relaxed, weighted) = relax_core(
+            |deltas, rates, weights| {
+                let n = deltas.len();
+                let (mut forces, mut relative) = ([0.0; 48], [0.0; 48]);
+                se.force_differences(at.stretch, at.force, deltas, &mut forces[..n]);
+                for (r, &f) in relative[..n].iter_mut().zip(&forces[..n]) {
+                    *r = f * inverse;
+                }
+                equation
+                    .force_velocity
+                    .velocity_differences(at.relative, at.velocity, &relative[..n], rates);
+                for g in rates.iter_mut() {
+                    *g = -*g;
+                }
+                if w_star.is_some() {
+                    se.force_per_stiffness_slope_differences(at.stretch, at.force, deltas, &forces[..n], weights);
+                }
+            },
+            w_star,
+            at.stretch,
+            at.time_constant,
+            start,
+            self.dt,
+            nodes,
+            LINEAR_STRETCH_OFFSET,
+        )
+        .map_err(failed)?;
         counters.simulations += 1;
         counters.integration_steps += relaxed.evaluations as u64;
         let end = self.lengths[1] - relaxed.end;

@@ -26,6 +26,13 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
     fn pieces(&self) -> Option<[f64; 2]> {
         None
     }
+    /// [`SeriesElastic::force_difference`] at every change of `changes` (m) into `out` (N): the
+    /// quadrature's points in one call. By default one by one; a curve may vectorise them.
+    fn force_differences(&self, stretch: f64, force: f64, changes: &[f64], out: &mut [f64]) {
+        for (difference, &change) in out.iter_mut().zip(changes) {
+            *difference = self.force_difference(stretch, force, change);
+        }
+    }
     /// d(F / k_se) / d stretch (-) at `stretch` (m), given `force` = force(stretch): how the
     /// CE/SE relaxation's end moves with the active state (the search's Newton steps). By
     /// default by central differences of force / stiffness (steps of 1e-8 m).
@@ -37,6 +44,22 @@ pub trait SeriesElastic: Send + Sync + fmt::Debug {
             f / k
         };
         (ratio(stretch + h) - ratio(stretch - h)) / (2.0 * h)
+    }
+    /// [`SeriesElastic::force_per_stiffness_slope`] at `stretch` + each of `changes` (m), with
+    /// the forces there `force` + each of `force_changes` (N), less its value at `stretch`, into
+    /// `out` (-): the quadrature's points in one call. By default one by one.
+    fn force_per_stiffness_slope_differences(
+        &self,
+        stretch: f64,
+        force: f64,
+        changes: &[f64],
+        force_changes: &[f64],
+        out: &mut [f64],
+    ) {
+        let at = self.force_per_stiffness_slope(stretch, force);
+        for ((difference, &change), &force_change) in out.iter_mut().zip(changes).zip(force_changes) {
+            *difference = self.force_per_stiffness_slope(stretch + change, force + force_change) - at;
+        }
     }
 }
 
@@ -110,6 +133,46 @@ impl SeriesElastic for ExponentialSeriesElastic {
         Some([0.0, f64::INFINITY])
     }
 
+    /// On the exponential, all at once through a polynomial expm1 ([`expm1_lanes`]) that the
+    /// compiler vectorises (libm's is a call per point); elsewhere one by one.
+    fn force_differences(&self, stretch: f64, force: f64, changes: &[f64], out: &mut [f64]) {
+        let k = self.shape / self.stretch_at_fmax;
+        if stretch >= 0.0 && changes.iter().all(|&c| stretch + c >= 0.0 && (k * c).abs() <= 700.0) {
+            let factor = force + self.scale();
+            for (difference, &change) in out.iter_mut().zip(changes) {
+                *difference = factor * expm1_lanes(k * change);
+            }
+        } else {
+            for (difference, &change) in out.iter_mut().zip(changes) {
+                *difference = self.force_difference(stretch, force, change);
+            }
+        }
+    }
+
+    /// On the exponential, scale / (F + dF + scale) - scale / (F + scale)
+    /// = -scale dF / ((F + dF + scale) (F + scale)): no cancellation, one scale for all.
+    fn force_per_stiffness_slope_differences(
+        &self,
+        stretch: f64,
+        force: f64,
+        changes: &[f64],
+        force_changes: &[f64],
+        out: &mut [f64],
+    ) {
+        if stretch >= 0.0 && changes.iter().all(|&c| stretch + c >= 0.0) {
+            let scale = self.scale();
+            let at = force + scale;
+            for (difference, &force_change) in out.iter_mut().zip(force_changes) {
+                *difference = -scale * force_change / ((at + force_change) * at);
+            }
+        } else {
+            let at = self.force_per_stiffness_slope(stretch, force);
+            for ((difference, &change), &force_change) in out.iter_mut().zip(changes).zip(force_changes) {
+                *difference = self.force_per_stiffness_slope(stretch + change, force + force_change) - at;
+            }
+        }
+    }
+
     /// k_se = k (F + scale) on the exponential, so F / k_se has the slope scale / (F + scale);
     /// 1 on the tangent below zero stretch.
     fn force_per_stiffness_slope(&self, stretch: f64, force: f64) -> f64 {
@@ -130,6 +193,46 @@ impl SeriesElastic for ExponentialSeriesElastic {
             x / k
         }
     }
+}
+
+/// e^x - 1 for |x| <= 700 without a branch or a call, so that a loop over points vectorises:
+/// x = n ln 2 + r with |r| <= ln 2 / 2 (Cody and Waite's two-part ln 2), expm1(r) by its Taylor
+/// series to r^13 (truncation below 1.2e-17 relative), then 2^n expm1(r) + (2^n - 1), exact
+/// for n = 0 (small x keep every digit). Within 2 ulp of libm's over the stretches the
+/// quadrature meets (tests below).
+#[inline(always)]
+pub(crate) fn expm1_lanes(x: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    // 1.5 2^52: adding it rounds to an integer, held in the low bits
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let t = x * std::f64::consts::LOG2_E + ROUND;
+    let n = t - ROUND;
+    let r = (x - n * LN2_HI) - n * LN2_LO;
+    // sum_{j=0}^{12} r^j / (j + 1)!, by Horner from 1 / 13!
+    const INVERSE_FACTORIALS: [f64; 13] = [
+        1.0 / 6_227_020_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+    ];
+    let mut series = INVERSE_FACTORIALS[0];
+    for &c in &INVERSE_FACTORIALS[1..] {
+        series = series * r + c;
+    }
+    let small = r * series;
+    let exponent = (t.to_bits() as i64).wrapping_sub(ROUND.to_bits() as i64);
+    let power = f64::from_bits(((exponent + 1023) as u64) << 52);
+    power * small + (power - 1.0)
 }
 
 /// An exponential PE that is slack below `slack_length` and gives `fmax` at
@@ -206,6 +309,35 @@ mod tests {
                 let numeric = (ratio(l + h) - ratio(l - h)) / (2.0 * h);
                 assert!((closed - numeric).abs() < 1e-6, "l {l}: {closed} vs {numeric}");
             }
+        }
+    }
+
+    #[test]
+    fn the_vectorised_expm1_is_within_two_ulp_of_libm() {
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 3e-5 + 1e-9 * (i % 7) as f64;
+            for x in [x, x * 1e-7, x * 100.0] {
+                let exact = x.exp_m1();
+                let fast = expm1_lanes(x);
+                worst = worst.max((fast - exact).abs() / exact.abs().max(f64::MIN_POSITIVE));
+            }
+        }
+        assert!(worst <= 2.0 * f64::EPSILON, "{worst:e}");
+        assert_eq!(expm1_lanes(0.0), 0.0);
+        let se = paper_se();
+        let (changes, mut out) = ([-0.002, -1e-9, 0.0, 1e-12, 0.004, 0.03], [0.0; 6]);
+        se.force_differences(0.01, se.force(0.01), &changes, &mut out);
+        for (&c, &d) in changes.iter().zip(&out) {
+            let one = se.force_difference(0.01, se.force(0.01), c);
+            assert!((d - one).abs() <= 4.0 * f64::EPSILON * one.abs(), "{c}: {d} vs {one}");
+        }
+        let mut slopes = [0.0; 6];
+        se.force_per_stiffness_slope_differences(0.01, se.force(0.01), &changes, &out, &mut slopes);
+        for ((&c, &d), &w) in changes.iter().zip(&out).zip(&slopes) {
+            let one = se.force_per_stiffness_slope(0.01 + c, se.force(0.01) + d)
+                - se.force_per_stiffness_slope(0.01, se.force(0.01));
+            assert!((w - one).abs() <= 1e-15, "{c}: {w} vs {one}");
         }
     }
 

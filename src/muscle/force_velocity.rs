@@ -26,6 +26,13 @@ pub trait ForceVelocity: Send + Sync + fmt::Debug {
     fn velocity_difference(&self, relative_force: f64, velocity: f64, change: f64) -> f64 {
         self.velocity(relative_force + change) - velocity
     }
+    /// [`ForceVelocity::velocity_difference`] at every change of `changes` into `out` (m/s):
+    /// the quadrature's points in one call. By default one by one; a curve may vectorise them.
+    fn velocity_differences(&self, relative_force: f64, velocity: f64, changes: &[f64], out: &mut [f64]) {
+        for (difference, &change) in out.iter_mut().zip(changes) {
+            *difference = self.velocity_difference(relative_force, velocity, change);
+        }
+    }
     /// The two relative forces at which the curve may change its formula: between and beyond
     /// them it is analytic (infinite for fewer changes). None, the default: not known (the
     /// quadrature of the CE/SE relaxation is then not used).
@@ -121,6 +128,24 @@ impl ForceVelocity for TangentForceVelocity {
         }
     }
 
+    /// All on the tangent: the addition formula through a polynomial tangent ([`tan_lanes`])
+    /// that the compiler vectorises; else one by one.
+    fn velocity_differences(&self, fr: f64, velocity: f64, changes: &[f64], out: &mut [f64]) {
+        let inside = |f: f64| (0.0..=self.force_high()).contains(&f);
+        if inside(fr) && changes.iter().all(|&c| inside(fr + c)) {
+            let t = velocity / self.p4 + self.p3;
+            let (scale, inverse) = (self.p4 * (1.0 + t * t), 1.0 / self.p2);
+            for (difference, &change) in out.iter_mut().zip(changes) {
+                let th = tan_lanes(change * inverse);
+                *difference = scale * th / (1.0 - t * th);
+            }
+        } else {
+            for (difference, &change) in out.iter_mut().zip(changes) {
+                *difference = self.velocity_difference(fr, velocity, change);
+            }
+        }
+    }
+
     /// The tangent between F_r = 0 and F_hi, lines beyond.
     fn pieces(&self) -> Option<[f64; 2]> {
         Some([0.0, self.force_high()])
@@ -138,9 +163,60 @@ impl ForceVelocity for TangentForceVelocity {
     }
 }
 
+/// tan x for |x| <= 100 without a call, so that a loop over points vectorises: Cody and
+/// Waite's reduction x = n pi/2 + f (pi/2 in two parts) and their rational approximation on
+/// |f| <= pi/4 (Software Manual for the Elementary Functions, 1980), -1 / tan f for odd n.
+/// Within a few ulp of libm's (tests below).
+#[inline(always)]
+pub(crate) fn tan_lanes(x: f64) -> f64 {
+    const C1: f64 = 1.570_800_781_25;
+    const C2: f64 = -4.454_455_103_380_768_678_3e-6;
+    const P1: f64 = -0.133_383_500_064_219_606_81;
+    const P2: f64 = 0.342_488_782_358_905_899_60e-2;
+    const P3: f64 = -0.178_617_073_422_544_267_11e-4;
+    const Q1: f64 = -0.466_716_833_397_552_942_40;
+    const Q2: f64 = 0.256_638_322_894_401_128_64e-1;
+    const Q3: f64 = -0.311_815_319_070_100_273_07e-3;
+    const Q4: f64 = 0.498_194_339_937_865_122_70e-6;
+    // 1.5 2^52: adding it rounds to an integer, its parity in the lowest bit
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let t = x * std::f64::consts::FRAC_2_PI + ROUND;
+    let n = t - ROUND;
+    let f = (x - n * C1) - n * C2;
+    let g = f * f;
+    let numerator = ((P3 * g + P2) * g + P1) * g * f + f;
+    let denominator = (((Q4 * g + Q3) * g + Q2) * g + Q1) * g + 1.0;
+    if t.to_bits() & 1 == 1 {
+        -denominator / numerator
+    } else {
+        numerator / denominator
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_vectorised_tangent_is_within_a_few_ulp_of_libm() {
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 1e-5 + 1e-11 * (i % 13) as f64;
+            for x in [x, x * 1e-6] {
+                let exact = x.tan();
+                worst = worst.max((tan_lanes(x) - exact).abs() / exact.abs().max(f64::MIN_POSITIVE));
+            }
+        }
+        assert!(worst <= 4.0 * f64::EPSILON, "{worst:e}");
+        let fv = TangentForceVelocity::happee1994(1.0);
+        let (changes, mut out) = ([-0.4, -1e-9, 0.0, 1e-12, 0.3, 1.2], [0.0; 6]);
+        let v = fv.velocity(0.8);
+        fv.velocity_differences(0.8, v, &changes, &mut out);
+        for (&c, &d) in changes.iter().zip(&out) {
+            let one = fv.velocity_difference(0.8, v, c);
+            assert!((d - one).abs() <= 1e-14 * one.abs(), "{c}: {d} vs {one}");
+        }
+    }
 
     #[test]
     fn isometric_at_unit_force_and_maximal_shortening_at_zero_force() {
