@@ -76,16 +76,16 @@ impl StretchEquation<'_> {
     /// The equilibrium where dl_ce/dt = `velocity` (m/s): the CE moves with the musculotendon.
     pub fn equilibrium(&self, velocity: f64) -> StretchEquilibrium {
         let relative = self.force_velocity.relative_force(velocity);
-        let force = relative * self.isometric_force;
-        let stretch = self.series_elastic.stretch(force);
-        let slope = self.force_velocity.velocity_slope(relative) * self.series_elastic.stiffness(stretch)
-            / self.isometric_force;
+        let stretch = self.series_elastic.stretch(relative * self.isometric_force);
+        // each curve once for its value and slope
+        let (force, stiffness) = self.series_elastic.force_and_stiffness(stretch);
+        let (velocity, velocity_slope) = self.force_velocity.velocity_and_slope(relative);
         StretchEquilibrium {
             stretch,
-            force: self.series_elastic.force(stretch),
+            force,
             relative,
-            velocity: self.force_velocity.velocity(relative),
-            time_constant: 1.0 / slope,
+            velocity,
+            time_constant: self.isometric_force / (velocity_slope * stiffness),
         }
     }
 

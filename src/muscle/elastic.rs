@@ -86,8 +86,28 @@ pub struct ExponentialSeriesElastic {
 
 impl ExponentialSeriesElastic {
     fn scale(&self) -> f64 {
-        self.fmax / self.shape.exp_m1()
+        self.fmax / shape_expm1(self.shape)
     }
+}
+
+/// expm1(shape), remembered per thread for the last shape: the same bits as computing it,
+/// without a libm call in each of the curve's functions (a solve evaluates them millions of
+/// times, nearly always for the same shape).
+fn shape_expm1(shape: f64) -> f64 {
+    use std::cell::Cell;
+    thread_local! {
+        static LAST: Cell<(u64, f64)> = const { Cell::new((0, 0.0)) };
+    }
+    LAST.with(|last| {
+        let (bits, value) = last.get();
+        if bits == shape.to_bits() && bits != 0 {
+            value
+        } else {
+            let value = shape.exp_m1();
+            last.set((shape.to_bits(), value));
+            value
+        }
+    })
 }
 
 impl SeriesElastic for ExponentialSeriesElastic {
