@@ -191,7 +191,7 @@ fn antiderivative(a: &[f64], b: &mut [f64], n: usize) {
 /// evaluate its points together (vectorised, one dynamic call for all).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn relax_core<G>(
-    mut rate: G,
+    rate: G,
     weight: Option<f64>,
     equilibrium: f64,
     time_constant: f64,
@@ -232,16 +232,50 @@ where
         .position(|&k| k == nodes)
         .ok_or_else(|| Error::invalid(format!("{nodes} Chebyshev points: not one of {NODE_COUNTS:?}")))?;
     let table = &tables()[level];
+    // scratch sized for the count (zeroing 48-point arrays for 8 points was a tenth of the
+    // quadrature's time)
+    if nodes <= 16 {
+        quadrature::<G, 16, 17, 18>(rate, weight, equilibrium, tau, start, span, nodes, table)
+    } else {
+        quadrature::<G, MOST_NODES, { MOST_NODES + 1 }, { MOST_NODES + 2 }>(
+            rate,
+            weight,
+            equilibrium,
+            tau,
+            start,
+            span,
+            nodes,
+            table,
+        )
+    }
+}
+
+/// [`relax_core`] on `nodes` <= M points of `table` (M1 = M + 1, M2 = M + 2).
+#[allow(clippy::too_many_arguments)]
+fn quadrature<G, const M: usize, const M1: usize, const M2: usize>(
+    mut rate: G,
+    weight: Option<f64>,
+    equilibrium: f64,
+    tau: f64,
+    start: f64,
+    span: f64,
+    nodes: usize,
+    table: &Table,
+) -> Result<(Relaxed, Option<Weighted>)>
+where
+    G: FnMut(&[f64], &mut [f64], &mut [f64]),
+{
+    let d0 = start - equilibrium;
     let n = nodes;
     // p at the points, and the weighted integrand w p + tau (w - w*) / delta
-    let mut deltas = [0.0; MOST_NODES];
+    let mut deltas = [0.0; M];
     for (delta, &x) in deltas[..n].iter_mut().zip(&table.points) {
         *delta = d0 * x;
     }
-    let (mut rates, mut changes) = ([0.0; MOST_NODES], [0.0; MOST_NODES]);
+    let (mut rates, mut changes) = ([0.0; M], [0.0; M]);
     rate(&deltas[..n], &mut rates[..n], &mut changes[..n]);
-    let mut values = [0.0; MOST_NODES];
-    let mut weighted = [0.0; MOST_NODES];
+    let mut values = [0.0; M];
+    let mut weighted = [0.0; M];
     let mut relaxes = true;
     for (((value, weighted), &delta), (&g, &w_change)) in values[..n]
         .iter_mut()
@@ -268,9 +302,9 @@ where
         )));
     }
     // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
-    let mut a = [0.0; MOST_NODES + 2];
+    let mut a = [0.0; M2];
     transform(table, &values[..n], &mut a);
-    let mut b = [0.0; MOST_NODES + 1];
+    let mut b = [0.0; M1];
     antiderivative(&a, &mut b, n);
     let b_at_one: f64 = b[..=n].iter().sum();
     // integral over [x, 1] of p(d0 x') dx' = (B(1) - B(2x - 1)) / 2; solve
@@ -341,9 +375,9 @@ where
     };
     let weighted = weight.map(|w0| {
         // w* tau ln(delta_0 / delta_T) + the integral of the smooth rest
-        let mut c = [0.0; MOST_NODES + 2];
+        let mut c = [0.0; M2];
         transform(table, &weighted[..n], &mut c);
-        let mut e = [0.0; MOST_NODES + 1];
+        let mut e = [0.0; M1];
         antiderivative(&c, &mut e, n);
         let at_one: f64 = e[..=n].iter().sum();
         let p_at_one: f64 = a[..n].iter().sum();

@@ -440,14 +440,15 @@ impl ContractionStep {
         let (relaxed, weighted) = relax_core(
             |deltas, rates, weights| {
                 let n = deltas.len();
-                let (mut forces, mut relative) = ([0.0; 48], [0.0; 48]);
+                let mut forces = [0.0; 48];
                 se.force_differences(at.stretch, at.force, deltas, &mut forces[..n]);
-                for (r, &f) in relative[..n].iter_mut().zip(&forces[..n]) {
+                // the relative forces in `weights` until the weights are known
+                for (r, &f) in weights.iter_mut().zip(&forces[..n]) {
                     *r = f * inverse;
                 }
                 equation
                     .force_velocity
-                    .velocity_differences(at.relative, at.velocity, &relative[..n], rates);
+                    .velocity_differences(at.relative, at.velocity, weights, rates);
                 for g in rates.iter_mut() {
                     *g = -*g;
                 }
