@@ -14,8 +14,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use myoinverse::inverse::{solve, GeometryPass, InverseOptions};
+use myoinverse::inverse::{solve, solve_into, GeometryPass, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
 use myoinverse::muscle::ContractionMethod;
+use myoinverse::Motion;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("planar_arm_copies_fast_reach_91_samples");
@@ -93,5 +94,45 @@ fn integrators(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, integrators);
+/// A sink that keeps nothing: the solve without the cost of holding or writing its rows.
+struct Discard;
+
+impl SolutionSink for Discard {
+    fn begin(&mut self, _: &SolutionLayout) -> myoinverse::Result<()> {
+        Ok(())
+    }
+
+    fn row(&mut self, row: &SolutionRow<'_>) -> myoinverse::Result<()> {
+        black_box(row.force);
+        Ok(())
+    }
+}
+
+/// The 138-muscle planar arm on 1,000 samples of 0.5 Hz flexion-extension (the motion of
+/// `cargo run --release --example 11_streaming`), with muscle dynamics (the default stretch
+/// quadrature) and in static mode, streamed into a sink that keeps nothing: samples/s =
+/// 1,000 / reported time, and the dynamic / static ratio of the issue.
+fn slow_flexion(c: &mut Criterion) {
+    let mut group = c.benchmark_group("slow_flexion_138_muscles_1000_samples");
+    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    let model = synergists::planar_arm_copies(23, 0.003, 11);
+    let motion = Motion::sinusoid(model.dof_names(), &[0.6, 0.9], &[0.4, 0.5], 0.5, 0.01, 9.99).unwrap();
+    for (name, options) in [
+        ("dynamics", InverseOptions::default()),
+        (
+            "static",
+            InverseOptions {
+                static_mode: true,
+                ..Default::default()
+            },
+        ),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| solve_into(black_box(&model), black_box(&motion), &options, &mut Discard).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, integrators, slow_flexion);
 criterion_main!(benches);

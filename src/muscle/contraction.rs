@@ -147,13 +147,15 @@ pub enum ContractionMethod {
     Reference,
     /// For an element with a [`StretchEquation`] (the Winters-Stark muscle without force-length
     /// relation or parallel element): the stretch's autonomous equation solved through the time
-    /// it takes ([`crate::integrate::relax`]: a Chebyshev quadrature of 16, 24 or 48
+    /// it takes ([`crate::integrate::relax`]: a Chebyshev quadrature of 8, 12, 16, 24 or 48
     /// evaluations, chosen at the bounds from its error estimate against
-    /// [`QUADRATURE_STRETCH_TOLERANCE`]). Elsewhere (other elements such as OpenSim's, an
-    /// interval whose stretches cross a change of formula of a curve, a quadrature that does
-    /// not converge) it integrates as [`ContractionMethod::KuttaMerson`], bit for bit. The
-    /// default: forces within 1e-8 relative of the reference where it applies, with 45-49
-    /// curve evaluations per muscle and sample against Kutta-Merson's 224-405.
+    /// [`QUADRATURE_STRETCH_TOLERANCE`]), and the active-state search by Newton's method on
+    /// the quadrature's own dF/dA (one simulation per search on the bundled motions). Elsewhere
+    /// (other elements such as OpenSim's, an interval whose stretches cross a change of formula
+    /// of a curve, a quadrature that does not converge) it integrates and searches as
+    /// [`ContractionMethod::KuttaMerson`], bit for bit. The default: forces within 1e-8
+    /// relative of the reference where it applies, with 28-33 curve evaluations and 2.5 CE/SE
+    /// simulations per muscle and sample against Kutta-Merson's 224-405 and 3.3-3.8.
     #[default]
     StretchQuadrature,
 }
@@ -427,7 +429,6 @@ impl ContractionStep {
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
         let start = self.lengths[0] - self.start_length;
-        let failed = |e: Error| e;
         let se = equation.series_elastic;
         let w_star = if sensitive {
             Some(se.force_per_stiffness_slope(at.stretch, at.force))
@@ -463,8 +464,7 @@ impl ContractionStep {
             self.dt,
             nodes,
             LINEAR_STRETCH_OFFSET,
-        )
-        .map_err(failed)?;
+        )?;
         counters.simulations += 1;
         counters.integration_steps += relaxed.evaluations as u64;
         let end = self.lengths[1] - relaxed.end;
