@@ -221,6 +221,7 @@ impl SeriesElastic for ExponentialSeriesElastic {
 /// for n = 0 (small x keep every digit). Within 2 ulp of libm's over the stretches the
 /// quadrature meets (tests below).
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // the published digits, rounded by the compiler
 pub(crate) fn expm1_lanes(x: f64) -> f64 {
     const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
     const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;

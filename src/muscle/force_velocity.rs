@@ -168,6 +168,7 @@ impl ForceVelocity for TangentForceVelocity {
 /// |f| <= pi/4 (Software Manual for the Elementary Functions, 1980), -1 / tan f for odd n.
 /// Within a few ulp of libm's (tests below).
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // the published digits, rounded by the compiler
 pub(crate) fn tan_lanes(x: f64) -> f64 {
     const C1: f64 = 1.570_800_781_25;
     const C2: f64 = -4.454_455_103_380_768_678_3e-6;
