@@ -11,7 +11,8 @@
 
 mod relaxation;
 
-pub use relaxation::{relax, Relaxed, NODE_COUNTS};
+pub(crate) use relaxation::relax_core;
+pub use relaxation::{relax, relax_weighted, Relaxed, Weighted, NODE_COUNTS};
 
 use crate::{Error, Result};
 
