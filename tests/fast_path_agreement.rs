@@ -1,5 +1,6 @@
 //! The load sharing's fast path (no clarabel: the exact active set from the previous sample
-//! for p = 2, the simplex from the previous sample's basis for p = 1) against clarabel on every
+//! for p = 2, the simplex from the previous sample's basis for p = 1, the active set in (F, t)
+//! for min/max) against clarabel on every
 //! sample of the bundled motions: the paper's arm on the demo's movement, the planar arm and
 //! its 138-muscle copy on the fast reach and on flexion-extension. Printed: the share of the
 //! samples the fast path answered.
@@ -111,5 +112,32 @@ fn p1_simplex_meets_unpolished_clarabel() {
         let difference = worst(&fast, &raw);
         println!("p = 1, {name}: simplex against unpolished clarabel, worst force difference {difference:.1e}");
         assert!(difference <= 1e-5, "{name}: {difference:.1e}");
+    }
+}
+
+/// Min/max with its default secondary term (eps = 1e-3, strictly convex: the optimum is unique,
+/// the non-maximal muscles included): the active set in (F, t) from the previous sample against
+/// clarabel polished by the same exact solve from its own answer.
+#[test]
+fn min_max_fast_path_and_clarabel_agree_on_every_sample() {
+    agree("min_max(normalise: fmax)", 0.9);
+    agree("min_max(normalise: activation)", 0.9);
+}
+
+/// The exact min/max answer against clarabel's own without any polish: the same optimum to
+/// clarabel's tolerance, which leaves the muscles below the maximum (fixed only by the
+/// secondary term, eps = 1e-3 of the criterion) loose: measured 1e-9 (paper arm) to 5.4e-4
+/// (138 near-copies, with dynamics and static alike).
+#[test]
+fn min_max_exact_meets_unpolished_clarabel() {
+    for (name, model, motion, static_mode) in cases() {
+        let model = model
+            .with_criterion(CriterionSpec::parse("min_max(normalise: fmax)").unwrap())
+            .unwrap();
+        let fast = solve_with(&model, &motion, true, true, static_mode);
+        let raw = solve_with(&model, &motion, false, false, static_mode);
+        let difference = worst(&fast, &raw);
+        println!("min/max, {name}: exact against unpolished clarabel, worst force difference {difference:.1e}");
+        assert!(difference <= 1e-3, "{name}: {difference:.1e}");
     }
 }

@@ -14,6 +14,7 @@
 //! clarabel, where that answer passes every KKT check.
 
 mod element_rows;
+mod min_max;
 mod moment_arms;
 mod polish;
 mod programme;
@@ -23,6 +24,7 @@ mod smooth;
 
 pub use moment_arms::MomentArms;
 
+use min_max::MinMaxActiveSet;
 use polish::{Polish, Quadratic};
 use programme::Programme;
 use project::Projection;
@@ -102,6 +104,7 @@ pub struct LoadSharing {
     polish: Polish,
     projection: Projection,
     simplex: Simplex,
+    min_max: MinMaxActiveSet,
     smooth: Smooth,
     /// The QP's view with the elements' unknowns as extra columns: [R C], bounds, costs of
     /// [F; lambda] (dim muscles + unknowns); the right-hand side T - tau_known.
@@ -179,6 +182,7 @@ impl LoadSharing {
             polish: Polish::new(nv, m),
             projection: Projection::new(nv, m),
             simplex: Simplex::new(nv, m),
+            min_max: MinMaxActiveSet::new(nv, m),
             smooth: Smooth::new(nv),
             arms: MomentArms::with_pattern(m, &spans),
             lower: zeros.clone(),
@@ -293,6 +297,9 @@ impl LoadSharing {
         let quadratic = form.is_quadratic() && self.hessian.iter().all(|&h| h > 0.0);
         // a linear criterion (p = 1): a linear programme, answered by the simplex
         let linear = form.is_quadratic() && self.hessian.iter().all(|&h| h == 0.0);
+        // min/max with its secondary term: a strictly convex QP in (F, t), answered by its
+        // active set
+        let min_max = MinMaxActiveSet::applies(&form.maxima, form.powers.len(), &self.hessian);
         let problem = Quadratic {
             arms: &self.arms,
             torque: &self.rhs,
@@ -305,8 +312,10 @@ impl LoadSharing {
         let mut fast = self.settings.fast_path
             && if quadratic {
                 self.polish.run_warm(&problem, x)
+            } else if linear {
+                self.simplex.run_warm(&problem, x)
             } else {
-                linear && self.simplex.run_warm(&problem, x)
+                min_max && self.min_max.run_warm(&mut self.polish, &problem, &form.maxima[0], x)
             }
             && inside(sample, x);
         if self.settings.fast_path && !quadratic && self.has_previous && Smooth::applies(form) {
@@ -342,6 +351,8 @@ impl LoadSharing {
                     self.polish.run(&problem, x)
                 } else if linear {
                     self.simplex.run(&problem, x)
+                } else if min_max {
+                    self.min_max.run(&mut self.polish, &problem, &form.maxima[0], x)
                 } else {
                     Smooth::applies(form) && self.smooth.run(&mut self.polish, &problem, &form.powers, x)
                 };

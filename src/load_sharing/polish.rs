@@ -87,6 +87,17 @@ impl Polish {
         self.warm && self.refine(p, forces)
     }
 
+    /// R' lambda of the last optimum found (dim variables): with it the multiplier of a bound
+    /// of variable i is h_i F_i + g_i - (R' lambda)_i.
+    pub(crate) fn lifted(&self) -> &[f64] {
+        &self.lifted
+    }
+
+    /// The active set of the last optimum found: -1 on the lower bound, 1 on the upper, 0 free.
+    pub(crate) fn active(&self) -> &[i8] {
+        &self.active
+    }
+
     /// Active-set refinement from `self.active`: fix a free force that leaves its bounds, free a
     /// bound force whose multiplier has the wrong sign, until every KKT condition holds.
     fn refine(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
