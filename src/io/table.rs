@@ -245,22 +245,163 @@ impl Table {
 /// for NaN or an infinity (what [`Table::to_csv`] writes).
 pub fn push_csv_number(out: &mut String, v: f64) {
     if v.is_finite() {
-        let _ = write!(out, "{}", format_number(v));
+        push_number(out, v);
     }
 }
 
 /// A number with 12 significant digits, as short as that allows.
+#[cfg(test)]
 fn format_number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
+    let mut s = String::new();
+    push_number(&mut s, v);
+    s
+}
+
+/// `a` (finite, > 0) correctly rounded to 12 significant digits, N 10^(K - 11) with
+/// 10^11 <= N < 10^12, where one multiplication by an exact power of ten decides the rounding:
+/// `None` when 10^(11 - K) is not exact (|K - 11| > 22) or the scaled value lies within 1e-3
+/// of a half (its error is at most 2^-14), where only the exact algorithm can tell.
+fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
+    const POWERS: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+        1e20, 1e21, 1e22,
+    ];
+    let mut k = a.log10().floor() as i32;
+    for _ in 0..3 {
+        let p = 11 - k;
+        let power = *POWERS.get(p.unsigned_abs() as usize)?;
+        let scaled = if p >= 0 { a * power } else { a / power };
+        if scaled >= 1e12 {
+            k += 1;
+            continue;
+        }
+        if scaled < 1e11 {
+            k -= 1;
+            continue;
+        }
+        let floor = scaled.floor();
+        let fraction = scaled - floor;
+        if (fraction - 0.5).abs() <= 1e-3 {
+            return None;
+        }
+        let n = floor as u64 + u64::from(fraction > 0.5);
+        return Some(if n >= 1_000_000_000_000 {
+            (n / 10, k + 1)
+        } else {
+            (n, k)
+        });
     }
-    let s = format!("{v:.11e}");
-    // round-trip through parse to drop trailing zeros of the mantissa
-    let parsed: f64 = s.parse().unwrap_or(v);
-    if (1e-5..1e15).contains(&parsed.abs()) {
-        format!("{parsed}")
+    None
+}
+
+/// A fixed buffer that `write!` formats into without allocating.
+struct Digits {
+    bytes: [u8; 40],
+    len: usize,
+}
+
+impl std::fmt::Write for Digits {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        if end > self.bytes.len() {
+            return Err(std::fmt::Error);
+        }
+        self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
+/// Appends `v` (finite) with 12 significant digits, as short as that allows: the digits of the
+/// correctly rounded `{v:.11e}` without their trailing zeros, laid out as `{}` prints the
+/// nearest double to them (plain decimals for 1e-5 <= |v| < 1e15, else `{:e}`). That nearest
+/// double's shortest representation is those digits (a decimal of at most 15 significant
+/// digits survives the round trip, and none shorter can map to it), so these are the bytes of
+/// formatting, parsing back and printing that double, without either of the last two steps
+/// or any allocation. Subnormal magnitudes take that long way.
+fn push_number(out: &mut String, v: f64) {
+    if v == 0.0 {
+        out.push('0');
+        return;
+    }
+    if v.abs() < 1e-290 {
+        let s = format!("{v:.11e}");
+        let parsed: f64 = s.parse().unwrap_or(v);
+        let _ = write!(out, "{parsed:e}");
+        return;
+    }
+    let mut digits = [0u8; 12];
+    let (negative, exponent) = match round_to_twelve_digits(v.abs()) {
+        Some((n, exponent)) => {
+            let mut n = n;
+            for d in digits.iter_mut().rev() {
+                *d = b'0' + (n % 10) as u8;
+                n /= 10;
+            }
+            (v < 0.0, exponent)
+        }
+        None => {
+            let mut d = Digits { bytes: [0; 40], len: 0 };
+            if write!(d, "{v:.11e}").is_err() {
+                let _ = write!(out, "{v}");
+                return;
+            }
+            let text = &d.bytes[..d.len];
+            // [-]D.DDDDDDDDDDDeK
+            let (negative, body) = match text.first() {
+                Some(b'-') => (true, &text[1..]),
+                _ => (false, text),
+            };
+            let Some(e) = body.iter().position(|&b| b == b'e') else {
+                let _ = write!(out, "{v}");
+                return;
+            };
+            let exponent: i32 = std::str::from_utf8(&body[e + 1..])
+                .ok()
+                .and_then(|x| x.parse().ok())
+                .unwrap_or(0);
+            let mut count = 0;
+            for &b in &body[..e] {
+                if b.is_ascii_digit() && count < digits.len() {
+                    digits[count] = b;
+                    count += 1;
+                }
+            }
+            (negative, exponent)
+        }
+    };
+    let mut count = digits.len();
+    while count > 1 && digits[count - 1] == b'0' {
+        count -= 1;
+    }
+    let digits = &digits[..count];
+    let push = |out: &mut String, bytes: &[u8]| bytes.iter().for_each(|&b| out.push(b as char));
+    if negative {
+        out.push('-');
+    }
+    if (-5..=14).contains(&exponent) {
+        if exponent >= 0 {
+            let whole = exponent as usize + 1;
+            if digits.len() <= whole {
+                push(out, digits);
+                (digits.len()..whole).for_each(|_| out.push('0'));
+            } else {
+                push(out, &digits[..whole]);
+                out.push('.');
+                push(out, &digits[whole..]);
+            }
+        } else {
+            out.push_str("0.");
+            (1..-exponent).for_each(|_| out.push('0'));
+            push(out, digits);
+        }
     } else {
-        format!("{parsed:e}")
+        push(out, &digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            push(out, &digits[1..]);
+        }
+        let _ = write!(out, "e{exponent}");
     }
 }
 
@@ -297,6 +438,66 @@ mod tests {
         let t = Table::parse("time,x\n0,1\n0.01,1.2.3\n", Path::new("m.csv")).unwrap();
         let e = t.require_numbers("x", "").unwrap_err().to_string();
         assert!(e.starts_with("m.csv:3:2:") && e.contains("1.2.3"), "{e}");
+    }
+
+    /// The formatting as it was: `{:.11e}`, parsed back, printed.
+    fn format_number_reference(v: f64) -> String {
+        if v == 0.0 {
+            return "0".into();
+        }
+        let s = format!("{v:.11e}");
+        let parsed: f64 = s.parse().unwrap_or(v);
+        if (1e-5..1e15).contains(&parsed.abs()) {
+            format!("{parsed}")
+        } else {
+            format!("{parsed:e}")
+        }
+    }
+
+    #[test]
+    fn numbers_are_formatted_as_by_the_round_trip_through_twelve_digits() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![
+            1e-5,
+            9.99999999999e-6,
+            9.999999999995e-6,
+            1e15,
+            9.99999999999949e14,
+            999999999999999.9,
+            0.5,
+            1.0,
+            10.0,
+            123456789012.5,
+            1e-300,
+            5e-324,
+            -2.5e-310,
+            1.7976931348623157e308,
+            -0.1,
+            0.000610670606019,
+        ];
+        for _ in 0..200_000 {
+            let bits = next();
+            values.push(f64::from_bits(bits));
+            // numbers of the sizes solutions hold
+            let mantissa = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (next() % 40) as i32 - 20;
+            values.push((mantissa - 0.5) * 10f64.powi(exponent));
+            values.push((mantissa * 1e12).round() / 10f64.powi((next() % 20) as i32));
+            // near the halves of the twelfth digit
+            let half = ((mantissa * 1e12).round() * 10.0 + 5.0) / 10f64.powi((next() % 30) as i32);
+            values.push(half);
+            values.push(half * (1.0 + f64::EPSILON));
+            values.push(-half * (1.0 - f64::EPSILON));
+        }
+        for v in values.into_iter().filter(|v| v.is_finite()) {
+            assert_eq!(format_number(v), format_number_reference(v), "{v:e}");
+        }
     }
 
     #[test]
