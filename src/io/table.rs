@@ -266,7 +266,9 @@ fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
         1e20, 1e21, 1e22,
     ];
-    let mut k = a.log10().floor() as i32;
+    // floor(log10 a) or one less: floor(e2 log10 2) from the binary exponent (78913 / 2^18)
+    let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let mut k = (e2 * 78913) >> 18;
     for _ in 0..3 {
         let p = 11 - k;
         let power = *POWERS.get(p.unsigned_abs() as usize)?;
@@ -279,12 +281,13 @@ fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
             k -= 1;
             continue;
         }
-        let floor = scaled.floor();
-        let fraction = scaled - floor;
+        // (truncation is the floor of a positive number)
+        let whole = scaled as u64;
+        let fraction = scaled - whole as f64;
         if (fraction - 0.5).abs() <= 1e-3 {
             return None;
         }
-        let n = floor as u64 + u64::from(fraction > 0.5);
+        let n = whole + u64::from(fraction > 0.5);
         return Some(if n >= 1_000_000_000_000 {
             (n / 10, k + 1)
         } else {
@@ -375,32 +378,43 @@ fn push_number(out: &mut String, v: f64) {
         count -= 1;
     }
     let digits = &digits[..count];
-    let push = |out: &mut String, bytes: &[u8]| bytes.iter().for_each(|&b| out.push(b as char));
+    // at most: sign, "0.", 5 zeros and 12 digits, or 15 digits and a point
+    let mut text = Digits { bytes: [0; 40], len: 0 };
+    let mut push = |bytes: &[u8]| {
+        text.bytes[text.len..text.len + bytes.len()].copy_from_slice(bytes);
+        text.len += bytes.len();
+    };
     if negative {
-        out.push('-');
+        push(b"-");
     }
+    let mut exponent_part = false;
     if (-5..=14).contains(&exponent) {
         if exponent >= 0 {
             let whole = exponent as usize + 1;
             if digits.len() <= whole {
-                push(out, digits);
-                (digits.len()..whole).for_each(|_| out.push('0'));
+                push(digits);
+                (digits.len()..whole).for_each(|_| push(b"0"));
             } else {
-                push(out, &digits[..whole]);
-                out.push('.');
-                push(out, &digits[whole..]);
+                push(&digits[..whole]);
+                push(b".");
+                push(&digits[whole..]);
             }
         } else {
-            out.push_str("0.");
-            (1..-exponent).for_each(|_| out.push('0'));
-            push(out, digits);
+            push(b"0.");
+            (1..-exponent).for_each(|_| push(b"0"));
+            push(digits);
         }
     } else {
-        push(out, &digits[..1]);
+        push(&digits[..1]);
         if digits.len() > 1 {
-            out.push('.');
-            push(out, &digits[1..]);
+            push(b".");
+            push(&digits[1..]);
         }
+        exponent_part = true;
+    }
+    // ASCII digits, sign and point only
+    out.push_str(std::str::from_utf8(&text.bytes[..text.len]).unwrap_or_default());
+    if exponent_part {
         let _ = write!(out, "e{exponent}");
     }
 }
