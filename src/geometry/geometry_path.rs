@@ -77,11 +77,25 @@ pub struct GeometryPath {
 /// without renewing that cache: its straight segment lengths and force directions then use
 /// the tangent points where they were first read, while the wraps themselves, the forces'
 /// points of application and the surface lengths use the latest ones. Reproduced here.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct CurrentPath {
     entries: Vec<Entry>,
     placed: Vec<Option<Placed>>,
     read: Vec<[Option<Point3<f64>>; 2]>,
+}
+
+/// The work memory of [`GeometryPath::current`], one per thread: a path is evaluated through
+/// `&self` (the model is shared between threads), and this keeps the per-sample loop free of
+/// allocations once each buffer has grown to the longest path of the model.
+#[derive(Debug, Default)]
+struct Scratch {
+    path: CurrentPath,
+    order: Vec<usize>,
+    actions: Vec<WrapAction>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
 impl CurrentPath {
@@ -123,7 +137,25 @@ impl GeometryPath {
 
     /// For each PathWrap: whether it wraps at the pose in `data`.
     pub fn wrapping(&self, data: &SkeletonData) -> Vec<bool> {
-        self.current(data).placed.iter().map(Option::is_some).collect()
+        self.with_current(data, |path| path.placed.iter().map(Option::is_some).collect())
+    }
+
+    /// Runs `f` on the current path at the pose in `data`, built in this thread's scratch
+    /// (in fresh memory if the scratch is in use further up the stack).
+    fn with_current<R>(&self, data: &SkeletonData, f: impl FnOnce(&mut CurrentPath) -> R) -> R {
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => {
+                let Scratch { path, order, actions } = &mut *scratch;
+                self.current(data, path, order, actions);
+                f(path)
+            }
+            Err(_) => {
+                let mut scratch = Scratch::default();
+                let Scratch { path, order, actions } = &mut scratch;
+                self.current(data, path, order, actions);
+                f(path)
+            }
+        })
     }
 
     fn world(&self, entry: Entry, current: &[Option<Placed>], data: &SkeletonData) -> Point3<f64> {
@@ -162,20 +194,30 @@ impl GeometryPath {
         length
     }
 
-    /// Applies the wraps as OpenSim's GeometryPath::applyWrapObjects does.
-    fn current(&self, data: &SkeletonData) -> CurrentPath {
+    /// Applies the wraps as OpenSim's GeometryPath::applyWrapObjects does, into `path` (with
+    /// `order` and `actions` as work memory; all three overwritten).
+    fn current(
+        &self,
+        data: &SkeletonData,
+        path: &mut CurrentPath,
+        order: &mut Vec<usize>,
+        actions: &mut Vec<WrapAction>,
+    ) {
         let nw = self.wraps.len();
-        let mut path = CurrentPath {
-            entries: (0..self.points.len()).map(Entry::Point).collect(),
-            placed: vec![None; nw],
-            read: vec![[None; 2]; nw],
-        };
+        path.entries.clear();
+        path.entries.extend((0..self.points.len()).map(Entry::Point));
+        path.placed.clear();
+        path.placed.resize(nw, None);
+        path.read.clear();
+        path.read.resize(nw, [None; 2]);
         if nw == 0 {
-            return path;
+            return;
         }
         let single = nw == 1;
-        let mut order: Vec<usize> = (0..nw).collect();
-        let mut actions = vec![WrapAction::NoWrap; nw];
+        order.clear();
+        order.extend(0..nw);
+        actions.clear();
+        actions.resize(nw, WrapAction::NoWrap);
         let mut last_length = f64::INFINITY;
         let passes = if single { 1 } else { 8 };
         for pass in 0..passes {
@@ -225,8 +267,8 @@ impl GeometryPath {
                             break;
                         }
                         WrapAction::Wrapped => {
-                            let ga = self.ground(e1, &mut path, data);
-                            let gb = self.ground(e2, &mut path, data);
+                            let ga = self.ground(e1, path, data);
+                            let gb = self.ground(e2, path, data);
                             let change =
                                 (placed.r1 - ga).norm() + placed.surface + (gb - placed.r2).norm() - (gb - ga).norm();
                             if change < least_change {
@@ -243,7 +285,7 @@ impl GeometryPath {
                     path.placed[w] = Some(placed);
                 }
             }
-            let length = self.length_of(&mut path, data);
+            let length = self.length_of(path, data);
             if (length - last_length).abs() < 0.0005 {
                 break;
             }
@@ -254,7 +296,6 @@ impl GeometryPath {
                 path.placed[0] = None;
             }
         }
-        path
     }
 }
 
@@ -265,37 +306,39 @@ impl MusclePath for GeometryPath {
 
     fn evaluate(&self, _q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64 {
         moment_arms.iter_mut().for_each(|r| *r = 0.0);
-        let mut path = self.current(data);
-        for i in 1..path.entries.len() {
-            let (e, f) = (path.entries[i - 1], path.entries[i]);
-            let (sa, sb) = (self.slot(e), self.slot(f));
-            if sa == sb {
-                continue;
+        self.with_current(data, |path| {
+            for i in 1..path.entries.len() {
+                let (e, f) = (path.entries[i - 1], path.entries[i]);
+                let (sa, sb) = (self.slot(e), self.slot(f));
+                if sa == sb {
+                    continue;
+                }
+                // the direction from the points as read in ground, applied at the latest points
+                let (_, u) = unit_or_zero(&self.ground(e, path, data), &self.ground(f, path, data));
+                let a = self.world(e, &path.placed, data);
+                let b = self.world(f, &path.placed, data);
+                self.coupling.add(sa, None, &a, &-u, data, moment_arms);
+                self.coupling.add(sb, None, &b, &u, data, moment_arms);
             }
-            // the direction from the points as read in ground, applied at the latest points
-            let (_, u) = unit_or_zero(&self.ground(e, &mut path, data), &self.ground(f, &mut path, data));
-            let a = self.world(e, &path.placed, data);
-            let b = self.world(f, &path.placed, data);
-            self.coupling.add(sa, None, &a, &-u, data, moment_arms);
-            self.coupling.add(sb, None, &b, &u, data, moment_arms);
-        }
-        self.length_of(&mut path, data)
+            self.length_of(path, data)
+        })
     }
 
     fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
         out.clear();
-        let path = self.current(data);
-        for &e in &path.entries {
-            let (body, kind) = match e {
-                Entry::Point(j) => (self.points[j].body, PolylineKind::Attachment),
-                Entry::Enter(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapEntry { wrap: w }),
-                Entry::Leave(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapExit { wrap: w }),
-            };
-            out.push(PolylinePoint {
-                position: self.world(e, &path.placed, data),
-                body,
-                kind,
-            });
-        }
+        self.with_current(data, |path| {
+            for &e in &path.entries {
+                let (body, kind) = match e {
+                    Entry::Point(j) => (self.points[j].body, PolylineKind::Attachment),
+                    Entry::Enter(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapEntry { wrap: w }),
+                    Entry::Leave(w) => (self.wraps[w].obstacle.body, PolylineKind::WrapExit { wrap: w }),
+                };
+                out.push(PolylinePoint {
+                    position: self.world(e, &path.placed, data),
+                    body,
+                    kind,
+                });
+            }
+        })
     }
 }
