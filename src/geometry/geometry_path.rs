@@ -305,8 +305,32 @@ impl MusclePath for GeometryPath {
     }
 
     fn evaluate(&self, _q: &[f64], data: &SkeletonData, moment_arms: &mut [f64]) -> f64 {
-        moment_arms.iter_mut().for_each(|r| *r = 0.0);
+        self.with_current(data, |path| self.length_and_arms(path, data, moment_arms))
+    }
+
+    fn evaluate_with_polyline(
+        &self,
+        _q: &[f64],
+        data: &SkeletonData,
+        moment_arms: &mut [f64],
+        out: &mut Vec<PolylinePoint>,
+    ) -> f64 {
         self.with_current(data, |path| {
+            self.polyline_of(path, data, out);
+            self.length_and_arms(path, data, moment_arms)
+        })
+    }
+
+    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+        self.with_current(data, |path| self.polyline_of(path, data, out))
+    }
+}
+
+impl GeometryPath {
+    /// The length of `path` (m) and the moment arms (dim DOFs) at the pose in `data`.
+    fn length_and_arms(&self, path: &mut CurrentPath, data: &SkeletonData, moment_arms: &mut [f64]) -> f64 {
+        moment_arms.iter_mut().for_each(|r| *r = 0.0);
+        {
             for i in 1..path.entries.len() {
                 let (e, f) = (path.entries[i - 1], path.entries[i]);
                 let (sa, sb) = (self.slot(e), self.slot(f));
@@ -320,13 +344,14 @@ impl MusclePath for GeometryPath {
                 self.coupling.add(sa, None, &a, &-u, data, moment_arms);
                 self.coupling.add(sb, None, &b, &u, data, moment_arms);
             }
-            self.length_of(path, data)
-        })
+        }
+        self.length_of(path, data)
     }
 
-    fn polyline(&self, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
+    /// The polyline of `path` (see [`MusclePath::polyline`]).
+    fn polyline_of(&self, path: &CurrentPath, data: &SkeletonData, out: &mut Vec<PolylinePoint>) {
         out.clear();
-        self.with_current(data, |path| {
+        {
             for &e in &path.entries {
                 let (body, kind) = match e {
                     Entry::Point(j) => (self.points[j].body, PolylineKind::Attachment),
@@ -339,6 +364,6 @@ impl MusclePath for GeometryPath {
                     kind,
                 });
             }
-        })
+        }
     }
 }

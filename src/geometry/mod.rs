@@ -55,4 +55,19 @@ pub trait MusclePath: Send + Sync + fmt::Debug {
         let _ = data;
         out.clear();
     }
+
+    /// [`MusclePath::evaluate`] and [`MusclePath::polyline`] at one pose: what a sample with
+    /// constraint elements needs (their cones read the muscles' pulls). A path whose two
+    /// share their work (OpenSim's wrapping) computes it once here.
+    fn evaluate_with_polyline(
+        &self,
+        q: &[f64],
+        data: &SkeletonData,
+        moment_arms: &mut [f64],
+        out: &mut Vec<PolylinePoint>,
+    ) -> f64 {
+        let length = self.evaluate(q, data, moment_arms);
+        self.polyline(data, out);
+        length
+    }
 }

@@ -18,7 +18,6 @@ pub(crate) struct ConstraintStage<'a> {
     pub torque: Vec<f64>,
     /// `[F; lambda]` of the current sample (N), for the cones' values.
     pub variables: Vec<f64>,
-    polylines: Vec<Vec<PolylinePoint>>,
 }
 
 impl<'a> ConstraintStage<'a> {
@@ -35,18 +34,15 @@ impl<'a> ConstraintStage<'a> {
             variables: Vec::with_capacity(n + set.unknowns()),
             set,
             torque: vec![0.0; m],
-            polylines: vec![Vec::new(); n],
         }))
     }
 
     /// Fills the elements' numbers at the current sample from `skeleton`, the state the
     /// geometry pass's inverse dynamics left (the elements read the body poses, the DOF twists
-    /// and the transmitted forces; kinematics once per sample), then each muscle's polyline.
-    pub fn fill(&mut self, model: &Model, skeleton: &SkeletonData) -> Result<()> {
-        for (i, muscle) in model.muscles.iter().enumerate() {
-            muscle.path.polyline(skeleton, &mut self.polylines[i]);
-        }
-        self.set.fill_sample(skeleton, &self.polylines, &mut self.sample)
+    /// and the transmitted forces; kinematics once per sample), and the muscles' `polylines`,
+    /// which the geometry pass computed with their lengths (paths once per sample).
+    pub fn fill(&mut self, skeleton: &SkeletonData, polylines: &[Vec<PolylinePoint>]) -> Result<()> {
+        self.set.fill_sample(skeleton, polylines, &mut self.sample)
     }
 
     /// `C lambda + tau_known` of the current sample into `self.torque`.

@@ -8,6 +8,7 @@
 //! not grow with the length of the motion. Sample j lives in row `j % capacity`.
 
 use super::MotionSample;
+use crate::geometry::PolylinePoint;
 use crate::load_sharing::MomentArms;
 use crate::skeleton::SkeletonData;
 use crate::{Model, Motion};
@@ -20,6 +21,9 @@ pub struct GeometryPass {
     capacity: usize,
     spans: Vec<Vec<usize>>,
     skeleton: SkeletonData,
+    /// Each muscle's polyline at the last sample evaluated, kept for a model with constraint
+    /// elements (their cones read the muscles' pulls); empty otherwise.
+    polylines: Vec<Vec<PolylinePoint>>,
     /// Net generalised forces per row and DOF (N m or N).
     pub torques: Vec<f64>,
     /// Musculotendon length per row and muscle (m).
@@ -57,6 +61,11 @@ impl GeometryPass {
             capacity: rows,
             spans: model.muscles.iter().map(|mu| mu.path.spanned_dofs().to_vec()).collect(),
             skeleton: model.skeleton.new_data(),
+            polylines: if model.constraints.is_empty() {
+                Vec::new()
+            } else {
+                vec![Vec::new(); n]
+            },
             torques: vec![0.0; rows * m],
             lengths: vec![0.0; rows * n],
             velocities: vec![0.0; rows * n],
@@ -100,7 +109,10 @@ impl GeometryPass {
         for (i, muscle) in model.muscles.iter().enumerate() {
             let at = row * n + i;
             let arms = &mut self.moment_arms[at * m..(at + 1) * m];
-            self.lengths[at] = muscle.path.evaluate(q, &self.skeleton, arms);
+            self.lengths[at] = match self.polylines.get_mut(i) {
+                Some(polyline) => muscle.path.evaluate_with_polyline(q, &self.skeleton, arms, polyline),
+                None => muscle.path.evaluate(q, &self.skeleton, arms),
+            };
             // r_k = -dl_m/dq_k
             self.velocities[at] = -arms.iter().zip(sample.qd).map(|(r, qd)| r * qd).sum::<f64>();
         }
@@ -112,6 +124,12 @@ impl GeometryPass {
     /// constraint elements read; no second inverse dynamics).
     pub fn skeleton(&self) -> &SkeletonData {
         &self.skeleton
+    }
+
+    /// Each muscle's polyline at the last sample evaluated (for a model with constraint
+    /// elements; empty otherwise), computed with its length and moment arms.
+    pub fn polylines(&self) -> &[Vec<PolylinePoint>] {
+        &self.polylines
     }
 
     /// An empty moment-arm matrix with the model's sparsity.

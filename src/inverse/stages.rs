@@ -143,7 +143,7 @@ pub(crate) fn programme(
             &mut data.forces,
             &mut data.reserves,
         ),
-        Some(e) => e.fill(model, geometry.skeleton()).and_then(|()| {
+        Some(e) => e.fill(geometry.skeleton(), geometry.polylines()).and_then(|()| {
             data.sharing.solve_constrained(
                 &data.arms,
                 geometry.torque(j),
