@@ -154,3 +154,37 @@ fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
         );
     }
 }
+
+/// DAS3 in static mode, the bundled shoulder with its contacts, conoid and glenohumeral cone
+/// (103 OpenSim paths with wrap objects, whose polylines the cone reads): the first 21 and all
+/// 101 samples of the anteflexion allocate about as often (clarabel's own solves may allocate;
+/// the fast path answers all but the first sample).
+#[test]
+fn a_wrapping_model_with_constraints_allocates_nothing_per_sample() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let model = myoinverse::shoulder::shoulder().unwrap();
+    let motion = myoinverse::shoulder::motion_from_storage(
+        &model,
+        myoinverse::shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        myoinverse::shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    let static_mode = InverseOptions {
+        static_mode: true,
+        ..Default::default()
+    };
+    let short = motion.window(None, Some(0.2)).unwrap();
+    let (a, b) = (
+        count_streamed(&model, &short, &static_mode),
+        count_streamed(&model, &motion, &static_mode),
+    );
+    println!(
+        "{} ({} muscles, static): {a} allocations for {} samples, {b} for {}",
+        model.name,
+        model.muscles.len(),
+        short.samples(),
+        motion.samples()
+    );
+    assert!(b <= a + 20, "{}: {a} -> {b} allocations for five times the samples", model.name);
+}
