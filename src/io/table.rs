@@ -258,9 +258,9 @@ fn format_number(v: f64) -> String {
 }
 
 /// `a` (finite, > 0) correctly rounded to 12 significant digits, N 10^(K - 11) with
-/// 10^11 <= N < 10^12, where one multiplication by an exact power of ten decides the rounding:
-/// `None` when 10^(11 - K) is not exact (|K - 11| > 22) or the scaled value lies within 1e-3
-/// of a half (its error is at most 2^-14), where only the exact algorithm can tell.
+/// 10^11 <= N < 10^12, where a multiplication by one or two exact powers of ten decides the
+/// rounding: `None` when |11 - K| > 44 or the scaled value lies within 1e-3 of a half (its
+/// error is at most 2.3e-4), where only the exact algorithm can tell.
 fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
     const POWERS: [f64; 23] = [
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
@@ -271,8 +271,17 @@ fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
     let mut k = (e2 * 78913) >> 18;
     for _ in 0..3 {
         let p = 11 - k;
-        let power = *POWERS.get(p.unsigned_abs() as usize)?;
-        let scaled = if p >= 0 { a * power } else { a / power };
+        // one or two exact powers: two roundings, an error of at most 2.3e-4 at 1e12
+        let scale = |x: f64, p: i32| -> Option<f64> {
+            let power = *POWERS.get(p.unsigned_abs() as usize)?;
+            Some(if p >= 0 { x * power } else { x / power })
+        };
+        let scaled = if p.abs() <= 22 {
+            scale(a, p)?
+        } else {
+            let first = 22 * p.signum();
+            scale(scale(a, first)?, p - first)?
+        };
         if scaled >= 1e12 {
             k += 1;
             continue;
@@ -336,10 +345,19 @@ fn push_number(out: &mut String, v: f64) {
     let mut digits = [0u8; 12];
     let (negative, exponent) = match round_to_twelve_digits(v.abs()) {
         Some((n, exponent)) => {
-            let mut n = n;
-            for d in digits.iter_mut().rev() {
-                *d = b'0' + (n % 10) as u8;
-                n /= 10;
+            // two halves of six digits, each in pairs
+            const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+                2021222324252627282930313233343536373839\
+                4041424344454647484950515253545556575859\
+                6061626364656667686970717273747576777879\
+                8081828384858687888990919293949596979899";
+            let (high, low) = ((n / 1_000_000) as u32, (n % 1_000_000) as u32);
+            for (half, mut h) in [(0, high), (6, low)] {
+                for pair in (0..3).rev() {
+                    let two = (h % 100) as usize * 2;
+                    h /= 100;
+                    digits[half + 2 * pair..half + 2 * pair + 2].copy_from_slice(&PAIRS[two..two + 2]);
+                }
             }
             (v < 0.0, exponent)
         }
