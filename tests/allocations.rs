@@ -186,5 +186,9 @@ fn a_wrapping_model_with_constraints_allocates_nothing_per_sample() {
         short.samples(),
         motion.samples()
     );
-    assert!(b <= a + 20, "{}: {a} -> {b} allocations for five times the samples", model.name);
+    assert!(
+        b <= a + 20,
+        "{}: {a} -> {b} allocations for five times the samples",
+        model.name
+    );
 }
