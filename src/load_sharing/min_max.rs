@@ -20,11 +20,18 @@
 //! [ v'  -s ] [  t   ] = [ c - sum_capped (h a / b^2 - g / b)                      ]
 //! ```
 //!
-//! with M = sum_free r r' / h, v = sum_capped r / b, s = sum_capped h / b^2. One variable
+//! with M = sum_free r r' / h, v = sum_capped r / b, s = sum_capped h / b^2. A variable may
+//! also be *pinned*: on its lower bound with its piece setting t (t = a_k + b_k lb_k, as when
+//! an antagonist's least force is the largest normalised force); then the last row is that
+//! equation, the capped variables are fixed with t, and the pinned piece's multiplier takes
+//! what the capped ones leave of c (>= 0, with its lower bound's multiplier >= 0). One variable
 //! changes its state per step (the worst primal violation first, then the worst multiplier of
 //! the wrong sign) until every KKT condition holds: bounds, pieces below t, torque, the bound
 //! multipliers' and the pieces' multipliers' signs. The set comes from the previous sample's
-//! optimum (the fast path) or from clarabel's interior-point answer (its polish). An answer is
+//! optimum (the fast path) or from clarabel's interior-point answer (its polish); where the
+//! steps do not converge from it, a bracketed search over t with the bound-only [`Polish`]
+//! (the pieces as upper bounds at each t; their multipliers' sum falls as t rises) gives a set
+//! near the optimum's to start again from. An answer is
 //! returned only when every check passes; the conditions are sufficient for this convex
 //! programme, so it is the optimum.
 
@@ -56,6 +63,7 @@ pub(crate) struct MinMaxActiveSet {
     trial: Vec<f64>,
     /// t of the last optimum found.
     previous: f64,
+    /// t of the last set solved.
     t: f64,
     /// True when `state` holds the optimal set of the last problem solved.
     warm: bool,
@@ -464,17 +472,9 @@ impl MinMaxActiveSet {
                         consider(i, CAPPED, f - (t - self.offset[i]) / b, tol);
                     }
                 }
-                LOWER => {
-                    if b > 0.0 {
-                        // its floor above t: it sets t
-                        consider(i, PINNED, f - (t - self.offset[i]) / b, tol);
-                    }
-                }
-                UPPER => {
-                    if b > 0.0 {
-                        consider(i, CAPPED, f - (t - self.offset[i]) / b, tol);
-                    }
-                }
+                // its floor above t: it sets t
+                LOWER if b > 0.0 => consider(i, PINNED, f - (t - self.offset[i]) / b, tol),
+                UPPER if b > 0.0 => consider(i, CAPPED, f - (t - self.offset[i]) / b, tol),
                 _ => {}
             }
         }

@@ -8,10 +8,11 @@
 //! large default), and reported as infeasible with the DOFs that needed it.
 //!
 //! clarabel's answer is polished: an exact active-set solution for quadratic criteria, the
-//! simplex's optimal vertex for linear ones (p = 1), a projection onto the torque equality
-//! within the bounds for the others; all meet the torque to rounding error. The fast path
-//! answers from the previous sample's active set (quadratic) or basis (linear) without
-//! clarabel, where that answer passes every KKT check.
+//! simplex's optimal vertex for linear ones (p = 1), the active set in (F, t) for min/max with
+//! its secondary term, a projection onto the torque equality within the bounds for the others;
+//! all meet the torque to rounding error. The fast path answers from the previous sample's
+//! active set (quadratic, min/max) or basis (linear) without clarabel, where that answer passes
+//! every KKT check.
 
 mod element_rows;
 mod min_max;
@@ -50,7 +51,8 @@ pub struct LoadSharingSettings {
     /// Try an exact solution from the previous sample first and call clarabel only where it
     /// fails its KKT checks (the same optimum): for quadratic criteria the active-set solution
     /// from the previous sample's active set, for linear ones (p = 1) the simplex from the
-    /// previous sample's optimal basis, for smooth ones (power terms, p > 1) Newton on the KKT
+    /// previous sample's optimal basis, for min/max (with its secondary term) the active set in
+    /// (F, t) from the previous sample's, for smooth ones (power terms, p > 1) Newton on the KKT
     /// conditions from the previous sample's forces.
     pub fast_path: bool,
 }
