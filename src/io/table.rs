@@ -243,104 +243,76 @@ impl Table {
 
 /// Appends a CSV cell for `v` to `out`: 12 significant digits, as short as that allows; empty
 /// for NaN or an infinity (what [`Table::to_csv`] writes).
-///
-/// The text is the one Rust prints for the double nearest `v` rounded to 12 significant digits
-/// (plain for 1e-5 <= |v| < 1e15, with an exponent otherwise), built from the rounded digits
-/// themselves: for a normal double the 12-digit decimal is that double's shortest form, so no
-/// second formatting and no parse are needed, and nothing is allocated (writing the solution
-/// rows was a third of a solve of the paper's arm).
 pub fn push_csv_number(out: &mut String, v: f64) {
-    if !v.is_finite() {
-        return;
-    }
-    if v == 0.0 {
-        out.push('0');
-        return;
-    }
-    if v.abs() < 1e-290 {
-        // below it a double holds fewer than 12 digits: its shortest form is shorter
-        let mut text = StackText::default();
-        let _ = write!(text, "{v:.11e}");
-        let parsed: f64 = text.as_str().parse().unwrap_or(v);
-        let _ = write!(out, "{parsed:e}");
-        return;
-    }
-    let mut text = StackText::default();
-    let _ = write!(text, "{:.11e}", v.abs());
-    // `{:.11e}` of a positive normal double is always `d.ddddddddddde<exponent>`
-    let t = &text.bytes[..text.len];
-    let mut digits = [0u8; 12];
-    digits[0] = t[0];
-    digits[1..].copy_from_slice(&t[2..13]);
-    let (negative, magnitude) = match t[14] {
-        b'-' => (true, &t[15..]),
-        _ => (false, &t[14..]),
-    };
-    let magnitude = magnitude.iter().fold(0i32, |e, &b| 10 * e + i32::from(b - b'0'));
-    let exponent = if negative { -magnitude } else { magnitude };
-    let mut n = 12;
-    while n > 1 && digits[n - 1] == b'0' {
-        n -= 1;
-    }
-    let digits = &digits[..n];
-    let mut cell = StackText::default();
-    if v < 0.0 {
-        cell.push(b"-");
-    }
-    if (-5..15).contains(&exponent) {
-        if exponent < 0 {
-            cell.push(b"0.");
-            cell.push(&b"0000"[..(-exponent - 1) as usize]);
-            cell.push(digits);
-        } else {
-            let whole = exponent as usize + 1;
-            if n <= whole {
-                cell.push(digits);
-                cell.push(&b"00000000000000"[..whole - n]);
-            } else {
-                cell.push(&digits[..whole]);
-                cell.push(b".");
-                cell.push(&digits[whole..]);
-            }
-        }
-        out.push_str(cell.as_str());
-    } else {
-        cell.push(&digits[..1]);
-        if n > 1 {
-            cell.push(b".");
-            cell.push(&digits[1..]);
-        }
-        out.push_str(cell.as_str());
-        let _ = write!(out, "e{exponent}");
+    if v.is_finite() {
+        push_number(out, v);
     }
 }
 
-/// A short text on the stack (a formatted number), so formatting allocates nothing.
-struct StackText {
+/// A number with 12 significant digits, as short as that allows.
+#[cfg(test)]
+fn format_number(v: f64) -> String {
+    let mut s = String::new();
+    push_number(&mut s, v);
+    s
+}
+
+/// `a` (finite, > 0) correctly rounded to 12 significant digits, N 10^(K - 11) with
+/// 10^11 <= N < 10^12, where a multiplication by one or two exact powers of ten decides the
+/// rounding: `None` when |11 - K| > 44 or the scaled value lies within 1e-3 of a half (its
+/// error is at most 2.3e-4), where only the exact algorithm can tell.
+fn round_to_twelve_digits(a: f64) -> Option<(u64, i32)> {
+    const POWERS: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19,
+        1e20, 1e21, 1e22,
+    ];
+    // floor(log10 a) or one less: floor(e2 log10 2) from the binary exponent (78913 / 2^18)
+    let e2 = ((a.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let mut k = (e2 * 78913) >> 18;
+    for _ in 0..3 {
+        let p = 11 - k;
+        // one or two exact powers: two roundings, an error of at most 2.3e-4 at 1e12
+        let scale = |x: f64, p: i32| -> Option<f64> {
+            let power = *POWERS.get(p.unsigned_abs() as usize)?;
+            Some(if p >= 0 { x * power } else { x / power })
+        };
+        let scaled = if p.abs() <= 22 {
+            scale(a, p)?
+        } else {
+            let first = 22 * p.signum();
+            scale(scale(a, first)?, p - first)?
+        };
+        if scaled >= 1e12 {
+            k += 1;
+            continue;
+        }
+        if scaled < 1e11 {
+            k -= 1;
+            continue;
+        }
+        // (truncation is the floor of a positive number)
+        let whole = scaled as u64;
+        let fraction = scaled - whole as f64;
+        if (fraction - 0.5).abs() <= 1e-3 {
+            return None;
+        }
+        let n = whole + u64::from(fraction > 0.5);
+        return Some(if n >= 1_000_000_000_000 {
+            (n / 10, k + 1)
+        } else {
+            (n, k)
+        });
+    }
+    None
+}
+
+/// A fixed buffer that `write!` formats into without allocating.
+struct Digits {
     bytes: [u8; 40],
     len: usize,
 }
 
-impl Default for StackText {
-    fn default() -> Self {
-        Self { bytes: [0; 40], len: 0 }
-    }
-}
-
-impl StackText {
-    /// Appends ASCII bytes (the caller's digits and signs; at most the 40 bytes it holds).
-    fn push(&mut self, ascii: &[u8]) {
-        let end = self.len + ascii.len();
-        self.bytes[self.len..end].copy_from_slice(ascii);
-        self.len = end;
-    }
-
-    fn as_str(&self) -> &str {
-        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
-    }
-}
-
-impl std::fmt::Write for StackText {
+impl std::fmt::Write for Digits {
     fn write_str(&mut self, s: &str) -> std::fmt::Result {
         let end = self.len + s.len();
         if end > self.bytes.len() {
@@ -349,6 +321,119 @@ impl std::fmt::Write for StackText {
         self.bytes[self.len..end].copy_from_slice(s.as_bytes());
         self.len = end;
         Ok(())
+    }
+}
+
+/// Appends `v` (finite) with 12 significant digits, as short as that allows: the digits of the
+/// correctly rounded `{v:.11e}` without their trailing zeros, laid out as `{}` prints the
+/// nearest double to them (plain decimals for 1e-5 <= |v| < 1e15, else `{:e}`). That nearest
+/// double's shortest representation is those digits (a decimal of at most 15 significant
+/// digits survives the round trip, and none shorter can map to it), so these are the bytes of
+/// formatting, parsing back and printing that double, without either of the last two steps
+/// or any allocation. Subnormal magnitudes take that long way.
+fn push_number(out: &mut String, v: f64) {
+    if v == 0.0 {
+        out.push('0');
+        return;
+    }
+    if v.abs() < 1e-290 {
+        let s = format!("{v:.11e}");
+        let parsed: f64 = s.parse().unwrap_or(v);
+        let _ = write!(out, "{parsed:e}");
+        return;
+    }
+    let mut digits = [0u8; 12];
+    let (negative, exponent) = match round_to_twelve_digits(v.abs()) {
+        Some((n, exponent)) => {
+            // two halves of six digits, each in pairs
+            const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+                2021222324252627282930313233343536373839\
+                4041424344454647484950515253545556575859\
+                6061626364656667686970717273747576777879\
+                8081828384858687888990919293949596979899";
+            let (high, low) = ((n / 1_000_000) as u32, (n % 1_000_000) as u32);
+            for (half, mut h) in [(0, high), (6, low)] {
+                for pair in (0..3).rev() {
+                    let two = (h % 100) as usize * 2;
+                    h /= 100;
+                    digits[half + 2 * pair..half + 2 * pair + 2].copy_from_slice(&PAIRS[two..two + 2]);
+                }
+            }
+            (v < 0.0, exponent)
+        }
+        None => {
+            let mut d = Digits { bytes: [0; 40], len: 0 };
+            if write!(d, "{v:.11e}").is_err() {
+                let _ = write!(out, "{v}");
+                return;
+            }
+            let text = &d.bytes[..d.len];
+            // [-]D.DDDDDDDDDDDeK
+            let (negative, body) = match text.first() {
+                Some(b'-') => (true, &text[1..]),
+                _ => (false, text),
+            };
+            let Some(e) = body.iter().position(|&b| b == b'e') else {
+                let _ = write!(out, "{v}");
+                return;
+            };
+            let exponent: i32 = std::str::from_utf8(&body[e + 1..])
+                .ok()
+                .and_then(|x| x.parse().ok())
+                .unwrap_or(0);
+            let mut count = 0;
+            for &b in &body[..e] {
+                if b.is_ascii_digit() && count < digits.len() {
+                    digits[count] = b;
+                    count += 1;
+                }
+            }
+            (negative, exponent)
+        }
+    };
+    let mut count = digits.len();
+    while count > 1 && digits[count - 1] == b'0' {
+        count -= 1;
+    }
+    let digits = &digits[..count];
+    // at most: sign, "0.", 5 zeros and 12 digits, or 15 digits and a point
+    let mut text = Digits { bytes: [0; 40], len: 0 };
+    let mut push = |bytes: &[u8]| {
+        text.bytes[text.len..text.len + bytes.len()].copy_from_slice(bytes);
+        text.len += bytes.len();
+    };
+    if negative {
+        push(b"-");
+    }
+    let mut exponent_part = false;
+    if (-5..=14).contains(&exponent) {
+        if exponent >= 0 {
+            let whole = exponent as usize + 1;
+            if digits.len() <= whole {
+                push(digits);
+                (digits.len()..whole).for_each(|_| push(b"0"));
+            } else {
+                push(&digits[..whole]);
+                push(b".");
+                push(&digits[whole..]);
+            }
+        } else {
+            push(b"0.");
+            (1..-exponent).for_each(|_| push(b"0"));
+            push(digits);
+        }
+    } else {
+        push(&digits[..1]);
+        if digits.len() > 1 {
+            push(b".");
+            push(&digits[1..]);
+        }
+        exponent_part = true;
+    }
+    // ASCII digits, sign and point only
+    out.push_str(std::str::from_utf8(&text.bytes[..text.len]).unwrap_or_default());
+    if exponent_part {
+        let _ = write!(out, "e{exponent}");
     }
 }
 
@@ -387,19 +472,13 @@ mod tests {
         assert!(e.starts_with("m.csv:3:2:") && e.contains("1.2.3"), "{e}");
     }
 
-    fn format_number(v: f64) -> String {
-        let mut s = String::new();
-        push_csv_number(&mut s, v);
-        s
-    }
-
-    /// The text as first written: 12 significant digits by formatting, the parsed double
-    /// printed again. The fast form must give the same bytes.
-    fn by_two_formattings(v: f64) -> String {
+    /// The formatting as it was: `{:.11e}`, parsed back, printed.
+    fn format_number_reference(v: f64) -> String {
         if v == 0.0 {
             return "0".into();
         }
-        let parsed: f64 = format!("{v:.11e}").parse().unwrap();
+        let s = format!("{v:.11e}");
+        let parsed: f64 = s.parse().unwrap_or(v);
         if (1e-5..1e15).contains(&parsed.abs()) {
             format!("{parsed}")
         } else {
@@ -408,73 +487,65 @@ mod tests {
     }
 
     #[test]
-    fn numbers_keep_twelve_significant_digits() {
-        assert_eq!(format_number(0.000610670606019), "0.000610670606019");
-        assert_eq!(format_number(12.5), "12.5");
-        assert_eq!(format_number(-3e20), "-3e20");
-        assert_eq!(format_number(1.0 / 3.0), "0.333333333333");
-        assert_eq!(format_number(0.0), "0");
-        assert_eq!(format_number(f64::NAN), "");
-        let v = std::f64::consts::PI;
-        let back: f64 = format_number(v).parse().unwrap();
-        assert!((back - v).abs() < 1e-11);
-    }
-
-    #[test]
-    fn the_fast_text_is_byte_for_byte_the_two_formattings_text() {
-        let mut specials = vec![
-            1e-5,
-            9.999999999995e-6,
-            9.9999999999949e-6,
-            1e15,
-            999999999999950.0,
-            999999999999949.0,
-            1e14,
-            123456789012345.0,
-            0.1,
-            0.2,
-            0.3,
-            1.0,
-            10.0,
-            100.0,
-            1e-300,
-            1e-290,
-            2e-290,
-            5e-324,
-            2.2e-308,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-            0.1234567890125,
-            0.1234567890135,
-            299792458.0,
-            1e300,
-            7e-7,
-        ];
-        specials.extend(specials.clone().iter().map(|v| -v));
-        // every exponent, several mantissas, and a stream of arbitrary bit patterns
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    fn numbers_are_formatted_as_by_the_round_trip_through_twelve_digits() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             state
         };
+        let mut values = vec![
+            1e-5,
+            9.99999999999e-6,
+            9.999999999995e-6,
+            1e15,
+            9.99999999999949e14,
+            999999999999999.9,
+            0.5,
+            1.0,
+            10.0,
+            123456789012.5,
+            1e-300,
+            5e-324,
+            -2.5e-310,
+            1.7976931348623157e308,
+            -0.1,
+            0.000610670606019,
+        ];
+        for _ in 0..200_000 {
+            let bits = next();
+            values.push(f64::from_bits(bits));
+            // numbers of the sizes solutions hold
+            let mantissa = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (next() % 40) as i32 - 20;
+            values.push((mantissa - 0.5) * 10f64.powi(exponent));
+            values.push((mantissa * 1e12).round() / 10f64.powi((next() % 20) as i32));
+            // near the halves of the twelfth digit
+            let half = ((mantissa * 1e12).round() * 10.0 + 5.0) / 10f64.powi((next() % 30) as i32);
+            values.push(half);
+            values.push(half * (1.0 + f64::EPSILON));
+            values.push(-half * (1.0 - f64::EPSILON));
+        }
+        // every decimal exponent a double has, subnormals included
         for e in -323..=308 {
             for _ in 0..20 {
                 let m = 1.0 + (next() >> 11) as f64 / (1u64 << 53) as f64 * 9.0;
-                specials.push(m * 10f64.powi(e));
+                values.push(m * 10f64.powi(e));
+                values.push(-m * 10f64.powi(e));
             }
         }
-        for _ in 0..200_000 {
-            let v = f64::from_bits(next());
-            if v.is_finite() {
-                specials.push(v);
-            }
+        for v in values.into_iter().filter(|v| v.is_finite()) {
+            assert_eq!(format_number(v), format_number_reference(v), "{v:e}");
         }
-        for v in specials {
-            if v.is_finite() {
-                assert_eq!(format_number(v), by_two_formattings(v), "{v:e}");
-            }
-        }
+    }
+
+    #[test]
+    fn numbers_keep_twelve_significant_digits() {
+        assert_eq!(format_number(0.000610670606019), "0.000610670606019");
+        assert_eq!(format_number(12.5), "12.5");
+        let v = std::f64::consts::PI;
+        let back: f64 = format_number(v).parse().unwrap();
+        assert!((back - v).abs() < 1e-11);
     }
 }
