@@ -214,8 +214,9 @@ def test_gil_released_during_solve(planar):
     """While one thread is inside a solve, the main thread keeps running Python: between the
     solve's start and end the main thread's longest pause is a small part of the solve (were
     the GIL held, the main thread would not run at all in that interval)."""
-    # long enough (2,000 samples) that the solve takes well over the 30 ms the test needs
-    motion = mi.Motion.minimum_jerk(planar, [0.0, 0.3], [1.0, 1.8], 0.1, 0.5, 0.004, 8.0)
+    # long enough (7,500 samples) that the solve takes well over the 30 ms the test needs
+    # (2,000 samples took 30 ms once the quadrature's Newton search landed)
+    motion = mi.Motion.minimum_jerk(planar, [0.0, 0.3], [1.0, 1.8], 0.1, 0.5, 0.004, 30.0)
     started = threading.Event()
     span = []
 
