@@ -141,3 +141,32 @@ fn min_max_exact_meets_unpolished_clarabel() {
         assert!(difference <= 1e-3, "{name}: {difference:.1e}");
     }
 }
+
+/// The shoulder's bundled motions (DAS3 with its contacts, the conoid and the GH cone; the
+/// model's own criterion), static mode and with muscle dynamics: the fast path (the exact
+/// active set where the cone is not at its rim) against clarabel alone on every sample. Found
+/// 3.1e-5 N apart on one sample (abduction, static, pronator teres 1 on its bound against just
+/// above it) before the active set's bound test took the free value's 1e-9 N as well.
+#[test]
+fn the_shoulder_fast_path_and_clarabel_agree_on_every_sample() {
+    use myoinverse::shoulder;
+    let model = shoulder::shoulder().unwrap();
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA).unwrap();
+        for static_mode in [true, false] {
+            let fast = solve_with(&model, &motion, true, true, static_mode);
+            let clarabel = solve_with(&model, &motion, false, true, static_mode);
+            let d = &fast.diagnostics;
+            let difference = worst(&fast, &clarabel);
+            println!(
+                "shoulder {name}, static {static_mode}: fast path {}/{} samples, worst difference {difference:.1e}",
+                d.fast_path_solves, d.load_sharing_solves
+            );
+            assert!(d.infeasible.is_empty(), "{name}");
+            assert!(difference <= 1e-8, "shoulder {name}: {difference:.1e}");
+        }
+    }
+}

@@ -177,6 +177,7 @@ impl Polish {
             scale = scale.max((hessian[i] * forces[i] + gradient[i]).abs());
         }
         let dual_tol = 1e-7 * scale.max(1e-12);
+        let free_value = |i: usize| (self.lifted[i] - gradient[i]) / hessian[i];
         for i in 0..n {
             let value = match self.active[i] {
                 0 => (self.lifted[i] - gradient[i]) / hessian[i],
@@ -190,8 +191,12 @@ impl Polish {
             match self.active[i] {
                 0 if value < lower[i] - 1e-9 => return Verdict::Change(i, -1),
                 0 if value > upper[i] + 1e-9 => return Verdict::Change(i, 1),
-                s if s < 0 && slope < -dual_tol => return Verdict::Change(i, 0),
-                s if s > 0 && slope > dual_tol => return Verdict::Change(i, 0),
+                // a bound force stays on its bound while its free value would not leave it by
+                // more than a free force may cross one (1e-9 N), whatever the dual tolerance
+                // allows: otherwise a weak muscle's tiny slope let two exact answers differ by
+                // 3e-5 N (DAS3's abduction, pronator teres 1)
+                s if s < 0 && (slope < -dual_tol || free_value(i) > lower[i] + 1e-9) => return Verdict::Change(i, 0),
+                s if s > 0 && (slope > dual_tol || free_value(i) < upper[i] - 1e-9) => return Verdict::Change(i, 0),
                 _ => {}
             }
             self.candidate[i] = value.clamp(lower[i], upper[i]);
