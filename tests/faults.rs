@@ -108,11 +108,7 @@ fn biceps() -> WintersStarkMuscle {
         discrete: Default::default(),
         force_velocity: Arc::new(TangentForceVelocity::happee1994(1.2)),
         force_length: None,
-        series_elastic: Arc::new(ExponentialSeriesElastic {
-            fmax: 600.0,
-            stretch_at_fmax: 0.012,
-            shape: 3.0,
-        }),
+        series_elastic: Arc::new(ExponentialSeriesElastic::new(600.0, 0.012, 3.0)),
         parallel_elastic: None,
     }
 }

@@ -98,11 +98,9 @@ fn winters_stark(ws: &WintersStarkSpec, name: &str, at: &dyn Fn(&str, String) ->
         }
     };
     let series_elastic = match ws.series_elastic {
-        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => Arc::new(ExponentialSeriesElastic {
-            fmax,
-            stretch_at_fmax: stretch_at_fmax.0,
-            shape: shape.0,
-        }),
+        SeriesElasticSpec::Exponential { stretch_at_fmax, shape } => {
+            Arc::new(ExponentialSeriesElastic::new(fmax, stretch_at_fmax.0, shape.0))
+        }
     };
     let parallel_elastic = ws.parallel_elastic.as_ref().map(|pe| match *pe {
         ParallelElasticSpec::Exponential {

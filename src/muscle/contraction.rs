@@ -630,21 +630,18 @@ impl ContractionStep {
         work: &mut ContractionWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
-        if work.nodes > 0 && work.slopes.iter().all(|s| s.is_finite() && *s > 0.0) {
-            let found = self
-                .newton_search(muscle, force, lower, upper, work, counters)
-                .map_err(|e| Error::invalid(format!("the active-state search for F = {force:.6} N failed: {e}")))?;
-            counters.count_search(found.2);
-            return Ok(found);
+        let found = if work.nodes > 0 && work.slopes.iter().all(|s| s.is_finite() && *s > 0.0) {
+            self.newton_search(muscle, force, lower, upper, work, counters)
+        } else {
+            increasing_root(
+                |a| self.simulate(muscle, a, work, counters).map(|(lce, f)| (f, lce)),
+                force,
+                lower,
+                upper,
+                ACTIVE_STATE_TOLERANCE,
+                MAX_SEARCH_ITERATIONS,
+            )
         }
-        let found = increasing_root(
-            |a| self.simulate(muscle, a, work, counters).map(|(lce, f)| (f, lce)),
-            force,
-            lower,
-            upper,
-            ACTIVE_STATE_TOLERANCE,
-            MAX_SEARCH_ITERATIONS,
-        )
         .map_err(|e| Error::invalid(format!("the active-state search for F = {force:.6} N failed: {e}")))?;
         counters.count_search(found.2);
         Ok(found)

@@ -76,58 +76,62 @@ pub trait ParallelElastic: Send + Sync + fmt::Debug {
 /// continuous for the solvers; the force there is negative and small.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExponentialSeriesElastic {
-    /// Force at `stretch_at_fmax` (N).
-    pub fmax: f64,
-    /// SE stretch at Fmax, SE_max (m).
-    pub stretch_at_fmax: f64,
-    /// Shape SE_sh (-).
-    pub shape: f64,
+    fmax: f64,
+    stretch_at_fmax: f64,
+    shape: f64,
+    /// Fmax / (exp(sh) - 1) (N), derived once: every curve function needs it.
+    scale: f64,
+    /// sh / SE_max (1/m).
+    rate: f64,
 }
 
 impl ExponentialSeriesElastic {
-    fn scale(&self) -> f64 {
-        self.fmax / shape_expm1(self.shape)
-    }
-}
-
-/// expm1(shape), remembered per thread for the last shape: the same bits as computing it,
-/// without a libm call in each of the curve's functions (a solve evaluates them millions of
-/// times, nearly always for the same shape).
-fn shape_expm1(shape: f64) -> f64 {
-    use std::cell::Cell;
-    thread_local! {
-        static LAST: Cell<(u64, f64)> = const { Cell::new((0, 0.0)) };
-    }
-    LAST.with(|last| {
-        let (bits, value) = last.get();
-        if bits == shape.to_bits() && bits != 0 {
-            value
-        } else {
-            let value = shape.exp_m1();
-            last.set((shape.to_bits(), value));
-            value
+    /// The curve with force `fmax` (N) at the stretch `stretch_at_fmax` SE_max (m) and shape
+    /// SE_sh `shape` (-).
+    pub fn new(fmax: f64, stretch_at_fmax: f64, shape: f64) -> Self {
+        Self {
+            fmax,
+            stretch_at_fmax,
+            shape,
+            scale: fmax / shape.exp_m1(),
+            rate: shape / stretch_at_fmax,
         }
-    })
+    }
+
+    /// Force at `stretch_at_fmax` (N).
+    pub fn fmax(&self) -> f64 {
+        self.fmax
+    }
+
+    /// SE stretch at Fmax, SE_max (m).
+    pub fn stretch_at_fmax(&self) -> f64 {
+        self.stretch_at_fmax
+    }
+
+    /// Shape SE_sh (-).
+    pub fn shape(&self) -> f64 {
+        self.shape
+    }
 }
 
 impl SeriesElastic for ExponentialSeriesElastic {
     fn force(&self, stretch: f64) -> f64 {
-        let k = self.shape / self.stretch_at_fmax;
+        let k = self.rate;
         if stretch >= 0.0 {
-            self.scale() * (k * stretch).exp_m1()
+            self.scale * (k * stretch).exp_m1()
         } else {
-            self.scale() * k * stretch
+            self.scale * k * stretch
         }
     }
 
     fn stiffness(&self, stretch: f64) -> f64 {
-        let k = self.shape / self.stretch_at_fmax;
-        self.scale() * k * (k * stretch.max(0.0)).exp()
+        let k = self.rate;
+        self.scale * k * (k * stretch.max(0.0)).exp()
     }
 
     fn force_and_stiffness(&self, stretch: f64) -> (f64, f64) {
         // one exponential for both: k scale e^{k l} = k (F + scale)
-        let (k, scale) = (self.shape / self.stretch_at_fmax, self.scale());
+        let (k, scale) = (self.rate, self.scale);
         if stretch >= 0.0 {
             let force = scale * (k * stretch).exp_m1();
             (force, k * (force + scale))
@@ -138,11 +142,11 @@ impl SeriesElastic for ExponentialSeriesElastic {
 
     /// On the exponential, (F + scale) expm1(k change): one exponential, no cancellation.
     fn force_difference(&self, stretch: f64, force: f64, change: f64) -> f64 {
-        let k = self.shape / self.stretch_at_fmax;
+        let k = self.rate;
         if stretch >= 0.0 && stretch + change >= 0.0 {
-            (force + self.scale()) * (k * change).exp_m1()
+            (force + self.scale) * (k * change).exp_m1()
         } else if stretch < 0.0 && stretch + change < 0.0 {
-            self.scale() * k * change
+            self.scale * k * change
         } else {
             self.force(stretch + change) - force
         }
@@ -156,9 +160,9 @@ impl SeriesElastic for ExponentialSeriesElastic {
     /// On the exponential, all at once through a polynomial expm1 ([`expm1_lanes`]) that the
     /// compiler vectorises (libm's is a call per point); elsewhere one by one.
     fn force_differences(&self, stretch: f64, force: f64, changes: &[f64], out: &mut [f64]) {
-        let k = self.shape / self.stretch_at_fmax;
+        let k = self.rate;
         if stretch >= 0.0 && changes.iter().all(|&c| stretch + c >= 0.0 && (k * c).abs() <= 700.0) {
-            let factor = force + self.scale();
+            let factor = force + self.scale;
             for (difference, &change) in out.iter_mut().zip(changes) {
                 *difference = factor * expm1_lanes(k * change);
             }
@@ -180,7 +184,7 @@ impl SeriesElastic for ExponentialSeriesElastic {
         out: &mut [f64],
     ) {
         if stretch >= 0.0 && changes.iter().all(|&c| stretch + c >= 0.0) {
-            let scale = self.scale();
+            let scale = self.scale;
             let at = force + scale;
             for (difference, &force_change) in out.iter_mut().zip(force_changes) {
                 *difference = -scale * force_change / ((at + force_change) * at);
@@ -197,7 +201,7 @@ impl SeriesElastic for ExponentialSeriesElastic {
     /// 1 on the tangent below zero stretch.
     fn force_per_stiffness_slope(&self, stretch: f64, force: f64) -> f64 {
         if stretch >= 0.0 {
-            let scale = self.scale();
+            let scale = self.scale;
             scale / (force + scale)
         } else {
             1.0
@@ -205,8 +209,8 @@ impl SeriesElastic for ExponentialSeriesElastic {
     }
 
     fn stretch(&self, force: f64) -> f64 {
-        let k = self.shape / self.stretch_at_fmax;
-        let x = force / self.scale();
+        let k = self.rate;
+        let x = force / self.scale;
         if x >= 0.0 {
             x.ln_1p() / k
         } else {
@@ -289,11 +293,7 @@ mod tests {
     use super::*;
 
     fn paper_se() -> ExponentialSeriesElastic {
-        ExponentialSeriesElastic {
-            fmax: 2500.0,
-            stretch_at_fmax: 0.0201,
-            shape: 3.0,
-        }
+        ExponentialSeriesElastic::new(2500.0, 0.0201, 3.0)
     }
 
     #[test]

@@ -484,11 +484,7 @@ pub(crate) mod tests {
             discrete: DiscreteAnalogue::default(),
             force_velocity: Arc::new(TangentForceVelocity::happee1994(1.0)),
             force_length: None,
-            series_elastic: Arc::new(ExponentialSeriesElastic {
-                fmax: 2500.0,
-                stretch_at_fmax: 0.0201,
-                shape: 3.0,
-            }),
+            series_elastic: Arc::new(ExponentialSeriesElastic::new(2500.0, 0.0201, 3.0)),
             parallel_elastic: None,
         }
     }
