@@ -68,6 +68,9 @@ pub fn force_ratios(solution: &Solution, reference_force: &[f64]) -> Result<Vec<
 }
 
 /// The round trip: the inputs found, forward-simulated from rest, against the motion.
+///
+/// A simulation that stops early (`simulation.stopped`: it diverged until the integrator gave
+/// up) gives the errors over the motion's samples it reached.
 #[derive(Debug, Clone)]
 pub struct RoundTrip {
     /// Largest |q_simulated - q_motion| over samples and DOFs (rad or m).
@@ -200,10 +203,13 @@ pub fn round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result
 /// tension as the solution found it (linear between its samples), so the round trip asks
 /// whether the inputs and those forces reproduce the motion.
 pub fn round_trip_with(model: &Model, solution: &Solution, motion: &Motion, ties: Ties) -> Result<RoundTrip> {
-    let (inputs, options) = round_trip_set_up(model, solution, motion, ties)?;
-    let s = motion.samples();
+    let (inputs, mut options) = round_trip_set_up(model, solution, motion, ties)?;
+    options.keep_partial = true;
     let simulation = simulate(model, &inputs, &options)?;
     let grid = &simulation.motion;
+    // the motion's samples the simulation reached (all of them unless it stopped)
+    let reached = grid.time.last().copied().unwrap_or(f64::NEG_INFINITY) + 1e-9 * options.dt;
+    let s = motion.time.partition_point(|&t| t <= reached).max(1);
     let m = motion.dofs();
     let mut q = vec![0.0; m];
     let mut worst = 0.0f64;
@@ -218,7 +224,7 @@ pub fn round_trip_with(model: &Model, solution: &Solution, motion: &Motion, ties
         }
     }
     let dof_rms_error = squares.iter().map(|v| (v / s as f64).sqrt()).collect();
-    let constraint_rms = constraint_rms(solution, &simulation);
+    let constraint_rms = constraint_rms(solution, &simulation, reached);
     if !worst.is_finite() {
         return Err(Error::invalid(format!(
             "the round trip's simulation left the finite numbers (largest angle error {worst})"
@@ -234,8 +240,9 @@ pub fn round_trip_with(model: &Model, solution: &Solution, motion: &Motion, ties
 }
 
 /// Per unknown of the solution: RMS (N) of the simulation's force, linear between its samples,
-/// minus the solution's, over the solution's samples with finite values (NaN when none).
-fn constraint_rms(solution: &Solution, simulation: &Simulation) -> Vec<f64> {
+/// minus the solution's, over the solution's samples up to `reached` (s) with finite values (NaN
+/// when none).
+fn constraint_rms(solution: &Solution, simulation: &Simulation, reached: f64) -> Vec<f64> {
     let (u, v) = (solution.constraint_names.len(), simulation.constraint_names.len());
     let grid = &simulation.motion.time;
     solution
@@ -249,7 +256,7 @@ fn constraint_rms(solution: &Solution, simulation: &Simulation) -> Vec<f64> {
             let (mut sum, mut count) = (0.0, 0usize);
             for j in 0..solution.samples() {
                 let (t, inverse) = (solution.time[j], solution.constraint_force[j * u + i]);
-                if !inverse.is_finite() || grid.is_empty() {
+                if !inverse.is_finite() || grid.is_empty() || t > reached {
                     continue;
                 }
                 let b = grid

@@ -1,9 +1,11 @@
 //! The checks of a solution against its data: the round trip compares at the motion's own
-//! times (also non-uniform ones), and a ratio or RMS that does not exist is an error, not NaN.
+//! times (also non-uniform ones), a ratio or RMS that does not exist is an error, not NaN, and
+//! a simulation that fails part-way keeps what it reached when asked (as the round trip asks).
 
 mod common;
 
 use myoinverse::compare::{force_ratios, input_rms, round_trip};
+use myoinverse::forward::{simulate, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::{Model, Motion};
 
@@ -70,4 +72,31 @@ fn ratios_and_rms_that_do_not_exist_are_errors() {
     let inputs = common::triphasic_inputs(&model);
     let e = input_rms(&s, &inputs).unwrap_err().to_string();
     assert!(e.contains("no determined input"), "{e}");
+}
+
+/// A simulation whose integration fails part-way (here: an interval needing more steps than
+/// allowed, where the triphasic inputs' first block sets in) is an error by default; with
+/// `keep_partial` it returns the samples reached, every series as long as its time, and says
+/// why it stopped, so a round trip that diverges late still reports its errors up to there.
+#[test]
+fn a_simulation_that_fails_part_way_keeps_its_samples_when_asked() {
+    let model = Model::happee1994_arm();
+    let inputs = common::triphasic_inputs(&model);
+    let mut options = SimulationOptions::new(1, 0.01, 0.7);
+    let full = simulate(&model, &inputs, &options).unwrap();
+    options.tolerances.max_steps = 12;
+    let message = simulate(&model, &inputs, &options).unwrap_err().to_string();
+    options.keep_partial = true;
+    let part = simulate(&model, &inputs, &options).unwrap();
+    let reached = part.motion.time.len();
+    let (n, total) = (model.muscles.len(), full.motion.time.len());
+    println!("stopped after {reached} of {total} samples: {message}");
+    assert!(reached > 1 && reached < total, "{reached} of {total}");
+    assert_eq!(part.stopped.as_deref(), Some(message.as_str()));
+    assert!(full.stopped.is_none());
+    assert_eq!((part.motion.position.len(), part.motion.external.len()), (reached, reached));
+    assert_eq!((part.force.len(), part.input.len()), (reached * n, reached * n));
+    assert!(part.states.values.iter().all(|v| v.len() == reached * n));
+    // the samples reached are the full simulation's (the same steps up to the failure)
+    assert_eq!(part.motion.position[..], full.motion.position[..reached]);
 }

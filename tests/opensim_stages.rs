@@ -64,8 +64,13 @@ const ELEMENTS: [Element; 4] = [
     ),
 ];
 
-/// The RON dynamics of element `k` with the paper's stages (T_ne 40 ms).
+/// The RON dynamics of element `k` with the paper's stages (T_ne 40 ms) and discrete analogue.
 fn staged(k: usize) -> String {
+    staged_with(k, "paper")
+}
+
+/// The RON dynamics of element `k` with the paper's stages and the discrete analogue `discrete`.
+fn staged_with(k: usize, discrete: &str) -> String {
     let Element {
         fmax,
         lopt,
@@ -81,7 +86,8 @@ fn staged(k: usize) -> String {
         "Schutte1993(max_isometric_force: {fmax}, optimal_fiber_length: {lopt}, tendon_slack_length: {slack}, \
          pennation_angle_at_optimal: {pennation}, activation1: {a1}, activation2: {a2}, \
          passive_force_length_curve: {DAS3_PASSIVE}, \
-         activation: Happee1994(excitation_time: 0.04, activation_time: {tact}, deactivation_time: {tdeact}))"
+         activation: Happee1994(excitation_time: 0.04, activation_time: {tact}, deactivation_time: {tdeact}, \
+         discrete: {discrete}))"
     )
 }
 
@@ -94,6 +100,11 @@ fn length(k: usize) -> f64 {
 
 /// A one-DOF model of the four staged elements, element k with moment arm `arms[k]` (m).
 fn model(arms: [f64; 4]) -> Model {
+    model_with(arms, "paper")
+}
+
+/// [`model`] with the discrete analogue `discrete`.
+fn model_with(arms: [f64; 4], discrete: &str) -> Model {
     let muscles: Vec<String> = (0..4)
         .map(|k| {
             format!(
@@ -101,7 +112,7 @@ fn model(arms: [f64; 4]) -> Model {
                 ELEMENTS[k].name,
                 length(k),
                 arms[k],
-                staged(k)
+                staged_with(k, discrete)
             )
         })
         .collect();
@@ -135,7 +146,8 @@ fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags(
     }
     // the same element without the field keeps Schutte's one activation state
     let own = staged(0).replace(
-        ", activation: Happee1994(excitation_time: 0.04, activation_time: 0.0264, deactivation_time: 0.0835)",
+        ", activation: Happee1994(excitation_time: 0.04, activation_time: 0.0264, deactivation_time: 0.0835, \
+         discrete: paper)",
         "",
     );
     let text = format!(
@@ -151,10 +163,17 @@ fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags(
 /// them, and the stage-by-stage inverse (fibre stage by search, then the active state and the
 /// excitation in closed form) gives back each step's states and input to 1e-10, over rises,
 /// falls, rest, stretch and shortening and DT from 1 to 20 ms (E and the input to 1e-10 times
-/// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne).
+/// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne),
+/// with the paper's discrete analogue and the switching one.
 #[test]
 fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
-    let model = model([0.02; 4]);
+    for discrete in ["paper", "switching"] {
+        inverse_meets_discrete_step(discrete);
+    }
+}
+
+fn inverse_meets_discrete_step(discrete: &str) {
+    let model = model_with([0.02; 4], discrete);
     let (mut inside, mut worst) = (0, 0.0f64);
     for k in 0..4 {
         let d = dynamics(&model, k);
@@ -176,7 +195,7 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
                     lengths: [l0, l0 + dl * dt / 0.01],
                     dt,
                 };
-                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
+                let label = format!("{discrete}: {} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
                 let (mut next, mut back) = ([0.0; 3], [0.0; 3]);
                 let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
                 for (u, bound) in [(0.0, bounds.lower), (1.0, bounds.upper)] {
@@ -206,7 +225,7 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
             }
         }
     }
-    println!("{inside} inversions, largest miss {worst:.1e} (E and u scaled by DT / (DT + 0.1 s))");
+    println!("{discrete}: {inside} inversions, largest miss {worst:.1e} (E and u scaled by DT / (DT + 0.1 s))");
     assert!(inside >= 300, "only {inside} forces strictly inside their bounds");
 }
 
@@ -320,5 +339,48 @@ fn a_dynamic_solve_writes_the_excitation_and_active_state() {
         "{} {}",
         times[10],
         t[10]
+    );
+}
+
+/// `discrete: switching` reaches the stages: where E falls through A inside the interval the
+/// step differs from the paper analogue's (which holds E_{k+1}, above A, with T_act for the
+/// whole interval, where the switching one takes E falling through A and T_deact beyond it); `discrete: path`, an analogue of the CE/SE stage that OpenSim's fibres do not
+/// take, is refused with the file's location and the way out.
+#[test]
+fn the_switching_analogue_reaches_the_stages_and_path_is_refused() {
+    let (paper, switching) = (model([0.02; 4]), model_with([0.02; 4], "switching"));
+    for k in 0..4 {
+        let l0 = length(k);
+        let force = |model: &Model| {
+            let d = dynamics(model, k);
+            let mut work = d.new_work();
+            let mut history = [0.0; 3];
+            d.stationary_state(0.5, l0, &mut history);
+            // input 0: E_{k+1} = 0.7 (1 - c_ne) = 0.55 > A, falling through A within the interval
+            history[0] = 0.7;
+            let interval = Interval {
+                history: &history,
+                lengths: [l0, l0],
+                dt: 0.01,
+            };
+            let mut next = [0.0; 3];
+            let f = d.discrete_step(&interval, 0.0, &mut work, &mut next).unwrap();
+            (f, next[1])
+        };
+        let ((f_paper, a_paper), (f_switching, a_switching)) = (force(&paper), force(&switching));
+        // the paper's A rises towards the held E with T_act; the switching one follows the
+        // falling line, above the held E before the crossing and below it after
+        assert!(a_paper > 0.5 && (a_switching - a_paper).abs() > 1e-5, "{k}: A {a_paper} vs {a_switching}");
+        assert!((f_switching - f_paper).abs() > 1e-9 * f_paper, "{k}: F {f_paper} vs {f_switching}");
+    }
+    let text = format!(
+        "(name: \"staged\", skeleton: SingleJoint(dof: \"q\", inertia: 0.05), muscles: [(name: \"m\",\n \
+         path: ConstantMomentArms(length_at_zero: 0.1, moment_arms: {{\"q\": 0.02}}),\n dynamics: {})])",
+        staged_with(0, "path")
+    );
+    let message = Model::from_ron(&text, "<path test>").unwrap_err().to_string();
+    assert!(
+        message.contains("<path test>") && message.contains("discrete: path") && message.contains("switching"),
+        "{message}"
     );
 }

@@ -108,9 +108,10 @@ enum Command {
         /// Invert the muscle in one stage instead of three (for comparison).
         #[arg(long)]
         one_stage: bool,
-        /// Discrete analogue of the Winters-Stark muscles, overriding the model's: `paper`
-        /// (Table 1, the default), `switching` (through the E = A switch) or `path` (the CE/SE
-        /// stage along A's path).
+        /// Discrete analogue of the Winters-Stark muscles and of OpenSim muscles with the paper's
+        /// stages (`activation: Happee1994(..)`), overriding the model's: `paper` (Table 1, the
+        /// default), `switching` (through the E = A switch) or `path` (the CE/SE stage along A's
+        /// path; Winters-Stark only).
         #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
         /// How the CE/SE simulations integrate over a sample interval: `stretch-quadrature`

@@ -75,6 +75,10 @@ pub fn ties_from(
 pub fn write_round_trip(model: &Model, solution: &Solution, motion: &Motion, path: &Path, ties: Ties) -> Result<()> {
     let trip = round_trip_with(model, solution, motion, ties)?;
     trip.simulation.to_table().write(path)?;
+    if let Some(why) = &trip.simulation.stopped {
+        let reached = trip.simulation.motion.time.last().copied().unwrap_or(f64::NAN);
+        println!("round trip: the simulation stopped after t = {reached} s ({why}); the errors below are up to there");
+    }
     println!(
         "round trip: largest position error {:.3e} (rad or m), wrote {}",
         trip.max_position_error,

@@ -46,6 +46,12 @@ pub struct SimulationOptions {
     /// on the surface only to its own accuracy (the bundled shoulder motions to 0.5 mm), and a
     /// point that close is held (pushed, never pulled) onto the surface at the Baumgarte rate.
     pub contact_tolerance: f64,
+    /// When the integration fails after the first sample (a step below the smallest, a state
+    /// not finite, a contact problem without answer), return the samples up to the failure with
+    /// [`Simulation::stopped`] saying why, instead of the error. Default false: a failure is an
+    /// error. The round trip sets it, so that a simulation that diverges late still reports its
+    /// errors up to there.
+    pub keep_partial: bool,
 }
 
 impl SimulationOptions {
@@ -68,6 +74,7 @@ impl SimulationOptions {
             length_limits: Vec::new(),
             contact_stabilisation: 100.0,
             contact_tolerance: 1e-3,
+            keep_partial: false,
         }
     }
 }
@@ -117,6 +124,10 @@ pub struct Simulation {
     /// Per sample: every cone's s (as [`crate::inverse::Solution::cone_values`], from the
     /// forward forces), cone after cone.
     pub cone_values: Vec<f64>,
+    /// With [`SimulationOptions::keep_partial`]: why the integration stopped before the
+    /// duration's end, the samples holding the movement up to the last one reached. `None`
+    /// when it ran to the end.
+    pub stopped: Option<String>,
 }
 
 impl Simulation {
@@ -335,6 +346,7 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
         cone_names: s.constraints.cones().0,
         cone_dims: s.constraints.cones().1,
         cone_values: Vec::new(),
+        stopped: None,
     };
     let mut unknowns = Vec::new();
     let mut dx = vec![0.0; x.len()];
@@ -347,13 +359,30 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
             let t_prev = options.start + (j - 1) as f64 * options.dt;
             let mut a = t_prev;
             let breaks = inputs.time.iter().copied().filter(|&b| b > t_prev && b < t);
+            let mut outcome: Result<()> = Ok(());
             for b in breaks.chain(std::iter::once(t)) {
-                km.integrate(|tt, y, d| rhs(model, inputs, tt, y, d, &mut s), a, b, &mut x, h)
-                    .map_err(|e| Error::invalid(format!("forward simulation: {e}")))?;
+                outcome = km
+                    .integrate(|tt, y, d| rhs(model, inputs, tt, y, d, &mut s), a, b, &mut x, h)
+                    .map(|_| ())
+                    .map_err(|e| Error::invalid(format!("forward simulation: {e}")));
+                if outcome.is_err() {
+                    break;
+                }
                 h = km.last_step;
                 a = b;
             }
-            if let Some(e) = s.failure.take() {
+            let outcome = match (outcome, s.failure.take()) {
+                (Err(e), _) | (Ok(()), Some(e)) => Err(e),
+                (Ok(()), None) if x.iter().any(|v| !v.is_finite()) => Err(Error::invalid(format!(
+                    "forward simulation: a state is not finite at t = {t} s"
+                ))),
+                (Ok(()), None) => Ok(()),
+            };
+            if let Err(e) = outcome {
+                if options.keep_partial {
+                    sim.stopped = Some(e.to_string());
+                    break;
+                }
                 return Err(e);
             }
         }
@@ -399,6 +428,12 @@ pub fn simulate(model: &Model, inputs: &Inputs, options: &SimulationOptions) -> 
                 "forward simulation: a state is not finite at t = {t} s"
             )));
         }
+    }
+    if sim.stopped.is_some() {
+        // a partial simulation's samples: every series as long as its time
+        let reached = sim.motion.time.len();
+        sim.states.truncate(reached);
+        sim.motion.external.truncate(reached * m);
     }
     sim.evaluations = s.evaluations;
     sim.contact_inexact = s.constraints.inexact;

@@ -106,8 +106,9 @@ impl Model {
     }
 
     /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
-    /// with the discrete analogue `discrete` whatever the file says (the command line's
-    /// `--discrete`).
+    /// and every Schutte1993 muscle with the paper's stages (`activation: Happee1994(..)`) with
+    /// the discrete analogue `discrete` whatever the file says (the command line's
+    /// `--discrete`; `path` is refused for the latter).
     pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
         Self::load_with_discrete_and(name_or_path, discrete, &crate::osim::ImportOptions::default())
     }
@@ -134,8 +135,13 @@ impl Model {
             parse_spec(&text, &source)?
         };
         for muscle in &mut spec.muscles {
-            if let spec::DynamicsSpec::WintersStark(ws) = &mut muscle.dynamics {
-                ws.discrete = discrete;
+            match &mut muscle.dynamics {
+                spec::DynamicsSpec::WintersStark(ws) => ws.discrete = discrete,
+                spec::DynamicsSpec::Schutte1993(spec::SchutteSpec {
+                    activation: spec::ActivationSpec::Happee1994(h),
+                    ..
+                }) => h.discrete = discrete,
+                _ => {}
             }
         }
         // the RON text locates compile errors; an import's spec has no RON text

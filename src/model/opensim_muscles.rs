@@ -4,11 +4,11 @@
 use super::spec::{ActivationSpec, SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
 use crate::muscle::opensim::{
     DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, Schutte1993Muscle, SchutteActivation, SchutteCurves,
-    SchutteForceVelocity, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation, ThelenActiveForceLength,
+    SchutteForceVelocity, SwitchingActivation, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation, ThelenActiveForceLength,
     ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon,
     ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
 };
-use crate::muscle::{ActivationDynamics, FirstOrderActivation, MuscleDynamics};
+use crate::muscle::{ActivationDynamics, DiscreteAnalogue, FirstOrderActivation, MuscleDynamics};
 use crate::{Error, Result};
 
 use std::f64::consts::FRAC_PI_2;
@@ -190,15 +190,33 @@ pub(crate) fn schutte(s: &SchutteSpec, name: &str, at: At) -> Result<Box<dyn Mus
     let muscle = schutte_own(s, name, at)?;
     Ok(match s.activation {
         ActivationSpec::OpenSim => Box::new(muscle),
-        ActivationSpec::Happee1994(h) => Box::new(OpenSimMuscle {
-            activation: ActivationDynamics {
+        ActivationSpec::Happee1994(h) => {
+            let dynamics = ActivationDynamics {
                 excitation_time: h.excitation_time.0,
                 activation_time: h.activation_time.0,
                 deactivation_time: h.deactivation_time.0,
                 minimal_active_state: 0.0,
-            },
-            fibre: muscle.fibre,
-        }),
+            };
+            match h.discrete {
+                DiscreteAnalogue::Paper => Box::new(OpenSimMuscle {
+                    activation: dynamics,
+                    fibre: muscle.fibre,
+                }),
+                DiscreteAnalogue::Switching => Box::new(OpenSimMuscle {
+                    activation: SwitchingActivation(dynamics),
+                    fibre: muscle.fibre,
+                }),
+                DiscreteAnalogue::Path => {
+                    return Err(at(
+                        "activation",
+                        format!(
+                            "muscle `{name}`: discrete: path follows the active state through the CE/SE stage, \
+                             which OpenSim's fibres do not take; use `paper` or `switching`"
+                        ),
+                    ))
+                }
+            }
+        }
     })
 }
 

@@ -261,6 +261,15 @@ pub struct Happee1994ActivationSpec {
     /// Active-state decay time constant T_deact (s), used while E <= A; default 0.050.
     #[serde(default = "default_deactivation_time")]
     pub deactivation_time: Positive,
+    /// The discrete analogue of the two stages the inverse inverts: `paper` (the default, Table
+    /// 1) or `switching` (the E = A crossing located inside the interval); `path` changes the
+    /// fibre's stage and has no OpenSim form.
+    #[serde(default, skip_serializing_if = "is_paper")]
+    pub discrete: crate::muscle::DiscreteAnalogue,
+}
+
+fn is_paper(discrete: &crate::muscle::DiscreteAnalogue) -> bool {
+    *discrete == crate::muscle::DiscreteAnalogue::Paper
 }
 
 fn default_excitation_time() -> Positive {

@@ -46,6 +46,12 @@ impl StateSeries {
         }
     }
 
+    /// Keeps the first `samples` samples (a simulation that stopped early).
+    pub fn truncate(&mut self, samples: usize) {
+        let len = samples * self.muscles;
+        self.values.iter_mut().for_each(|v| v.truncate(len));
+    }
+
     /// The samples x muscles matrix of the state `name`, if any muscle has it.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         self.names

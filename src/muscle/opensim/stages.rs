@@ -119,18 +119,76 @@ impl ActivationStages for ActivationDynamics {
     }
 
     fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]) {
-        rates[E] = self.excitation_rate(input, state[E]);
-        rates[A] = self.active_state_rate(state[E], state[A]);
+        paper_rates(self, input, state, rates);
     }
 
     fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) {
-        (next[E], next[A]) = DiscreteAnalogue::Paper.step(self, history[E], history[A], input, dt);
+        analogue_step(self, DiscreteAnalogue::Paper, history, input, dt, next);
     }
 
     fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
-        let (excitation, input) = DiscreteAnalogue::Paper.invert(self, history[E], history[A], activation, dt);
-        next[E] = excitation;
-        next[A] = activation;
-        Ok(input)
+        Ok(analogue_invert(self, DiscreteAnalogue::Paper, history, activation, dt, next))
     }
+}
+
+/// The paper's excitation and active-state stages with the switching discrete analogue
+/// ([`DiscreteAnalogue::Switching`]): the same states, lags and continuous model as
+/// [`ActivationDynamics`]'s stages, but the active-state step takes E linear over its interval
+/// (through E_{i-2} at the middle, with the slope of the last two excitations) and uses T_act and
+/// T_deact on either side of the E = A crossing located inside the interval. The fibre's stage is
+/// unchanged (A held over its interval): the `path` analogue, which changes that stage, has no
+/// OpenSim form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwitchingActivation(pub ActivationDynamics);
+
+impl ActivationStages for SwitchingActivation {
+    fn layout(&self) -> &'static StateLayout {
+        &PAPER
+    }
+
+    fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]) {
+        paper_rates(&self.0, input, state, rates);
+    }
+
+    fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) {
+        analogue_step(&self.0, DiscreteAnalogue::Switching, history, input, dt, next);
+    }
+
+    fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
+        Ok(analogue_invert(&self.0, DiscreteAnalogue::Switching, history, activation, dt, next))
+    }
+}
+
+/// The continuous excitation and active-state rates (1/s).
+fn paper_rates(dynamics: &ActivationDynamics, input: f64, state: &[f64], rates: &mut [f64]) {
+    rates[E] = dynamics.excitation_rate(input, state[E]);
+    rates[A] = dynamics.active_state_rate(state[E], state[A]);
+}
+
+/// The excitation and active-state step of `analogue` with `input` held.
+fn analogue_step(
+    dynamics: &ActivationDynamics,
+    analogue: DiscreteAnalogue,
+    history: &[f64],
+    input: f64,
+    dt: f64,
+    next: &mut [f64],
+) {
+    (next[E], next[A]) = analogue.step(dynamics, history[E], history[A], input, dt);
+}
+
+/// The step's inverse of `analogue`: the next excitation into `next`, with `activation`; returns
+/// the input.
+fn analogue_invert(
+    dynamics: &ActivationDynamics,
+    analogue: DiscreteAnalogue,
+    history: &[f64],
+    activation: f64,
+    dt: f64,
+    next: &mut [f64],
+) -> f64 {
+    let (excitation, input) = analogue.invert(dynamics, history[E], history[A], activation, dt);
+    next[E] = excitation;
+    next[A] = activation;
+    input
 }
