@@ -94,7 +94,10 @@ fn a_simulation_that_fails_part_way_keeps_its_samples_when_asked() {
     assert!(reached > 1 && reached < total, "{reached} of {total}");
     assert_eq!(part.stopped.as_deref(), Some(message.as_str()));
     assert!(full.stopped.is_none());
-    assert_eq!((part.motion.position.len(), part.motion.external.len()), (reached, reached));
+    assert_eq!(
+        (part.motion.position.len(), part.motion.external.len()),
+        (reached, reached)
+    );
     assert_eq!((part.force.len(), part.input.len()), (reached * n, reached * n));
     assert!(part.states.values.iter().all(|v| v.len() == reached * n));
     // the samples reached are the full simulation's (the same steps up to the failure)

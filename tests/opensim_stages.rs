@@ -370,8 +370,14 @@ fn the_switching_analogue_reaches_the_stages_and_path_is_refused() {
         let ((f_paper, a_paper), (f_switching, a_switching)) = (force(&paper), force(&switching));
         // the paper's A rises towards the held E with T_act; the switching one follows the
         // falling line, above the held E before the crossing and below it after
-        assert!(a_paper > 0.5 && (a_switching - a_paper).abs() > 1e-5, "{k}: A {a_paper} vs {a_switching}");
-        assert!((f_switching - f_paper).abs() > 1e-9 * f_paper, "{k}: F {f_paper} vs {f_switching}");
+        assert!(
+            a_paper > 0.5 && (a_switching - a_paper).abs() > 1e-5,
+            "{k}: A {a_paper} vs {a_switching}"
+        );
+        assert!(
+            (f_switching - f_paper).abs() > 1e-9 * f_paper,
+            "{k}: F {f_paper} vs {f_switching}"
+        );
     }
     let text = format!(
         "(name: \"staged\", skeleton: SingleJoint(dof: \"q\", inertia: 0.05), muscles: [(name: \"m\",\n \

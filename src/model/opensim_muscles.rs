@@ -4,9 +4,9 @@
 use super::spec::{ActivationSpec, SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
 use crate::muscle::opensim::{
     DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, Schutte1993Muscle, SchutteActivation, SchutteCurves,
-    SchutteForceVelocity, SwitchingActivation, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation, ThelenActiveForceLength,
-    ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon,
-    ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
+    SchutteForceVelocity, SwitchingActivation, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation,
+    ThelenActiveForceLength, ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength,
+    ThelenDeprecatedTendon, ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
 };
 use crate::muscle::{ActivationDynamics, DiscreteAnalogue, FirstOrderActivation, MuscleDynamics};
 use crate::{Error, Result};

@@ -127,7 +127,14 @@ impl ActivationStages for ActivationDynamics {
     }
 
     fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
-        Ok(analogue_invert(self, DiscreteAnalogue::Paper, history, activation, dt, next))
+        Ok(analogue_invert(
+            self,
+            DiscreteAnalogue::Paper,
+            history,
+            activation,
+            dt,
+            next,
+        ))
     }
 }
 
@@ -155,7 +162,14 @@ impl ActivationStages for SwitchingActivation {
     }
 
     fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
-        Ok(analogue_invert(&self.0, DiscreteAnalogue::Switching, history, activation, dt, next))
+        Ok(analogue_invert(
+            &self.0,
+            DiscreteAnalogue::Switching,
+            history,
+            activation,
+            dt,
+            next,
+        ))
     }
 }
 
