@@ -146,7 +146,10 @@ fn min_max_exact_meets_unpolished_clarabel() {
 /// model's own criterion), static mode and with muscle dynamics: the fast path (the exact
 /// active set where the cone is not at its rim) against clarabel alone on every sample. Found
 /// 3.1e-5 N apart on one sample (abduction, static, pronator teres 1 on its bound against just
-/// above it) before the active set's bound test took the free value's 1e-9 N as well.
+/// above it) before the active set's bound test took the free value's 1e-9 N as well; and 1e-4
+/// apart from the abduction's 98th sample on (dynamic) once the fast path took the samples with
+/// fixed elements, where clarabel's answer had stayed unpolished (the refinement from it needed
+/// more changes than it was allowed).
 #[test]
 fn the_shoulder_fast_path_and_clarabel_agree_on_every_sample() {
     use myoinverse::shoulder;
@@ -167,6 +170,15 @@ fn the_shoulder_fast_path_and_clarabel_agree_on_every_sample() {
             );
             assert!(d.infeasible.is_empty(), "{name}");
             assert!(difference <= 1e-8, "shoulder {name}: {difference:.1e}");
+            // with dynamics some elements' tendons stay slack at u = 0 and 1 (both bounds 0 N),
+            // which the activation-normalised criterion gives no curvature: fixed, they must not
+            // keep the sample from the exact active set (39-41 of 101 samples before)
+            assert!(
+                d.fast_path_solves * 100 >= 95 * d.load_sharing_solves,
+                "shoulder {name}, static {static_mode}: fast path {}/{}",
+                d.fast_path_solves,
+                d.load_sharing_solves
+            );
         }
     }
 }

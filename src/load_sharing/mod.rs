@@ -276,6 +276,7 @@ impl LoadSharing {
         self.upper[n..].copy_from_slice(&sample.upper);
         self.hessian[n..].copy_from_slice(&sample.hessian);
         self.gradient[n..].copy_from_slice(&sample.gradient);
+        pin_fixed(&mut self.hessian, &mut self.gradient, &self.lower, &self.upper);
         for k in 0..m {
             self.rhs[k] = torque[k] - sample.known[k];
         }
@@ -419,6 +420,29 @@ fn inside(sample: &SampleConstraints, x: &[f64]) -> bool {
         let (margin, scale) = c.margin(x);
         margin >= -1e-12 * scale
     })
+}
+
+/// Gives a variable whose bounds coincide (to 1e-12 of their size) and which the criterion does
+/// not curve the curvature of the others' largest, with its own minimum at its lower bound.
+///
+/// Such a variable is fixed: a muscle whose tendon stays slack at u = 0 and u = 1 (both bounds 0
+/// N), which a criterion normalised by the force's range (`normalise: activation`) leaves without
+/// curvature. Any convex term on a fixed variable leaves the programme's answer as it is, and this
+/// one keeps the active-set fast path, which needs every curvature > 0, applicable (without it
+/// every shoulder sample with a slack tendon went to clarabel). Nothing changes for a criterion
+/// with no curvature at all (a linear programme).
+fn pin_fixed(hessian: &mut [f64], gradient: &mut [f64], lower: &[f64], upper: &[f64]) {
+    let largest = hessian.iter().copied().fold(0.0f64, f64::max);
+    if largest <= 0.0 {
+        return;
+    }
+    for i in 0..hessian.len() {
+        let fixed = upper[i] - lower[i] <= 1e-12 * lower[i].abs().max(upper[i].abs()).max(1.0);
+        if hessian[i] == 0.0 && fixed {
+            hessian[i] = largest;
+            gradient[i] = -largest * lower[i];
+        }
+    }
 }
 
 /// A force within 1e-9 N of a bound, or past it by rounding, is that bound.

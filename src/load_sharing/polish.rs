@@ -74,7 +74,12 @@ impl Polish {
                 0
             };
         }
-        self.refine(p, forces)
+        // from an interior point's answer the active set may be far from the optimum's (a
+        // muscle within clarabel's tolerance of a bound it should leave, one near a bound it
+        // should take); with one change per solve the refinement then needs more than the warm
+        // start's allowance: measured 300-odd changes on one sample of the shoulder's abduction
+        // (138 elements), where 2 n + 4 left clarabel's answer unpolished, 1e-4 off the optimum
+        self.refine(p, forces, 20 * n + 4)
     }
 
     /// The fast path: solves the problem from the active set of the last problem solved, without
@@ -84,7 +89,7 @@ impl Polish {
     /// When it returns true the result is the optimum: the programme is strictly convex, and
     /// the KKT conditions are sufficient for it.
     pub(crate) fn run_warm(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
-        self.warm && self.refine(p, forces)
+        self.warm && self.refine(p, forces, 2 * forces.len() + 4)
     }
 
     /// R' lambda of the last optimum found (dim variables): with it the multiplier of a bound
@@ -99,11 +104,11 @@ impl Polish {
     }
 
     /// Active-set refinement from `self.active`: fix a free force that leaves its bounds, free a
-    /// bound force whose multiplier has the wrong sign, until every KKT condition holds.
-    fn refine(&mut self, p: &Quadratic, forces: &mut [f64]) -> bool {
-        let n = forces.len();
+    /// bound force whose multiplier has the wrong sign, until every KKT condition holds, in at
+    /// most `changes` changes.
+    fn refine(&mut self, p: &Quadratic, forces: &mut [f64], changes: usize) -> bool {
         self.warm = false;
-        for _ in 0..(2 * n + 4) {
+        for _ in 0..changes {
             match self.try_active_set(p, forces) {
                 Verdict::Optimal => {
                     forces.copy_from_slice(&self.candidate);
@@ -129,6 +134,13 @@ impl Polish {
         } = *p;
         let n = forces.len();
         let m = arms.dofs();
+        // a fixed variable (its bounds coinciding: a slack tendon's 0 N at u = 0 and 1) sits on
+        // its bound for good: freeing it cannot move it, and let the active set cycle through it
+        for i in 0..n {
+            if fixed(lower[i], upper[i]) {
+                self.active[i] = -1;
+            }
+        }
         // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T
         self.reduced.iter_mut().for_each(|v| *v = 0.0);
         self.rhs.copy_from_slice(torque);
@@ -156,7 +168,11 @@ impl Polish {
                 if self.rhs[k].abs() > 1e-12 * (1.0 + torque[k].abs()) {
                     // free the bound muscle about this DOF that clarabel put farthest from its bound
                     let far = (0..n)
-                        .filter(|&i| self.active[i] != 0 && arms.column(i).any(|(d, r)| d == k && r != 0.0))
+                        .filter(|&i| {
+                            self.active[i] != 0
+                                && !fixed(lower[i], upper[i])
+                                && arms.column(i).any(|(d, r)| d == k && r != 0.0)
+                        })
                         .max_by(|&a, &b| {
                             let gap = |i: usize| (forces[i] - lower[i]).min(upper[i] - forces[i]);
                             gap(a).total_cmp(&gap(b))
@@ -189,6 +205,7 @@ impl Polish {
                 return Verdict::Fail;
             }
             match self.active[i] {
+                _ if fixed(lower[i], upper[i]) => {}
                 0 if value < lower[i] - 1e-9 => return Verdict::Change(i, -1),
                 0 if value > upper[i] + 1e-9 => return Verdict::Change(i, 1),
                 // a bound force stays on its bound while its free value would not leave it by
@@ -205,8 +222,29 @@ impl Polish {
     }
 }
 
+/// True when the bounds `lower` and `upper` coincide to 1e-12 of their size: the variable is
+/// fixed.
+pub(crate) fn fixed(lower: f64, upper: f64) -> bool {
+    lower.is_finite() && upper.is_finite() && upper - lower <= 1e-12 * lower.abs().max(upper.abs()).max(1.0)
+}
+
 enum Verdict {
     Optimal,
     Change(usize, i8),
     Fail,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    /// Fixed means both bounds finite and equal to 1e-12 of their size: a contact force's
+    /// [0, inf) and an unbounded unknown are not fixed (taking them so once sent every shoulder
+    /// sample to clarabel).
+    #[test]
+    fn a_variable_is_fixed_only_between_finite_coinciding_bounds() {
+        assert!(fixed(0.0, 0.0) && fixed(250.0, 250.0 + 1e-11) && fixed(-3.0, -3.0));
+        assert!(!fixed(0.0, f64::INFINITY) && !fixed(f64::NEG_INFINITY, f64::INFINITY));
+        assert!(!fixed(0.0, f64::NAN) && !fixed(250.0, 250.0 + 1e-9) && !fixed(0.0, 1e-11));
+    }
 }
