@@ -17,10 +17,10 @@
 //!
 //! Run: `cargo run --release --example 10_small_time_steps [-- --figure out/inputs_0.25ms.png]`
 
-use myoinverse::compare::input_rms;
-use myoinverse::forward::{simulate, Inputs, SimulationOptions};
+use myoinverse::compare::{input_rms, round_trip};
+use myoinverse::forward::{simulate, Inputs, Simulation, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions, Solution};
-use myoinverse::muscle::DiscreteAnalogue;
+use myoinverse::muscle::{DiscreteAnalogue, ANALOGUES};
 use myoinverse::{Model, Result};
 
 /// Input sets of the study: name, duration (s), and the inputs (nodes linear between).
@@ -149,28 +149,91 @@ fn measure(solution: &Solution, used: &Inputs) -> (usize, Vec<(f64, usize, f64)>
     )
 }
 
+/// The value after `flag` on the command line.
+fn option(flag: &str) -> Option<String> {
+    std::env::args().skip_while(|a| a != flag).nth(1)
+}
+
+/// At maximal effort, the shortfall of one solve at its infeasible samples: (infeasible samples,
+/// samples whose input lies on the plateau at u = 1, largest reserve / |net torque|, largest
+/// (force needed - upper bound) / Fmax, input time of the first input on the upper bound, of the
+/// first infeasible sample's input, and whether every plateau input from that one on is infeasible).
+fn shortfall(model: &Model, solution: &Solution, simulation: &Simulation) -> String {
+    let n = solution.muscle_names.len();
+    let d = solution.dof_names.len();
+    let lag = 3; // the input found at sample j is u_{j-3}
+    let plateau = |j: usize| j >= lag && (0.101..=0.15).contains(&solution.input_time[j - lag]);
+    let infeasible: Vec<usize> = solution.diagnostics.infeasible.iter().map(|r| r.0).collect();
+    let (mut reserve, mut short) = (0.0f64, 0.0f64);
+    for &j in &infeasible {
+        for k in 0..d {
+            reserve = reserve.max(solution.residual[j * d + k].abs() / solution.torque[j * d + k].abs());
+        }
+        for i in 0..n {
+            let fmax = model.muscles[i].dynamics.max_isometric_force();
+            let needed = simulation.force[j * n + i];
+            short = short
+                .max((needed - solution.force_ub[j * n + i]) / fmax)
+                .max((solution.force_lb[j * n + i] - needed) / fmax);
+        }
+    }
+    let on_bound = (lag..solution.samples()).find(|&j| plateau(j) && solution.force[j * n] >= solution.force_ub[j * n]);
+    let first = infeasible.first().copied();
+    let rest = first.map(|f| (f..solution.samples()).filter(|&j| plateau(j)).all(|j| infeasible.contains(&j)));
+    let at = |j: Option<usize>| j.map_or("-".to_string(), |j| format!("{:.4}", solution.input_time[j - lag]));
+    let before: Vec<String> = first
+        .map(|f| (f.saturating_sub(3).max(lag)..f).map(|j| format!("{:.3}", solution.input[(j - lag) * n])).collect())
+        .unwrap_or_default();
+    format!(
+        "{:>4}/{:<4} reserve {:.3} short {:.4} bound {} first {} rest {} before [{}]",
+        infeasible.len(),
+        (0..solution.samples()).filter(|&j| plateau(j)).count(),
+        reserve,
+        short,
+        at(on_bound),
+        at(first),
+        rest.map_or("-", |r| if r { "all" } else { "gaps" }),
+        before.join(" ")
+    )
+}
+
 fn main() -> Result<()> {
-    let figure = std::env::args().skip_while(|a| a != "--figure").nth(1);
+    let figure = option("--figure");
+    let analogues: Vec<DiscreteAnalogue> = match option("--analogues") {
+        Some(list) => list
+            .split(',')
+            .map(|a| DiscreteAnalogue::parse(a).expect("an analogue's name"))
+            .collect(),
+        None => ANALOGUES.to_vec(),
+    };
+    let only = option("--movements");
+    let models = analogues
+        .iter()
+        .map(|&a| Model::load_with_discrete("happee1994_arm", a))
+        .collect::<Result<Vec<_>>>()?;
     let paper = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Paper)?;
-    let switching = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Switching)?;
-    let path = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Path)?;
     let names = paper.muscle_names();
-    println!(
-        "{:<15} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7} | {:>6} {:>6} {:>7}",
-        "movement", "DT (ms)", "infeas", "spikes", "rms", "infeas", "spikes", "rms", "infeas", "spikes", "rms"
-    );
-    println!(
-        "{:<15} {:>7} | {:^22} | {:^22} | {:^22}",
-        "", "", "paper", "switching", "path"
-    );
+    if std::env::args().any(|a| a == "--round-trip") {
+        return round_trips(&paper, &analogues, &models);
+    }
+    let details = std::env::args().any(|a| a == "--shortfall");
+    print!("{:<15} {:>7} |", "movement", "DT (ms)");
+    for a in &analogues {
+        print!(" {:^22} |", a.name());
+    }
+    println!("\n{:<15} {:>7} |{}", "", "", " infeas spikes     rms |".repeat(analogues.len()));
     for (label, duration, inputs) in movements(&names)? {
+        if only.as_ref().is_some_and(|o| !o.split(',').any(|m| label.starts_with(m))) {
+            continue;
+        }
         for dt_ms in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
             let dt = dt_ms * 1e-3;
             let simulation = simulate(&paper, &inputs, &SimulationOptions::new(1, dt, duration))?;
             let motion = &simulation.motion;
             let mut row = format!("{label:<15} {dt_ms:>7} |");
             let mut notes = String::from(" spikes (input time/muscle/error):");
-            for model in [&paper, &switching, &path] {
+            let mut lines = Vec::new();
+            for (model, analogue) in models.iter().zip(&analogues) {
                 let solution = solve(model, motion, &InverseOptions::default())?;
                 let (infeasible, spikes, rms) = measure(&solution, &inputs);
                 row += &format!(" {infeasible:>6} {:>6} {rms:>7.4} |", spikes.len());
@@ -180,14 +243,11 @@ fn main() -> Result<()> {
                     .map(|(t, i, e)| format!(" {t:.4}/{}/{e:+.2}", &names[*i][..5]))
                     .collect::<String>();
                 notes += " |";
+                if details && infeasible > 0 {
+                    lines.push(format!("    {:<20} {}", analogue.name(), shortfall(model, &solution, &simulation)));
+                }
                 if let (Some(path), "bundled (demo)", true) = (&figure, label, dt_ms == 0.25) {
-                    let analogue = if std::ptr::eq(model, &paper) {
-                        "paper"
-                    } else if std::ptr::eq(model, &switching) {
-                        "switching"
-                    } else {
-                        "path"
-                    };
+                    let analogue = analogue.name();
                     let path = path.replace(".png", &format!("_{analogue}.png"));
                     myoinverse::plot::plot_solution(
                         &solution.to_table(),
@@ -199,7 +259,51 @@ fn main() -> Result<()> {
                 }
             }
             println!("{row}{}", if notes.contains('/') { notes.as_str() } else { "" });
+            for line in lines {
+                println!("{line}");
+            }
         }
+    }
+    Ok(())
+}
+
+/// The round trips: input RMS / round trip (rad) of the demo movement (the bundled reference
+/// inputs simulated once at 0.25 ms and subsampled at DT, the round trip against the 0.25 ms
+/// motion) and of the tests' triphasic movement (simulated and solved at DT).
+fn round_trips(paper: &Model, analogues: &[DiscreteAnalogue], models: &[Model]) -> Result<()> {
+    let names = paper.muscle_names();
+    let read = |file: &str| -> Result<Inputs> {
+        let table = myoinverse::io::Table::read(std::path::Path::new(file))?;
+        Inputs::from_table(&table, &names)
+    };
+    let demo = read("models/happee1994_arm.reference_inputs.csv")?;
+    let triphasic = read("models/happee1994_arm.triphasic_inputs.csv")?;
+    let fine = simulate(paper, &demo, &SimulationOptions::new(1, 0.25e-3, 0.7))?.motion;
+    print!("{:<10} {:>7} |", "movement", "DT (ms)");
+    for a in analogues {
+        print!(" {:^22} |", a.name());
+    }
+    println!();
+    for dt_ms in [20.0, 10.0, 5.0, 2.0, 1.0, 0.5, 0.25] {
+        let dt = dt_ms * 1e-3;
+        let mut demo_row = format!("{:<10} {dt_ms:>7} |", "demo");
+        for model in models {
+            let solution = solve(model, &fine, &InverseOptions { dt: Some(dt), ..Default::default() })?;
+            let trip = round_trip(model, &solution, &fine)?.max_position_error;
+            demo_row += &format!(" {:>7.4} / {trip:<12.4} |", input_rms(&solution, &demo)?);
+        }
+        println!("{demo_row}");
+        if dt_ms < 1.0 {
+            continue;
+        }
+        let motion = simulate(paper, &triphasic, &SimulationOptions::new(1, dt, 0.7))?.motion;
+        let mut row = format!("{:<10} {dt_ms:>7} |", "triphasic");
+        for model in models {
+            let solution = solve(model, &motion, &InverseOptions::default())?;
+            let trip = round_trip(model, &solution, &motion)?.max_position_error;
+            row += &format!(" {:>7.4} / {trip:<12.4} |", input_rms(&solution, &triphasic)?);
+        }
+        println!("{row}");
     }
     Ok(())
 }

@@ -34,12 +34,12 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
-pub use active_state_path::{ActiveStatePath, AlongPath};
+pub use active_state_path::{ActiveStatePath, AlongPath, PathShape, PathTerms};
 pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
     StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
 };
-pub use discrete_analogue::DiscreteAnalogue;
+pub use discrete_analogue::{DiscreteAnalogue, ANALOGUES};
 pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
 pub use first_order::FirstOrderActivation;

@@ -7,7 +7,8 @@ use super::contraction::{ContractileElement, ContractionMethod, ContractionStep,
 use super::root::increasing_root;
 use super::{
     ActivationDynamics, ActiveForceLength, AlongPath, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval,
-    InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
+    InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, PathShape, PathTerms, SeriesElastic, StateInfo,
+    StateLayout,
 };
 use crate::Result;
 
@@ -184,13 +185,19 @@ impl WintersStarkMuscle {
 
     /// The CE/SE stage's element and step: the muscle with A held, or along A's path
     /// ([`DiscreteAnalogue::Path`]).
-    fn along_path<'a>(&'a self, interval: &Interval) -> (AlongPath<'a, Self>, ContractionStep) {
-        AlongPath::new(
+    fn along_path<'a>(
+        &'a self,
+        interval: &Interval,
+        (shape, terms): (PathShape, PathTerms),
+    ) -> (AlongPath<'a, Self>, ContractionStep) {
+        AlongPath::with(
             self,
             &self.activation,
             interval.history[E],
             interval.history[A],
             Self::contraction(interval),
+            shape,
+            terms,
         )
     }
 
@@ -202,8 +209,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
-        if self.discrete == DiscreteAnalogue::Path {
-            let (element, step) = self.along_path(interval);
+        if let Some(path) = self.discrete.path() {
+            let (element, step) = self.along_path(interval, path);
             return step.simulate(&element, active_state, &mut work.contraction, counters);
         }
         Self::contraction(interval).simulate(self, active_state, &mut work.contraction, counters)
@@ -218,8 +225,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
-        if self.discrete == DiscreteAnalogue::Path {
-            let (element, step) = self.along_path(interval);
+        if let Some(path) = self.discrete.path() {
+            let (element, step) = self.along_path(interval, path);
             return step.bounds(&element, a_lo, a_hi, &mut work.contraction, counters);
         }
         Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)
@@ -235,8 +242,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
-        if self.discrete == DiscreteAnalogue::Path {
-            let (element, step) = self.along_path(interval);
+        if let Some(path) = self.discrete.path() {
+            let (element, step) = self.along_path(interval, path);
             return step.search_active_state(&element, force, lower, upper, &mut work.contraction, counters);
         }
         Self::contraction(interval).search_active_state(self, force, lower, upper, &mut work.contraction, counters)
