@@ -13,7 +13,13 @@
 //! the inputs used, each estimate at its input time t_k + 1.5 DT.
 //!
 //! With `--figure OUT.png` it also draws each analogue's inputs of the first movement (the demo's)
-//! at 0.25 ms over the inputs used (OUT_paper.png, OUT_switching.png, OUT_path.png).
+//! at 0.25 ms over the inputs used (OUT_paper.png, OUT_switching.png, OUT_path.png), and of the
+//! maximal effort at 1 ms (OUT_maximal_1ms_paper.png, ...).
+//!
+//! `--analogues a,b` and `--movements m,n` restrict the table; `--shortfall` adds, per infeasible
+//! solve, the reserves and force shortfalls at its infeasible samples (docs/validation.md,
+//! "Maximal effort"); `--round-trip` prints instead the input RMS / round trip (rad) of the demo
+//! and the triphasic movements per DT.
 //!
 //! Run: `cargo run --release --example 10_small_time_steps [-- --figure out/inputs_0.25ms.png]`
 
@@ -185,7 +191,7 @@ fn shortfall(model: &Model, solution: &Solution, simulation: &Simulation) -> Str
         .map(|f| (f.saturating_sub(3).max(lag)..f).map(|j| format!("{:.3}", solution.input[(j - lag) * n])).collect())
         .unwrap_or_default();
     format!(
-        "{:>4}/{:<4} reserve {:.3} short {:.4} bound {} first {} rest {} before [{}]",
+        "{:>4}/{:<4} reserve {:.1e} short {:.1e} bound {} first {} rest {} before [{}]",
         infeasible.len(),
         (0..solution.samples()).filter(|&j| plateau(j)).count(),
         reserve,
@@ -246,15 +252,20 @@ fn main() -> Result<()> {
                 if details && infeasible > 0 {
                     lines.push(format!("    {:<20} {}", analogue.name(), shortfall(model, &solution, &simulation)));
                 }
-                if let (Some(path), "bundled (demo)", true) = (&figure, label, dt_ms == 0.25) {
+                let drawn = match label {
+                    "bundled (demo)" if dt_ms == 0.25 => Some(""),
+                    "maximal" if dt_ms == 1.0 => Some("_maximal_1ms"),
+                    _ => None,
+                };
+                if let (Some(path), Some(suffix)) = (&figure, drawn) {
                     let analogue = analogue.name();
-                    let path = path.replace(".png", &format!("_{analogue}.png"));
+                    let path = path.replace(".png", &format!("{suffix}_{analogue}.png"));
                     myoinverse::plot::plot_solution(
                         &solution.to_table(),
                         Some(&simulation.to_table()),
                         std::path::Path::new(&path),
                         &myoinverse::plot::PlotOptions::default()
-                            .with_title(format!("{label} at DT = 0.25 ms, {analogue} discrete analogue")),
+                            .with_title(format!("{label} at DT = {dt_ms} ms, {analogue} discrete analogue")),
                     )?;
                 }
             }
