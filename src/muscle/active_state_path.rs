@@ -32,24 +32,12 @@ use std::cell::Cell;
 use super::contraction::{ContractileElement, ContractionStep};
 use super::ActivationDynamics;
 
-/// How the CE/SE stage extrapolates the excitation over its interval, whose inputs are not
-/// known yet when its active state is searched.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PathShape {
-    /// The input u_{i-3} held: E(t) exponential ([`super::DiscreteAnalogue::Path`]).
-    HeldInput,
-    /// E(t) the line through E_{i-2} at the interval's start with the slope of the last two
-    /// excitations, (E_{i-2} - E_{i-3}) / DT: the switching analogue's line, one interval on.
-    ExcitationLine,
-}
-
 /// A(t) over one CE/SE interval for one searched middle value: the coefficients of
-/// A(s) = p + q s + g exp(-s / T_ne) + c exp(-s / T_a) (s from the middle, s).
+/// A(s) = u + g exp(-s / T_ne) + c exp(-s / T_a) (s from the middle, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActiveStatePath {
     middle: f64,
     input: f64,
-    trend: f64,
     excitation_part: f64,
     own_part: f64,
     excitation_time: f64,
@@ -61,46 +49,11 @@ pub struct ActiveStatePath {
 
 impl ActiveStatePath {
     /// The path through A = `middle` (-) at the middle of an interval of `dt` (s), with the
-    /// history E_{i-3} = `excitation` and A_{i-2} = `active_state` (the paper's stages), the
-    /// input held.
+    /// history E_{i-3} = `excitation` and A_{i-2} = `active_state` (the paper's stages).
     pub fn new(dynamics: &ActivationDynamics, excitation: f64, active_state: f64, middle: f64, dt: f64) -> Self {
-        Self::with_shape(PathShape::HeldInput, dynamics, excitation, active_state, middle, dt)
-    }
-
-    /// As [`Self::new`], with the excitation extrapolated as `shape` says.
-    pub fn with_shape(
-        shape: PathShape,
-        dynamics: &ActivationDynamics,
-        excitation: f64,
-        active_state: f64,
-        middle: f64,
-        dt: f64,
-    ) -> Self {
         let next_excitation = dynamics.excitation_for(active_state, middle, dt);
-        let tn = dynamics.excitation_time;
-        if shape == PathShape::ExcitationLine {
-            // E(s) = E_c + q s; A(s) = E_c + q (s - T_a) + c exp(-s / T_a), c from A(0) = middle
-            let slope = (next_excitation - excitation) / dt;
-            let centre = next_excitation + 0.5 * slope * dt;
-            let ta = if centre > middle {
-                dynamics.activation_time
-            } else {
-                dynamics.deactivation_time
-            };
-            let base = centre - slope * ta;
-            return Self {
-                middle,
-                input: base,
-                trend: slope,
-                excitation_part: 0.0,
-                own_part: middle - base,
-                excitation_time: tn,
-                active_time: ta,
-                degenerate: false,
-                half: 0.5 * dt,
-            };
-        }
         let input = dynamics.input_for(excitation, next_excitation, dt);
+        let tn = dynamics.excitation_time;
         let at_middle = input + (next_excitation - input) * (-0.5 * dt / tn).exp();
         let ta = if at_middle > middle {
             dynamics.activation_time
@@ -121,7 +74,6 @@ impl ActiveStatePath {
         Self {
             middle,
             input,
-            trend: 0.0,
             excitation_part,
             own_part,
             excitation_time: tn,
@@ -141,7 +93,7 @@ impl ActiveStatePath {
         if self.degenerate {
             return self.input + (self.own_part + self.excitation_part * s / self.active_time) * own;
         }
-        self.input + self.trend * s + self.excitation_part * (-s / self.excitation_time).exp() + self.own_part * own
+        self.input + self.excitation_part * (-s / self.excitation_time).exp() + self.own_part * own
     }
 
     /// dA/dt (1/s) at `t` (s) from the interval's start.
@@ -152,20 +104,9 @@ impl ActiveStatePath {
             let ta = self.active_time;
             return (self.excitation_part / ta - (self.own_part + self.excitation_part * s / ta) / ta) * own;
         }
-        self.trend - self.excitation_part / self.excitation_time * (-s / self.excitation_time).exp()
+        -self.excitation_part / self.excitation_time * (-s / self.excitation_time).exp()
             - self.own_part / self.active_time * own
     }
-}
-
-/// How much of the path's active state the CE velocity sees.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PathTerms {
-    /// v(A(t)): the whole path ([`super::DiscreteAnalogue::Path`]).
-    Whole,
-    /// v(a) + [v(A(t)) - v(a) - dv/dA(a) (A(t) - a)]: the held middle A and the part of the
-    /// path the CE velocity is not linear in, so that a CE velocity linear in A gives the held
-    /// analogue exactly.
-    BeyondLinear,
 }
 
 /// A contractile element seen by [`ContractionStep`] with the time as its "length": the
@@ -178,37 +119,18 @@ pub struct AlongPath<'a, C: ContractileElement + ?Sized> {
     /// l_m at the interval's start and end (m).
     lengths: [f64; 2],
     dt: f64,
-    shape: PathShape,
-    terms: PathTerms,
     last: Cell<Option<ActiveStatePath>>,
 }
 
-/// The step in A of the central differences dv/dA (-).
-const ACTIVE_STEP: f64 = 1e-6;
-
 impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
     /// The element over `step` (its real lengths) with the history E_{i-3} = `excitation` and
-    /// A_{i-2} = `active_state`; returns it with the step to simulate (lengths [0, DT]). The
-    /// input held, the whole path.
+    /// A_{i-2} = `active_state`; returns it with the step to simulate (lengths [0, DT]).
     pub fn new(
         element: &'a C,
         dynamics: &'a ActivationDynamics,
         excitation: f64,
         active_state: f64,
         step: ContractionStep,
-    ) -> (Self, ContractionStep) {
-        Self::with(element, dynamics, excitation, active_state, step, PathShape::HeldInput, PathTerms::Whole)
-    }
-
-    /// As [`Self::new`], with the path's shape and the terms the CE velocity sees.
-    pub fn with(
-        element: &'a C,
-        dynamics: &'a ActivationDynamics,
-        excitation: f64,
-        active_state: f64,
-        step: ContractionStep,
-        shape: PathShape,
-        terms: PathTerms,
     ) -> (Self, ContractionStep) {
         (
             Self {
@@ -217,8 +139,6 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
                 history: [excitation, active_state],
                 lengths: step.lengths,
                 dt: step.dt,
-                shape,
-                terms,
                 last: Cell::new(None),
             },
             ContractionStep {
@@ -232,14 +152,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
         match self.last.get() {
             Some(p) if p.middle.to_bits() == middle.to_bits() => p,
             _ => {
-                let p = ActiveStatePath::with_shape(
-                    self.shape,
-                    self.dynamics,
-                    self.history[0],
-                    self.history[1],
-                    middle,
-                    self.dt,
-                );
+                let p = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
                 self.last.set(Some(p));
                 p
             }
@@ -250,35 +163,13 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
         let [l0, l1] = self.lengths;
         l0 + (l1 - l0) * (t / self.dt)
     }
-
-    /// dv/dA (m/s) at A = `a`, by central differences.
-    fn by_active(&self, a: f64, length: f64, contractile_length: f64) -> f64 {
-        let h = ACTIVE_STEP;
-        (self.element.contractile_velocity(a + h, length, contractile_length)
-            - self.element.contractile_velocity(a - h, length, contractile_length))
-            / (2.0 * h)
-    }
-
-    /// The CE velocity at time `time` (s) along the path through `middle`.
-    fn velocity(&self, middle: f64, time: f64, contractile_length: f64) -> f64 {
-        let a = self.path(middle).at(time);
-        let length = self.length(time);
-        let v = self.element.contractile_velocity(a, length, contractile_length);
-        match self.terms {
-            PathTerms::Whole => v,
-            PathTerms::BeyondLinear => {
-                if a == middle {
-                    return v;
-                }
-                v - self.by_active(middle, length, contractile_length) * (a - middle)
-            }
-        }
-    }
 }
 
 impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
     fn contractile_velocity(&self, active_state: f64, time: f64, contractile_length: f64) -> f64 {
-        self.velocity(active_state, time, contractile_length)
+        let a = self.path(active_state).at(time);
+        self.element
+            .contractile_velocity(a, self.length(time), contractile_length)
     }
 
     fn force_at(&self, time: f64, contractile_length: f64) -> f64 {
@@ -286,16 +177,6 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
     }
 
     fn contractile_velocity_linearised(&self, active_state: f64, time: f64, contractile_length: f64) -> [f64; 3] {
-        if self.terms == PathTerms::BeyondLinear {
-            // by differences in l_ce and in time (the "length"), steps well inside the interval
-            let (h, k) = (1e-7, 1e-3 * self.dt);
-            let v = |t: f64, l: f64| self.velocity(active_state, t, l);
-            return [
-                v(time, contractile_length),
-                (v(time, contractile_length + h) - v(time, contractile_length - h)) / (2.0 * h),
-                (v(time + k, contractile_length) - v(time - k, contractile_length)) / (2.0 * k),
-            ];
-        }
         let path = self.path(active_state);
         let (a, length) = (path.at(time), self.length(time));
         let [v, by_contractile, by_length] =

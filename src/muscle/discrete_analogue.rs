@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{ActivationDynamics, PathShape, PathTerms};
+use super::ActivationDynamics;
 
 /// The discrete analogue of the excitation, active-state and CE/SE stages.
 ///
@@ -29,25 +29,13 @@ pub enum DiscreteAnalogue {
     /// ([`super::ActiveStatePath`]) instead of A held: exact for a held input between input
     /// changes, so the inverse's inputs carry no bias there (docs/validation.md).
     Path,
-    /// As [`Self::Path`], with the excitation over the CE/SE interval extrapolated on the
-    /// switching analogue's line (through E_{i-2} with the slope of the last two excitations)
-    /// instead of the input held ([`PathShape::ExcitationLine`]).
-    PathLine,
-    /// As [`Self::Path`], the CE velocity seeing only the part of the path it is not linear in
-    /// ([`PathTerms::BeyondLinear`]): a CE velocity linear in A gives the paper's analogue.
-    PathCurvature,
-    /// [`Self::PathLine`]'s path, [`Self::PathCurvature`]'s terms.
-    PathLineCurvature,
 }
 
-/// Every analogue, in the order of the tables.
-pub const ANALOGUES: [DiscreteAnalogue; 6] = [
+/// Every analogue, in the order of the tables (examples/10_small_time_steps.rs).
+pub const ANALOGUES: [DiscreteAnalogue; 3] = [
     DiscreteAnalogue::Paper,
     DiscreteAnalogue::Switching,
     DiscreteAnalogue::Path,
-    DiscreteAnalogue::PathLine,
-    DiscreteAnalogue::PathCurvature,
-    DiscreteAnalogue::PathLineCurvature,
 ];
 
 impl DiscreteAnalogue {
@@ -57,25 +45,16 @@ impl DiscreteAnalogue {
             Self::Paper => "paper",
             Self::Switching => "switching",
             Self::Path => "path",
-            Self::PathLine => "path_line",
-            Self::PathCurvature => "path_curvature",
-            Self::PathLineCurvature => "path_line_curvature",
         }
     }
 
-    /// `paper`, `switching`, `path`, `path_line`, `path_curvature` or `path_line_curvature`.
+    /// `paper`, `switching` or `path`.
     pub fn parse(name: &str) -> Option<Self> {
-        ANALOGUES.into_iter().find(|a| a.name() == name)
-    }
-
-    /// The CE/SE stage's path, for the analogues that follow one (None: A held).
-    pub fn path(self) -> Option<(PathShape, PathTerms)> {
-        match self {
-            Self::Paper | Self::Switching => None,
-            Self::Path => Some((PathShape::HeldInput, PathTerms::Whole)),
-            Self::PathLine => Some((PathShape::ExcitationLine, PathTerms::Whole)),
-            Self::PathCurvature => Some((PathShape::HeldInput, PathTerms::BeyondLinear)),
-            Self::PathLineCurvature => Some((PathShape::ExcitationLine, PathTerms::BeyondLinear)),
+        match name {
+            "paper" => Some(Self::Paper),
+            "switching" => Some(Self::Switching),
+            "path" => Some(Self::Path),
+            _ => None,
         }
     }
 
@@ -91,8 +70,8 @@ impl DiscreteAnalogue {
     ) -> (f64, f64) {
         let next = dynamics.next_excitation(excitation, input, dt);
         let active = match self {
+            Self::Paper | Self::Path => dynamics.next_active_state(active_state, next, dt),
             Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
-            _ => dynamics.next_active_state(active_state, next, dt),
         };
         (next, active)
     }
@@ -109,8 +88,8 @@ impl DiscreteAnalogue {
         dt: f64,
     ) -> (f64, f64) {
         let next = match self {
+            Self::Paper | Self::Path => dynamics.excitation_for(active_state, next_active_state, dt),
             Self::Switching => dynamics.excitation_through_switch(active_state, next_active_state, excitation, dt),
-            _ => dynamics.excitation_for(active_state, next_active_state, dt),
         };
         (next, dynamics.input_for(excitation, next, dt))
     }

@@ -34,7 +34,7 @@ mod series;
 mod winters_stark;
 
 pub use activation::ActivationDynamics;
-pub use active_state_path::{ActiveStatePath, AlongPath, PathShape, PathTerms};
+pub use active_state_path::{ActiveStatePath, AlongPath};
 pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
     StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,

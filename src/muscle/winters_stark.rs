@@ -7,8 +7,7 @@ use super::contraction::{ContractileElement, ContractionMethod, ContractionStep,
 use super::root::increasing_root;
 use super::{
     ActivationDynamics, ActiveForceLength, AlongPath, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval,
-    InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, PathShape, PathTerms, SeriesElastic, StateInfo,
-    StateLayout,
+    InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
 };
 use crate::Result;
 
@@ -185,19 +184,13 @@ impl WintersStarkMuscle {
 
     /// The CE/SE stage's element and step: the muscle with A held, or along A's path
     /// ([`DiscreteAnalogue::Path`]).
-    fn along_path<'a>(
-        &'a self,
-        interval: &Interval,
-        (shape, terms): (PathShape, PathTerms),
-    ) -> (AlongPath<'a, Self>, ContractionStep) {
-        AlongPath::with(
+    fn along_path<'a>(&'a self, interval: &Interval) -> (AlongPath<'a, Self>, ContractionStep) {
+        AlongPath::new(
             self,
             &self.activation,
             interval.history[E],
             interval.history[A],
             Self::contraction(interval),
-            shape,
-            terms,
         )
     }
 
@@ -209,8 +202,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
-        if let Some(path) = self.discrete.path() {
-            let (element, step) = self.along_path(interval, path);
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
             return step.simulate(&element, active_state, &mut work.contraction, counters);
         }
         Self::contraction(interval).simulate(self, active_state, &mut work.contraction, counters)
@@ -225,8 +218,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
-        if let Some(path) = self.discrete.path() {
-            let (element, step) = self.along_path(interval, path);
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
             return step.bounds(&element, a_lo, a_hi, &mut work.contraction, counters);
         }
         Self::contraction(interval).bounds(self, a_lo, a_hi, &mut work.contraction, counters)
@@ -242,8 +235,8 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
-        if let Some(path) = self.discrete.path() {
-            let (element, step) = self.along_path(interval, path);
+        if self.discrete == DiscreteAnalogue::Path {
+            let (element, step) = self.along_path(interval);
             return step.search_active_state(&element, force, lower, upper, &mut work.contraction, counters);
         }
         Self::contraction(interval).search_active_state(self, force, lower, upper, &mut work.contraction, counters)
