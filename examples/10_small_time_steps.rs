@@ -300,8 +300,7 @@ fn round_trips(paper: &Model, analogues: &[DiscreteAnalogue], models: &[Model]) 
         let mut demo_row = format!("{:<10} {dt_ms:>7} |", "demo");
         for model in models {
             let solution = solve(model, &fine, &InverseOptions { dt: Some(dt), ..Default::default() })?;
-            let trip = round_trip(model, &solution, &fine)?.max_position_error;
-            demo_row += &format!(" {:>7.4} / {trip:<12.4} |", input_rms(&solution, &demo)?);
+            demo_row += &cell(model, &solution, &fine, &demo);
         }
         println!("{demo_row}");
         if dt_ms < 1.0 {
@@ -311,10 +310,18 @@ fn round_trips(paper: &Model, analogues: &[DiscreteAnalogue], models: &[Model]) 
         let mut row = format!("{:<10} {dt_ms:>7} |", "triphasic");
         for model in models {
             let solution = solve(model, &motion, &InverseOptions::default())?;
-            let trip = round_trip(model, &solution, &motion)?.max_position_error;
-            row += &format!(" {:>7.4} / {trip:<12.4} |", input_rms(&solution, &triphasic)?);
+            row += &cell(model, &solution, &motion, &triphasic);
         }
         println!("{row}");
     }
     Ok(())
+}
+
+/// " RMS / round trip |" of one solve, or why the round trip failed.
+fn cell(model: &Model, solution: &Solution, motion: &myoinverse::Motion, used: &Inputs) -> String {
+    let rms = input_rms(solution, used).unwrap_or(f64::NAN);
+    match round_trip(model, solution, motion) {
+        Ok(trip) => format!(" {rms:>7.4} / {:<12.4} |", trip.max_position_error),
+        Err(_) => format!(" {rms:>7.4} / {:<12} |", "failed"),
+    }
 }

@@ -33,9 +33,39 @@ const LAYOUT: StateLayout = StateLayout::new(
     3,
     1.5,
 );
+/// The path-ramp analogue's states ([`DiscreteAnalogue::PathRamp`]): the paper's and E once more
+/// at lag 3 (E_{i-4} in the history, for the input u_{i-4}). In the continuous model it is E.
+const LAYOUT_RAMP: StateLayout = StateLayout::new(
+    &[
+        StateInfo {
+            name: "excitation",
+            lag: 2,
+            unit: "-",
+        },
+        StateInfo {
+            name: "active_state",
+            lag: 1,
+            unit: "-",
+        },
+        StateInfo {
+            name: "lce",
+            lag: 0,
+            unit: "m",
+        },
+        StateInfo {
+            name: "previous_excitation",
+            lag: 3,
+            unit: "-",
+        },
+    ],
+    3,
+    1.5,
+);
 const E: usize = 0;
 const A: usize = 1;
 const LCE: usize = 2;
+/// E at lag 3, in [`LAYOUT_RAMP`] only.
+const PREVIOUS: usize = 3;
 
 /// The Winters-Stark muscle: activation dynamics, a contractile element with a force-velocity
 /// relation (and optionally an active force-length relation), a series elastic element and an
@@ -185,9 +215,11 @@ impl WintersStarkMuscle {
     /// The CE/SE stage's element and step: the muscle with A held, or along A's path
     /// ([`DiscreteAnalogue::Path`]).
     fn along_path<'a>(&'a self, interval: &Interval) -> (AlongPath<'a, Self>, ContractionStep) {
-        AlongPath::new(
+        let previous = (self.discrete == DiscreteAnalogue::PathRamp).then(|| interval.history[PREVIOUS]);
+        AlongPath::with_previous(
             self,
             &self.activation,
+            previous,
             interval.history[E],
             interval.history[A],
             Self::contraction(interval),
@@ -202,7 +234,7 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
-        if self.discrete == DiscreteAnalogue::Path {
+        if self.discrete.follows_path() {
             let (element, step) = self.along_path(interval);
             return step.simulate(&element, active_state, &mut work.contraction, counters);
         }
@@ -218,7 +250,7 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
-        if self.discrete == DiscreteAnalogue::Path {
+        if self.discrete.follows_path() {
             let (element, step) = self.along_path(interval);
             return step.bounds(&element, a_lo, a_hi, &mut work.contraction, counters);
         }
@@ -235,11 +267,18 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
-        if self.discrete == DiscreteAnalogue::Path {
+        if self.discrete.follows_path() {
             let (element, step) = self.along_path(interval);
             return step.search_active_state(&element, force, lower, upper, &mut work.contraction, counters);
         }
         Self::contraction(interval).search_active_state(self, force, lower, upper, &mut work.contraction, counters)
+    }
+
+    /// The path-ramp analogue's E at lag 3: E_{i-3}, the history's E.
+    fn shift_previous(&self, interval: &Interval, next: &mut [f64]) {
+        if next.len() > PREVIOUS {
+            next[PREVIOUS] = interval.history[E];
+        }
     }
 
     /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
@@ -261,6 +300,7 @@ impl WintersStarkMuscle {
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
+        self.shift_previous(interval, next);
         Ok(force)
     }
 }
@@ -280,7 +320,11 @@ impl MuscleModel for WintersStarkMuscle {
     }
 
     fn layout(&self) -> &StateLayout {
-        &LAYOUT
+        if self.discrete == DiscreteAnalogue::PathRamp {
+            &LAYOUT_RAMP
+        } else {
+            &LAYOUT
+        }
     }
 
     fn max_isometric_force(&self) -> f64 {
@@ -291,6 +335,9 @@ impl MuscleModel for WintersStarkMuscle {
         rates[E] = self.activation.excitation_rate(input, state[E]);
         rates[A] = self.activation.active_state_rate(state[E], state[A]);
         rates[LCE] = self.contractile_velocity(state[A], mt.length, state[LCE]);
+        if state.len() > PREVIOUS {
+            rates[PREVIOUS] = self.activation.excitation_rate(input, state[PREVIOUS]);
+        }
     }
 
     fn force(&self, mt: Musculotendon, state: &[f64]) -> f64 {
@@ -301,6 +348,9 @@ impl MuscleModel for WintersStarkMuscle {
         state[E] = activation;
         state[A] = activation;
         state[LCE] = self.equilibrium_length(activation, length, 1.0);
+        if state.len() > PREVIOUS {
+            state[PREVIOUS] = activation;
+        }
     }
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
@@ -318,6 +368,9 @@ impl MuscleModel for WintersStarkMuscle {
         state[E] = activation;
         state[A] = activation;
         state[LCE] = self.equilibrium_length(activation, mt.length, factor);
+        if state.len() > PREVIOUS {
+            state[PREVIOUS] = activation;
+        }
         self.force_at(mt.length, state[LCE])
     }
 
@@ -365,6 +418,7 @@ impl MuscleModel for WintersStarkMuscle {
         next: &mut [f64],
     ) -> Result<InverseStep> {
         if let Some(step) = on_bound(bounds, force, work, next) {
+            self.shift_previous(interval, next);
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
@@ -384,6 +438,7 @@ impl MuscleModel for WintersStarkMuscle {
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
+        self.shift_previous(interval, next);
         Ok(InverseStep { input, iterations })
     }
 
@@ -397,12 +452,14 @@ impl MuscleModel for WintersStarkMuscle {
         next: &mut [f64],
     ) -> Result<InverseStep> {
         if let Some(step) = on_bound(bounds, force, work, next) {
+            self.shift_previous(interval, next);
             return Ok(step);
         }
-        let mut state = [0.0; 3];
+        let mut state = [0.0; 4];
+        let states = next.len();
         let (input, found, iterations) = increasing_root(
             |u| {
-                self.step_on_grid(interval, u, work, counters, &mut state)
+                self.step_on_grid(interval, u, work, counters, &mut state[..states])
                     .map(|f| (f, state))
             },
             force,
@@ -412,7 +469,7 @@ impl MuscleModel for WintersStarkMuscle {
             60,
         )?;
         counters.count_search(iterations);
-        next[..3].copy_from_slice(&found);
+        next.copy_from_slice(&found[..states]);
         Ok(InverseStep { input, iterations })
     }
 
