@@ -38,8 +38,6 @@ use super::ActivationDynamics;
 pub struct ActiveStatePath {
     middle: f64,
     input: f64,
-    /// q of the ramp's A(s) = p + q s + ... (0 for a held input).
-    trend: f64,
     excitation_part: f64,
     own_part: f64,
     excitation_time: f64,
@@ -76,59 +74,6 @@ impl ActiveStatePath {
         Self {
             middle,
             input,
-            trend: 0.0,
-            excitation_part,
-            own_part,
-            excitation_time: tn,
-            active_time: ta,
-            degenerate,
-            half: 0.5 * dt,
-        }
-    }
-
-    /// As [`Self::new`], with the input over the interval on the line through the last two
-    /// inputs instead of held: u_{i-4} from E_{i-4} = `previous_excitation` and E_{i-3}, u_{i-3}
-    /// from E_{i-3} and E_{i-2} (the paper's excitation stage inverted), each at the middle of
-    /// its excitation interval, so that u(s) = u_c + r s with r = (u_{i-3} - u_{i-4}) / DT and
-    /// u_c = u_{i-3} + r DT. Then E(s) = u_c - r T_ne + r s + g exp(-s / T_ne) through E_{i-2}
-    /// at the interval's start, and A(s) = p + r s + G exp(-s / T_ne) + c exp(-s / T_a)
-    /// through `middle` at the middle. With u_{i-4} = u_{i-3} it is [`Self::new`].
-    pub fn with_ramp(
-        dynamics: &ActivationDynamics,
-        previous_excitation: f64,
-        excitation: f64,
-        active_state: f64,
-        middle: f64,
-        dt: f64,
-    ) -> Self {
-        let next_excitation = dynamics.excitation_for(active_state, middle, dt);
-        let input = dynamics.input_for(excitation, next_excitation, dt);
-        let previous_input = dynamics.input_for(previous_excitation, excitation, dt);
-        let slope = (input - previous_input) / dt;
-        let tn = dynamics.excitation_time;
-        let centre = input + slope * dt;
-        // E(s) = base + slope s + g exp(-s / T_ne), E(-DT/2) = E_{i-2}
-        let base = centre - slope * tn;
-        let start = -0.5 * dt;
-        let g = (next_excitation - base - slope * start) * (start / tn).exp();
-        let at_middle = base + g;
-        let ta = if at_middle > middle {
-            dynamics.activation_time
-        } else {
-            dynamics.deactivation_time
-        };
-        let degenerate = (tn - ta).abs() <= 1e-9 * tn;
-        let constant = base - slope * ta;
-        let excitation_part = if degenerate { g } else { g * tn / (tn - ta) };
-        let own_part = if degenerate {
-            middle - constant
-        } else {
-            middle - constant - excitation_part
-        };
-        Self {
-            middle,
-            input: constant,
-            trend: slope,
             excitation_part,
             own_part,
             excitation_time: tn,
@@ -146,9 +91,9 @@ impl ActiveStatePath {
         }
         let own = (-s / self.active_time).exp();
         if self.degenerate {
-            return self.input + self.trend * s + (self.own_part + self.excitation_part * s / self.active_time) * own;
+            return self.input + (self.own_part + self.excitation_part * s / self.active_time) * own;
         }
-        self.input + self.trend * s + self.excitation_part * (-s / self.excitation_time).exp() + self.own_part * own
+        self.input + self.excitation_part * (-s / self.excitation_time).exp() + self.own_part * own
     }
 
     /// dA/dt (1/s) at `t` (s) from the interval's start.
@@ -157,9 +102,9 @@ impl ActiveStatePath {
         let own = (-s / self.active_time).exp();
         if self.degenerate {
             let ta = self.active_time;
-            return self.trend + (self.excitation_part / ta - (self.own_part + self.excitation_part * s / ta) / ta) * own;
+            return (self.excitation_part / ta - (self.own_part + self.excitation_part * s / ta) / ta) * own;
         }
-        self.trend - self.excitation_part / self.excitation_time * (-s / self.excitation_time).exp()
+        -self.excitation_part / self.excitation_time * (-s / self.excitation_time).exp()
             - self.own_part / self.active_time * own
     }
 }
@@ -171,8 +116,6 @@ pub struct AlongPath<'a, C: ContractileElement + ?Sized> {
     dynamics: &'a ActivationDynamics,
     /// E_{i-3} and A_{i-2} (-).
     history: [f64; 2],
-    /// E_{i-4} (-) for the ramp ([`ActiveStatePath::with_ramp`]), None: the input held.
-    previous_excitation: Option<f64>,
     /// l_m at the interval's start and end (m).
     lengths: [f64; 2],
     dt: f64,
@@ -189,25 +132,11 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
         active_state: f64,
         step: ContractionStep,
     ) -> (Self, ContractionStep) {
-        Self::with_previous(element, dynamics, None, excitation, active_state, step)
-    }
-
-    /// As [`Self::new`], along the ramp of the last two inputs when E_{i-4} =
-    /// `previous_excitation` is given.
-    pub fn with_previous(
-        element: &'a C,
-        dynamics: &'a ActivationDynamics,
-        previous_excitation: Option<f64>,
-        excitation: f64,
-        active_state: f64,
-        step: ContractionStep,
-    ) -> (Self, ContractionStep) {
         (
             Self {
                 element,
                 dynamics,
                 history: [excitation, active_state],
-                previous_excitation,
                 lengths: step.lengths,
                 dt: step.dt,
                 last: Cell::new(None),
@@ -223,11 +152,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
         match self.last.get() {
             Some(p) if p.middle.to_bits() == middle.to_bits() => p,
             _ => {
-                let [e, a] = self.history;
-                let p = match self.previous_excitation {
-                    Some(previous) => ActiveStatePath::with_ramp(self.dynamics, previous, e, a, middle, self.dt),
-                    None => ActiveStatePath::new(self.dynamics, e, a, middle, self.dt),
-                };
+                let p = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
                 self.last.set(Some(p));
                 p
             }

@@ -29,19 +29,13 @@ pub enum DiscreteAnalogue {
     /// ([`super::ActiveStatePath`]) instead of A held: exact for a held input between input
     /// changes, so the inverse's inputs carry no bias there (docs/validation.md).
     Path,
-    /// As [`Self::Path`], with the input over the CE/SE interval extrapolated on the line
-    /// through the last two inputs, u_{i-4} and u_{i-3}, instead of u_{i-3} held
-    /// ([`super::ActiveStatePath::with_ramp`]): exact for an input ramp as well. The muscle keeps
-    /// one more state for it (E at lag 3, `previous_excitation`), from which u_{i-4} follows.
-    PathRamp,
 }
 
 /// Every analogue, in the order of the tables (examples/10_small_time_steps.rs).
-pub const ANALOGUES: [DiscreteAnalogue; 4] = [
+pub const ANALOGUES: [DiscreteAnalogue; 3] = [
     DiscreteAnalogue::Paper,
     DiscreteAnalogue::Switching,
     DiscreteAnalogue::Path,
-    DiscreteAnalogue::PathRamp,
 ];
 
 impl DiscreteAnalogue {
@@ -51,18 +45,17 @@ impl DiscreteAnalogue {
             Self::Paper => "paper",
             Self::Switching => "switching",
             Self::Path => "path",
-            Self::PathRamp => "path_ramp",
         }
     }
 
-    /// `paper`, `switching`, `path` or `path_ramp`.
+    /// `paper`, `switching` or `path`.
     pub fn parse(name: &str) -> Option<Self> {
-        ANALOGUES.into_iter().find(|a| a.name() == name)
-    }
-
-    /// True when the CE/SE stage follows the active state's path.
-    pub fn follows_path(self) -> bool {
-        matches!(self, Self::Path | Self::PathRamp)
+        match name {
+            "paper" => Some(Self::Paper),
+            "switching" => Some(Self::Switching),
+            "path" => Some(Self::Path),
+            _ => None,
+        }
     }
 
     /// The two stages forward: (E_{k+1}, A_{k+1}) (-) from the history E_k = `excitation`,
@@ -77,7 +70,7 @@ impl DiscreteAnalogue {
     ) -> (f64, f64) {
         let next = dynamics.next_excitation(excitation, input, dt);
         let active = match self {
-            Self::Paper | Self::Path | Self::PathRamp => dynamics.next_active_state(active_state, next, dt),
+            Self::Paper | Self::Path => dynamics.next_active_state(active_state, next, dt),
             Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
         };
         (next, active)
@@ -95,7 +88,7 @@ impl DiscreteAnalogue {
         dt: f64,
     ) -> (f64, f64) {
         let next = match self {
-            Self::Paper | Self::Path | Self::PathRamp => dynamics.excitation_for(active_state, next_active_state, dt),
+            Self::Paper | Self::Path => dynamics.excitation_for(active_state, next_active_state, dt),
             Self::Switching => dynamics.excitation_through_switch(active_state, next_active_state, excitation, dt),
         };
         (next, dynamics.input_for(excitation, next, dt))

@@ -33,39 +33,9 @@ const LAYOUT: StateLayout = StateLayout::new(
     3,
     1.5,
 );
-/// The path-ramp analogue's states ([`DiscreteAnalogue::PathRamp`]): the paper's and E once more
-/// at lag 3 (E_{i-4} in the history, for the input u_{i-4}). In the continuous model it is E.
-const LAYOUT_RAMP: StateLayout = StateLayout::new(
-    &[
-        StateInfo {
-            name: "excitation",
-            lag: 2,
-            unit: "-",
-        },
-        StateInfo {
-            name: "active_state",
-            lag: 1,
-            unit: "-",
-        },
-        StateInfo {
-            name: "lce",
-            lag: 0,
-            unit: "m",
-        },
-        StateInfo {
-            name: "previous_excitation",
-            lag: 3,
-            unit: "-",
-        },
-    ],
-    3,
-    1.5,
-);
 const E: usize = 0;
 const A: usize = 1;
 const LCE: usize = 2;
-/// E at lag 3, in [`LAYOUT_RAMP`] only.
-const PREVIOUS: usize = 3;
 
 /// The Winters-Stark muscle: activation dynamics, a contractile element with a force-velocity
 /// relation (and optionally an active force-length relation), a series elastic element and an
@@ -215,11 +185,9 @@ impl WintersStarkMuscle {
     /// The CE/SE stage's element and step: the muscle with A held, or along A's path
     /// ([`DiscreteAnalogue::Path`]).
     fn along_path<'a>(&'a self, interval: &Interval) -> (AlongPath<'a, Self>, ContractionStep) {
-        let previous = (self.discrete == DiscreteAnalogue::PathRamp).then(|| interval.history[PREVIOUS]);
-        AlongPath::with_previous(
+        AlongPath::new(
             self,
             &self.activation,
-            previous,
             interval.history[E],
             interval.history[A],
             Self::contraction(interval),
@@ -234,7 +202,7 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64)> {
-        if self.discrete.follows_path() {
+        if self.discrete == DiscreteAnalogue::Path {
             let (element, step) = self.along_path(interval);
             return step.simulate(&element, active_state, &mut work.contraction, counters);
         }
@@ -250,7 +218,7 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<((f64, f64), (f64, f64))> {
-        if self.discrete.follows_path() {
+        if self.discrete == DiscreteAnalogue::Path {
             let (element, step) = self.along_path(interval);
             return step.bounds(&element, a_lo, a_hi, &mut work.contraction, counters);
         }
@@ -267,18 +235,11 @@ impl WintersStarkMuscle {
         work: &mut WintersStarkWork,
         counters: &mut MuscleCounters,
     ) -> Result<(f64, f64, usize)> {
-        if self.discrete.follows_path() {
+        if self.discrete == DiscreteAnalogue::Path {
             let (element, step) = self.along_path(interval);
             return step.search_active_state(&element, force, lower, upper, &mut work.contraction, counters);
         }
         Self::contraction(interval).search_active_state(self, force, lower, upper, &mut work.contraction, counters)
-    }
-
-    /// The path-ramp analogue's E at lag 3: E_{i-3}, the history's E.
-    fn shift_previous(&self, interval: &Interval, next: &mut [f64]) {
-        if next.len() > PREVIOUS {
-            next[PREVIOUS] = interval.history[E];
-        }
     }
 
     /// E_{i-2} and A_{i-1} reached from the history with input u_{i-3} = `input`.
@@ -300,7 +261,6 @@ impl WintersStarkMuscle {
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
-        self.shift_previous(interval, next);
         Ok(force)
     }
 }
@@ -320,11 +280,7 @@ impl MuscleModel for WintersStarkMuscle {
     }
 
     fn layout(&self) -> &StateLayout {
-        if self.discrete == DiscreteAnalogue::PathRamp {
-            &LAYOUT_RAMP
-        } else {
-            &LAYOUT
-        }
+        &LAYOUT
     }
 
     fn max_isometric_force(&self) -> f64 {
@@ -335,9 +291,6 @@ impl MuscleModel for WintersStarkMuscle {
         rates[E] = self.activation.excitation_rate(input, state[E]);
         rates[A] = self.activation.active_state_rate(state[E], state[A]);
         rates[LCE] = self.contractile_velocity(state[A], mt.length, state[LCE]);
-        if state.len() > PREVIOUS {
-            rates[PREVIOUS] = self.activation.excitation_rate(input, state[PREVIOUS]);
-        }
     }
 
     fn force(&self, mt: Musculotendon, state: &[f64]) -> f64 {
@@ -348,9 +301,6 @@ impl MuscleModel for WintersStarkMuscle {
         state[E] = activation;
         state[A] = activation;
         state[LCE] = self.equilibrium_length(activation, length, 1.0);
-        if state.len() > PREVIOUS {
-            state[PREVIOUS] = activation;
-        }
     }
 
     fn stationary_activation(&self, force: f64, length: f64) -> f64 {
@@ -368,9 +318,6 @@ impl MuscleModel for WintersStarkMuscle {
         state[E] = activation;
         state[A] = activation;
         state[LCE] = self.equilibrium_length(activation, mt.length, factor);
-        if state.len() > PREVIOUS {
-            state[PREVIOUS] = activation;
-        }
         self.force_at(mt.length, state[LCE])
     }
 
@@ -418,7 +365,6 @@ impl MuscleModel for WintersStarkMuscle {
         next: &mut [f64],
     ) -> Result<InverseStep> {
         if let Some(step) = on_bound(bounds, force, work, next) {
-            self.shift_previous(interval, next);
             return Ok(step);
         }
         // stage 1: the CE/SE system, iteratively
@@ -438,7 +384,6 @@ impl MuscleModel for WintersStarkMuscle {
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
-        self.shift_previous(interval, next);
         Ok(InverseStep { input, iterations })
     }
 
@@ -452,14 +397,12 @@ impl MuscleModel for WintersStarkMuscle {
         next: &mut [f64],
     ) -> Result<InverseStep> {
         if let Some(step) = on_bound(bounds, force, work, next) {
-            self.shift_previous(interval, next);
             return Ok(step);
         }
-        let mut state = [0.0; 4];
-        let states = next.len();
+        let mut state = [0.0; 3];
         let (input, found, iterations) = increasing_root(
             |u| {
-                self.step_on_grid(interval, u, work, counters, &mut state[..states])
+                self.step_on_grid(interval, u, work, counters, &mut state)
                     .map(|f| (f, state))
             },
             force,
@@ -469,7 +412,7 @@ impl MuscleModel for WintersStarkMuscle {
             60,
         )?;
         counters.count_search(iterations);
-        next.copy_from_slice(&found[..states]);
+        next[..3].copy_from_slice(&found);
         Ok(InverseStep { input, iterations })
     }
 
