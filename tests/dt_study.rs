@@ -340,20 +340,37 @@ mod one_muscle {
 
     /// The agonist at `level` from 0.101 s to 0.15 s (1 ms edges), else 0.
     pub fn input(level: f64, t: f64) -> f64 {
+        ramp(level, 0.001, t)
+    }
+
+    /// The agonist rising linearly from 0 at 0.1 s to `level` at 0.1 s + `width`, held to
+    /// 0.15 s and back to 0 over `width`.
+    pub fn ramp(level: f64, width: f64, t: f64) -> f64 {
         level
-            * if t <= 0.1 || t >= 0.151 {
+            * if t <= 0.1 || t >= 0.15 + width {
                 0.0
-            } else if t < 0.101 {
-                (t - 0.1) / 0.001
+            } else if t < 0.1 + width {
+                (t - 0.1) / width
             } else if t <= 0.15 {
                 1.0
             } else {
-                (0.151 - t) / 0.001
+                (0.15 + width - t) / width
             }
     }
 
     /// The continuous model at every sample: states [E, A, l_ce] and forces (N), from rest.
     pub fn continuous(mu: &dyn MuscleDynamics, level: f64, dt: f64, samples: usize) -> (Vec<[f64; 3]>, Vec<f64>) {
+        continuous_ramp(mu, level, 0.001, dt, samples)
+    }
+
+    /// [`continuous`] with the edges of [`ramp`] `width` (s) long.
+    pub fn continuous_ramp(
+        mu: &dyn MuscleDynamics,
+        level: f64,
+        width: f64,
+        dt: f64,
+        samples: usize,
+    ) -> (Vec<[f64; 3]>, Vec<f64>) {
         let still = Musculotendon::still(LENGTH);
         let mut x = [0.0; 3];
         mu.stationary_state(0.0, LENGTH, &mut x);
@@ -362,10 +379,12 @@ mod one_muscle {
         for j in 1..samples {
             let (a, b) = ((j - 1) as f64 * dt, j as f64 * dt);
             let mut start = a;
-            let kinks = [0.1, 0.101, 0.15, 0.151].into_iter().filter(|&k| k > a && k < b);
+            let kinks = [0.1, 0.1 + width, 0.15, 0.15 + width]
+                .into_iter()
+                .filter(|&k| k > a && k < b);
             for end in kinks.chain(std::iter::once(b)) {
                 km.integrate(
-                    |t, y, d| mu.derivatives(input(level, t), still, y, d),
+                    |t, y, d| mu.derivatives(ramp(level, width, t), still, y, d),
                     start,
                     end,
                     &mut x,
@@ -383,6 +402,20 @@ mod one_muscle {
     /// The library's inverse sample by sample on the continuous forces (clamped to the bounds):
     /// (input time, input, infeasible) per sample from the fourth.
     pub fn inverse(mu: &dyn MuscleDynamics, forces: &[f64], initial: [f64; 3], dt: f64) -> Vec<(f64, f64, bool)> {
+        inverse_with_excess(mu, forces, initial, dt)
+            .into_iter()
+            .map(|(t, u, excess)| (t, u, excess != 0.0))
+            .collect()
+    }
+
+    /// [`inverse`] with, per sample, the force beyond its bounds (N): F - F_ub above, F - F_lb
+    /// below (negative), 0 within (to 1e-9 N).
+    pub fn inverse_with_excess(
+        mu: &dyn MuscleDynamics,
+        forces: &[f64],
+        initial: [f64; 3],
+        dt: f64,
+    ) -> Vec<(f64, f64, f64)> {
         let n = forces.len();
         let mut work = mu.new_work();
         // E_k, A_k, l_ce,k stored at k + 3 (the history of the first samples is the initial state)
@@ -404,9 +437,15 @@ mod one_muscle {
             let mut next = [0.0; 3];
             let step = mu.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
             (e[i + 1], a[i + 2], l[i + 3]) = (next[0], next[1], next[2]);
-            let infeasible = forces[i] > bounds.upper + 1e-9 || forces[i] < bounds.lower - 1e-9;
+            let excess = if forces[i] > bounds.upper + 1e-9 {
+                forces[i] - bounds.upper
+            } else if forces[i] < bounds.lower - 1e-9 {
+                forces[i] - bounds.lower
+            } else {
+                0.0
+            };
             if i >= 3 {
-                out.push(((i - 3) as f64 * dt + 1.5 * dt, step.input, infeasible));
+                out.push(((i - 3) as f64 * dt + 1.5 * dt, step.input, excess));
             }
         }
         out
@@ -638,4 +677,146 @@ fn the_path_analogues_inputs_are_more_precise_than_the_papers_at_every_dt() {
             );
         }
     }
+}
+
+/// Maximal effort on the arm (the agonist at u = 1 for 50 ms), simulated and solved at 1 and
+/// 0.25 ms: the shortfall is a sliver (the reserve is at most 0.4 % of the net torque, the force
+/// short of the bound at most 4e-4 Fmax, with the path analogue at 1 ms), and it starts at the
+/// first sample whose agonist force is clipped to its upper bound and lasts the rest of the
+/// plateau: once clipped, the states at u = 1 lag the continuous ones and cannot catch up while
+/// the input stays at 1 (docs/validation.md, "Maximal effort: the shortfall").
+#[test]
+fn maximal_effort_the_shortfall_is_a_sliver_from_the_first_clipped_sample_to_the_plateaus_end() {
+    for analogue in [
+        DiscreteAnalogue::Paper,
+        DiscreteAnalogue::Switching,
+        DiscreteAnalogue::Path,
+    ] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let maximal = effort(&model, 1.0);
+        for dt in [0.25e-3, 1e-3] {
+            let simulation = simulate(&model, &maximal, &SimulationOptions::new(1, dt, 0.4)).unwrap();
+            let solution = solve(&model, &simulation.motion, &InverseOptions::default()).unwrap();
+            let (n, d) = (solution.muscle_names.len(), solution.dof_names.len());
+            let label = format!("{analogue:?}, DT = {dt}");
+            // the input found at sample j is u_{j-3}; the plateau: its input time at u = 1
+            let plateau = |j: usize| j >= 3 && (0.101..=0.15).contains(&solution.input_time[j - 3]);
+            let infeasible: Vec<usize> = solution.diagnostics.infeasible.iter().map(|r| r.0).collect();
+            assert!(!infeasible.is_empty(), "{label}: maximal effort now feasible");
+            let (mut reserve, mut short) = (0.0f64, 0.0f64);
+            for &j in &infeasible {
+                for k in 0..d {
+                    reserve = reserve.max((solution.residual[j * d + k] / solution.torque[j * d + k]).abs());
+                }
+                let fmax = model.muscles[0].dynamics.max_isometric_force();
+                short = short.max((simulation.force[j * n] - solution.force_ub[j * n]) / fmax);
+            }
+            // measured at most 4.0e-3 and 3.7e-4 (path, 1 ms), 3.3e-4 and 8.1e-5 (paper, 1 ms);
+            // five times that and more would be a shortfall of another kind than the sliver
+            assert!(reserve < 0.02, "{label}: reserve / net torque {reserve}");
+            assert!(short < 2e-3, "{label}: force shortfall / Fmax {short}");
+            // the first infeasible sample is the first plateau sample on the upper bound, and
+            // every plateau sample after it is infeasible
+            let clipped = (3..solution.samples())
+                .find(|&j| plateau(j) && solution.force[j * n] >= solution.force_ub[j * n])
+                .unwrap();
+            assert_eq!(clipped, infeasible[0], "{label}");
+            for j in (clipped..solution.samples()).filter(|&j| plateau(j)) {
+                assert!(
+                    infeasible.contains(&j),
+                    "{label}: sample {j} feasible after the first clip"
+                );
+            }
+        }
+    }
+}
+
+/// Not the edge's steepness: with the input rising onto u = 1 over 20 ms (one isometric muscle,
+/// 1 ms), every analogue's inverse is feasible on the ramp and infeasible from the first sample
+/// after its corner to the end of the plateau, and the force short of the bound grows (measured
+/// 1e-4 to 4e-4 N at the first, 3e-2 to 6e-2 N at the end). At u = 0.9 the same ramp shows what is
+/// clipped at u = 1: the path analogue's input falls short at the first input time after the
+/// corner (-1.1e-3 at 0.1205 s) and overshoots at the next (+7.9e-4 at 0.1215 s), then is 0.9 to
+/// 2.4e-7 from 0.1245 s; at u = 1 that one overshoot is clipped and nothing lets the
+/// states catch up.
+#[test]
+fn one_muscle_a_slow_ramp_onto_the_bound_is_infeasible_from_its_corner() {
+    let dt = 1e-3;
+    let width = 0.02;
+    for analogue in [
+        DiscreteAnalogue::Paper,
+        DiscreteAnalogue::Switching,
+        DiscreteAnalogue::Path,
+    ] {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let mu = model.muscles[0].dynamics.as_ref();
+        let (states, forces) = one_muscle::continuous_ramp(mu, 1.0, width, dt, 151);
+        let found = one_muscle::inverse_with_excess(mu, &forces, states[0], dt);
+        let on_ramp = found.iter().filter(|s| s.0 < 0.1 + width);
+        assert!(
+            on_ramp.clone().all(|s| s.2 == 0.0),
+            "{analogue:?}: infeasible on the ramp"
+        );
+        let plateau: Vec<f64> = found
+            .iter()
+            .filter(|s| (0.1 + width + dt..0.15).contains(&s.0))
+            .map(|s| s.2)
+            .collect();
+        assert!(
+            plateau.iter().all(|&e| e > 0.0),
+            "{analogue:?}: a feasible sample after the corner: {plateau:?}"
+        );
+        let (first, last) = (plateau[0], plateau[plateau.len() - 2]);
+        assert!(
+            last > 10.0 * first,
+            "{analogue:?}: the shortfall does not grow: {first} N to {last} N"
+        );
+    }
+    let model = Model::load_with_discrete("happee1994_arm", DiscreteAnalogue::Path).unwrap();
+    let mu = model.muscles[0].dynamics.as_ref();
+    let (states, forces) = one_muscle::continuous_ramp(mu, 0.9, width, dt, 151);
+    let found = one_muscle::inverse(mu, &forces, states[0], dt);
+    let after: Vec<f64> = found
+        .iter()
+        .filter(|s| (0.1 + width..0.149).contains(&s.0))
+        .map(|s| s.1 - 0.9)
+        .collect();
+    assert!(
+        after[0] < 0.0 && after[1] > 1e-4,
+        "path, u = 0.9: not short then over after the corner: {:?}",
+        &after[..4]
+    );
+    let settled = after[4..].iter().fold(0.0f64, |m, e| m.max(e.abs()));
+    // the plateau's inputs from a few samples after the corner are exact to the CE/SE
+    // integration (measured 2.4e-7; the existing plateau test at 1 ms edges holds 2e-5)
+    assert!(settled < 1e-5, "path, u = 0.9: plateau off by {settled}");
+}
+
+/// Why the path analogue clips at a steep edge and the paper's does not: the staggered inverse
+/// must bring the states onto the continuous trajectory, so an edge it first underestimates it
+/// then overshoots. At u = 0.9 (one isometric muscle, 1 ms) the path analogue's inputs at the
+/// edge's input times 0.1005 and 0.1015 s fall short of the inputs used (0.440 and 0.846 for 0.45
+/// and 0.9) and the next overshoots (0.922); the paper analogue's first is ahead (0.503) and none
+/// overshoots by more than its plateau bias (1.2e-3), as a linear chain's edge (1/6, 5/6, 1)
+/// spreads ahead of the input. At u = 1 the overshoot is clipped, and the paper's plateau bias is.
+#[test]
+fn an_edge_the_inverse_first_underestimates_it_then_overshoots() {
+    let dt = 1e-3;
+    let edge = |analogue: DiscreteAnalogue| -> Vec<(f64, f64)> {
+        let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
+        let mu = model.muscles[0].dynamics.as_ref();
+        let (states, forces) = one_muscle::continuous(mu, 0.9, dt, 151);
+        one_muscle::inverse(mu, &forces, states[0], dt)
+            .into_iter()
+            .filter(|s| (0.1..0.149).contains(&s.0))
+            .map(|s| (s.1, one_muscle::input(0.9, s.0)))
+            .collect()
+    };
+    let path = edge(DiscreteAnalogue::Path);
+    assert!(path[0].0 < path[0].1 && path[1].0 < path[1].1, "path: {:?}", &path[..3]);
+    assert!(path[2].0 > 0.9 + 0.01, "path: {:?}", &path[..3]);
+    let paper = edge(DiscreteAnalogue::Paper);
+    assert!(paper[0].0 > paper[0].1, "paper: {:?}", &paper[..3]);
+    let over = paper.iter().map(|s| s.0 - 0.9).fold(f64::NEG_INFINITY, f64::max);
+    assert!(over < 2e-3, "paper: largest overshoot {over}");
 }
