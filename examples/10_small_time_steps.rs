@@ -185,10 +185,18 @@ fn shortfall(model: &Model, solution: &Solution, simulation: &Simulation) -> Str
     }
     let on_bound = (lag..solution.samples()).find(|&j| plateau(j) && solution.force[j * n] >= solution.force_ub[j * n]);
     let first = infeasible.first().copied();
-    let rest = first.map(|f| (f..solution.samples()).filter(|&j| plateau(j)).all(|j| infeasible.contains(&j)));
+    let rest = first.map(|f| {
+        (f..solution.samples())
+            .filter(|&j| plateau(j))
+            .all(|j| infeasible.contains(&j))
+    });
     let at = |j: Option<usize>| j.map_or("-".to_string(), |j| format!("{:.4}", solution.input_time[j - lag]));
     let before: Vec<String> = first
-        .map(|f| (f.saturating_sub(3).max(lag)..f).map(|j| format!("{:.3}", solution.input[(j - lag) * n])).collect())
+        .map(|f| {
+            (f.saturating_sub(3).max(lag)..f)
+                .map(|j| format!("{:.3}", solution.input[(j - lag) * n]))
+                .collect()
+        })
         .unwrap_or_default();
     format!(
         "{:>4}/{:<4} reserve {:.1e} short {:.1e} bound {} first {} rest {} before [{}]",
@@ -227,9 +235,17 @@ fn main() -> Result<()> {
     for a in &analogues {
         print!(" {:^22} |", a.name());
     }
-    println!("\n{:<15} {:>7} |{}", "", "", " infeas spikes     rms |".repeat(analogues.len()));
+    println!(
+        "\n{:<15} {:>7} |{}",
+        "",
+        "",
+        " infeas spikes     rms |".repeat(analogues.len())
+    );
     for (label, duration, inputs) in movements(&names)? {
-        if only.as_ref().is_some_and(|o| !o.split(',').any(|m| label.starts_with(m))) {
+        if only
+            .as_ref()
+            .is_some_and(|o| !o.split(',').any(|m| label.starts_with(m)))
+        {
             continue;
         }
         for dt_ms in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
@@ -250,7 +266,11 @@ fn main() -> Result<()> {
                     .collect::<String>();
                 notes += " |";
                 if details && infeasible > 0 {
-                    lines.push(format!("    {:<20} {}", analogue.name(), shortfall(model, &solution, &simulation)));
+                    lines.push(format!(
+                        "    {:<20} {}",
+                        analogue.name(),
+                        shortfall(model, &solution, &simulation)
+                    ));
                 }
                 let drawn = match label {
                     "bundled (demo)" if dt_ms == 0.25 => Some(""),
@@ -299,7 +319,14 @@ fn round_trips(paper: &Model, analogues: &[DiscreteAnalogue], models: &[Model]) 
         let dt = dt_ms * 1e-3;
         let mut demo_row = format!("{:<10} {dt_ms:>7} |", "demo");
         for model in models {
-            let solution = solve(model, &fine, &InverseOptions { dt: Some(dt), ..Default::default() })?;
+            let solution = solve(
+                model,
+                &fine,
+                &InverseOptions {
+                    dt: Some(dt),
+                    ..Default::default()
+                },
+            )?;
             demo_row += &cell(model, &solution, &fine, &demo);
         }
         println!("{demo_row}");
