@@ -12,7 +12,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::Solution;
 use myoinverse::inverse::{solve, InverseOptions, Inversion};
 use myoinverse::io::Table;
-use myoinverse::muscle::DiscreteAnalogue;
+use myoinverse::muscle::{DiscreteAnalogue, ANALOGUES};
 use myoinverse::Model;
 
 const SMALL_TO_LARGE: [f64; 7] = [0.25e-3, 0.5e-3, 1e-3, 2e-3, 5e-3, 10e-3, 20e-3];
@@ -168,11 +168,7 @@ fn input_precision_against_the_time_step_and_the_one_stage_inversion() {
 
 #[test]
 fn movements_made_at_every_dt_solve_at_that_dt_without_infeasibility_or_spikes() {
-    for analogue in [
-        DiscreteAnalogue::Paper,
-        DiscreteAnalogue::Switching,
-        DiscreteAnalogue::Path,
-    ] {
+    for analogue in ANALOGUES {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         for (label, inputs) in [("bursts", bursts(&model)), ("reverse", reverse(&model))] {
             let label = format!("{label} ({})", analogue.name());
@@ -457,11 +453,7 @@ mod one_muscle {
 /// analogue, not in the movement or the musculotendon length's interpolation.
 #[test]
 fn one_muscle_isometric_maximal_effort_reproduces_the_infeasibility() {
-    for analogue in [
-        DiscreteAnalogue::Paper,
-        DiscreteAnalogue::Switching,
-        DiscreteAnalogue::Path,
-    ] {
+    for analogue in ANALOGUES {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         let mu = model.muscles[0].dynamics.as_ref();
         let dt = 1e-3;
@@ -687,11 +679,7 @@ fn the_path_analogues_inputs_are_more_precise_than_the_papers_at_every_dt() {
 /// the input stays at 1 (docs/validation.md, "Maximal effort: the shortfall").
 #[test]
 fn maximal_effort_the_shortfall_is_a_sliver_from_the_first_clipped_sample_to_the_plateaus_end() {
-    for analogue in [
-        DiscreteAnalogue::Paper,
-        DiscreteAnalogue::Switching,
-        DiscreteAnalogue::Path,
-    ] {
+    for analogue in ANALOGUES {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         let maximal = effort(&model, 1.0);
         for dt in [0.25e-3, 1e-3] {
@@ -743,11 +731,7 @@ fn maximal_effort_the_shortfall_is_a_sliver_from_the_first_clipped_sample_to_the
 fn one_muscle_a_slow_ramp_onto_the_bound_is_infeasible_from_its_corner() {
     let dt = 1e-3;
     let width = 0.02;
-    for analogue in [
-        DiscreteAnalogue::Paper,
-        DiscreteAnalogue::Switching,
-        DiscreteAnalogue::Path,
-    ] {
+    for analogue in ANALOGUES {
         let model = Model::load_with_discrete("happee1994_arm", analogue).unwrap();
         let mu = model.muscles[0].dynamics.as_ref();
         let (states, forces) = one_muscle::continuous_ramp(mu, 1.0, width, dt, 151);
