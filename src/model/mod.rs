@@ -108,7 +108,8 @@ impl Model {
     /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
     /// and every Schutte1993 muscle with the paper's stages (`activation: Happee1994(..)`) with
     /// the discrete analogue `discrete` whatever the file says (the command line's
-    /// `--discrete`; `path` is refused for the latter).
+    /// `--discrete`; `path` is refused for the latter). A model with no such muscle is an error:
+    /// the choice would change nothing.
     pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
         Self::load_with_discrete_and(name_or_path, discrete, &crate::osim::ImportOptions::default())
     }
@@ -134,6 +135,7 @@ impl Model {
         } else {
             parse_spec(&text, &source)?
         };
+        let mut set = 0;
         for muscle in &mut spec.muscles {
             match &mut muscle.dynamics {
                 spec::DynamicsSpec::WintersStark(ws) => ws.discrete = discrete,
@@ -141,8 +143,18 @@ impl Model {
                     activation: spec::ActivationSpec::Happee1994(h),
                     ..
                 }) => h.discrete = discrete,
-                _ => {}
+                _ => continue,
             }
+            set += 1;
+        }
+        if set == 0 {
+            return Err(Error::invalid(format!(
+                "{}: no muscle has the paper's excitation and active-state stages (a Winters-Stark \
+                 muscle, or an OpenSim one with `activation: Happee1994(..)`), so there is no discrete \
+                 analogue `{}` to choose",
+                source.display(),
+                discrete.name()
+            )));
         }
         // the RON text locates compile errors; an import's spec has no RON text
         let located = if is_osim(&source) { "" } else { text.as_str() };
@@ -303,5 +315,10 @@ mod tests {
         let wrong = HAPPEE1994_ARM.replace("fmax: 2500.0,", "fmax: 2500.0, discrete: held,");
         let err = Model::from_ron(&wrong, "wrong.ron").unwrap_err().to_string();
         assert!(err.contains("wrong.ron:") && err.contains("held"), "{err}");
+        // OpenSim's arm26 (Thelen muscles, one activation state each): nothing to choose
+        let err = Model::load_with_discrete("tests/data/opensim/arm26.osim", DiscreteAnalogue::Switching)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("arm26.osim") && err.contains("`switching`"), "{err}");
     }
 }
