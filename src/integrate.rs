@@ -10,9 +10,11 @@
 //! control sees at most a kink and shortens the step there.
 
 mod relaxation;
+mod sdirk;
 
 pub(crate) use relaxation::relax_core;
 pub use relaxation::{relax, relax_weighted, Relaxed, Weighted, NODE_COUNTS};
+pub use sdirk::{Sdirk, SdirkEnd};
 
 use crate::{Error, Result};
 

@@ -140,10 +140,11 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
 
 /// DAS3's 138 Schutte1993 elements over the first samples of the bundled anteflexion. They
 /// have no stretch equation, so the quadrature method integrates them as the default
-/// Kutta-Merson does, bit for bit; the default's and the exponential method's differences from
-/// the reference are printed (measured: 2.9e-5 and 3.3e-4 relative, the latter on a lower
-/// bound at 7.2 N: the exponential method on a linearisation by differences is not accurate
-/// there).
+/// Kutta-Merson does, bit for bit; the default's, the exponential method's and the implicit
+/// SDIRK4's differences from the reference are printed (measured: Kutta-Merson 1.75e-3
+/// relative, the exponential method 1.8e-6, SDIRK4 at 1e-11 m 4.8e-7 with 4,400 evaluations
+/// per muscle and sample against Kutta-Merson's 330: docs/performance.md, "An implicit
+/// integrator for OpenSim's fibres, tried"). The implicit method keeps the solve's statuses.
 #[test]
 fn the_quadrature_leaves_das3_to_the_default_integrator() {
     use myoinverse::shoulder;
@@ -157,18 +158,26 @@ fn the_quadrature_leaves_das3_to_the_default_integrator() {
     .unwrap();
     let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
     let (fast, quadrature, reference) = all(&model, &motion);
-    let default = solve(
-        &model,
-        &motion,
-        &InverseOptions {
-            contraction: Some(ContractionMethod::KuttaMerson),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let run = |contraction| {
+        solve(
+            &model,
+            &motion,
+            &InverseOptions {
+                contraction: Some(contraction),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let default = run(ContractionMethod::KuttaMerson);
     assert_eq!(default.force, quadrature.force, "DAS3");
     assert_eq!(default.force_lb, quadrature.force_lb, "DAS3");
+    report("DAS3, Kutta-Merson", &model, &default, &reference);
     report("DAS3, exponential", &model, &fast, &reference);
     // the option reaches OpenSim's muscles: the reference differs from the default
     assert_ne!(default.force_lb, reference.force_lb);
+    let implicit = run(ContractionMethod::Sdirk);
+    report("DAS3, SDIRK4", &model, &implicit, &reference);
+    assert_eq!(implicit.status, reference.status, "DAS3, SDIRK4");
+    assert!(implicit.force.iter().all(|f| f.is_finite()), "DAS3, SDIRK4");
 }

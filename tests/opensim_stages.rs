@@ -6,7 +6,7 @@
 
 use myoinverse::integrate::{KuttaMerson, Tolerances};
 use myoinverse::inverse::{solve, InverseOptions};
-use myoinverse::muscle::{Interval, MuscleDynamics, Musculotendon};
+use myoinverse::muscle::{ContractionMethod, Interval, MuscleDynamics, Musculotendon};
 use myoinverse::{Model, Motion};
 
 const DAS3_PASSIVE: &str = "Some(SimmSpline(x: [-5, 0.998, 0.999, 1, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5], \
@@ -151,14 +151,17 @@ fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags(
 /// them, and the stage-by-stage inverse (fibre stage by search, then the active state and the
 /// excitation in closed form) gives back each step's states and input to 1e-10, over rises,
 /// falls, rest, stretch and shortening and DT from 1 to 20 ms (E and the input to 1e-10 times
-/// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne).
+/// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne),
+/// with the default integrator and with the implicit SDIRK4.
 #[test]
 fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
     let model = model([0.02; 4]);
     let (mut inside, mut worst) = (0, 0.0f64);
-    for k in 0..4 {
+    // the default (Kutta-Merson for these fibres) and the implicit SDIRK4
+    let methods = [ContractionMethod::StretchQuadrature, ContractionMethod::Sdirk];
+    for (k, method) in (0..4).flat_map(|k| methods.map(|m| (k, m))) {
         let d = dynamics(&model, k);
-        let mut work = d.new_work();
+        let mut work = d.new_work_with(method);
         let l0 = length(k);
         for dt in [0.001, 0.005, 0.01, 0.02] {
             for &(e, a, dl) in &[
@@ -176,7 +179,7 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
                     lengths: [l0, l0 + dl * dt / 0.01],
                     dt,
                 };
-                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
+                let label = format!("{} {method:?} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
                 let (mut next, mut back) = ([0.0; 3], [0.0; 3]);
                 let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
                 for (u, bound) in [(0.0, bounds.lower), (1.0, bounds.upper)] {
@@ -207,7 +210,7 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
         }
     }
     println!("{inside} inversions, largest miss {worst:.1e} (E and u scaled by DT / (DT + 0.1 s))");
-    assert!(inside >= 300, "only {inside} forces strictly inside their bounds");
+    assert!(inside >= 600, "only {inside} forces strictly inside their bounds");
 }
 
 /// The continuous model (E, A, l_ce; `myoinverse simulate`'s right-hand side) after a step of
@@ -320,5 +323,114 @@ fn a_dynamic_solve_writes_the_excitation_and_active_state() {
         "{} {}",
         times[10],
         t[10]
+    );
+}
+
+/// The fibre length after `interval` with the activation `a` held, by the classical
+/// Runge-Kutta method on `steps` equal steps of the fibre's equation
+/// (`MuscleDynamics::derivatives` with the activation state held): independent of the
+/// adaptive methods and their grids. h |df/dl_ce| is below 0.2 at 20,000 steps of 20 ms here.
+fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps: usize) -> f64 {
+    let [l0, l1] = interval.lengths;
+    let dt = interval.dt;
+    let velocity = (l1 - l0) / dt;
+    let mut state = [0.0, a, interval.history[2]];
+    let mut rates = [0.0; 3];
+    let mut f = |t: f64, lce: f64| {
+        state[2] = lce;
+        let mt = Musculotendon {
+            length: l0 + velocity * t,
+            velocity,
+        };
+        d.derivatives(0.0, mt, &state, &mut rates);
+        rates[2]
+    };
+    let h = dt / steps as f64;
+    let mut y = interval.history[2];
+    for i in 0..steps {
+        let t = i as f64 * h;
+        let k1 = f(t, y);
+        let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
+        let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
+        let k4 = f(t + h, y + h * k3);
+        y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    y
+}
+
+/// The bounds of single intervals (four DAS3 elements, DT 1-20 ms, rises and falls of the
+/// activation, stretch and shortening) by the reference (Kutta-Merson at 1e-12), the default
+/// (Kutta-Merson at 1e-9) and the implicit SDIRK4 against 20,000 classical Runge-Kutta steps:
+/// the reference, which the fast-integration tests judge the other methods by, within twice
+/// 1e-8 relative plus 1e-9 Fmax of the fine steps (measured 1.7 at worst). The others'
+/// largest misses over that allowance are printed (measured: Kutta-Merson 965, SDIRK4 at
+/// 1e-11 m 394, both where the fibre velocity changes sign within the interval, at the kink
+/// of Schutte's force-velocity relation: docs/performance.md).
+#[test]
+fn the_reference_bounds_meet_fine_steps() {
+    let model = model([0.02; 4]);
+    let methods = [
+        ContractionMethod::Reference,
+        ContractionMethod::KuttaMerson,
+        ContractionMethod::Sdirk,
+    ];
+    let mut worst = [0.0f64; 3];
+    let mut checked = 0;
+    for k in 0..4 {
+        let d = dynamics(&model, k);
+        let fmax = d.max_isometric_force();
+        let mut works: Vec<_> = methods.iter().map(|&m| d.new_work_with(m)).collect();
+        let l0 = length(k);
+        for dt in [0.001, 0.005, 0.01, 0.02] {
+            for &(e, a, dl) in &[
+                (0.3, 0.3, 0.0),
+                (0.6, 0.2, -0.002),
+                (0.1, 0.7, 0.002),
+                (1.0, 0.9, 0.001),
+                (0.02, 0.05, -0.001),
+                (0.0, 0.0, 0.003),
+            ] {
+                let mut history = [0.0; 3];
+                d.stationary_state(a, l0, &mut history);
+                history[0] = e;
+                let interval = Interval {
+                    history: &history,
+                    lengths: [l0, l0 + dl * dt / 0.01],
+                    dt,
+                };
+                let first = d.dynamic_bounds(&interval, &mut works[0]).unwrap();
+                let fine: Vec<f64> = (0..2)
+                    .map(|side| {
+                        let lce = fine_fibre_length(d, &interval, first.activation[side], 20_000);
+                        let mt = Musculotendon {
+                            length: interval.lengths[1],
+                            velocity: 0.0,
+                        };
+                        d.force(mt, &[0.0, first.activation[side], lce])
+                    })
+                    .collect();
+                for (m, work) in works.iter_mut().enumerate() {
+                    let b = d.dynamic_bounds(&interval, work).unwrap();
+                    for (side, x) in [b.lower, b.upper].into_iter().enumerate() {
+                        let y = fine[side];
+                        let miss = (x - y).abs() / (1e-8 * y.abs() + 1e-9 * fmax);
+                        worst[m] = worst[m].max(miss);
+                        if m == 0 {
+                            assert!(
+                                miss <= 2.0,
+                                "{} dt {dt} e {e} a {a} dl {dl} side {side}: {x} vs fine {y}",
+                                ELEMENTS[k].name
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 192);
+    println!(
+        "{checked} bounds; largest miss over 1e-8 |F| + 1e-9 Fmax: reference {:.2e}, Kutta-Merson {:.2e}, SDIRK4 {:.2e}",
+        worst[0], worst[1], worst[2]
     );
 }

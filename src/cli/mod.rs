@@ -117,8 +117,9 @@ enum Command {
         /// (the default: the Winters-Stark muscle without force-length relation or parallel
         /// element by quadrature, forces within 1e-8 of the reference; other muscles by
         /// Kutta-Merson), `kutta-merson` (the paper's, tolerance 1e-9, 6-10 times slower),
+        /// `sdirk` (the implicit SDIRK4 for every muscle; slower than Kutta-Merson on DAS3),
         /// `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
-        #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "exponential", "reference"])]
+        #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "sdirk", "exponential", "reference"])]
         contraction: Option<String>,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
@@ -337,6 +338,7 @@ fn execute(command: Command) -> Result<Outcome> {
                     None => None,
                     Some("kutta-merson") => Some(ContractionMethod::KuttaMerson),
                     Some("stretch-quadrature") => Some(ContractionMethod::StretchQuadrature),
+                    Some("sdirk") => Some(ContractionMethod::Sdirk),
                     Some("exponential") => Some(ContractionMethod::ExponentialRosenbrock),
                     Some("reference") => Some(ContractionMethod::Reference),
                     Some(other) => return Err(Error::invalid(format!("--contraction {other}: unknown method"))),

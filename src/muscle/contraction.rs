@@ -4,7 +4,7 @@
 
 use super::root::increasing_root;
 use super::{ForceVelocity, MuscleCounters, SeriesElastic};
-use crate::integrate::{relax_core, ExponentialRosenbrock, KuttaMerson, Linearised, Tolerances, NODE_COUNTS};
+use crate::integrate::{relax_core, ExponentialRosenbrock, KuttaMerson, Linearised, Sdirk, Tolerances, NODE_COUNTS};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -158,6 +158,33 @@ pub enum ContractionMethod {
     /// simulations per muscle and sample against Kutta-Merson's 224-405 and 3.3-3.8.
     #[default]
     StretchQuadrature,
+    /// Hairer and Wanner's SDIRK4 ([`Sdirk`]: L-stable, stiffly accurate, order four, each
+    /// stage one scalar equation solved by secant steps) to [`IMPLICIT_LENGTH_TOLERANCE`]
+    /// per step, adaptive at the bounds and replayed on their grid by the search, for every
+    /// element. Not a default: on OpenSim's fibres it takes more evaluations than Kutta-Merson
+    /// and misses fine steps by as much (docs/performance.md, "An implicit integrator for
+    /// OpenSim's fibres, tried"): those fibres are not stiff enough for an implicit stage's
+    /// cost, and the kink of their force-velocity relation at zero velocity defeats both
+    /// methods' error estimates.
+    Sdirk,
+}
+
+/// Local error estimate per step (m of l_ce) allowed to [`ContractionMethod::Sdirk`]: what the
+/// forces would need. A tendon's stiffness over its force, f_T' / (l_s f_T), is at most about
+/// 1 / (l_s strain), 1e3 1/m for a 0.1 m tendon at 1 % strain, so 1e-11 m is 1e-8 of the force
+/// there, and less at larger strains. (Measured on DAS3, docs/performance.md: the estimate
+/// does not deliver that where the velocity changes sign.)
+pub const IMPLICIT_LENGTH_TOLERANCE: f64 = 1e-11;
+
+/// Which integrator the simulations of the current interval use (chosen at its bounds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Integrator {
+    /// Kutta-Merson at the work's tolerances.
+    KuttaMerson,
+    /// The exponential Rosenbrock method.
+    Exponential,
+    /// SDIRK4.
+    Sdirk,
 }
 
 /// Local error estimate per step (m of l_ce) allowed to the exponential method: what the
@@ -199,6 +226,10 @@ pub struct ContractionWork {
     pub integrator: KuttaMerson,
     /// The fast CE/SE integrator ([`ContractionMethod::ExponentialRosenbrock`]).
     pub fast: ExponentialRosenbrock,
+    /// The implicit CE/SE integrator ([`ContractionMethod::Sdirk`]).
+    pub implicit: Sdirk,
+    /// The integrator of the current interval's simulations.
+    integrating: Integrator,
     /// The integration grid of the current interval (s from its start; the last is DT).
     pub grid: Vec<f64>,
     grid_other: Vec<f64>,
@@ -230,6 +261,13 @@ impl ContractionWork {
                     max_steps: 200_000,
                 },
             ),
+            implicit: Sdirk::new(Tolerances {
+                abs_tol: IMPLICIT_LENGTH_TOLERANCE,
+                rel_tol: 0.0,
+                min_step: 1e-12,
+                max_steps: 10_000,
+            }),
+            integrating: Integrator::KuttaMerson,
             grid: Vec::with_capacity(64),
             grid_other: Vec::with_capacity(64),
             nodes: 0,
@@ -312,10 +350,22 @@ impl ContractionStep {
                 return Ok(found);
             }
         }
+        work.integrating = match work.method {
+            ContractionMethod::KuttaMerson | ContractionMethod::Reference => Integrator::KuttaMerson,
+            ContractionMethod::ExponentialRosenbrock => Integrator::Exponential,
+            ContractionMethod::Sdirk => Integrator::Sdirk,
+            ContractionMethod::StretchQuadrature => Integrator::KuttaMerson,
+        };
+        // an implicit replay has no stability limit: its estimate is held to the tolerance
+        let replay_allowance = if work.integrating == Integrator::Sdirk {
+            1.0
+        } else {
+            10.0
+        };
         work.grid.clear();
         let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
         if let Ok((lower, worst)) = self.replay(muscle, a_lo, work, counters) {
-            if worst <= 10.0 {
+            if worst <= replay_allowance {
                 return Ok((lower, upper));
             }
         }
@@ -502,17 +552,18 @@ impl ContractionStep {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let ContractionWork {
-            method,
+            integrating,
             integrator,
             fast,
+            implicit,
             grid,
             grid_other,
             ..
         } = work;
         let points = if other { grid_other } else { grid };
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}"));
-        let end = match method {
-            ContractionMethod::KuttaMerson | ContractionMethod::Reference | ContractionMethod::StretchQuadrature => {
+        let end = match integrating {
+            Integrator::KuttaMerson => {
                 let mut y = [self.start_length];
                 let steps = integrator
                     .integrate_recording(
@@ -527,13 +578,26 @@ impl ContractionStep {
                 counters.integration_steps += (steps.accepted + steps.rejected) as u64;
                 y[0]
             }
-            ContractionMethod::ExponentialRosenbrock => {
+            Integrator::Exponential => {
                 let (linearised, value) = self.equation(muscle, a);
                 let (y, steps) = fast
                     .integrate_recording(linearised, value, 0.0, dt, self.start_length, points)
                     .map_err(failed)?;
                 counters.integration_steps += (steps.accepted + steps.rejected) as u64;
                 y
+            }
+            Integrator::Sdirk => {
+                let end = implicit
+                    .integrate_recording(
+                        |t, y| muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y),
+                        0.0,
+                        dt,
+                        self.start_length,
+                        points,
+                    )
+                    .map_err(failed)?;
+                counters.integration_steps += end.evaluations as u64;
+                end.y
             }
         };
         counters.simulations += 1;
@@ -587,15 +651,17 @@ impl ContractionStep {
         let [l0, l1] = self.lengths;
         let dt = self.dt;
         let ContractionWork {
-            method,
+            integrating,
             integrator,
             fast,
+            implicit,
             grid,
             ..
         } = work;
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"));
-        let (end, worst) = match method {
-            ContractionMethod::KuttaMerson | ContractionMethod::Reference | ContractionMethod::StretchQuadrature => {
+        let mut steps = grid.len() as u64;
+        let (end, worst) = match integrating {
+            Integrator::KuttaMerson => {
                 let mut y = [self.start_length];
                 let worst = integrator
                     .integrate_on_grid(
@@ -607,13 +673,25 @@ impl ContractionStep {
                     .map_err(failed)?;
                 (y[0], worst)
             }
-            ContractionMethod::ExponentialRosenbrock => {
+            Integrator::Exponential => {
                 let (linearised, value) = self.equation(muscle, active_state);
                 fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)
                     .map_err(failed)?
             }
+            Integrator::Sdirk => {
+                let end = implicit
+                    .integrate_on_grid(
+                        |t, y| muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y),
+                        0.0,
+                        grid,
+                        self.start_length,
+                    )
+                    .map_err(failed)?;
+                steps = end.evaluations as u64;
+                (end.y, end.worst)
+            }
         };
-        counters.integration_steps += grid.len() as u64;
+        counters.integration_steps += steps;
         counters.simulations += 1;
         Ok(((end, muscle.force_at(l1, end)), worst))
     }
