@@ -330,7 +330,9 @@ fn a_dynamic_solve_writes_the_excitation_and_active_state() {
 /// Runge-Kutta method on `steps` equal steps of the fibre's equation
 /// (`MuscleDynamics::derivatives` with the activation state held): independent of the
 /// adaptive methods and their grids. h |df/dl_ce| is below 0.2 at 20,000 steps of 20 ms here.
-fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps: usize) -> f64 {
+/// Returns l_ce (m) and whether the fibre velocity changed sign on the way (the kink of
+/// Schutte's force-velocity relation, where shortening turns into lengthening).
+fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps: usize) -> (f64, bool) {
     let [l0, l1] = interval.lengths;
     let dt = interval.dt;
     let velocity = (l1 - l0) / dt;
@@ -347,25 +349,32 @@ fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps:
     };
     let h = dt / steps as f64;
     let mut y = interval.history[2];
+    let (mut first, mut crossed) = (0.0f64, false);
     for i in 0..steps {
         let t = i as f64 * h;
         let k1 = f(t, y);
+        if i == 0 {
+            first = k1;
+        }
+        crossed |= k1 * first < 0.0;
         let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
         let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
         let k4 = f(t + h, y + h * k3);
         y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
-    y
+    (y, crossed)
 }
 
 /// The bounds of single intervals (four DAS3 elements, DT 1-20 ms, rises and falls of the
 /// activation, stretch and shortening) by the reference (Kutta-Merson at 1e-12), the default
 /// (Kutta-Merson at 1e-9) and the implicit SDIRK4 against 20,000 classical Runge-Kutta steps:
 /// the reference, which the fast-integration tests judge the other methods by, within twice
-/// 1e-8 relative plus 1e-9 Fmax of the fine steps (measured 1.7 at worst). The others'
-/// largest misses over that allowance are printed (measured: Kutta-Merson 965, SDIRK4 at
-/// 1e-11 m 394, both where the fibre velocity changes sign within the interval, at the kink
-/// of Schutte's force-velocity relation: docs/performance.md).
+/// 1e-8 relative plus 1e-9 Fmax of the fine steps (measured 1.7 at worst), and SDIRK4 within
+/// the allowance on the 136 bounds whose fibre velocity keeps its sign (measured 0.52). The
+/// largest misses are printed (measured: Kutta-Merson 965 of the allowance, 524 where the
+/// velocity keeps its sign; SDIRK4 394 where it changes sign within the interval, at the kink
+/// of Schutte's force-velocity relation, which its error estimate does not see:
+/// docs/performance.md).
 #[test]
 fn the_reference_bounds_meet_fine_steps() {
     let model = model([0.02; 4]);
@@ -374,8 +383,9 @@ fn the_reference_bounds_meet_fine_steps() {
         ContractionMethod::KuttaMerson,
         ContractionMethod::Sdirk,
     ];
-    let mut worst = [0.0f64; 3];
-    let mut checked = 0;
+    // over all intervals, and over those whose fibre velocity keeps its sign
+    let (mut worst, mut smooth) = ([0.0f64; 3], [0.0f64; 3]);
+    let (mut checked, mut crossings) = (0, 0);
     for k in 0..4 {
         let d = dynamics(&model, k);
         let fmax = d.max_isometric_force();
@@ -399,22 +409,26 @@ fn the_reference_bounds_meet_fine_steps() {
                     dt,
                 };
                 let first = d.dynamic_bounds(&interval, &mut works[0]).unwrap();
-                let fine: Vec<f64> = (0..2)
+                let fine: Vec<(f64, bool)> = (0..2)
                     .map(|side| {
-                        let lce = fine_fibre_length(d, &interval, first.activation[side], 20_000);
+                        let (lce, crossed) = fine_fibre_length(d, &interval, first.activation[side], 20_000);
                         let mt = Musculotendon {
                             length: interval.lengths[1],
                             velocity: 0.0,
                         };
-                        d.force(mt, &[0.0, first.activation[side], lce])
+                        (d.force(mt, &[0.0, first.activation[side], lce]), crossed)
                     })
                     .collect();
                 for (m, work) in works.iter_mut().enumerate() {
                     let b = d.dynamic_bounds(&interval, work).unwrap();
                     for (side, x) in [b.lower, b.upper].into_iter().enumerate() {
-                        let y = fine[side];
+                        let (y, crossed) = fine[side];
                         let miss = (x - y).abs() / (1e-8 * y.abs() + 1e-9 * fmax);
                         worst[m] = worst[m].max(miss);
+                        if !crossed {
+                            smooth[m] = smooth[m].max(miss);
+                        }
+                        crossings += usize::from(crossed && m == 0);
                         if m == 0 {
                             assert!(
                                 miss <= 2.0,
@@ -429,8 +443,18 @@ fn the_reference_bounds_meet_fine_steps() {
         }
     }
     assert_eq!(checked, 192);
+    assert!(
+        crossings < 80,
+        "{crossings} bounds cross zero velocity: too few smooth cases"
+    );
+    assert!(
+        smooth[2] <= 1.0,
+        "SDIRK4 where the velocity keeps its sign: {} of the allowance",
+        smooth[2]
+    );
     println!(
-        "{checked} bounds; largest miss over 1e-8 |F| + 1e-9 Fmax: reference {:.2e}, Kutta-Merson {:.2e}, SDIRK4 {:.2e}",
-        worst[0], worst[1], worst[2]
+        "{checked} bounds; largest miss over 1e-8 |F| + 1e-9 Fmax: reference {:.2e}, Kutta-Merson {:.2e}, SDIRK4 {:.2e}; \
+         without the {crossings} whose fibre velocity changes sign: {:.2e}, {:.2e}, {:.2e}",
+        worst[0], worst[1], worst[2], smooth[0], smooth[1], smooth[2]
     );
 }
