@@ -4,6 +4,7 @@
 //! inverse dynamics and geometry alone (the `GeometryPass`).
 //!
 //! `cargo bench --bench scaling`; per muscle and sample = reported time / (91 x muscles).
+//! `cargo bench --bench scaling -- das3`: DAS3's anteflexion, dynamic against static.
 //! Figures in docs/performance.md.
 
 #[allow(dead_code)]
@@ -134,5 +135,38 @@ fn slow_flexion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, integrators, slow_flexion);
+/// DAS3 (138 staged Schutte1993 elements, 11 DOF) on its bundled anteflexion (101 samples at
+/// DT = 10 ms), with muscle dynamics (the default: Kutta-Merson for OpenSim's fibres) and in
+/// static mode, in one process, streamed into a sink that keeps nothing: samples/s =
+/// 101 / reported time, and the dynamic / static ratio of the row "DAS3 with dynamics".
+fn das3_anteflexion(c: &mut Criterion) {
+    use myoinverse::shoulder;
+    let mut group = c.benchmark_group("das3_anteflexion_101_samples");
+    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    let model = shoulder::shoulder().unwrap();
+    let motion = shoulder::motion_from_storage(
+        &model,
+        shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        shoulder::MOTION_LAMBDA,
+    )
+    .unwrap();
+    for (name, options) in [
+        ("dynamics", InverseOptions::default()),
+        (
+            "static",
+            InverseOptions {
+                static_mode: true,
+                ..Default::default()
+            },
+        ),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| solve_into(black_box(&model), black_box(&motion), &options, &mut Discard).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, integrators, slow_flexion, das3_anteflexion);
 criterion_main!(benches);
