@@ -69,4 +69,8 @@ impl Criterion for MinMax {
             (piece.offset, piece.slope) = (w * a, w * b);
         }
     }
+    /// The secondary term's scale reads every upper bound; `normalise: activation` reads both.
+    fn reads_bounds(&self) -> [bool; 2] {
+        [self.normalise == Normalise::Activation, true]
+    }
 }

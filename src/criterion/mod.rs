@@ -43,6 +43,16 @@ pub trait Criterion: Send + Sync + fmt::Debug {
     /// `declare`, through `ConicForm::next_power` / `next_max`. `muscles` has one entry per
     /// muscle.
     fn fill(&self, muscles: &[MuscleTerms], scale: f64, form: &mut ConicForm);
+
+    /// Whether [`Criterion::fill`] reads the muscles' lower and upper force bounds (or the
+    /// states at them: `MuscleTerms::lower`, `upper`, `active_state`, `contractile_length`)
+    /// beyond using them as the programme's bounds. The inverse's
+    /// `BoundsPolicy::Needed` computes a muscle's bound only where the answer needs it, and
+    /// so every bound a criterion reads, at every sample. By default both (every bound
+    /// computed: the safe answer for a criterion that does not say).
+    fn reads_bounds(&self) -> [bool; 2] {
+        [true, true]
+    }
 }
 
 impl dyn Criterion + '_ {

@@ -94,4 +94,10 @@ impl Criterion for Power {
             }
         }
     }
+
+    /// Only `normalise: activation` reads the bounds (the active state's line through them).
+    fn reads_bounds(&self) -> [bool; 2] {
+        let reads = self.normalise == Normalise::Activation;
+        [reads, reads]
+    }
 }

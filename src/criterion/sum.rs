@@ -50,6 +50,13 @@ impl Criterion for Sum {
             c.fill(muscles, scale * f, form);
         }
     }
+
+    fn reads_bounds(&self) -> [bool; 2] {
+        self.parts.iter().fold([false, false], |[lo, hi], (_, c)| {
+            let [l, h] = c.reads_bounds();
+            [lo || l, hi || h]
+        })
+    }
 }
 
 /// Reserve actuators: one ideal torque per DOF, used where the muscles cannot deliver the net
@@ -108,4 +115,8 @@ impl Criterion for Reserves {
     }
 
     fn fill(&self, _muscles: &[MuscleTerms], _scale: f64, _form: &mut ConicForm) {}
+
+    fn reads_bounds(&self) -> [bool; 2] {
+        [false, false]
+    }
 }
