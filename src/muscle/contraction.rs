@@ -921,3 +921,7 @@ mod tests {
         assert_eq!(by_quadrature, 45, "intervals by the quadrature");
     }
 }
+
+/// Bounds only where needed (`BoundsPolicy::Needed` of the inverse): single quadratures at the
+/// ends of the active-state range and an active-state search without the bounds.
+pub(crate) mod needed;

@@ -62,6 +62,26 @@ pub trait MuscleDynamics: Send + Sync + fmt::Debug {
     ) -> Result<InverseStep>;
     /// See [`MuscleModel::discrete_step`].
     fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork, next: &mut [f64]) -> Result<f64>;
+    /// See [`MuscleModel::estimate_bounds`].
+    fn estimate_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Option<ForceBounds>;
+    /// See [`MuscleModel::exact_bound`].
+    fn exact_bound(
+        &self,
+        interval: &Interval,
+        side: usize,
+        bounds: &mut ForceBounds,
+        work: &mut MuscleWork,
+    ) -> Result<()>;
+    /// See [`MuscleModel::invert_unbounded`].
+    fn invert_unbounded(
+        &self,
+        interval: &Interval,
+        bounds: &mut ForceBounds,
+        known: &mut [bool; 2],
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<Option<InverseStep>>;
 
     /// The force (N) of a stationary isometric muscle at u = `activation` and `length` (m); the
     /// first sample's bounds are this at 0 and 1. `state` is scratch of the layout's size.
@@ -138,5 +158,31 @@ impl<M: MuscleModel> MuscleDynamics for M {
     fn discrete_step(&self, interval: &Interval, input: f64, work: &mut MuscleWork, next: &mut [f64]) -> Result<f64> {
         let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
         MuscleModel::discrete_step(self, interval, input, w, c, next)
+    }
+    fn estimate_bounds(&self, interval: &Interval, work: &mut MuscleWork) -> Option<ForceBounds> {
+        let (w, _) = work.parts::<M::Work>()?;
+        MuscleModel::estimate_bounds(self, interval, w)
+    }
+    fn exact_bound(
+        &self,
+        interval: &Interval,
+        side: usize,
+        bounds: &mut ForceBounds,
+        work: &mut MuscleWork,
+    ) -> Result<()> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::exact_bound(self, interval, side, bounds, w, c)
+    }
+    fn invert_unbounded(
+        &self,
+        interval: &Interval,
+        bounds: &mut ForceBounds,
+        known: &mut [bool; 2],
+        force: f64,
+        work: &mut MuscleWork,
+        next: &mut [f64],
+    ) -> Result<Option<InverseStep>> {
+        let (w, c) = work.parts::<M::Work>().ok_or_else(foreign)?;
+        MuscleModel::invert_unbounded(self, interval, bounds, known, force, w, c, next)
     }
 }

@@ -304,6 +304,65 @@ pub trait MuscleModel: Send + Sync + fmt::Debug + 'static {
         self.invert(interval, bounds, force, work, counters, next)
     }
 
+    /// Bounds only where needed (the inverse's `BoundsPolicy::Needed`), first call of an
+    /// interval: its exact active-state range (the activation at u = 0 and u = 1, in
+    /// `ForceBounds::activation`, in closed form) and *estimates* of its force bounds in
+    /// `lower` and `upper` (a first guess for the load sharing, such as the previous sample's
+    /// bounds; l_ce at the bounds NaN), with no CE/SE simulation. `None` (the default) where
+    /// the model cannot invert this interval without its bounds: the inverse then calls
+    /// [`MuscleModel::dynamic_bounds`] as always.
+    fn estimate_bounds(&self, interval: &Interval, work: &mut Self::Work) -> Option<ForceBounds> {
+        let _ = (interval, work);
+        None
+    }
+
+    /// After [`MuscleModel::estimate_bounds`] for the same interval and work: the exact bound
+    /// on `side` (0: the lower, u = 0; 1: the upper, u = 1) into `bounds` (its force and l_ce
+    /// there), the force [`MuscleModel::dynamic_bounds`] gives to its integrator's tolerance.
+    /// By default the dynamic bounds themselves (both).
+    fn exact_bound(
+        &self,
+        interval: &Interval,
+        side: usize,
+        bounds: &mut ForceBounds,
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+    ) -> Result<()> {
+        let _ = side;
+        *bounds = self.dynamic_bounds(interval, work, counters)?;
+        Ok(())
+    }
+
+    /// After [`MuscleModel::estimate_bounds`] (and any [`MuscleModel::exact_bound`]) for the
+    /// same interval and work: inverts `force` as [`MuscleModel::invert`] does, where `bounds`
+    /// is exact only on the sides `known` marks. F rises with the active state, so a force
+    /// whose active state lies in the exact range needs no bound; a search that meets an end
+    /// of the range computes that end's exact bound (into `bounds`, marked in `known`), and
+    /// returns `Ok(None)` when the force lies beyond it: the load sharing must be solved again
+    /// with it. A force on a known bound takes that bound's states without a search. By
+    /// default the dynamic bounds (both), then [`MuscleModel::invert`].
+    #[allow(clippy::too_many_arguments)]
+    fn invert_unbounded(
+        &self,
+        interval: &Interval,
+        bounds: &mut ForceBounds,
+        known: &mut [bool; 2],
+        force: f64,
+        work: &mut Self::Work,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<Option<InverseStep>> {
+        if known != &[true, true] {
+            *bounds = self.dynamic_bounds(interval, work, counters)?;
+            *known = [true, true];
+        }
+        let snap = BOUND_SNAP + BOUND_SNAP_RELATIVE * (bounds.upper - bounds.lower).max(0.0);
+        if force < bounds.lower - snap || force > bounds.upper + snap {
+            return Ok(None);
+        }
+        self.invert(interval, bounds, force, work, counters, next).map(Some)
+    }
+
     /// One step of the discrete analogue forward over `interval` with the input
     /// u_{i - input lag}: writes the next history into `next`, returns the force F_i (N).
     fn discrete_step(

@@ -3,11 +3,13 @@
 
 use std::sync::Arc;
 
+use super::contraction::needed::{bound_slopes, RangeEnd, UnboundedSearch};
 use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork, StretchEquation};
 use super::root::increasing_root;
 use super::{
     ActivationDynamics, ActiveForceLength, AlongPath, DiscreteAnalogue, ForceBounds, ForceVelocity, Interval,
     InverseStep, MuscleCounters, MuscleModel, Musculotendon, ParallelElastic, SeriesElastic, StateInfo, StateLayout,
+    BOUND_SNAP_RELATIVE,
 };
 use crate::Result;
 
@@ -73,6 +75,36 @@ pub struct WintersStarkWork {
     pub contraction: ContractionWork,
     /// [u, E_{i-2}, A_{i-1}, l_ce,i] at the lower and the upper bound.
     bound_states: [[f64; 4]; 2],
+    /// The current interval without its bounds (`BoundsPolicy::Needed`).
+    needed: Needed,
+}
+
+/// What [`MuscleModel::estimate_bounds`] and the calls after it keep of one interval, and the
+/// latest computed bounds as the next interval's estimates.
+#[derive(Debug, Clone)]
+struct Needed {
+    /// The quadrature's point count (an index into the counts), raised where one fails.
+    count: usize,
+    /// A at u = 0 and u = 1.
+    range: [f64; 2],
+    /// E at u = 0 and u = 1.
+    excitation: [f64; 2],
+    /// The ends computed in this interval.
+    ends: [Option<RangeEnd>; 2],
+    /// (F, dF/dA) at each bound, as last computed (NaN before any).
+    latest: [(f64, f64); 2],
+}
+
+impl Default for Needed {
+    fn default() -> Self {
+        Self {
+            count: 0,
+            range: [f64::NAN; 2],
+            excitation: [f64::NAN; 2],
+            ends: [None; 2],
+            latest: [(f64::NAN, f64::NAN); 2],
+        }
+    }
 }
 
 impl ContractileElement for WintersStarkMuscle {
@@ -346,6 +378,8 @@ impl MuscleModel for WintersStarkMuscle {
         );
         let ((lce_lo, lower), (lce_hi, upper)) = self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         work.bound_states = [[0.0, e_lo, a_lo, lce_lo], [1.0, e_hi, a_hi, lce_hi]];
+        let [s_lo, s_hi] = bound_slopes(&work.contraction);
+        work.needed.latest = [(lower, s_lo), (upper, s_hi)];
         Ok(ForceBounds {
             lower,
             upper,
@@ -416,6 +450,118 @@ impl MuscleModel for WintersStarkMuscle {
         Ok(InverseStep { input, iterations })
     }
 
+    /// Where the stretch quadrature applies over the whole interval (the paper's analogue, not
+    /// the path's; [`ContractionStep::quadrature_start`]): the range of A in closed form, and
+    /// the latest computed bounds as estimates (0 and Fmax before any).
+    fn estimate_bounds(&self, interval: &Interval, work: &mut WintersStarkWork) -> Option<ForceBounds> {
+        if work.contraction.method != ContractionMethod::StretchQuadrature || self.discrete == DiscreteAnalogue::Path {
+            return None;
+        }
+        let ((e_lo, a_lo), (e_hi, a_hi)) = (
+            self.activation_step(interval.history, 0.0, interval.dt),
+            self.activation_step(interval.history, 1.0, interval.dt),
+        );
+        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi)?;
+        let needed = &mut work.needed;
+        needed.count = count;
+        needed.range = [a_lo, a_hi];
+        needed.excitation = [e_lo, e_hi];
+        needed.ends = [None; 2];
+        let [(lower, _), (upper, _)] = needed.latest;
+        let upper = if upper.is_finite() { upper } else { self.fmax };
+        let lower = if lower.is_finite() {
+            lower.min(upper)
+        } else {
+            0.0_f64.min(upper)
+        };
+        Some(ForceBounds {
+            lower,
+            upper,
+            activation: [a_lo, a_hi],
+            contractile_length: [f64::NAN; 2],
+            previous_contractile_length: interval.history[LCE],
+        })
+    }
+
+    fn exact_bound(
+        &self,
+        interval: &Interval,
+        side: usize,
+        bounds: &mut ForceBounds,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<()> {
+        let needed = &mut work.needed;
+        let end = Self::contraction(interval).range_end(self, needed.range[side], &mut needed.count, counters)?;
+        work.keep_end(side, end, bounds);
+        Ok(())
+    }
+
+    fn invert_unbounded(
+        &self,
+        interval: &Interval,
+        bounds: &mut ForceBounds,
+        known: &mut [bool; 2],
+        force: f64,
+        work: &mut WintersStarkWork,
+        counters: &mut MuscleCounters,
+        next: &mut [f64],
+    ) -> Result<Option<InverseStep>> {
+        // whether a force near a computed bound is on it depends on the true gap between the
+        // bounds ([`ForceBounds::side_of`]): where it may be, the other bound is computed too
+        if known.iter().any(|k| !k) {
+            let generous =
+                BOUND_SNAP + BOUND_SNAP_RELATIVE * (bounds.upper - bounds.lower).max(0.0).max(2.0 * self.fmax);
+            let distances = [force - bounds.lower, bounds.upper - force];
+            for side in 0..2 {
+                let near = distances[side] <= generous && distances[side] > BOUND_SNAP;
+                if known[side] && !known[1 - side] && near {
+                    self.exact_bound(interval, 1 - side, bounds, work, counters)?;
+                    known[1 - side] = true;
+                }
+            }
+        }
+        if let Some(step) = on_known_bound(bounds, *known, force, work, next) {
+            return Ok(Some(step));
+        }
+        let needed = &mut work.needed;
+        let found = Self::contraction(interval).search_unbounded(
+            self,
+            force,
+            needed.range,
+            needed.ends,
+            needed.latest,
+            &mut needed.count,
+            counters,
+        )?;
+        match found {
+            UnboundedSearch::Found(active_state, contractile_length, iterations) => {
+                let history = interval.history;
+                let (excitation, input) =
+                    self.discrete
+                        .invert(&self.activation, history[E], history[A], active_state, interval.dt);
+                next[E] = excitation;
+                next[A] = active_state;
+                next[LCE] = contractile_length;
+                Ok(Some(InverseStep { input, iterations }))
+            }
+            UnboundedSearch::End(side, end) => {
+                work.keep_end(side, end, bounds);
+                known[side] = true;
+                // beyond the bound by more than the load sharing's own error: solved again
+                let beyond = if side == 0 {
+                    force < end.force - BOUND_SNAP
+                } else {
+                    force > end.force + BOUND_SNAP
+                };
+                if beyond {
+                    return Ok(None);
+                }
+                Ok(on_known_bound(bounds, *known, force, work, next))
+            }
+        }
+    }
+
     fn discrete_step(
         &self,
         interval: &Interval,
@@ -430,6 +576,53 @@ impl MuscleModel for WintersStarkMuscle {
         self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         self.step_on_grid(interval, input, work, counters, next)
     }
+}
+
+impl WintersStarkWork {
+    /// A computed end of the active-state range: the bound on `side`, its states, and the next
+    /// interval's estimate.
+    fn keep_end(&mut self, side: usize, end: RangeEnd, bounds: &mut ForceBounds) {
+        let needed = &mut self.needed;
+        needed.ends[side] = Some(end);
+        needed.latest[side] = (end.force, end.slope);
+        self.bound_states[side] = [
+            side as f64,
+            needed.excitation[side],
+            end.active_state,
+            end.contractile_length,
+        ];
+        // an estimate of the other bound kept on its side of this one
+        let other = needed.ends[1 - side].is_none();
+        if side == 0 {
+            bounds.lower = end.force;
+            if other {
+                bounds.upper = bounds.upper.max(end.force);
+            }
+        } else {
+            bounds.upper = end.force;
+            if other {
+                bounds.lower = bounds.lower.min(end.force);
+            }
+        }
+        bounds.contractile_length[side] = end.contractile_length;
+    }
+}
+
+/// The states of a force on a bound that is `known` (within the snap of
+/// [`ForceBounds::side_of`]): that bound's, no search.
+fn on_known_bound(
+    bounds: &ForceBounds,
+    known: [bool; 2],
+    force: f64,
+    work: &WintersStarkWork,
+    next: &mut [f64],
+) -> Option<InverseStep> {
+    let side = bounds.side_of(force).filter(|&side| known[side])?;
+    let [input, e, a, lce] = work.bound_states[side];
+    next[E] = e;
+    next[A] = a;
+    next[LCE] = lce;
+    Some(InverseStep { input, iterations: 0 })
 }
 
 /// The states of a force on a bound ([`ForceBounds::side_of`]): that bound's, no search.
