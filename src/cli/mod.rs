@@ -18,7 +18,7 @@ use clap::{Parser, Subcommand};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
-use myoinverse::inverse::{solve, solve_into, solve_source, InverseOptions, Inversion, Summary};
+use myoinverse::inverse::{solve, solve_into, solve_source, BoundsPolicy, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
 use myoinverse::muscle::{ContractionMethod, DiscreteAnalogue};
 use myoinverse::plot::{plot_solution, PlotOptions};
@@ -120,6 +120,12 @@ enum Command {
         /// `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
         #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "exponential", "reference"])]
         contraction: Option<String>,
+        /// Which dynamic force bounds are computed: `every` (the default: both bounds of every
+        /// muscle at every sample) or `needed` (only those the answer needs, the same answer
+        /// with fewer CE/SE simulations; the bounds not computed are empty in the solution's
+        /// force_lb/force_ub columns). See docs/performance.md, "Bounds only where needed".
+        #[arg(long, value_parser = ["every", "needed"], default_value = "every")]
+        bounds: String,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
@@ -308,6 +314,7 @@ fn execute(command: Command) -> Result<Outcome> {
             one_stage,
             discrete,
             contraction,
+            bounds,
             timings,
             static_mode,
             in_memory,
@@ -340,6 +347,11 @@ fn execute(command: Command) -> Result<Outcome> {
                     Some("exponential") => Some(ContractionMethod::ExponentialRosenbrock),
                     Some("reference") => Some(ContractionMethod::Reference),
                     Some(other) => return Err(Error::invalid(format!("--contraction {other}: unknown method"))),
+                },
+                bounds: if bounds == "needed" {
+                    BoundsPolicy::Needed
+                } else {
+                    BoundsPolicy::Every
                 },
                 ..Default::default()
             };

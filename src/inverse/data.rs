@@ -79,6 +79,7 @@ pub struct InverseData {
     /// Wall-clock time per stage.
     pub times: StageTimes,
     pub(crate) faults: Vec<PendingFault>,
+    pub(crate) needed: super::needed::NeededData,
 }
 
 impl std::fmt::Debug for InverseData {
@@ -137,6 +138,7 @@ impl InverseData {
             held: vec![false; n],
             times: StageTimes::default(),
             faults: Vec::new(),
+            needed: super::needed::NeededData::new(n),
         })
     }
 

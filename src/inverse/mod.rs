@@ -4,6 +4,7 @@
 mod constraints;
 mod data;
 mod geometry_pass;
+mod needed;
 mod recorder;
 mod sink;
 mod solution;
@@ -33,6 +34,34 @@ pub enum Inversion {
     OneStage,
 }
 
+/// Which muscles' dynamic force bounds a dynamic solve computes at each sample
+/// ([`InverseOptions::bounds`]; docs/performance.md, "Bounds only where needed").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BoundsPolicy {
+    /// Every muscle's two bounds (the simulations at u = 0 and u = 1) at every sample, before
+    /// the load sharing: the paper's method.
+    #[default]
+    Every,
+    /// Only the bounds the answer needs, with the same answer. The load sharing first gets
+    /// estimated bounds (each muscle's latest computed ones); every muscle is then inverted
+    /// within its exact active-state range [A(u = 0), A(u = 1)] (closed form), which needs no
+    /// force bound because F rises with A, and a search that meets an end of the range
+    /// computes that end's exact bound. The programme is convex, so its answer is the answer
+    /// with the true bounds once every force lies within its true bounds and every bound it
+    /// sits on is exact (the KKT conditions are then those of the true programme): the
+    /// bounds of muscles beyond them or on an estimate are computed and the sample shared
+    /// again, until none is; after a few rounds without settling, or where the muscles cannot
+    /// deliver the torque (reserves), every bound of the sample is computed as with
+    /// [`BoundsPolicy::Every`]. Bounds a criterion reads ([`crate::criterion::Criterion::reads_bounds`]:
+    /// min/max's scale reads every upper bound, `normalise: activation` both) are computed
+    /// at every sample; muscles that cannot invert without bounds
+    /// ([`crate::muscle::MuscleModel::estimate_bounds`]: every muscle but the Winters-Stark
+    /// one with the stretch quadrature) have both computed. [`Solution::force_lb`] and
+    /// `force_ub` are NaN where a bound was not computed. Static mode and the first sample
+    /// are not affected.
+    Needed,
+}
+
 /// Options of an inverse solve.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct InverseOptions {
@@ -53,6 +82,8 @@ pub struct InverseOptions {
     /// ([`crate::muscle::MuscleModel::new_work_with`]); `None`: each muscle's default (the
     /// paper's Kutta-Merson at 1e-9 for the Winters-Stark muscle).
     pub contraction: Option<crate::muscle::ContractionMethod>,
+    /// Which dynamic bounds are computed ([`BoundsPolicy::Every`] by default).
+    pub bounds: BoundsPolicy,
 }
 
 /// Solves the inverse problem for `motion` on `model`, into an in-memory [`Solution`].
@@ -133,6 +164,8 @@ pub fn solve_source(
     }
     sink.begin(&recorder.layout)?;
     let mut previous = f64::NAN;
+    // a criterion that reads the bounds needs every one (min/max's scale reads every upper)
+    let needed_policy = options.bounds == BoundsPolicy::Needed && model.criterion.reads_bounds() == [false, false];
     for j in 0..samples {
         let sample = source.sample(j)?;
         let time = sample.time;
@@ -142,9 +175,14 @@ pub fn solve_source(
         previous = time;
         // in static mode every sample is shared over the muscles' static forces
         let static_mode = options.static_mode;
-        stages::bounds(model, &geometry, j, dt, static_mode, &mut data);
-        let sharing = stages::programme(model, &geometry, j, dt, static_mode, &mut data, elements.as_mut())?;
-        stages::inverse_muscle(model, &geometry, j, dt, static_mode, options.inversion, &mut data);
+        let sharing = if needed_policy && j > 0 && !static_mode && options.inversion == Inversion::ThreeStage {
+            needed::sample(model, &geometry, j, dt, &mut data, elements.as_mut())?
+        } else {
+            stages::bounds(model, &geometry, j, dt, static_mode, &mut data);
+            let sharing = stages::programme(model, &geometry, j, dt, static_mode, &mut data, elements.as_mut())?;
+            stages::inverse_muscle(model, &geometry, j, dt, static_mode, options.inversion, &mut data);
+            sharing
+        };
         stages::bookkeeping(
             model,
             &geometry,
@@ -161,6 +199,8 @@ pub fn solve_source(
     data.times.geometry = geometry.path_time;
     data.times.inverse_dynamics = geometry.dynamics_time;
     recorder.finish(&data.works, data.sharing.solves, data.times, geometry.limb_evaluations);
+    recorder.diagnostics.bound_rounds = data.needed.rounds;
+    recorder.diagnostics.bound_fallbacks = data.needed.fallbacks;
     sink.finish(&recorder.diagnostics)?;
     Ok(recorder.diagnostics)
 }

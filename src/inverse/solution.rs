@@ -73,6 +73,12 @@ pub struct Diagnostics {
     pub solver_iterations: u64,
     /// Load-sharing solves answered by the exact active-set fast path (no clarabel call).
     pub fast_path_solves: u64,
+    /// [`super::BoundsPolicy::Needed`]: load-sharing rounds over all dynamic samples after the
+    /// first (1 per sample where the first round's answer held; 0 with the Every policy).
+    pub bound_rounds: u64,
+    /// [`super::BoundsPolicy::Needed`]: samples that computed every bound after all (no
+    /// settling in four rounds, or reserves needed).
+    pub bound_fallbacks: u64,
     /// Samples whose torque needed reserves: (sample, time in s, DOF names).
     pub infeasible: Vec<(usize, f64, Vec<String>)>,
     /// Samples where the solver did not reach its tolerances.

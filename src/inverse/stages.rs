@@ -59,49 +59,63 @@ pub(crate) fn bounds(
             data.upper[i] = muscle.dynamics.stationary_force(1.0, l, scratch);
             continue;
         }
-        let interval = Interval {
-            history: &data.history[range],
-            lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-            dt,
-        };
-        let found = muscle
-            .dynamics
-            .dynamic_bounds(&interval, &mut data.works[i])
-            .and_then(|b| {
-                if b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper {
-                    Ok(b)
-                } else {
-                    Err(crate::Error::invalid(format!(
-                        "the bounds are not an interval of finite forces: [{}, {}] N",
-                        b.lower, b.upper
-                    )))
-                }
-            });
-        match found {
-            Ok(b) => {
-                data.bounds[i] = b;
-                data.held[i] = false;
-            }
-            Err(e) => {
-                // held at the previous force: its bounds are that force
-                let previous = data.forces[i];
-                data.bounds[i] = ForceBounds {
-                    lower: previous,
-                    upper: previous,
-                    ..Default::default()
-                };
-                data.held[i] = true;
-                data.faults.push(PendingFault {
-                    muscle: i,
-                    stage: FaultStage::Bounds,
-                    message: e.to_string(),
-                });
-            }
-        }
-        data.lower[i] = data.bounds[i].lower;
-        data.upper[i] = data.bounds[i].upper;
+        dynamic_bounds_of(model, geometry, j, dt, i, data);
     }
     data.times.bounds += start.elapsed();
+}
+
+/// Muscle i's dynamic bounds at sample j > 0 (not in static mode), into `data.bounds`,
+/// `lower` and `upper`; a muscle whose bounds fail is held (the module's faults).
+pub(crate) fn dynamic_bounds_of(
+    model: &Model,
+    geometry: &GeometryPass,
+    j: usize,
+    dt: f64,
+    i: usize,
+    data: &mut InverseData,
+) {
+    let muscle = &model.muscles[i];
+    let interval = Interval {
+        history: &data.history[data.states_of(i)],
+        lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
+        dt,
+    };
+    let found = muscle
+        .dynamics
+        .dynamic_bounds(&interval, &mut data.works[i])
+        .and_then(|b| {
+            if b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper {
+                Ok(b)
+            } else {
+                Err(crate::Error::invalid(format!(
+                    "the bounds are not an interval of finite forces: [{}, {}] N",
+                    b.lower, b.upper
+                )))
+            }
+        });
+    match found {
+        Ok(b) => {
+            data.bounds[i] = b;
+            data.held[i] = false;
+        }
+        Err(e) => {
+            // held at the previous force: its bounds are that force
+            let previous = data.forces[i];
+            data.bounds[i] = ForceBounds {
+                lower: previous,
+                upper: previous,
+                ..Default::default()
+            };
+            data.held[i] = true;
+            data.faults.push(PendingFault {
+                muscle: i,
+                stage: FaultStage::Bounds,
+                message: e.to_string(),
+            });
+        }
+    }
+    data.lower[i] = data.bounds[i].lower;
+    data.upper[i] = data.bounds[i].upper;
 }
 
 /// Stage 2: the per-sample programme: what the criterion may know of each muscle, then the load
@@ -195,78 +209,93 @@ pub(crate) fn inverse_muscle(
             muscle.dynamics.stationary_state(a, l, &mut data.next[range]);
             continue;
         }
-        if data.held[i] {
-            let (history, next) = (&data.history, &mut data.next);
-            next[range.clone()].copy_from_slice(&history[range]);
-            continue;
-        }
-        let InverseData {
-            history,
-            next,
-            bounds,
-            forces,
-            lower,
-            upper,
-            works,
-            faults,
-            inputs,
-            iterations,
-            ..
-        } = &mut *data;
-        let interval = Interval {
-            history: &history[range.clone()],
-            lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-            dt,
-        };
-        let next = &mut next[range];
-        let mut invert = |force: f64| {
-            let step = match inversion {
-                Inversion::ThreeStage => muscle
-                    .dynamics
-                    .invert(&interval, &bounds[i], force, &mut works[i], next),
-                Inversion::OneStage => {
-                    muscle
-                        .dynamics
-                        .invert_one_stage(&interval, &bounds[i], force, &mut works[i], next)
-                }
-            }?;
-            if step.input.is_finite() && next.iter().all(|v| v.is_finite()) {
-                Ok(step)
-            } else {
-                Err(crate::Error::invalid(format!(
-                    "the inversion of F = {force:.6} N gave a non-finite state or input"
-                )))
-            }
-        };
-        match invert(forces[i]) {
-            Ok(step) => {
-                inputs[i] = step.input;
-                iterations[i] = step.iterations;
-            }
-            Err(e) => {
-                // the nearest bound: its states are known without a search
-                let nearest = if forces[i] - lower[i] <= upper[i] - forces[i] {
-                    lower[i]
-                } else {
-                    upper[i]
-                };
-                let message = format!("{e}; force moved to its nearest bound, {nearest:.6} N");
-                forces[i] = nearest;
-                match invert(nearest) {
-                    Ok(step) => inputs[i] = step.input,
-                    // held at its states: the inversion on a bound failed as well
-                    Err(_) => next.copy_from_slice(interval.history),
-                }
-                faults.push(PendingFault {
-                    muscle: i,
-                    stage: FaultStage::Inversion,
-                    message,
-                });
-            }
-        }
+        invert_of(model, geometry, j, dt, inversion, data, i);
     }
     std::mem::swap(&mut data.history, &mut data.next);
     data.times.inverse_muscle += start.elapsed();
+}
+
+/// Muscle i's inverse at sample j > 0 (not in static mode) after its dynamic bounds: the
+/// next states and the input (`data.inputs` and `iterations` set before), with the module's
+/// recovery where it fails.
+pub(crate) fn invert_of(
+    model: &Model,
+    geometry: &GeometryPass,
+    j: usize,
+    dt: f64,
+    inversion: Inversion,
+    data: &mut InverseData,
+    i: usize,
+) {
+    let muscle = &model.muscles[i];
+    let range = data.states_of(i);
+    if data.held[i] {
+        let (history, next) = (&data.history, &mut data.next);
+        next[range.clone()].copy_from_slice(&history[range]);
+        return;
+    }
+    let InverseData {
+        history,
+        next,
+        bounds,
+        forces,
+        lower,
+        upper,
+        works,
+        faults,
+        inputs,
+        iterations,
+        ..
+    } = &mut *data;
+    let interval = Interval {
+        history: &history[range.clone()],
+        lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
+        dt,
+    };
+    let next = &mut next[range];
+    let mut invert = |force: f64| {
+        let step = match inversion {
+            Inversion::ThreeStage => muscle
+                .dynamics
+                .invert(&interval, &bounds[i], force, &mut works[i], next),
+            Inversion::OneStage => muscle
+                .dynamics
+                .invert_one_stage(&interval, &bounds[i], force, &mut works[i], next),
+        }?;
+        if step.input.is_finite() && next.iter().all(|v| v.is_finite()) {
+            Ok(step)
+        } else {
+            Err(crate::Error::invalid(format!(
+                "the inversion of F = {force:.6} N gave a non-finite state or input"
+            )))
+        }
+    };
+    match invert(forces[i]) {
+        Ok(step) => {
+            inputs[i] = step.input;
+            iterations[i] = step.iterations;
+        }
+        Err(e) => {
+            // the nearest bound: its states are known without a search
+            let nearest = if forces[i] - lower[i] <= upper[i] - forces[i] {
+                lower[i]
+            } else {
+                upper[i]
+            };
+            let message = format!("{e}; force moved to its nearest bound, {nearest:.6} N");
+            forces[i] = nearest;
+            match invert(nearest) {
+                Ok(step) => inputs[i] = step.input,
+                // held at its states: the inversion on a bound failed as well
+                Err(_) => next.copy_from_slice(interval.history),
+            }
+            faults.push(PendingFault {
+                muscle: i,
+                stage: FaultStage::Inversion,
+                message,
+            });
+        }
+    }
 }
 
 /// Stage 4: the sample into the solution: forces, bounds, residual, status, states at their
