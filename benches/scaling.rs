@@ -14,7 +14,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use myoinverse::inverse::{solve, solve_into, GeometryPass, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
+use myoinverse::inverse::{
+    solve, solve_into, BoundsPolicy, GeometryPass, InverseOptions, SolutionLayout, SolutionRow, SolutionSink,
+};
 use myoinverse::muscle::ContractionMethod;
 use myoinverse::Motion;
 
@@ -111,7 +113,8 @@ impl SolutionSink for Discard {
 /// The 138-muscle planar arm on 1,000 samples of 0.5 Hz flexion-extension (the motion of
 /// `cargo run --release --example 11_streaming`), with muscle dynamics (the default stretch
 /// quadrature) and in static mode, streamed into a sink that keeps nothing: samples/s =
-/// 1,000 / reported time, and the dynamic / static ratio of the issue.
+/// 1,000 / reported time, and the dynamic / static ratio of the issue; and with the bounds only
+/// where needed (`BoundsPolicy::Needed`, docs/performance.md "Bounds only where needed").
 fn slow_flexion(c: &mut Criterion) {
     let mut group = c.benchmark_group("slow_flexion_138_muscles_1000_samples");
     group.sample_size(10).measurement_time(Duration::from_secs(5));
@@ -120,6 +123,13 @@ fn slow_flexion(c: &mut Criterion) {
     for (name, options) in [
         ("dynamics", InverseOptions::default()),
         (
+            "dynamics_bounds_needed",
+            InverseOptions {
+                bounds: BoundsPolicy::Needed,
+                ..Default::default()
+            },
+        ),
+        (
             "static",
             InverseOptions {
                 static_mode: true,
@@ -127,6 +137,23 @@ fn slow_flexion(c: &mut Criterion) {
             },
         ),
     ] {
+        // the counts of one solve: CE/SE simulations per muscle and sample, load-sharing rounds
+        let d = solve_into(&model, &motion, &options, &mut Discard).unwrap();
+        let per = (model.muscles.len() * (motion.samples() - 1)) as f64;
+        let t = d.times;
+        println!(
+            "{name}: {:.3} simulations per muscle and sample ({:.3} in searches), {:.3} load-sharing solves per \
+             sample, {} samples with every bound; stages (ms) bounds {:.1} programme {:.1} inverse muscle {:.1} \
+             geometry {:.1}",
+            d.muscle_simulations as f64 / per,
+            d.search_iterations as f64 / per,
+            d.load_sharing_solves as f64 / motion.samples() as f64,
+            d.bound_fallbacks,
+            t.bounds.as_secs_f64() * 1e3,
+            t.programme.as_secs_f64() * 1e3,
+            t.inverse_muscle.as_secs_f64() * 1e3,
+            t.geometry.as_secs_f64() * 1e3,
+        );
         group.bench_function(name, |b| {
             b.iter(|| solve_into(black_box(&model), black_box(&motion), &options, &mut Discard).unwrap())
         });

@@ -231,3 +231,18 @@ fn the_138_muscle_copy_is_the_same_with_fewer_simulations() {
         }
     }
 }
+
+#[test]
+#[ignore]
+fn histogram() {
+    let model = planar_arm_copies(23, 0.003, 11);
+    let slow = slow_flexion_extension(&model).window(None, Some(2.0)).unwrap();
+    let (every, needed) = both(&model, &slow);
+    for s in [&every, &needed] {
+        let mut h = [0usize; 8];
+        for &k in &s.search_iterations {
+            h[(k as usize).min(7)] += 1;
+        }
+        println!("{h:?} sims {}", s.diagnostics.muscle_simulations);
+    }
+}

@@ -93,6 +93,11 @@ struct Needed {
     ends: [Option<RangeEnd>; 2],
     /// (F, dF/dA) at each bound, as last computed (NaN before any).
     latest: [(f64, f64); 2],
+    /// The active states of the histories of the last three intervals, the latest first: the
+    /// search's first guess extrapolates them.
+    seen: [f64; 3],
+    /// The curvature of F(A) over its slope (1/A) the last search saw (NaN before any).
+    curvature: f64,
 }
 
 impl Default for Needed {
@@ -103,6 +108,8 @@ impl Default for Needed {
             excitation: [f64::NAN; 2],
             ends: [None; 2],
             latest: [(f64::NAN, f64::NAN); 2],
+            seen: [f64::NAN; 3],
+            curvature: f64::NAN,
         }
     }
 }
@@ -467,6 +474,7 @@ impl MuscleModel for WintersStarkMuscle {
         needed.range = [a_lo, a_hi];
         needed.excitation = [e_lo, e_hi];
         needed.ends = [None; 2];
+        needed.seen = [interval.history[A], needed.seen[0], needed.seen[1]];
         let [(lower, _), (upper, _)] = needed.latest;
         let upper = if upper.is_finite() { upper } else { self.fmax };
         let lower = if lower.is_finite() {
@@ -531,6 +539,8 @@ impl MuscleModel for WintersStarkMuscle {
             needed.range,
             needed.ends,
             needed.latest,
+            needed.extrapolated(),
+            &mut needed.curvature,
             &mut needed.count,
             counters,
         )?;
@@ -575,6 +585,18 @@ impl MuscleModel for WintersStarkMuscle {
         let (_, a_hi) = self.activation_step(interval.history, 1.0, interval.dt);
         self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         self.step_on_grid(interval, input, work, counters, next)
+    }
+}
+
+impl Needed {
+    /// The next active state extrapolated from those seen (NaN without two).
+    fn extrapolated(&self) -> f64 {
+        let [a0, a1, a2] = self.seen;
+        if a2.is_finite() {
+            3.0 * a0 - 3.0 * a1 + a2
+        } else {
+            2.0 * a0 - a1
+        }
     }
 }
 

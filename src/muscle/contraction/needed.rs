@@ -59,19 +59,32 @@ impl ContractionStep {
     /// The first point count (an index into [`NODE_COUNTS`]) [`ContractionStep::bounds`] would
     /// try over the active-state range [`a_lo`, `a_hi`], or `None` where its quadrature does not
     /// apply (no stretch equation, or a change of a curve's formula between the start and an
-    /// end's equilibrium). No quadrature is run.
+    /// end's equilibrium). No quadrature is run, and less than the bounds' two equilibria: the
+    /// equilibrium's relative force f_v^-1(r) does not depend on A, so one force-velocity call
+    /// and one SE stretch per end (the equilibrium's force taken as F_iso f_v^-1(r), which the
+    /// bounds recompute from the stretch: the same to rounding, which could tell only for a
+    /// relative force on a threshold of the first count or a stretch on a change of formula).
     pub fn quadrature_start<C: ContractileElement + ?Sized>(&self, muscle: &C, a_lo: f64, a_hi: f64) -> Option<usize> {
         let start = self.lengths[0] - self.start_length;
         let (lower_equation, upper_equation) = (muscle.stretch_equation(a_lo)?, muscle.stretch_equation(a_hi)?);
-        let rate = self.rate();
-        let start_force = lower_equation.series_elastic.force(start);
+        let (se, fv) = (lower_equation.series_elastic, lower_equation.force_velocity);
+        let (Some(stretches), Some(forces)) = (se.pieces(), fv.pieces()) else {
+            return None;
+        };
+        let relative = fv.relative_force(self.rate());
+        let start_force = se.force(start);
+        let apart = |x: f64, y: f64, at: f64| (x - at) * (y - at) > 0.0 || at.is_infinite();
         let mut span: f64 = 0.0;
         for equation in [&lower_equation, &upper_equation] {
-            let at = equation.equilibrium(rate);
-            if !equation.analytic_between(start, at.stretch) {
+            let force = relative * equation.isometric_force;
+            let stretch = se.stretch(force);
+            let start_relative = start_force / equation.isometric_force;
+            if !(stretches.iter().all(|&at| apart(start, stretch, at))
+                && forces.iter().all(|&at| apart(start_relative, relative, at)))
+            {
                 return None;
             }
-            span = span.max((start_force - at.force).abs() / equation.isometric_force);
+            span = span.max((start_force - force).abs() / equation.isometric_force);
         }
         Some(
             FEWEST_POINTS
@@ -126,12 +139,16 @@ impl ContractionStep {
     /// The active state in [`range[0]`, `range[1]`] whose quadrature ends at `force` (N), when
     /// the bounds are known only where `ends` says (the others `None`): Newton's method as in
     /// the search between computed bounds, from the root of the cubic Hermite interpolant
+    /// through both ends where both are computed, else from `start` where it lies in the range
+    /// (an extrapolation of the muscle's earlier active states), else from the Hermite root
     /// through `guess`, (F, dF/dA) at both ends (the computed ends, else estimates such as the
     /// previous sample's bounds; NaN where there is none). A Newton step beyond an end not yet
     /// computed computes it (the exact bound): a force at or beyond it returns
     /// [`UnboundedSearch::End`], since F(A) rises with A. The acceptance is that of the search
     /// between bounds, with the curvature of F(A) the larger of the guess's and the one the
-    /// iterations' slopes show.
+    /// iterations' slopes show; `known_curvature` (1/A; NaN where unknown) is that of the
+    /// muscle's previous search, taken twice for the first step (F(A) bends slowly from one
+    /// interval to the next), and is updated with what this search's slopes show.
     #[allow(clippy::too_many_arguments)]
     pub fn search_unbounded<C: ContractileElement + ?Sized>(
         &self,
@@ -140,6 +157,8 @@ impl ContractionStep {
         range: [f64; 2],
         ends: [Option<RangeEnd>; 2],
         guess: [(f64, f64); 2],
+        start: f64,
+        known_curvature: &mut f64,
         count: &mut usize,
         counters: &mut MuscleCounters,
     ) -> Result<UnboundedSearch> {
@@ -154,13 +173,18 @@ impl ContractionStep {
         let mut curvature = {
             let (s_lo, s_hi) = (g_lo.1, g_hi.1);
             let k = (s_hi - s_lo).abs() / (width * s_lo.min(s_hi));
-            if k.is_finite() && s_lo > 0.0 && s_hi > 0.0 {
+            if known_curvature.is_finite() {
+                2.0 * *known_curvature
+            } else if k.is_finite() && s_lo > 0.0 && s_hi > 0.0 {
                 k
             } else {
                 f64::INFINITY
             }
         };
-        let mut a = if g_lo.0 < force && force < g_hi.0 && g_lo.1 > 0.0 && g_hi.1 > 0.0 {
+        let both = ends[0].is_some() && ends[1].is_some();
+        let mut a = if !both && start >= range[0] && start <= range[1] {
+            start
+        } else if g_lo.0 < force && force < g_hi.0 && g_lo.1 > 0.0 && g_hi.1 > 0.0 {
             hermite_root((range[0], g_lo.0), (range[1], g_hi.0), [g_lo.1, g_hi.1], force)
         } else if force <= g_lo.0 {
             range[0]
@@ -207,6 +231,7 @@ impl ContractionStep {
                     } else {
                         seen
                     };
+                    *known_curvature = seen;
                 }
             }
             last = Some((a, r.slope));
