@@ -233,16 +233,40 @@ fn the_138_muscle_copy_is_the_same_with_fewer_simulations() {
 }
 
 #[test]
-#[ignore]
-fn histogram() {
-    let model = planar_arm_copies(23, 0.003, 11);
-    let slow = slow_flexion_extension(&model).window(None, Some(2.0)).unwrap();
-    let (every, needed) = both(&model, &slow);
-    for s in [&every, &needed] {
-        let mut h = [0usize; 8];
-        for &k in &s.search_iterations {
-            h[(k as usize).min(7)] += 1;
-        }
-        println!("{h:?} sims {}", s.diagnostics.muscle_simulations);
+fn a_contact_unknown_is_the_same() {
+    let model = Model::from_ron(&common::bar::bar_on_a_cushion(""), "bar.ron").unwrap();
+    let motion = Motion::minimum_jerk(model.dof_names(), &[0.0], &[0.4], 0.1, 0.3, 0.01, 0.5).unwrap();
+    let (every, needed) = both(&model, &motion);
+    let (e, d) = assert_same(&every, &needed, 1e-9, "bar on a cushion");
+    assert!(d < e, "{d} vs {e}");
+    for (x, y) in needed.constraint_force.iter().zip(&every.constraint_force) {
+        assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "contact {x} vs {y}");
     }
+}
+
+/// DAS3's OpenSim elements cannot invert without their bounds (the default
+/// `MuscleModel::estimate_bounds`): Needed computes every bound, bit for bit Every's solve,
+/// with its contacts, conoid and glenohumeral cone.
+#[test]
+fn the_shoulder_computes_every_bound_and_is_bit_for_bit_the_same() {
+    let model = myoinverse::shoulder::shoulder().unwrap();
+    let motion = myoinverse::shoulder::motion_from_storage(
+        &model,
+        myoinverse::shoulder::ANTEFLEXION_MOT,
+        "anteflexion.mot",
+        myoinverse::shoulder::MOTION_LAMBDA,
+    )
+    .unwrap()
+    .window(Some(0.0), Some(0.03))
+    .unwrap();
+    let (every, needed) = both(&model, &motion);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&needed.force), bits(&every.force));
+    assert_eq!(bits(&needed.input), bits(&every.input));
+    assert_eq!(bits(&needed.force_lb), bits(&every.force_lb));
+    assert_eq!(bits(&needed.constraint_force), bits(&every.constraint_force));
+    assert_eq!(
+        needed.diagnostics.muscle_simulations,
+        every.diagnostics.muscle_simulations
+    );
 }
