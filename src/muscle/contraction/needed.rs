@@ -31,7 +31,7 @@ pub struct RangeEnd {
     pub contractile_length: f64,
     /// The force there, the bound (N).
     pub force: f64,
-    /// dF/dA there (N).
+    /// dF/dA there (N; NaN from [`ContractionStep::range_end`], which does not need it).
     pub slope: f64,
 }
 
@@ -94,17 +94,19 @@ impl ContractionStep {
         )
     }
 
-    /// The quadrature at `a` with dF/dA, on the first count from `count` (an index into
-    /// [`NODE_COUNTS`], raised for the interval) whose error estimate meets the tolerance.
+    /// The quadrature at `a`, with dF/dA if `sensitive` (else NaN), on the first count from
+    /// `count` (an index into [`NODE_COUNTS`], raised for the interval) whose error estimate
+    /// meets the tolerance.
     fn checked<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
+        sensitive: bool,
         count: &mut usize,
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
         loop {
-            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], true, counters)?;
+            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], sensitive, counters)?;
             if r.error <= QUADRATURE_STRETCH_TOLERANCE {
                 return Ok(r);
             }
@@ -119,7 +121,8 @@ impl ContractionStep {
     }
 
     /// The exact bound at the end `a` of the active-state range: one quadrature (more where
-    /// the count must rise).
+    /// the count must rise), without its slope (NaN: the search starts from its extrapolated
+    /// active state, not from the Hermite interpolant the bounds' slopes give).
     pub fn range_end<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
@@ -127,7 +130,7 @@ impl ContractionStep {
         count: &mut usize,
         counters: &mut MuscleCounters,
     ) -> Result<RangeEnd> {
-        let r = self.checked(muscle, a, count, counters)?;
+        let r = self.checked(muscle, a, false, count, counters)?;
         Ok(RangeEnd {
             active_state: a,
             contractile_length: r.end.0,
@@ -196,7 +199,7 @@ impl ContractionStep {
         let mut last: Option<(f64, f64)> = None;
         let mut searched = 0;
         for evaluation in 1..=MAX_SEARCH_ITERATIONS {
-            let r = self.checked(muscle, a, count, counters)?;
+            let r = self.checked(muscle, a, true, count, counters)?;
             let (lce, f) = r.end;
             for (side, end) in [(0, range[0]), (1, range[1])] {
                 if a == end && ends[side].is_none() {
