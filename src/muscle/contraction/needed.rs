@@ -147,7 +147,7 @@ impl ContractionStep {
     /// through `guess`, (F, dF/dA) at both ends (the computed ends, else estimates such as the
     /// previous sample's bounds; NaN where there is none). A Newton step beyond an end not yet
     /// computed computes it (the exact bound): a force at or beyond it returns
-    /// [`UnboundedSearch::End`], since F(A) rises with A. The acceptance is that of the search
+    /// `UnboundedSearch::End`, since F(A) rises with A. The acceptance is that of the search
     /// between bounds, with the curvature of F(A) the larger of the guess's and the one the
     /// iterations' slopes show; `known_curvature` (1/A; NaN where unknown) is that of the
     /// muscle's previous search, taken twice for the first step (F(A) bends slowly from one
