@@ -52,13 +52,13 @@ pub enum BoundsPolicy {
     /// bounds of muscles beyond them or on an estimate are computed and the sample shared
     /// again, until none is; after a few rounds without settling, or where the muscles cannot
     /// deliver the torque (reserves), every bound of the sample is computed as with
-    /// [`BoundsPolicy::Every`]. Bounds a criterion reads ([`crate::criterion::Criterion::reads_bounds`]:
-    /// min/max's scale reads every upper bound, `normalise: activation` both) are computed
-    /// at every sample; muscles that cannot invert without bounds
-    /// ([`crate::muscle::MuscleModel::estimate_bounds`]: every muscle but the Winters-Stark
-    /// one with the stretch quadrature) have both computed. [`Solution::force_lb`] and
-    /// `force_ub` are NaN where a bound was not computed. Static mode and the first sample
-    /// are not affected.
+    /// [`BoundsPolicy::Every`]. A criterion that reads the bounds
+    /// ([`crate::criterion::Criterion::reads_bounds`]: min/max's scale reads every upper bound,
+    /// `normalise: activation` both) is solved as with [`BoundsPolicy::Every`], and muscles
+    /// that cannot invert without bounds ([`crate::muscle::MuscleModel::estimate_bounds`]:
+    /// every muscle but the Winters-Stark one with the stretch quadrature) have both
+    /// computed. [`Solution::force_lb`] and `force_ub` are NaN where a bound was not computed.
+    /// Static mode, the first sample and the one-stage inversion are not affected.
     Needed,
 }
 

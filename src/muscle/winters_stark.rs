@@ -468,13 +468,14 @@ impl MuscleModel for WintersStarkMuscle {
             self.activation_step(interval.history, 0.0, interval.dt),
             self.activation_step(interval.history, 1.0, interval.dt),
         );
-        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi)?;
+        // the active states seen, whether or not this interval can do without its bounds
         let needed = &mut work.needed;
+        needed.seen = [interval.history[A], needed.seen[0], needed.seen[1]];
+        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi)?;
         needed.count = count;
         needed.range = [a_lo, a_hi];
         needed.excitation = [e_lo, e_hi];
         needed.ends = [None; 2];
-        needed.seen = [interval.history[A], needed.seen[0], needed.seen[1]];
         let [(lower, _), (upper, _)] = needed.latest;
         let upper = if upper.is_finite() { upper } else { self.fmax };
         let lower = if lower.is_finite() {
