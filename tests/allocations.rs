@@ -8,7 +8,7 @@ use std::cell::Cell;
 #[path = "common/synergists.rs"]
 mod synergists;
 
-use myoinverse::inverse::{solve, solve_into, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
+use myoinverse::inverse::{solve, solve_into, BoundsPolicy, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
 use myoinverse::{Model, Motion};
 
 struct Counting;
@@ -116,11 +116,16 @@ fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
         static_mode: true,
         ..Default::default()
     };
+    let needed = InverseOptions {
+        bounds: BoundsPolicy::Needed,
+        ..Default::default()
+    };
     let planar = || Model::from_file("models/planar_arm/planar_arm.ron").unwrap();
     let many = synergists::planar_arm_copies(23, 0.003, 11);
     for (model, options) in [
         (Model::happee1994_arm(), InverseOptions::default()),
         (planar(), InverseOptions::default()),
+        (planar(), needed),
         (planar(), static_mode),
         (many, static_mode),
     ] {
@@ -139,10 +144,11 @@ fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
             count_streamed(&model, &long, &options),
         );
         println!(
-            "{} ({} muscles, static {}): {a} allocations for {} samples, {b} for {}",
+            "{} ({} muscles, static {}, {:?}): {a} allocations for {} samples, {b} for {}",
             model.name,
             model.muscles.len(),
             options.static_mode,
+            options.bounds,
             short.samples(),
             long.samples()
         );
