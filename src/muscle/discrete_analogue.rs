@@ -31,6 +31,13 @@ pub enum DiscreteAnalogue {
     Path,
 }
 
+/// Every analogue, in the order of the tables (examples/10_small_time_steps.rs).
+pub const ANALOGUES: [DiscreteAnalogue; 3] = [
+    DiscreteAnalogue::Paper,
+    DiscreteAnalogue::Switching,
+    DiscreteAnalogue::Path,
+];
+
 impl DiscreteAnalogue {
     /// Its name in a model file and on the command line.
     pub fn name(self) -> &'static str {

@@ -39,7 +39,7 @@ pub use contraction::{
     linearised_by_differences, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
     StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
 };
-pub use discrete_analogue::DiscreteAnalogue;
+pub use discrete_analogue::{DiscreteAnalogue, ANALOGUES};
 pub use dynamics::MuscleDynamics;
 pub use elastic::{ExponentialParallelElastic, ExponentialSeriesElastic, ParallelElastic, SeriesElastic};
 pub use first_order::FirstOrderActivation;
