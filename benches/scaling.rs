@@ -171,13 +171,7 @@ fn das3_anteflexion(c: &mut Criterion) {
     let mut group = c.benchmark_group("das3_anteflexion_101_samples");
     group.sample_size(10).measurement_time(Duration::from_secs(5));
     let model = shoulder::shoulder().unwrap();
-    let motion = shoulder::motion_from_storage(
-        &model,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let motion = shoulder::anteflexion(&model).unwrap();
     for (name, options) in [
         ("dynamics", InverseOptions::default()),
         (

@@ -251,12 +251,7 @@ fn main() -> Result<()> {
     // 1.-2. the model with its constraints, and the bundled anteflexion
     let model = shoulder::shoulder()?;
     let alphas = shoulder::half_angles(&shoulder::shoulder_spec()?, "GH")?;
-    let motion = shoulder::motion_from_storage(
-        &model,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )?;
+    let motion = shoulder::anteflexion(&model)?;
     let elements: Vec<&str> = model.constraints.iter().map(|c| c.name()).collect();
     println!("constraint elements: {}", elements.join(", "));
 

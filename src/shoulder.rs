@@ -52,6 +52,17 @@ pub fn motion_from_storage(model: &Model, text: &str, source: &str, lambda: f64)
     positions.motion(&smoothed, &table)
 }
 
+/// The bundled anteflexion ([`ANTEFLEXION_MOT`]) as a motion of `model` (the bundled shoulder
+/// or a model with its DOFs), smoothed by [`MOTION_LAMBDA`] as `demo --model shoulder` does.
+pub fn anteflexion(model: &Model) -> Result<Motion> {
+    motion_from_storage(model, ANTEFLEXION_MOT, "<bundled anteflexion.mot>", MOTION_LAMBDA)
+}
+
+/// The bundled abduction ([`ABDUCTION_MOT`]), as [`anteflexion`].
+pub fn abduction(model: &Model) -> Result<Motion> {
+    motion_from_storage(model, ABDUCTION_MOT, "<bundled abduction.mot>", MOTION_LAMBDA)
+}
+
 /// The muscle groups of the shoulder's figures: a name and the DAS3 element-name prefixes of
 /// its elements (an element belongs to a group when its name is a prefix followed by `_` or a
 /// digit).

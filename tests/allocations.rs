@@ -169,13 +169,7 @@ fn a_streamed_solve_allocates_as_often_at_1000_samples_as_at_100() {
 fn a_wrapping_model_with_constraints_allocates_nothing_per_sample() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let model = myoinverse::shoulder::shoulder().unwrap();
-    let motion = myoinverse::shoulder::motion_from_storage(
-        &model,
-        myoinverse::shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        myoinverse::shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let motion = myoinverse::shoulder::anteflexion(&model).unwrap();
     let static_mode = InverseOptions {
         static_mode: true,
         ..Default::default()

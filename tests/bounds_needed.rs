@@ -250,15 +250,10 @@ fn a_contact_unknown_is_the_same() {
 #[test]
 fn the_shoulder_computes_every_bound_and_is_bit_for_bit_the_same() {
     let model = myoinverse::shoulder::shoulder().unwrap();
-    let motion = myoinverse::shoulder::motion_from_storage(
-        &model,
-        myoinverse::shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        myoinverse::shoulder::MOTION_LAMBDA,
-    )
-    .unwrap()
-    .window(Some(0.0), Some(0.03))
-    .unwrap();
+    let motion = myoinverse::shoulder::anteflexion(&model)
+        .unwrap()
+        .window(Some(0.0), Some(0.03))
+        .unwrap();
     let (every, needed) = both(&model, &motion);
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&needed.force), bits(&every.force));

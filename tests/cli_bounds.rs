@@ -2,18 +2,9 @@
 //! forces as every bound, the bounds not computed left empty, and an unknown policy a usage
 //! error.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn myoinverse() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_myoinverse"))
-}
-
-fn folder() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("myoinverse-cli-bounds-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::cli::{folder, solve_arm_with, solved_arm_with, triphasic_motion};
 
 /// The header and the cells of a CSV.
 fn read(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -28,40 +19,9 @@ fn read(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn the_bounds_policy_is_chosen_on_the_command_line() {
-    let dir = folder();
-    let motion = dir.join("motion.csv");
-    let simulated = myoinverse()
-        .args([
-            "simulate",
-            "happee1994_arm",
-            "--inputs",
-            "models/happee1994_arm.triphasic_inputs.csv",
-            "-o",
-        ])
-        .arg(&motion)
-        .output()
-        .unwrap();
-    assert!(
-        simulated.status.success(),
-        "{}",
-        String::from_utf8_lossy(&simulated.stderr)
-    );
-    let solve = |policy: &str| {
-        let out = dir.join(format!("{policy}.csv"));
-        let run = myoinverse()
-            .args(["solve", "happee1994_arm"])
-            .arg(&motion)
-            .args(["--bounds", policy, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(
-            run.status.success(),
-            "{policy}: {}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        read(&out)
-    };
+    let dir = folder("cli-bounds");
+    let motion = triphasic_motion(&dir);
+    let solve = |policy: &str| read(&solved_arm_with(&motion, "--bounds", policy, &dir));
     let ((header, every), (same, needed)) = (solve("every"), solve("needed"));
     assert_eq!(header, same);
     let mut empty = 0;
@@ -78,13 +38,7 @@ fn the_bounds_policy_is_chosen_on_the_command_line() {
         }
     }
     assert!(empty > 0, "some upper bound was not computed");
-    let wrong = myoinverse()
-        .args(["solve", "happee1994_arm"])
-        .arg(&motion)
-        .args(["--bounds", "some", "-o"])
-        .arg(dir.join("x.csv"))
-        .output()
-        .unwrap();
+    let wrong = solve_arm_with(&motion, "--bounds", "some", &dir.join("x.csv"));
     assert_eq!(
         wrong.status.code(),
         Some(2),

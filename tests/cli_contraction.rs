@@ -2,18 +2,11 @@
 //! default) meets the reference integrator's forces far closer than Kutta-Merson at 1e-9 does,
 //! the default is the quadrature, and an unknown method is a usage error.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn myoinverse() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_myoinverse"))
-}
+use std::path::Path;
 
-fn folder() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("myoinverse-cli-contraction-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::cli::{folder, solve_arm_with, solved_arm_with, triphasic_motion};
 
 /// The muscles' force columns of a solution CSV, row by row.
 fn forces(path: &Path) -> Vec<Vec<f64>> {
@@ -32,40 +25,9 @@ fn forces(path: &Path) -> Vec<Vec<f64>> {
 
 #[test]
 fn the_contraction_method_is_chosen_on_the_command_line() {
-    let dir = folder();
-    let motion = dir.join("motion.csv");
-    let simulated = myoinverse()
-        .args([
-            "simulate",
-            "happee1994_arm",
-            "--inputs",
-            "models/happee1994_arm.triphasic_inputs.csv",
-            "-o",
-        ])
-        .arg(&motion)
-        .output()
-        .unwrap();
-    assert!(
-        simulated.status.success(),
-        "{}",
-        String::from_utf8_lossy(&simulated.stderr)
-    );
-    let solve = |method: &str| {
-        let out = dir.join(format!("{method}.csv"));
-        let run = myoinverse()
-            .args(["solve", "happee1994_arm"])
-            .arg(&motion)
-            .args(["--contraction", method, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(
-            run.status.success(),
-            "{method}: {}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        forces(&out)
-    };
+    let dir = folder("cli-contraction");
+    let motion = triphasic_motion(&dir);
+    let solve = |method: &str| forces(&solved_arm_with(&motion, "--contraction", method, &dir));
     let reference = solve("reference");
     let worst = |rows: &[Vec<f64>]| {
         rows.iter()
@@ -84,13 +46,7 @@ fn the_contraction_method_is_chosen_on_the_command_line() {
         "default {default}, quadrature {quadrature}"
     );
 
-    let bad = myoinverse()
-        .args(["solve", "happee1994_arm"])
-        .arg(&motion)
-        .args(["--contraction", "euler", "-o"])
-        .arg(dir.join("bad.csv"))
-        .output()
-        .unwrap();
+    let bad = solve_arm_with(&motion, "--contraction", "euler", &dir.join("bad.csv"));
     assert_eq!(bad.status.code(), Some(2), "an unknown method is a usage error");
     assert!(String::from_utf8_lossy(&bad.stderr).contains("stretch-quadrature"));
     std::fs::remove_dir_all(&dir).unwrap();

@@ -149,13 +149,7 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
 fn the_quadrature_leaves_das3_to_the_default_integrator() {
     use myoinverse::shoulder;
     let model = shoulder::shoulder().unwrap();
-    let motion = shoulder::motion_from_storage(
-        &model,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let motion = shoulder::anteflexion(&model).unwrap();
     let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
     let (fast, quadrature, reference) = all(&model, &motion);
     let run = |contraction| {

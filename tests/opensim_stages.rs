@@ -64,6 +64,18 @@ const ELEMENTS: [Element; 4] = [
     ),
 ];
 
+/// The single intervals of the contract tests: DT (s) ...
+const DTS: [f64; 4] = [0.001, 0.005, 0.01, 0.02];
+/// ... and (E, A, l_m rate per 10 ms (m)) at their start: rest, rises, falls, stretch and
+/// shortening.
+const INTERVALS: [(f64, f64, f64); 5] = [
+    (0.3, 0.3, 0.0),
+    (0.6, 0.2, -0.002),
+    (0.1, 0.7, 0.002),
+    (1.0, 0.9, 0.001),
+    (0.02, 0.05, -0.001),
+];
+
 /// The RON dynamics of element `k` with the paper's stages (T_ne 40 ms) and discrete analogue.
 fn staged(k: usize) -> String {
     staged_with(k, "paper")
@@ -182,14 +194,8 @@ fn inverse_meets_discrete_step(discrete: &str) {
         let d = dynamics(&model, k);
         let mut work = d.new_work_with(method);
         let l0 = length(k);
-        for dt in [0.001, 0.005, 0.01, 0.02] {
-            for &(e, a, dl) in &[
-                (0.3, 0.3, 0.0),
-                (0.6, 0.2, -0.002),
-                (0.1, 0.7, 0.002),
-                (1.0, 0.9, 0.001),
-                (0.02, 0.05, -0.001),
-            ] {
+        for dt in DTS {
+            for &(e, a, dl) in &INTERVALS {
                 let mut history = [0.0; 3];
                 d.stationary_state(a, l0, &mut history);
                 history[0] = e;
@@ -198,7 +204,10 @@ fn inverse_meets_discrete_step(discrete: &str) {
                     lengths: [l0, l0 + dl * dt / 0.01],
                     dt,
                 };
-                let label = format!("{discrete}: {} {method:?} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
+                let label = format!(
+                    "{discrete}: {} {method:?} dt {dt} e {e} a {a} dl {dl}",
+                    ELEMENTS[k].name
+                );
                 let (mut next, mut back) = ([0.0; 3], [0.0; 3]);
                 let bounds = d.dynamic_bounds(&interval, &mut work).unwrap();
                 for (u, bound) in [(0.0, bounds.lower), (1.0, bounds.upper)] {
@@ -459,15 +468,9 @@ fn the_reference_bounds_meet_fine_steps() {
         let fmax = d.max_isometric_force();
         let mut works: Vec<_> = methods.iter().map(|&m| d.new_work_with(m)).collect();
         let l0 = length(k);
-        for dt in [0.001, 0.005, 0.01, 0.02] {
-            for &(e, a, dl) in &[
-                (0.3, 0.3, 0.0),
-                (0.6, 0.2, -0.002),
-                (0.1, 0.7, 0.002),
-                (1.0, 0.9, 0.001),
-                (0.02, 0.05, -0.001),
-                (0.0, 0.0, 0.003),
-            ] {
+        for dt in DTS {
+            // and a stretch from rest
+            for &(e, a, dl) in INTERVALS.iter().chain(&[(0.0, 0.0, 0.003)]) {
                 let mut history = [0.0; 3];
                 d.stationary_state(a, l0, &mut history);
                 history[0] = e;

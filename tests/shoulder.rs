@@ -110,13 +110,7 @@ fn reduced_shoulder_balances_by_hand_with_contacts_conoid_and_cone() {
     let model = Model::from_spec(spec, "<reduced shoulder>").unwrap();
     // the anteflexion's pose at 60 deg elevation (its middle sample)
     let bundled = shoulder::shoulder().unwrap();
-    let motion = shoulder::motion_from_storage(
-        &bundled,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let motion = shoulder::anteflexion(&bundled).unwrap();
     let q: Vec<f64> = motion.q(50).to_vec();
     let options = InverseOptions {
         static_mode: true,
@@ -265,13 +259,7 @@ fn bundled_shoulder_solves_the_start_of_the_anteflexion_feasibly() {
     let model = shoulder::shoulder().unwrap();
     let spec = shoulder::shoulder_spec().unwrap();
     let alphas = half_angles(&spec, "GH").unwrap();
-    let motion = shoulder::motion_from_storage(
-        &model,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let motion = shoulder::anteflexion(&model).unwrap();
     let motion = motion.window(Some(0.0), Some(0.05)).unwrap();
     let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
     let d = &solution.diagnostics;
@@ -325,13 +313,7 @@ fn series_figures_are_written_and_bad_series_are_errors() {
 
 /// The bundled shoulder's anteflexion motion.
 fn anteflexion(model: &Model) -> Motion {
-    shoulder::motion_from_storage(
-        model,
-        shoulder::ANTEFLEXION_MOT,
-        "anteflexion.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap()
+    shoulder::anteflexion(model).unwrap()
 }
 
 #[test]
@@ -645,13 +627,7 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
     let model = shoulder::shoulder().unwrap();
     let spec = shoulder::shoulder_spec().unwrap();
     let alphas = half_angles(&spec, "GH").unwrap();
-    let whole = shoulder::motion_from_storage(
-        &model,
-        shoulder::ABDUCTION_MOT,
-        "abduction.mot",
-        shoulder::MOTION_LAMBDA,
-    )
-    .unwrap();
+    let whole = shoulder::abduction(&model).unwrap();
     let motion = whole.window(Some(0.5), Some(0.6)).unwrap();
     let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
     // the window starts from stationary muscle states, and the paper's stages put the input

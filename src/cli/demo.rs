@@ -81,12 +81,7 @@ pub(crate) fn run_shoulder(out: &Path, dt: f64) -> Result<myoinverse::inverse::D
     let model = shoulder::shoulder()?;
     let spec = shoulder::shoulder_spec()?;
     let alphas = shoulder::half_angles(&spec, "GH")?;
-    let motion = shoulder::motion_from_storage(
-        &model,
-        shoulder::ANTEFLEXION_MOT,
-        "<bundled anteflexion.mot>",
-        shoulder::MOTION_LAMBDA,
-    )?;
+    let motion = shoulder::anteflexion(&model)?;
     let motion = if (dt - 0.01).abs() > 1e-12 {
         motion.resampled(dt)?
     } else {

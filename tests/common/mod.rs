@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod bar;
+pub mod cli;
 pub mod synergists;
 
 use std::path::Path;
