@@ -176,11 +176,11 @@ fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags(
 /// excitation in closed form) gives back each step's states and input to 1e-10, over rises,
 /// falls, rest, stretch and shortening and DT from 1 to 20 ms (E and the input to 1e-10 times
 /// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne),
-/// with the paper's discrete analogue and the switching one, each with the default integrator
-/// and with the implicit SDIRK4.
+/// with the paper's discrete analogue, the switching one and the path one, each with the default
+/// integrator and with the implicit SDIRK4.
 #[test]
 fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
-    for discrete in ["paper", "switching"] {
+    for discrete in ["paper", "switching", "path"] {
         inverse_meets_discrete_step(discrete);
     }
 }
@@ -354,53 +354,52 @@ fn a_dynamic_solve_writes_the_excitation_and_active_state() {
     );
 }
 
-/// `discrete: switching` reaches the stages: where E falls through A inside the interval the
-/// step differs from the paper analogue's (which holds E_{k+1}, above A, with T_act for the
-/// whole interval, where the switching one takes E falling through A and T_deact beyond it); `discrete: path`, an analogue of the CE/SE stage that OpenSim's fibres do not
-/// take, is refused with the file's location and the way out.
+/// `discrete: switching` and `discrete: path` reach the stages: where E falls through A inside
+/// the interval the step differs from the paper analogue's (which holds E_{k+1}, above A, with
+/// T_act for the whole interval, where the switching one takes E falling through A and T_deact
+/// beyond it, and the path one drives the fibre with A along its path for the input held
+/// instead of A held).
 #[test]
-fn the_switching_analogue_reaches_the_stages_and_path_is_refused() {
-    let (paper, switching) = (model([0.02; 4]), model_with([0.02; 4], "switching"));
-    for k in 0..4 {
-        let l0 = length(k);
-        let force = |model: &Model| {
-            let d = dynamics(model, k);
-            let mut work = d.new_work();
-            let mut history = [0.0; 3];
-            d.stationary_state(0.5, l0, &mut history);
-            // input 0: E_{k+1} = 0.7 (1 - c_ne) = 0.55 > A, falling through A within the interval
-            history[0] = 0.7;
-            let interval = Interval {
-                history: &history,
-                lengths: [l0, l0],
-                dt: 0.01,
+fn the_switching_and_path_analogues_reach_the_stages() {
+    let paper = model([0.02; 4]);
+    for discrete in ["switching", "path"] {
+        let other = model_with([0.02; 4], discrete);
+        for k in 0..4 {
+            let l0 = length(k);
+            let step = |model: &Model| {
+                let d = dynamics(model, k);
+                let mut work = d.new_work();
+                let mut history = [0.0; 3];
+                d.stationary_state(0.5, l0, &mut history);
+                // input 0: E_{k+1} = 0.7 (1 - c_ne) = 0.55 > A, falling through A within the interval
+                history[0] = 0.7;
+                let interval = Interval {
+                    history: &history,
+                    lengths: [l0, l0],
+                    dt: 0.01,
+                };
+                let mut next = [0.0; 3];
+                let f = d.discrete_step(&interval, 0.0, &mut work, &mut next).unwrap();
+                (f, next)
             };
-            let mut next = [0.0; 3];
-            let f = d.discrete_step(&interval, 0.0, &mut work, &mut next).unwrap();
-            (f, next[1])
-        };
-        let ((f_paper, a_paper), (f_switching, a_switching)) = (force(&paper), force(&switching));
-        // the paper's A rises towards the held E with T_act; the switching one follows the
-        // falling line, above the held E before the crossing and below it after
-        assert!(
-            a_paper > 0.5 && (a_switching - a_paper).abs() > 1e-5,
-            "{k}: A {a_paper} vs {a_switching}"
-        );
-        assert!(
-            (f_switching - f_paper).abs() > 1e-9 * f_paper,
-            "{k}: F {f_paper} vs {f_switching}"
-        );
+            let ((f_paper, paper_next), (f_other, other_next)) = (step(&paper), step(&other));
+            let label = format!("{discrete}, {}", ELEMENTS[k].name);
+            assert!(paper_next[1] > 0.5, "{label}: A {}", paper_next[1]);
+            assert!(
+                (f_other - f_paper).abs() > 1e-9 * f_paper,
+                "{label}: F {f_paper} vs {f_other}"
+            );
+            if discrete == "switching" {
+                // the paper's A rises towards the held E with T_act; the switching one follows
+                // the falling line, above the held E before the crossing and below it after
+                assert!((other_next[1] - paper_next[1]).abs() > 1e-5, "{label}");
+            } else {
+                // the path analogue keeps the paper's stages: the same E and A, another fibre
+                assert_eq!(other_next[..2], paper_next[..2], "{label}");
+                assert!((other_next[2] - paper_next[2]).abs() > 0.0, "{label}");
+            }
+        }
     }
-    let text = format!(
-        "(name: \"staged\", skeleton: SingleJoint(dof: \"q\", inertia: 0.05), muscles: [(name: \"m\",\n \
-         path: ConstantMomentArms(length_at_zero: 0.1, moment_arms: {{\"q\": 0.02}}),\n dynamics: {})])",
-        staged_with(0, "path")
-    );
-    let message = Model::from_ron(&text, "<path test>").unwrap_err().to_string();
-    assert!(
-        message.contains("<path test>") && message.contains("discrete: path") && message.contains("switching"),
-        "{message}"
-    );
 }
 
 /// The fibre length after `interval` with the activation `a` held, by the classical

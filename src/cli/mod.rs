@@ -111,7 +111,7 @@ enum Command {
         /// Discrete analogue of the Winters-Stark muscles and of OpenSim muscles with the paper's
         /// stages (`activation: Happee1994(..)`), overriding the model's: `paper` (Table 1, the
         /// default), `switching` (through the E = A switch) or `path` (the CE/SE stage along A's
-        /// path; Winters-Stark only).
+        /// path).
         #[arg(long, value_parser = ["paper", "switching", "path"])]
         discrete: Option<String>,
         /// How the CE/SE simulations integrate over a sample interval: `stretch-quadrature`

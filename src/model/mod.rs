@@ -108,7 +108,7 @@ impl Model {
     /// A bundled model by name or a model file (as [`Self::load`]), every Winters-Stark muscle
     /// and every Schutte1993 muscle with the paper's stages (`activation: Happee1994(..)`) with
     /// the discrete analogue `discrete` whatever the file says (the command line's
-    /// `--discrete`; `path` is refused for the latter). A model with no such muscle is an error:
+    /// `--discrete`). A model with no such muscle is an error:
     /// the choice would change nothing.
     pub fn load_with_discrete(name_or_path: &str, discrete: crate::muscle::DiscreteAnalogue) -> Result<Self> {
         Self::load_with_discrete_and(name_or_path, discrete, &crate::osim::ImportOptions::default())

@@ -3,10 +3,11 @@
 
 use super::spec::{ActivationSpec, SchutteSpec, ThelenDeprecatedSpec, ThelenSpec};
 use crate::muscle::opensim::{
-    DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, Schutte1993Muscle, SchutteActivation, SchutteCurves,
-    SchutteForceVelocity, SwitchingActivation, Thelen2003DeprecatedMuscle, Thelen2003Muscle, ThelenActivation,
-    ThelenActiveForceLength, ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity, ThelenDeprecatedPassiveForceLength,
-    ThelenDeprecatedTendon, ThelenFibre, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon,
+    DeprecatedFibre, FixedWidthPennation, OpenSimMuscle, PathActivation, Schutte1993Muscle, SchutteActivation,
+    SchutteCurves, SchutteForceVelocity, SwitchingActivation, Thelen2003DeprecatedMuscle, Thelen2003Muscle,
+    ThelenActivation, ThelenActiveForceLength, ThelenDeprecatedCurves, ThelenDeprecatedForceVelocity,
+    ThelenDeprecatedPassiveForceLength, ThelenDeprecatedTendon, ThelenFibre, ThelenForceVelocity,
+    ThelenPassiveForceLength, ThelenTendon,
 };
 use crate::muscle::{ActivationDynamics, DiscreteAnalogue, FirstOrderActivation, MuscleDynamics};
 use crate::{Error, Result};
@@ -206,15 +207,10 @@ pub(crate) fn schutte(s: &SchutteSpec, name: &str, at: At) -> Result<Box<dyn Mus
                     activation: SwitchingActivation(dynamics),
                     fibre: muscle.fibre,
                 }),
-                DiscreteAnalogue::Path => {
-                    return Err(at(
-                        "activation",
-                        format!(
-                            "muscle `{name}`: discrete: path follows the active state through the CE/SE stage, \
-                             which OpenSim's fibres do not take; use `paper` or `switching`"
-                        ),
-                    ))
-                }
+                DiscreteAnalogue::Path => Box::new(OpenSimMuscle {
+                    activation: PathActivation(dynamics),
+                    fibre: muscle.fibre,
+                }),
             }
         }
     })

@@ -261,9 +261,9 @@ pub struct Happee1994ActivationSpec {
     /// Active-state decay time constant T_deact (s), used while E <= A; default 0.050.
     #[serde(default = "default_deactivation_time")]
     pub deactivation_time: Positive,
-    /// The discrete analogue of the two stages the inverse inverts: `paper` (the default, the
-    /// paper's Table 1) or `switching` (the E = A crossing located inside the interval); `path`
-    /// changes the fibre's stage and has no OpenSim form.
+    /// The discrete analogue the inverse inverts: `paper` (the default, the paper's Table 1),
+    /// `switching` (the E = A crossing located inside the active state's interval) or `path`
+    /// (the fibre's activation along A's path over its interval instead of held).
     #[serde(default, skip_serializing_if = "is_paper")]
     pub discrete: crate::muscle::DiscreteAnalogue,
 }

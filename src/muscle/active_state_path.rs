@@ -18,8 +18,11 @@
 //! E(s) = u + (E_m - u) exp(-s / T_ne),  E_m = u + (E_{i-2} - u) exp(-DT / (2 T_ne)),
 //! A(s) = u + g exp(-s / T_ne) + (a - u - g) exp(-s / T_a),  g = (E_m - u) T_ne / (T_ne - T_a),
 //!
-//! with s the time from the interval's middle and T_a = T_act while E_m > a, else T_deact (a
-//! switch inside the interval is not located). A(0) = a, so the state keeps its meaning; the
+//! with s the time from the interval's middle and T_a = T_act while E > A, else T_deact: where
+//! E(s) = A(s) inside the interval (at most once; in closed form) the other time constant takes
+//! over with A continuous, so A(t), and with it the force, is continuous in the searched a (held
+//! on one time constant, the force jumped where E_m = a, and the inverse found a second root
+//! there). A(0) = a, so the state keeps its meaning; the
 //! search over `a` replaces the search over the held A, and the bounds are the simulations of
 //! a at u = 0 and 1, as before.
 //!
@@ -32,18 +35,91 @@ use std::cell::Cell;
 use super::contraction::{ContractileElement, ContractionStep};
 use super::ActivationDynamics;
 
-/// A(t) over one CE/SE interval for one searched middle value: the coefficients of
-/// A(s) = u + g exp(-s / T_ne) + c exp(-s / T_a) (s from the middle, s).
+/// One branch of A(s) for the held input u and one time constant T_a:
+/// A(s) = u + g exp(-s / T_ne) + c exp(-s / T_a) (s from the interval's middle, s), or
+/// A(s) = u + (c + g s / T_a) exp(-s / T_a) when T_ne = T_a.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Branch {
+    excitation_part: f64,
+    own_part: f64,
+    active_time: f64,
+    /// True when T_ne = T_a.
+    degenerate: bool,
+}
+
+impl Branch {
+    /// The branch with time constant `ta` (s) through A = `value` at `s` (s from the middle),
+    /// E(s) = u + `excitation` exp(-s / `tn`), E - u at the middle.
+    fn through(excitation: f64, tn: f64, ta: f64, s: f64, value: f64, input: f64) -> Self {
+        let degenerate = (tn - ta).abs() <= 1e-9 * tn;
+        if degenerate {
+            // A - u = (c + g s / T) exp(-s / T), g = E_m - u
+            let own_part = (value - input) * (s / ta).exp() - excitation * s / ta;
+            return Self {
+                excitation_part: excitation,
+                own_part,
+                active_time: ta,
+                degenerate,
+            };
+        }
+        let excitation_part = excitation * tn / (tn - ta);
+        let own_part = (value - input - excitation_part * (-s / tn).exp()) * (s / ta).exp();
+        Self {
+            excitation_part,
+            own_part,
+            active_time: ta,
+            degenerate,
+        }
+    }
+
+    fn at(&self, s: f64, input: f64, tn: f64) -> f64 {
+        let own = (-s / self.active_time).exp();
+        if self.degenerate {
+            return input + (self.own_part + self.excitation_part * s / self.active_time) * own;
+        }
+        input + self.excitation_part * (-s / tn).exp() + self.own_part * own
+    }
+
+    fn rate(&self, s: f64, tn: f64) -> f64 {
+        let ta = self.active_time;
+        let own = (-s / ta).exp();
+        if self.degenerate {
+            return (self.excitation_part / ta - (self.own_part + self.excitation_part * s / ta) / ta) * own;
+        }
+        -self.excitation_part / tn * (-s / tn).exp() - self.own_part / ta * own
+    }
+
+    /// Where E(s) = A(s) on this branch (s from the middle), if anywhere: E - A =
+    /// (E_m - u - g) exp(-s / T_ne) - c exp(-s / T_a) has at most one root.
+    fn crossing(&self, excitation: f64, tn: f64) -> Option<f64> {
+        let ta = self.active_time;
+        if self.degenerate {
+            // E - A = (E_m - u - c - g s / T) exp(-s / T), g = E_m - u
+            return (self.excitation_part != 0.0)
+                .then(|| ta * (excitation - self.own_part) / self.excitation_part)
+                .filter(|s| s.is_finite());
+        }
+        let alpha = excitation - self.excitation_part;
+        let ratio = self.own_part / alpha;
+        (ratio > 0.0 && ratio.is_finite())
+            .then(|| ratio.ln() / (1.0 / ta - 1.0 / tn))
+            .filter(|s| s.is_finite())
+    }
+}
+
+/// A(t) over one CE/SE interval for one searched middle value: the continuous active state of
+/// the held input through it, with T_act where E > A and T_deact where E <= A, the E = A
+/// crossing located inside the interval (A and dA/dt continuous there).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActiveStatePath {
     middle: f64,
     input: f64,
-    excitation_part: f64,
-    own_part: f64,
     excitation_time: f64,
-    active_time: f64,
-    /// True when T_ne = T_a: A(s) = u + (c + g s / T_a) exp(-s / T_a).
-    degenerate: bool,
+    /// The branch through the middle.
+    branch: Branch,
+    /// The crossing (s from the middle, inside the interval), whether the branch beyond it
+    /// holds after it (else before it), and that branch.
+    beyond: Option<(f64, bool, Branch)>,
     half: f64,
 }
 
@@ -54,32 +130,40 @@ impl ActiveStatePath {
         let next_excitation = dynamics.excitation_for(active_state, middle, dt);
         let input = dynamics.input_for(excitation, next_excitation, dt);
         let tn = dynamics.excitation_time;
-        let at_middle = input + (next_excitation - input) * (-0.5 * dt / tn).exp();
-        let ta = if at_middle > middle {
-            dynamics.activation_time
+        let half = 0.5 * dt;
+        // E - u at the middle
+        let excitation = (next_excitation - input) * (-half / tn).exp();
+        let rising = input + excitation > middle;
+        let (ta, other) = if rising {
+            (dynamics.activation_time, dynamics.deactivation_time)
         } else {
-            dynamics.deactivation_time
+            (dynamics.deactivation_time, dynamics.activation_time)
         };
-        let degenerate = (tn - ta).abs() <= 1e-9 * tn;
-        let excitation_part = if degenerate {
-            at_middle - input
-        } else {
-            (at_middle - input) * tn / (tn - ta)
-        };
-        let own_part = if degenerate {
-            middle - input
-        } else {
-            middle - input - excitation_part
-        };
+        let branch = Branch::through(excitation, tn, ta, 0.0, middle, input);
+        let beyond = branch.crossing(excitation, tn).filter(|s| s.abs() <= half).map(|s| {
+            // the side of the crossing where E - A has the sign the middle's time constant
+            // does not stand for (the crossing may sit at the middle itself, to rounding)
+            let probe = s + half;
+            let gap = input + excitation * (-probe / tn).exp() - branch.at(probe, input, tn);
+            let after = if rising { gap <= 0.0 } else { gap > 0.0 };
+            let value = input + excitation * (-s / tn).exp();
+            (s, after, Branch::through(excitation, tn, other, s, value, input))
+        });
         Self {
             middle,
             input,
-            excitation_part,
-            own_part,
             excitation_time: tn,
-            active_time: ta,
-            degenerate,
-            half: 0.5 * dt,
+            branch,
+            beyond,
+            half,
+        }
+    }
+
+    /// The branch at `s` (s from the middle).
+    fn branch_at(&self, s: f64) -> &Branch {
+        match &self.beyond {
+            Some((c, after, far)) if (*after && s > *c) || (!*after && s < *c) => far,
+            _ => &self.branch,
         }
     }
 
@@ -89,23 +173,13 @@ impl ActiveStatePath {
         if s == 0.0 {
             return self.middle;
         }
-        let own = (-s / self.active_time).exp();
-        if self.degenerate {
-            return self.input + (self.own_part + self.excitation_part * s / self.active_time) * own;
-        }
-        self.input + self.excitation_part * (-s / self.excitation_time).exp() + self.own_part * own
+        self.branch_at(s).at(s, self.input, self.excitation_time)
     }
 
     /// dA/dt (1/s) at `t` (s) from the interval's start.
     pub fn rate(&self, t: f64) -> f64 {
         let s = t - self.half;
-        let own = (-s / self.active_time).exp();
-        if self.degenerate {
-            let ta = self.active_time;
-            return (self.excitation_part / ta - (self.own_part + self.excitation_part * s / ta) / ta) * own;
-        }
-        -self.excitation_part / self.excitation_time * (-s / self.excitation_time).exp()
-            - self.own_part / self.active_time * own
+        self.branch_at(s).rate(s, self.excitation_time)
     }
 }
 
@@ -200,10 +274,34 @@ mod tests {
         ActivationDynamics::happee1994()
     }
 
-    /// The path solves dA/dt = (E - A) / T_a with E(t) the excitation of the held input, and
-    /// passes through the searched A at the middle.
+    /// The middle value (-) whose E at the middle equals it, for the history E = `e`, A = `a`,
+    /// by bisection between them.
+    fn switching_middle(dynamics: &ActivationDynamics, e: f64, a: f64, dt: f64) -> f64 {
+        let gap = |middle: f64| {
+            let next = dynamics.excitation_for(a, middle, dt);
+            let u = dynamics.input_for(e, next, dt);
+            u + (next - u) * (-0.5 * dt / dynamics.excitation_time).exp() - middle
+        };
+        let (mut lo, mut hi) = (a.min(e), a.max(e));
+        assert!(gap(lo) * gap(hi) < 0.0, "no switch between {lo} and {hi}");
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if gap(mid) * gap(lo) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// The path solves dA/dt = (E - A) / T_a, T_a = T_act where E > A and T_deact elsewhere,
+    /// with E(t) the excitation of the held input, and passes through the searched A at the
+    /// middle; among the cases some cross E = A inside the interval (then A and dA/dt are
+    /// continuous there), with T_ne = T_act as well (the degenerate closed form).
     #[test]
     fn the_path_is_the_continuous_active_state_of_a_held_input() {
+        let mut crossings = 0;
         for dynamics in [
             paper(),
             ActivationDynamics {
@@ -212,23 +310,35 @@ mod tests {
             },
         ] {
             let dt = 2e-3;
-            for &(e, a, middle) in &[(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.0, 0.0, 0.0), (0.9, 0.2, 0.3)] {
+            let mut cases = vec![(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.0, 0.0, 0.0), (0.9, 0.2, 0.3)];
+            // middles about the one whose E at the middle meets it: the crossing inside the
+            // interval, on either side of the middle
+            for (e, a) in [(0.5, 0.4), (0.3, 0.5), (1.0, 0.9)] {
+                let switch = switching_middle(&dynamics, e, a, dt);
+                for k in -20..=20 {
+                    cases.push((e, a, switch + k as f64 * 1e-5));
+                }
+            }
+            for &(e, a, middle) in &cases {
                 let path = ActiveStatePath::new(&dynamics, e, a, middle, dt);
+                crossings += usize::from(path.beyond.is_some());
                 assert!((path.at(0.5 * dt) - middle).abs() < 1e-15);
                 let next = dynamics.excitation_for(a, middle, dt);
                 let u = dynamics.input_for(e, next, dt);
                 let em = u + (next - u) * (-0.5 * dt / dynamics.excitation_time).exp();
-                for k in 0..=8 {
-                    let t = k as f64 * dt / 8.0;
+                for k in 0..=64 {
+                    let t = k as f64 * dt / 64.0;
                     let s = t - 0.5 * dt;
                     let excitation = u + (em - u) * (-s / dynamics.excitation_time).exp();
-                    let h = 1e-7;
+                    let h = 1e-8;
                     let numeric = (path.at(t + h) - path.at(t - h)) / (2.0 * h);
+                    // the central difference across a crossing sees A'' jump: O(h A'') = 1e-5
                     assert!(
-                        (numeric - path.rate(t)).abs() < 1e-6 * (1.0 + numeric.abs()),
-                        "rate at {t}"
+                        (numeric - path.rate(t)).abs() < 1e-4 * (1.0 + numeric.abs()),
+                        "{e} {a} {middle}: rate at {t}: {numeric} vs {}",
+                        path.rate(t)
                     );
-                    let tau = if em > middle {
+                    let tau = if excitation > path.at(t) {
                         dynamics.activation_time
                     } else {
                         dynamics.deactivation_time
@@ -241,6 +351,26 @@ mod tests {
                     );
                 }
             }
+        }
+        assert!(crossings >= 20, "{crossings} paths crossed E = A inside their interval");
+    }
+
+    /// Through the crossing the path is continuous in the searched middle value: where E at
+    /// the middle meets it, the path on one time constant jumped (its end values by about
+    /// (1 / T_act - 1 / T_deact) (E - A) DT), the located one does not.
+    #[test]
+    fn the_path_is_continuous_in_the_middle_value_through_the_switch() {
+        let dynamics = paper();
+        let dt = 5e-3;
+        let (e, a) = (1.0, 0.9);
+        let end = |middle: f64| ActiveStatePath::new(&dynamics, e, a, middle, dt).at(dt);
+        let switch = switching_middle(&dynamics, e, a, dt);
+        for step in [1e-6, 1e-8, 1e-10] {
+            let jump = (end(switch + step) - end(switch - step)).abs();
+            assert!(
+                jump < 100.0 * step,
+                "the path's end jumps by {jump} across the switch (step {step})"
+            );
         }
     }
 }

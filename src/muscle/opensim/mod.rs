@@ -32,7 +32,7 @@ pub use deprecated_fibre::{DeprecatedCurves, DeprecatedFibre, SchutteCurves, The
 pub use deprecated_force_velocity::{generic_force_velocity, SchutteForceVelocity, ThelenDeprecatedForceVelocity};
 pub use fixed_width_pennation::{deprecated_pennation_angle, FixedWidthPennation};
 pub use passive_force_length::{ThelenDeprecatedPassiveForceLength, ThelenPassiveForceLength};
-pub use stages::{ActivationStages, SwitchingActivation, MAX_ACTIVATION_STATES};
+pub use stages::{ActivationStages, PathActivation, SwitchingActivation, MAX_ACTIVATION_STATES};
 pub use tendon_force_strain::{ThelenDeprecatedTendon, ThelenTendon};
 pub use thelen_fibre::ThelenFibre;
 pub use thelen_force_velocity::ThelenForceVelocity;

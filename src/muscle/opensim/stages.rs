@@ -34,6 +34,14 @@ pub trait ActivationStages: Send + Sync + fmt::Debug + Clone + 'static {
     /// (`activation` included) and the input (-).
     fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64>;
 
+    /// The paper's stage dynamics when the fibre's activation follows its continuous path over
+    /// the fibre's interval (the path analogue, [`crate::muscle::ActiveStatePath`], through the
+    /// searched activation at the interval's middle, from the history's E and A, the stages'
+    /// first two states); `None` (the default): the activation is held over the interval.
+    fn along_path(&self) -> Option<&ActivationDynamics> {
+        None
+    }
+
     /// The stationary state at constant input `activation` (-): every state equal to it.
     fn stationary(&self, activation: f64, state: &mut [f64]) {
         let n = self.layout().len() - 1;
@@ -143,8 +151,7 @@ impl ActivationStages for ActivationDynamics {
 /// [`ActivationDynamics`]'s stages, but the active-state step takes E linear over its interval
 /// (through E_{i-2} at the middle, with the slope of the last two excitations) and uses T_act and
 /// T_deact on either side of the E = A crossing located inside the interval. The fibre's stage is
-/// unchanged (A held over its interval): the `path` analogue, which changes that stage, has no
-/// OpenSim form.
+/// unchanged (A held over its interval; [`PathActivation`] changes that stage).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwitchingActivation(pub ActivationDynamics);
 
@@ -170,6 +177,44 @@ impl ActivationStages for SwitchingActivation {
             dt,
             next,
         ))
+    }
+}
+
+/// The paper's excitation and active-state stages with the path discrete analogue
+/// ([`DiscreteAnalogue::Path`]): the paper's states, lags, steps and inverses, and the fibre's
+/// activation along A's continuous path over [t_{i-1}, t_i] for the input held
+/// ([`crate::muscle::ActiveStatePath`], A_{i-1} its value at the interval's middle) instead of
+/// A_{i-1} held: exact for a held input between input changes, where holding A biases the
+/// inverse's inputs (docs/validation.md, "Maximal effort: the diagnosis").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathActivation(pub ActivationDynamics);
+
+impl ActivationStages for PathActivation {
+    fn layout(&self) -> &'static StateLayout {
+        &PAPER
+    }
+
+    fn rates(&self, input: f64, state: &[f64], rates: &mut [f64]) {
+        paper_rates(&self.0, input, state, rates);
+    }
+
+    fn step(&self, history: &[f64], input: f64, dt: f64, next: &mut [f64]) {
+        analogue_step(&self.0, DiscreteAnalogue::Path, history, input, dt, next);
+    }
+
+    fn invert(&self, history: &[f64], activation: f64, dt: f64, next: &mut [f64]) -> Result<f64> {
+        Ok(analogue_invert(
+            &self.0,
+            DiscreteAnalogue::Path,
+            history,
+            activation,
+            dt,
+            next,
+        ))
+    }
+
+    fn along_path(&self) -> Option<&ActivationDynamics> {
+        Some(&self.0)
     }
 }
 

@@ -10,7 +10,7 @@ use super::{ActivationStages, MAX_ACTIVATION_STATES};
 use crate::muscle::{
     increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateLayout,
 };
-use crate::muscle::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
+use crate::muscle::{AlongPath, ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
 use crate::Result;
 
 /// Largest error on the activation accepted by the inverse's search (-).
@@ -82,6 +82,21 @@ impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
         self.activation.layout().len() - 1
     }
 
+    /// Runs `run` with the fibre as the interval's simulation sees it, and its step: the
+    /// activation held over the interval, or along its path ([`ActivationStages::along_path`]).
+    fn with_fibre<R>(&self, interval: &Interval, run: impl FnOnce(&dyn ContractileElement, ContractionStep) -> R) -> R {
+        let fibre = Contraction(&self.fibre);
+        let step = self.contraction(interval);
+        match self.activation.along_path() {
+            Some(dynamics) => {
+                // the paper's stages: E_{i-3} and A_{i-2} are the history's first two states
+                let (element, step) = AlongPath::new(&fibre, dynamics, interval.history[0], interval.history[1], step);
+                run(&element, step)
+            }
+            None => run(&fibre, step),
+        }
+    }
+
     fn contraction(&self, interval: &Interval) -> ContractionStep {
         ContractionStep {
             start_length: interval.history[self.fibre_index()],
@@ -106,9 +121,9 @@ impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
         next: &mut [f64],
     ) -> Result<f64> {
         let a = self.activation_step(interval.history, input, interval.dt, next);
-        let (lce, force) =
-            self.contraction(interval)
-                .simulate(&Contraction(&self.fibre), a, &mut work.contraction, counters)?;
+        let (lce, force) = self.with_fibre(interval, |fibre, step| {
+            step.simulate(fibre, a, &mut work.contraction, counters)
+        })?;
         next[self.fibre_index()] = lce;
         Ok(force)
     }
@@ -126,13 +141,9 @@ impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
             self.activation_step(interval.history, 0.0, interval.dt, &mut lo),
             self.activation_step(interval.history, 1.0, interval.dt, &mut hi),
         );
-        let ((lce_lo, lower), (lce_hi, upper)) = self.contraction(interval).bounds(
-            &Contraction(&self.fibre),
-            a_lo,
-            a_hi,
-            &mut work.contraction,
-            counters,
-        )?;
+        let ((lce_lo, lower), (lce_hi, upper)) = self.with_fibre(interval, |fibre, step| {
+            step.bounds(fibre, a_lo, a_hi, &mut work.contraction, counters)
+        })?;
         let n = self.fibre_index();
         (lo[n], hi[n]) = (lce_lo, lce_hi);
         Ok([(lo, lower), (hi, upper)])
@@ -254,36 +265,34 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         // stage 1: the fibre-tendon system, iteratively (to 1e-13 in the activation: each
         // activation stage's inverse multiplies its error by about tau / DT); then the
         // activation stages' inverses, to the input
-        let step = self.contraction(interval);
-        let fibre = Contraction(&self.fibre);
-        let search = |work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters, a: f64| {
-            step.simulate(&fibre, a, &mut work.contraction, counters)
-                .map(|(lce, f)| (f, lce))
-        };
-        let lower = (bounds.activation[0], bounds.lower);
-        let upper = (bounds.activation[1], bounds.upper);
-        let (a, lce, iterations) = match increasing_root(
-            |a| search(work, counters, a),
-            force,
-            lower,
-            upper,
-            ACTIVATION_TOLERANCE,
-            SEARCH_EVALUATIONS,
-        ) {
-            Ok(found) => found,
-            // a force that only just leaves a slack tendon's zero: the force rises from zero
-            // so steeply past an activation threshold that the secant creeps; bisection
-            // halves the bracket down to the tolerance
-            Err(e) => bisect(
+        let fmax = self.max_isometric_force();
+        let (a, lce, iterations) = self.with_fibre(interval, |fibre, step| {
+            let search = |work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters, a: f64| {
+                step.simulate(fibre, a, &mut work.contraction, counters)
+                    .map(|(lce, f)| (f, lce))
+            };
+            let lower = (bounds.activation[0], bounds.lower);
+            let upper = (bounds.activation[1], bounds.upper);
+            let found = match increasing_root(
                 |a| search(work, counters, a),
                 force,
                 lower,
                 upper,
-                self.max_isometric_force(),
-            )
-            .map(|(a, lce, k)| (a, lce, SEARCH_EVALUATIONS + k))
-            .ok_or_else(|| crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}")))?,
-        };
+                ACTIVATION_TOLERANCE,
+                SEARCH_EVALUATIONS,
+            ) {
+                Ok(found) => found,
+                // a force that only just leaves a slack tendon's zero: the force rises from zero
+                // so steeply past an activation threshold that the secant creeps; bisection
+                // halves the bracket down to the tolerance
+                Err(e) => bisect(|a| search(work, counters, a), force, lower, upper, fmax)
+                    .map(|(a, lce, k)| (a, lce, SEARCH_EVALUATIONS + k))
+                    .ok_or_else(|| {
+                        crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}"))
+                    })?,
+            };
+            Ok::<_, crate::Error>(found)
+        })?;
         counters.count_search(iterations);
         let input = self.activation.invert(interval.history, a, interval.dt, next)?;
         next[n] = lce;
