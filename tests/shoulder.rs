@@ -3,7 +3,8 @@
 //! bundled model's spec) the solution is checked against equilibria computed here by hand, and
 //! the bundled shoulder solves the start of the bundled anteflexion feasibly. In the forward
 //! model: the contact Jacobian against finite differences of the gap, a reduced shoulder's
-//! forward run against inverse dynamics, and the round trip of the anteflexion's start.
+//! forward run against inverse dynamics, and the round trip of the anteflexion's start, with the
+//! paper's discrete analogue and the path one.
 
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::model::spec::{ActivationSpec, DynamicsSpec, SkeletonSpec};
@@ -670,4 +671,29 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
         let r = cone_reading(sim.cone(j, 0), alphas).unwrap();
         assert!(r.axial > 0.0 && r.usage < 1.0, "sample {j}: {r:?}");
     }
+}
+
+/// The first 0.3 s of the anteflexion with the paper's discrete analogue and with the path one
+/// (`discrete: path` in every element's stages): the path's inputs simulated forward stay
+/// closer to the motion (measured 0.47 deg against 1.29 deg; over the whole second 10.8 against
+/// 31.6, docs/shoulder.md), since holding A over the fibre's interval biases the paper
+/// analogue's inputs along the lightly held forearm; both solve every sample without a fault.
+#[test]
+fn the_path_analogues_round_trip_of_the_anteflexion_stays_closer_than_the_papers() {
+    use myoinverse::compare::round_trip;
+    use myoinverse::muscle::DiscreteAnalogue;
+    let trip = |analogue| {
+        let model = Model::load_with_discrete("models/das3/das3_shoulder.ron", analogue).unwrap();
+        let motion = anteflexion(&model).window(Some(0.0), Some(0.3)).unwrap();
+        let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+        let d = &solution.diagnostics;
+        assert!(d.infeasible.is_empty() && d.faults.is_empty(), "{}", analogue.name());
+        round_trip(&model, &solution, &motion)
+            .unwrap()
+            .max_position_error
+            .to_degrees()
+    };
+    let (paper, path) = (trip(DiscreteAnalogue::Paper), trip(DiscreteAnalogue::Path));
+    println!("largest angle error over 0.3 s: paper {paper:.2} deg, path {path:.2} deg");
+    assert!(path < 0.6 * paper && path < 0.8, "paper {paper} deg, path {path} deg");
 }
