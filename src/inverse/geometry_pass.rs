@@ -10,6 +10,7 @@
 use super::MotionSample;
 use crate::geometry::PolylinePoint;
 use crate::load_sharing::MomentArms;
+use crate::muscle::Interval;
 use crate::skeleton::SkeletonData;
 use crate::{Model, Motion};
 
@@ -156,6 +157,16 @@ impl GeometryPass {
     /// Length of muscle i at sample j (m).
     pub fn length(&self, j: usize, i: usize) -> f64 {
         self.lengths[(j % self.capacity) * self.muscles + i]
+    }
+
+    /// Muscle i's interval [t_{j-1}, t_j] of `dt` (s): its states `history` and its lengths at
+    /// both ends (m).
+    pub(crate) fn interval<'a>(&self, history: &'a [f64], j: usize, i: usize, dt: f64) -> Interval<'a> {
+        Interval {
+            history,
+            lengths: [self.length(j - 1, i), self.length(j, i)],
+            dt,
+        }
     }
 
     /// Length (m) and lengthening velocity (m/s) of muscle i at sample j.

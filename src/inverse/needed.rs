@@ -19,7 +19,6 @@ use super::constraints::ConstraintStage;
 use super::stages::{dynamic_bounds_of, invert_of, programme};
 use super::{GeometryPass, InverseData, Inversion};
 use crate::load_sharing::{Sharing, SharingStatus};
-use crate::muscle::Interval;
 use crate::{Model, Result};
 
 /// Rounds of the load sharing over partly estimated bounds before the sample computes every
@@ -85,11 +84,7 @@ pub(crate) fn sample(
             held,
             ..
         } = &mut *data;
-        let interval = Interval {
-            history: &history[offsets[i]..offsets[i + 1]],
-            lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-            dt,
-        };
+        let interval = geometry.interval(&history[offsets[i]..offsets[i + 1]], j, i, dt);
         needed.lazy[i] = false;
         if let Some(estimate) = muscle.dynamics.estimate_bounds(&interval, &mut works[i]) {
             bounds[i] = estimate;
@@ -148,11 +143,7 @@ pub(crate) fn sample(
                 needed,
                 ..
             } = &mut *data;
-            let interval = Interval {
-                history: &history[offsets[i]..offsets[i + 1]],
-                lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-                dt,
-            };
+            let interval = geometry.interval(&history[offsets[i]..offsets[i + 1]], j, i, dt);
             if muscle
                 .dynamics
                 .exact_bound(&interval, side, &mut bounds[i], &mut works[i])
@@ -188,11 +179,7 @@ pub(crate) fn sample(
                 ..
             } = &mut *data;
             let range = offsets[i]..offsets[i + 1];
-            let interval = Interval {
-                history: &history[range.clone()],
-                lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-                dt,
-            };
+            let interval = geometry.interval(&history[range.clone()], j, i, dt);
             let next = &mut next[range];
             let found = muscle.dynamics.invert_unbounded(
                 &interval,

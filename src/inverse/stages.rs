@@ -16,7 +16,7 @@ use super::data::PendingFault;
 use super::recorder::Recorder;
 use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, SolutionSink};
 use crate::load_sharing::{Sharing, SharingStatus};
-use crate::muscle::{ForceBounds, Interval};
+use crate::muscle::ForceBounds;
 use crate::{Model, Result};
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
@@ -75,11 +75,7 @@ pub(crate) fn dynamic_bounds_of(
     data: &mut InverseData,
 ) {
     let muscle = &model.muscles[i];
-    let interval = Interval {
-        history: &data.history[data.states_of(i)],
-        lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-        dt,
-    };
+    let interval = geometry.interval(&data.history[data.states_of(i)], j, i, dt);
     let found = muscle
         .dynamics
         .dynamic_bounds(&interval, &mut data.works[i])
@@ -247,11 +243,7 @@ pub(crate) fn invert_of(
         iterations,
         ..
     } = &mut *data;
-    let interval = Interval {
-        history: &history[range.clone()],
-        lengths: [geometry.length(j - 1, i), geometry.length(j, i)],
-        dt,
-    };
+    let interval = geometry.interval(&history[range.clone()], j, i, dt);
     let next = &mut next[range];
     let mut invert = |force: f64| {
         let step = match inversion {
