@@ -804,3 +804,86 @@ fn an_edge_the_inverse_first_underestimates_it_then_overshoots() {
     let over = paper.iter().map(|s| s.0 - 0.9).fold(f64::NEG_INFINITY, f64::max);
     assert!(over < 2e-3, "paper: largest overshoot {over}");
 }
+
+/// Where the 0.25 ms spikes of the demo movement come from: each muscle's own force from the
+/// simulation of the reference inputs, inverted alone sample by sample (its bounds, the force
+/// clamped to them, its stage inverses), gives its input back without a spike, the
+/// retroflexor's at 0.4111 s to 1e-3 (in the full solve it spikes to 0.74 there); where a
+/// muscle's own E crosses its A the paper analogue wobbles by a few hundredths (anteflexor
+/// near 0.3789 s, retroflexor near 0.3574 s) but stays below the spike's 0.15. So the full
+/// solve's three spikes are the load sharing's: the criterion puts the other muscle on its
+/// lower bound, whose trajectory kinks at other times than the movement's own muscle
+/// (docs/validation.md, "Solving at the rate of measurement").
+#[test]
+fn at_a_quarter_millisecond_each_muscles_own_force_inverted_alone_has_no_spike() {
+    use myoinverse::muscle::Interval;
+    let model = Model::happee1994_arm();
+    let table = Table::read(Path::new("models/happee1994_arm.reference_inputs.csv")).unwrap();
+    let used = Inputs::from_table(&table, &model.muscle_names()).unwrap();
+    let dt = 0.25e-3;
+    let sim = simulate(&model, &used, &SimulationOptions::new(1, dt, 0.7)).unwrap();
+    let (n, s) = (model.muscles.len(), sim.motion.samples());
+    let full = solve(&model, &sim.motion, &InverseOptions::default()).unwrap();
+    assert!(
+        !spikes(&full, &used).is_empty(),
+        "the full solve no longer spikes at 0.25 ms"
+    );
+    let data = model.skeleton.new_data();
+    let mut arm = [0.0];
+    for i in 0..n {
+        let muscle = &model.muscles[i];
+        let mu = &*muscle.dynamics;
+        let length: Vec<f64> = (0..s)
+            .map(|j| muscle.path.evaluate(sim.motion.q(j), &data, &mut arm))
+            .collect();
+        // E, A and l_ce at the first sample, in the muscle's layout order
+        let first: Vec<f64> = sim.states.of_muscle(i).map(|(_, v)| v[i]).collect();
+        let initial = [first[0], first[1], first[2]];
+        // E_k, A_k, l_ce,k stored at k + 3, as the inverse's lags have them
+        let mut history = vec![initial; s + 3];
+        let mut work = mu.new_work();
+        let mut estimated = Vec::new();
+        for k in 1..s {
+            let past = [history[k][0], history[k + 1][1], history[k + 2][2]];
+            let interval = Interval {
+                history: &past,
+                lengths: [length[k - 1], length[k]],
+                dt,
+            };
+            let bounds = mu.dynamic_bounds(&interval, &mut work).unwrap();
+            let force = sim.force[k * n + i].clamp(bounds.lower, bounds.upper);
+            let mut next = [0.0; 3];
+            let step = mu.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
+            (history[k + 1][0], history[k + 2][1], history[k + 3][2]) = (next[0], next[1], next[2]);
+            if k >= 3 {
+                estimated.push(((k - 3) as f64 * dt + 1.5 * dt, step.input));
+            }
+        }
+        let mut u = vec![0.0; n];
+        let reference: Vec<f64> = estimated
+            .iter()
+            .map(|&(t, _)| {
+                used.at(t, &mut u);
+                u[i]
+            })
+            .collect();
+        let stands_out =
+            |x: f64, l: f64, r: f64| (x - l).abs() > 0.15 && (x - r).abs() > 0.15 && (x - l) * (x - r) > 0.0;
+        for k in 1..estimated.len() - 1 {
+            let (t, x) = estimated[k];
+            assert!(
+                !stands_out(x, estimated[k - 1].1, estimated[k + 1].1)
+                    || stands_out(reference[k], reference[k - 1], reference[k + 1]),
+                "{}: a spike at {t:.5} s alone",
+                model.muscle_names()[i]
+            );
+            if i == 1 && (0.4100..0.4120).contains(&t) {
+                assert!(
+                    (x - reference[k]).abs() < 1e-3,
+                    "retroflexor at {t:.5} s: {x} against {}",
+                    reference[k]
+                );
+            }
+        }
+    }
+}
