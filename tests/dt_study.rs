@@ -412,6 +412,17 @@ mod one_muscle {
         initial: [f64; 3],
         dt: f64,
     ) -> Vec<(f64, f64, f64)> {
+        inverse_along(mu, forces, &vec![LENGTH; forces.len()], initial, dt)
+    }
+
+    /// [`inverse_with_excess`] with the musculotendon at `lengths` (m) per sample.
+    pub fn inverse_along(
+        mu: &dyn MuscleDynamics,
+        forces: &[f64],
+        lengths: &[f64],
+        initial: [f64; 3],
+        dt: f64,
+    ) -> Vec<(f64, f64, f64)> {
         let n = forces.len();
         let mut work = mu.new_work();
         // E_k, A_k, l_ce,k stored at k + 3 (the history of the first samples is the initial state)
@@ -425,7 +436,7 @@ mod one_muscle {
             let history = [e[i], a[i + 1], l[i + 2]];
             let interval = Interval {
                 history: &history,
-                lengths: [LENGTH, LENGTH],
+                lengths: [lengths[i - 1], lengths[i]],
                 dt,
             };
             let bounds = mu.dynamic_bounds(&interval, &mut work).unwrap();
@@ -816,7 +827,6 @@ fn an_edge_the_inverse_first_underestimates_it_then_overshoots() {
 /// (docs/validation.md, "Solving at the rate of measurement").
 #[test]
 fn at_a_quarter_millisecond_each_muscles_own_force_inverted_alone_has_no_spike() {
-    use myoinverse::muscle::Interval;
     let model = Model::happee1994_arm();
     let table = Table::read(Path::new("models/happee1994_arm.reference_inputs.csv")).unwrap();
     let used = Inputs::from_table(&table, &model.muscle_names()).unwrap();
@@ -839,26 +849,11 @@ fn at_a_quarter_millisecond_each_muscles_own_force_inverted_alone_has_no_spike()
         // E, A and l_ce at the first sample, in the muscle's layout order
         let first: Vec<f64> = sim.states.of_muscle(i).map(|(_, v)| v[i]).collect();
         let initial = [first[0], first[1], first[2]];
-        // E_k, A_k, l_ce,k stored at k + 3, as the inverse's lags have them
-        let mut history = vec![initial; s + 3];
-        let mut work = mu.new_work();
-        let mut estimated = Vec::new();
-        for k in 1..s {
-            let past = [history[k][0], history[k + 1][1], history[k + 2][2]];
-            let interval = Interval {
-                history: &past,
-                lengths: [length[k - 1], length[k]],
-                dt,
-            };
-            let bounds = mu.dynamic_bounds(&interval, &mut work).unwrap();
-            let force = sim.force[k * n + i].clamp(bounds.lower, bounds.upper);
-            let mut next = [0.0; 3];
-            let step = mu.invert(&interval, &bounds, force, &mut work, &mut next).unwrap();
-            (history[k + 1][0], history[k + 2][1], history[k + 3][2]) = (next[0], next[1], next[2]);
-            if k >= 3 {
-                estimated.push(((k - 3) as f64 * dt + 1.5 * dt, step.input));
-            }
-        }
+        let forces: Vec<f64> = (0..s).map(|k| sim.force[k * n + i]).collect();
+        let estimated: Vec<(f64, f64)> = one_muscle::inverse_along(mu, &forces, &length, initial, dt)
+            .into_iter()
+            .map(|(t, u, _)| (t, u))
+            .collect();
         let mut u = vec![0.0; n];
         let reference: Vec<f64> = estimated
             .iter()

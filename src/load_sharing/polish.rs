@@ -108,6 +108,14 @@ impl Polish {
     /// most `changes` changes.
     fn refine(&mut self, p: &Quadratic, forces: &mut [f64], changes: usize) -> bool {
         self.warm = false;
+        // a fixed variable (its bounds coinciding: a slack tendon's 0 N at u = 0 and 1) sits on
+        // its bound for good: freeing it cannot move it, and let the active set cycle through
+        // it; no change below frees it
+        for (i, side) in self.active.iter_mut().enumerate() {
+            if fixed(p.lower[i], p.upper[i]) {
+                *side = -1;
+            }
+        }
         for _ in 0..changes {
             match self.try_active_set(p, forces) {
                 Verdict::Optimal => {
@@ -134,13 +142,6 @@ impl Polish {
         } = *p;
         let n = forces.len();
         let m = arms.dofs();
-        // a fixed variable (its bounds coinciding: a slack tendon's 0 N at u = 0 and 1) sits on
-        // its bound for good: freeing it cannot move it, and let the active set cycle through it
-        for i in 0..n {
-            if fixed(lower[i], upper[i]) {
-                self.active[i] = -1;
-            }
-        }
         // reduced system M lambda = T - R_A F_A + R_S H^-1 g_S, with M = R_S H^-1 R_S^T
         self.reduced.iter_mut().for_each(|v| *v = 0.0);
         self.rhs.copy_from_slice(torque);

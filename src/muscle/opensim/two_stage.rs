@@ -76,24 +76,50 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
     }
 }
 
+/// The fibre-tendon system as an interval's simulation sees it: the activation held, or along
+/// its path over the interval ([`ActivationStages::along_path`]).
+enum Fibre<'a, F: FibreTendon> {
+    Held(&'a Contraction<'a, F>),
+    Path(AlongPath<'a, Contraction<'a, F>>),
+}
+
+impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
+    fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
+        match self {
+            Self::Held(c) => c.contractile_velocity(active_state, length, contractile_length),
+            Self::Path(p) => p.contractile_velocity(active_state, length, contractile_length),
+        }
+    }
+    fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
+        match self {
+            Self::Held(c) => c.force_at(length, contractile_length),
+            Self::Path(p) => p.force_at(length, contractile_length),
+        }
+    }
+    fn contractile_velocity_linearised(&self, active_state: f64, length: f64, contractile_length: f64) -> [f64; 3] {
+        match self {
+            Self::Held(c) => c.contractile_velocity_linearised(active_state, length, contractile_length),
+            Self::Path(p) => p.contractile_velocity_linearised(active_state, length, contractile_length),
+        }
+    }
+}
+
 impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
     /// The number of activation states: the fibre length's index; the activation's is one less.
     fn fibre_index(&self) -> usize {
         self.activation.layout().len() - 1
     }
 
-    /// Runs `run` with the fibre as the interval's simulation sees it, and its step: the
-    /// activation held over the interval, or along its path ([`ActivationStages::along_path`]).
-    fn with_fibre<R>(&self, interval: &Interval, run: impl FnOnce(&dyn ContractileElement, ContractionStep) -> R) -> R {
-        let fibre = Contraction(&self.fibre);
+    /// The fibre `held` as the interval's simulation sees it, and the step to simulate.
+    fn fibre<'a>(&'a self, held: &'a Contraction<'a, F>, interval: &Interval) -> (Fibre<'a, F>, ContractionStep) {
         let step = self.contraction(interval);
         match self.activation.along_path() {
+            // the paper's stages: E_{i-3} and A_{i-2} are the history's first two states
             Some(dynamics) => {
-                // the paper's stages: E_{i-3} and A_{i-2} are the history's first two states
-                let (element, step) = AlongPath::new(&fibre, dynamics, interval.history[0], interval.history[1], step);
-                run(&element, step)
+                let (path, step) = AlongPath::new(held, dynamics, interval.history[0], interval.history[1], step);
+                (Fibre::Path(path), step)
             }
-            None => run(&fibre, step),
+            None => (Fibre::Held(held), step),
         }
     }
 
@@ -121,9 +147,9 @@ impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
         next: &mut [f64],
     ) -> Result<f64> {
         let a = self.activation_step(interval.history, input, interval.dt, next);
-        let (lce, force) = self.with_fibre(interval, |fibre, step| {
-            step.simulate(fibre, a, &mut work.contraction, counters)
-        })?;
+        let held = Contraction(&self.fibre);
+        let (fibre, step) = self.fibre(&held, interval);
+        let (lce, force) = step.simulate(&fibre, a, &mut work.contraction, counters)?;
         next[self.fibre_index()] = lce;
         Ok(force)
     }
@@ -141,9 +167,9 @@ impl<A: ActivationStages, F: FibreTendon> OpenSimMuscle<A, F> {
             self.activation_step(interval.history, 0.0, interval.dt, &mut lo),
             self.activation_step(interval.history, 1.0, interval.dt, &mut hi),
         );
-        let ((lce_lo, lower), (lce_hi, upper)) = self.with_fibre(interval, |fibre, step| {
-            step.bounds(fibre, a_lo, a_hi, &mut work.contraction, counters)
-        })?;
+        let held = Contraction(&self.fibre);
+        let (fibre, step) = self.fibre(&held, interval);
+        let ((lce_lo, lower), (lce_hi, upper)) = step.bounds(&fibre, a_lo, a_hi, &mut work.contraction, counters)?;
         let n = self.fibre_index();
         (lo[n], hi[n]) = (lce_lo, lce_hi);
         Ok([(lo, lower), (hi, upper)])
@@ -265,34 +291,36 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         // stage 1: the fibre-tendon system, iteratively (to 1e-13 in the activation: each
         // activation stage's inverse multiplies its error by about tau / DT); then the
         // activation stages' inverses, to the input
-        let fmax = self.max_isometric_force();
-        let (a, lce, iterations) = self.with_fibre(interval, |fibre, step| {
-            let search = |work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters, a: f64| {
-                step.simulate(fibre, a, &mut work.contraction, counters)
-                    .map(|(lce, f)| (f, lce))
-            };
-            let lower = (bounds.activation[0], bounds.lower);
-            let upper = (bounds.activation[1], bounds.upper);
-            let found = match increasing_root(
+        let held = Contraction(&self.fibre);
+        let (fibre, step) = self.fibre(&held, interval);
+        let search = |work: &mut OpenSimMuscleWork, counters: &mut MuscleCounters, a: f64| {
+            step.simulate(&fibre, a, &mut work.contraction, counters)
+                .map(|(lce, f)| (f, lce))
+        };
+        let lower = (bounds.activation[0], bounds.lower);
+        let upper = (bounds.activation[1], bounds.upper);
+        let (a, lce, iterations) = match increasing_root(
+            |a| search(work, counters, a),
+            force,
+            lower,
+            upper,
+            ACTIVATION_TOLERANCE,
+            SEARCH_EVALUATIONS,
+        ) {
+            Ok(found) => found,
+            // a force that only just leaves a slack tendon's zero: the force rises from zero
+            // so steeply past an activation threshold that the secant creeps; bisection
+            // halves the bracket down to the tolerance
+            Err(e) => bisect(
                 |a| search(work, counters, a),
                 force,
                 lower,
                 upper,
-                ACTIVATION_TOLERANCE,
-                SEARCH_EVALUATIONS,
-            ) {
-                Ok(found) => found,
-                // a force that only just leaves a slack tendon's zero: the force rises from zero
-                // so steeply past an activation threshold that the secant creeps; bisection
-                // halves the bracket down to the tolerance
-                Err(e) => bisect(|a| search(work, counters, a), force, lower, upper, fmax)
-                    .map(|(a, lce, k)| (a, lce, SEARCH_EVALUATIONS + k))
-                    .ok_or_else(|| {
-                        crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}"))
-                    })?,
-            };
-            Ok::<_, crate::Error>(found)
-        })?;
+                self.max_isometric_force(),
+            )
+            .map(|(a, lce, k)| (a, lce, SEARCH_EVALUATIONS + k))
+            .ok_or_else(|| crate::Error::invalid(format!("the activation search for F = {force:.6} N failed: {e}")))?,
+        };
         counters.count_search(iterations);
         let input = self.activation.invert(interval.history, a, interval.dt, next)?;
         next[n] = lce;
