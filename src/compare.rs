@@ -2,7 +2,8 @@
 //! ratios against known forces, and the round trip (forward simulation of the inputs found).
 
 use crate::forward::{
-    simulate, unknowns_without_law, Inputs, LengthLimit, PrescribedForce, Simulation, SimulationOptions,
+    simulate, simulate_muscles_along, unknowns_without_law, Inputs, LengthLimit, MuscleSimulation, PrescribedForce,
+    Simulation, SimulationOptions,
 };
 use crate::inverse::Solution;
 use crate::{Error, Model, Motion, Result};
@@ -235,6 +236,96 @@ pub fn round_trip_with(model: &Model, solution: &Solution, motion: &Motion, ties
         dof_max_error,
         dof_rms_error,
         constraint_rms,
+        simulation,
+    })
+}
+
+/// The muscle round trip: the inputs found, simulated through the muscles alone along the
+/// measured motion, against the forces found; and what the force differences make of the
+/// joint torques. The whole round trip ([`round_trip`]) integrates the skeleton as well, which
+/// turns a torque error on a lightly held DOF into degrees within a second; this one tells the
+/// inverse's own error (its discrete analogue against the continuous model) from that
+/// amplification.
+#[derive(Debug, Clone)]
+pub struct MuscleRoundTrip {
+    /// Per muscle: RMS of F_forward - F_inverse (N) over the samples compared.
+    pub force_rms: Vec<f64>,
+    /// Per DOF: RMS of sum_i r_ik (F_forward,i - F_inverse,i) (N m or N), the torque error.
+    pub torque_rms: Vec<f64>,
+    /// Per DOF: mean of the torque error (N m or N), its bias.
+    pub torque_mean: Vec<f64>,
+    /// Per DOF: largest |torque error| (N m or N).
+    pub torque_max: Vec<f64>,
+    /// Per DOF: RMS of the inverse's muscle torque sum_i r_ik F_inverse,i (N m or N), the scale.
+    pub muscle_torque_rms: Vec<f64>,
+    /// The samples compared: every one with all forces determined.
+    pub samples: usize,
+    /// The muscles' simulation along the motion.
+    pub simulation: MuscleSimulation,
+}
+
+/// Simulates the solution's inputs (as [`round_trip`] takes them, from the same first muscle
+/// states) through the muscles alone along `motion`, the motion solved ([`MuscleRoundTrip`]).
+pub fn muscle_round_trip(model: &Model, solution: &Solution, motion: &Motion) -> Result<MuscleRoundTrip> {
+    let (m, n) = (motion.dofs(), model.muscles.len());
+    if solution.samples() != motion.samples() || solution.muscle_names.len() != n {
+        return Err(Error::invalid(format!(
+            "the muscle round trip: the solution has {} samples of {} muscles, the motion {} samples, the model {n} muscles",
+            solution.samples(),
+            solution.muscle_names.len(),
+            motion.samples()
+        )));
+    }
+    let (inputs, options) = round_trip_set_up(model, solution, motion, Ties::Force)?;
+    let simulation = simulate_muscles_along(
+        model,
+        &inputs,
+        motion,
+        options.initial_muscle_states.as_deref(),
+        options.tolerances,
+    )?;
+    let mut data = model.skeleton.new_data();
+    let (mut arms, mut error, mut torque) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    let (mut force_sq, mut count) = (vec![0.0; n], 0usize);
+    let (mut sq, mut sum, mut max, mut scale) = (vec![0.0; m], vec![0.0; m], vec![0.0f64; m], vec![0.0; m]);
+    for j in 0..motion.samples() {
+        let inverse = &solution.force[j * n..(j + 1) * n];
+        if !inverse.iter().all(|f| f.is_finite()) {
+            continue;
+        }
+        let forward = &simulation.force[j * n..(j + 1) * n];
+        model.skeleton.kinematics(motion.q(j), &mut data);
+        error.iter_mut().chain(torque.iter_mut()).for_each(|v| *v = 0.0);
+        for (i, muscle) in model.muscles.iter().enumerate() {
+            muscle.path.evaluate(motion.q(j), &data, &mut arms);
+            let d = forward[i] - inverse[i];
+            force_sq[i] += d * d;
+            for k in 0..m {
+                error[k] += arms[k] * d;
+                torque[k] += arms[k] * inverse[i];
+            }
+        }
+        for k in 0..m {
+            sq[k] += error[k] * error[k];
+            sum[k] += error[k];
+            max[k] = max[k].max(error[k].abs());
+            scale[k] += torque[k] * torque[k];
+        }
+        count += 1;
+    }
+    if count == 0 {
+        return Err(Error::invalid(
+            "the muscle round trip: no sample has all its forces determined",
+        ));
+    }
+    let c = count as f64;
+    Ok(MuscleRoundTrip {
+        force_rms: force_sq.iter().map(|v| (v / c).sqrt()).collect(),
+        torque_rms: sq.iter().map(|v| (v / c).sqrt()).collect(),
+        torque_mean: sum.iter().map(|v| v / c).collect(),
+        torque_max: max,
+        muscle_torque_rms: scale.iter().map(|v| (v / c).sqrt()).collect(),
+        samples: count,
         simulation,
     })
 }

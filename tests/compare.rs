@@ -103,3 +103,95 @@ fn a_simulation_that_fails_part_way_keeps_its_samples_when_asked() {
     // the samples reached are the full simulation's (the same steps up to the failure)
     assert_eq!(part.motion.position[..], full.motion.position[..reached]);
 }
+
+/// The muscles alone along a movement the whole model made: driven by the inputs that made
+/// it, from the states it started in, they give the simulation's own forces (the skeleton
+/// prescribed by the quintic Hermite interpolant of its samples, so to about 1e-7 N, not to
+/// the bit). On the arm and on the planar arm's 6 muscles over 2 DOFs.
+#[test]
+fn the_muscles_along_a_simulated_movement_give_its_own_forces() {
+    use myoinverse::forward::{simulate_muscles_along, Inputs};
+    let planar = Model::from_file("models/planar_arm/planar_arm.ron").unwrap();
+    let arm = Model::happee1994_arm();
+    let planar_inputs = {
+        // each muscle its own burst, so the forces differ from muscle to muscle
+        let n = planar.muscles.len();
+        let time = vec![0.0, 0.1, 0.2, 0.35, 0.5];
+        let values = (0..time.len())
+            .flat_map(|j| (0..n).map(move |i| [0.02, 0.4, 0.1, 0.3, 0.05][j] * (1.0 + i as f64) / n as f64))
+            .collect();
+        Inputs {
+            muscle_names: planar.muscle_names(),
+            time,
+            values,
+        }
+    };
+    for (model, inputs) in [(&arm, common::triphasic_inputs(&arm)), (&planar, planar_inputs)] {
+        let sim = simulate(
+            model,
+            &inputs,
+            &SimulationOptions::new(model.dof_names().len(), 0.002, 0.5),
+        )
+        .unwrap();
+        let first: Vec<f64> = (0..model.muscles.len())
+            .flat_map(|i| sim.states.of_muscle(i).map(move |(_, v)| v[i]))
+            .collect();
+        let along = simulate_muscles_along(model, &inputs, &sim.motion, Some(&first), Default::default()).unwrap();
+        let peak = sim.force.iter().fold(0.0f64, |a, f| a.max(f.abs()));
+        let worst = along
+            .force
+            .iter()
+            .zip(&sim.force)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        println!(
+            "{} muscles: worst {worst:.2e} N of a peak {peak:.1} N",
+            model.muscles.len()
+        );
+        assert!(peak > 10.0 && worst < 1e-6 * peak, "worst {worst} N, peak {peak} N");
+    }
+}
+
+/// The muscle round trip on the paper's arm: the inputs found reproduce the torque along the
+/// motion without a bias (the error is timing within a sample, zero-mean over the movement, so
+/// the skeleton's double integral of it stays small: the round trip's 0.024 rad), the error
+/// falls with the sample interval, and inputs 10 % off show as a bias (the check can fail).
+#[test]
+fn the_muscle_round_trip_reproduces_the_arms_torque_and_sees_inputs_off_by_ten_percent() {
+    use myoinverse::compare::muscle_round_trip;
+    let model = Model::happee1994_arm();
+    let trip_at = |dt: f64, scale: f64| {
+        let motion = common::demo_movement(&model, dt).motion;
+        let mut solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+        solution.input.iter_mut().for_each(|u| *u *= scale);
+        let trip = muscle_round_trip(&model, &solution, &motion).unwrap();
+        assert!(
+            trip.samples + 3 >= motion.samples(),
+            "{} samples compared",
+            trip.samples
+        );
+        assert!(trip.torque_max[0] >= trip.torque_rms[0] && trip.force_rms.iter().all(|f| f.is_finite()));
+        let scale = trip.muscle_torque_rms[0];
+        (trip.torque_rms[0] / scale, trip.torque_mean[0] / scale)
+    };
+    // a motion that is not the one solved is an error, not a comparison of other samples
+    let motion = common::demo_movement(&model, 0.01).motion;
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let shorter = motion.window(None, Some(0.5)).unwrap();
+    let e = muscle_round_trip(&model, &solution, &shorter).unwrap_err().to_string();
+    assert!(e.contains("samples"), "{e}");
+    let (rms10, bias10) = trip_at(0.01, 1.0);
+    let (rms2, bias2) = trip_at(0.002, 1.0);
+    let (_, bias_off) = trip_at(0.01, 0.9);
+    println!(
+        "torque error / muscle torque, RMS and mean: DT 10 ms {rms10:.2e}, {bias10:+.2e}; 2 ms {rms2:.2e}, {bias2:+.2e}; inputs 10 % low {bias_off:+.2e}"
+    );
+    assert!(bias10.abs() < 1e-3 && bias2.abs() < 1e-3, "bias {bias10}, {bias2}");
+    assert!(
+        rms10 < 0.15 && rms2 < 0.5 * rms10,
+        "RMS {rms10} at 10 ms, {rms2} at 2 ms"
+    );
+    assert!(
+        bias_off.abs() > 10.0 * bias10.abs(),
+        "inputs 10 % low: bias {bias_off} against {bias10}"
+    );
+}

@@ -3,6 +3,7 @@
 //! act as unilateral contacts, ties at a length limit, prescribed or known forces, and cones read
 //! along the way.
 
+mod along_motion;
 mod constraints;
 mod contact_lcp;
 mod inputs;
@@ -10,6 +11,7 @@ mod length_limit;
 mod prescribed;
 mod simulate;
 
+pub use along_motion::{simulate_muscles_along, MuscleSimulation};
 pub use constraints::unknowns_without_law;
 pub use inputs::Inputs;
 pub use length_limit::LengthLimit;
