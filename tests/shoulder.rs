@@ -675,9 +675,10 @@ fn the_round_trip_of_the_abduction_with_the_conoid_as_a_tie_reproduces_it() {
 
 /// The first 0.3 s of the anteflexion with the paper's discrete analogue and with the path one
 /// (`discrete: path` in every element's stages): the path's inputs simulated forward stay
-/// closer to the motion (measured 0.47 deg against 1.29 deg; over the whole second 10.8 against
-/// 31.6, docs/shoulder.md), since holding A over the fibre's interval biases the paper
-/// analogue's inputs along the lightly held forearm; both solve every sample without a fault.
+/// closer to the motion (measured 0.21 deg against 0.62 deg with the bundled stress criterion;
+/// 0.47 against 1.29 with squared activations; docs/shoulder.md), since holding A over the
+/// fibre's interval biases the paper analogue's inputs along the lightly held forearm; both
+/// solve every sample without a fault.
 #[test]
 fn the_path_analogues_round_trip_of_the_anteflexion_stays_closer_than_the_papers() {
     use myoinverse::compare::round_trip;
@@ -696,4 +697,40 @@ fn the_path_analogues_round_trip_of_the_anteflexion_stays_closer_than_the_papers
     let (paper, path) = (trip(DiscreteAnalogue::Paper), trip(DiscreteAnalogue::Path));
     println!("largest angle error over 0.3 s: paper {paper:.2} deg, path {path:.2} deg");
     assert!(path < 0.6 * paper && path < 0.8, "paper {paper} deg, path {path} deg");
+}
+
+/// Input spikes (an input more than 0.15 above or below both neighbours) of a solution.
+fn spikes(solution: &myoinverse::inverse::Solution) -> usize {
+    let n = solution.muscle_names.len();
+    let u = |j: usize, i: usize| solution.input[j * n + i];
+    (1..solution.samples().saturating_sub(1))
+        .flat_map(|j| (0..n).map(move |i| (j, i)))
+        .filter(|&(j, i)| {
+            let (a, b, c) = (u(j - 1, i), u(j, i), u(j + 1, i));
+            a.is_finite() && c.is_finite() && ((b - a > 0.15 && b - c > 0.15) || (a - b > 0.15 && c - b > 0.15))
+        })
+        .count()
+}
+
+/// Why the bundled shoulder shares by squared stresses and not by the import's squared
+/// activations: with muscle dynamics an element's activation (F - F_lb) / (F_ub - F_lb) is
+/// measured from its dynamic bounds, so the sharing among synergists follows their states
+/// and the inputs ring. On the anteflexion: 138 spikes against 13 (measured), and the round
+/// trip's forearm 10.8 deg against 3.8 deg (docs/shoulder.md, "The round trip").
+#[test]
+fn squared_activations_make_the_shoulders_inputs_ring_where_squared_stresses_do_not() {
+    use myoinverse::criterion::CriterionSpec;
+    let stress = shoulder::shoulder().unwrap();
+    let activation = shoulder::shoulder()
+        .unwrap()
+        .with_criterion(CriterionSpec::parse("power(p: 2.0, normalise: activation)").unwrap())
+        .unwrap();
+    let count = |model: &Model| {
+        let solution = solve(model, &anteflexion(model), &InverseOptions::default()).unwrap();
+        assert!(solution.diagnostics.infeasible.is_empty());
+        spikes(&solution)
+    };
+    let (s, a) = (count(&stress), count(&activation));
+    println!("input spikes over the anteflexion: squared stresses {s}, squared activations {a}");
+    assert!(a > 5 * s.max(1) && s < 30, "stress {s}, activation {a}");
 }

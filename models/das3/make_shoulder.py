@@ -18,7 +18,10 @@ pose, whichever is longer, so that no element carries passive force in the neutr
 And each element gets the paper's excitation and active-state stages in front of its fibre
 (`activation: Happee1994(...)`) instead of Schutte's one activation state: T_act and T_deact are
 DAS3's tact_s and tdeact_s (its muscle table), T_ne the paper's 40 ms (DAS3 has no excitation
-stage: an assumption).
+stage: an assumption). Their discrete analogue is the path one (`discrete: path`: the fibre's
+activation along A's continuous path over each interval), which keeps the round trip's drift a third
+of the paper's analogue's (docs/shoulder.md, "The round trip"). The criterion is the sum of
+squared stresses (`normalise: fmax`) instead of the import's squared activations (set_criterion).
 """
 import csv
 import math
@@ -127,7 +130,8 @@ def add_activation_stages(text, data):
             def stages(m):
                 return m.group(1) + (
                     f"{m.group(2)}activation: Happee1994(excitation_time: {EXCITATION_TIME}, "
-                    f"activation_time: {float(row['tact_s'])}, deactivation_time: {float(row['tdeact_s'])}),\n"
+                    f"activation_time: {float(row['tact_s'])}, deactivation_time: {float(row['tdeact_s'])}, "
+                    f"discrete: path),\n"
                 )
             body, n = MAX_CONTROL.subn(stages, body, count=1)
             if n != 1:
@@ -139,6 +143,29 @@ def add_activation_stages(text, data):
     return "".join(out), staged
 
 
+IMPORTED_CRITERION = """    criterion: power(
+        p: 2.0,
+        normalise: activation,
+        weights: uniform,
+    ),"""
+SHOULDER_CRITERION = """    criterion: power(
+        p: 2.0,
+        normalise: fmax,
+        weights: uniform,
+    ),"""
+
+
+def set_criterion(text):
+    """The sum of squared stresses (F / Fmax, DAS3's Fmax being PCSA times one specific tension)
+    instead of the import's sum of squared activations: with muscle dynamics the activation
+    (F - F_lb) / (F_ub - F_lb) ties the load sharing to each element's dynamic bounds, so the
+    sharing among synergists follows their states and the inputs ring (docs/shoulder.md, "The
+    round trip")."""
+    if text.count(IMPORTED_CRITERION) != 1:
+        raise SystemExit("das3.ron has not the import's criterion (power, p 2, activation, uniform)")
+    return text.replace(IMPORTED_CRITERION, SHOULDER_CRITERION)
+
+
 def main():
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
@@ -146,6 +173,7 @@ def main():
     text = open(os.path.join(HERE, "das3.ron")).read()
     text, shifted = shift_passive_curves(text, slack)
     text, staged = add_activation_stages(text, sys.argv[1])
+    text = set_criterion(text)
     tail = "    constraints: [],\n)"
     if not text.rstrip().endswith(tail.rstrip()):
         raise SystemExit("das3.ron does not end with an empty constraints list")
@@ -156,7 +184,9 @@ def main():
     )
     header = HEADER + (
         f"// Activation: the paper's excitation and active-state stages for all {staged} elements, T_act and\n"
-        f"// T_deact DAS3's tact_s and tdeact_s, T_ne = {EXCITATION_TIME} s the paper's (DAS3 has no excitation stage).\n"
+        f"// T_deact DAS3's tact_s and tdeact_s, T_ne = {EXCITATION_TIME} s the paper's (DAS3 has no excitation stage),\n"
+        "// the path discrete analogue. Criterion: the sum of squared stresses (normalise: fmax), not the import's\n"
+        "// squared activations, which make the inputs ring with muscle dynamics.\n"
         f"// PEE slack lengths (/ l_opt) of the {len(shifted)} elements whose passive curve starts above 1.0\n"
         "// (DAS3's PEEslack or the fibre length in DAS3's default pose, whichever is longer):\n" + table
     )
