@@ -13,6 +13,7 @@ pub mod draw;
 pub mod error;
 pub mod forward;
 pub mod geometry;
+mod hermite;
 pub mod integrate;
 pub mod inverse;
 pub mod io;

@@ -175,26 +175,8 @@ pub(crate) fn motion_at(motion: &Motion, t: f64, q: &mut [f64], qd: &mut [f64]) 
     let j = (motion.time.partition_point(|&x| x <= t) - 1).min(last - 1);
     let h = motion.time[j + 1] - motion.time[j];
     let x = (t - motion.time[j]) / h;
-    // quintic Hermite basis on [0, 1] and its derivative (d/dx)
-    let (x2, x3, x4, x5) = (x * x, x * x * x, x.powi(4), x.powi(5));
-    let basis = [
-        1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
-        x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
-        0.5 * x2 - 1.5 * x3 + 1.5 * x4 - 0.5 * x5,
-        10.0 * x3 - 15.0 * x4 + 6.0 * x5,
-        -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
-        0.5 * x3 - x4 + 0.5 * x5,
-    ];
-    let slope = [
-        -30.0 * x2 + 60.0 * x3 - 30.0 * x4,
-        1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4,
-        x - 4.5 * x2 + 6.0 * x3 - 2.5 * x4,
-        30.0 * x2 - 60.0 * x3 + 30.0 * x4,
-        -12.0 * x2 + 28.0 * x3 - 15.0 * x4,
-        1.5 * x2 - 4.0 * x3 + 2.5 * x4,
-    ];
     for k in 0..q.len() {
-        let values = [
+        let ends = [
             motion.q(j)[k],
             h * motion.qd(j)[k],
             h * h * motion.qdd(j)[k],
@@ -202,8 +184,7 @@ pub(crate) fn motion_at(motion: &Motion, t: f64, q: &mut [f64], qd: &mut [f64]) 
             h * motion.qd(j + 1)[k],
             h * h * motion.qdd(j + 1)[k],
         ];
-        q[k] = basis.iter().zip(&values).map(|(b, v)| b * v).sum();
-        qd[k] = slope.iter().zip(&values).map(|(b, v)| b * v).sum::<f64>() / h;
+        (q[k], qd[k], _) = crate::hermite::quintic_hermite(x, h, &ends);
     }
 }
 

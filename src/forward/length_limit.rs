@@ -153,34 +153,7 @@ impl LengthLimit {
         let j = self.time.partition_point(|&x| x <= t) - 1;
         let h = self.time[j + 1] - self.time[j];
         let x = (t - self.time[j]) / h;
-        let (x2, x3, x4, x5) = (x * x, x * x * x, x * x * x * x, x * x * x * x * x);
-        // the quintic Hermite basis (value, h * slope, h^2 * curvature at each end) and its
-        // derivatives in x
-        let value = [
-            1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
-            x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
-            0.5 * x2 - 1.5 * x3 + 1.5 * x4 - 0.5 * x5,
-            10.0 * x3 - 15.0 * x4 + 6.0 * x5,
-            -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
-            0.5 * x3 - x4 + 0.5 * x5,
-        ];
-        let slope = [
-            -30.0 * x2 + 60.0 * x3 - 30.0 * x4,
-            1.0 - 18.0 * x2 + 32.0 * x3 - 15.0 * x4,
-            x - 4.5 * x2 + 6.0 * x3 - 2.5 * x4,
-            30.0 * x2 - 60.0 * x3 + 30.0 * x4,
-            -12.0 * x2 + 28.0 * x3 - 15.0 * x4,
-            1.5 * x2 - 4.0 * x3 + 2.5 * x4,
-        ];
-        let curvature = [
-            -60.0 * x + 180.0 * x2 - 120.0 * x3,
-            -36.0 * x + 96.0 * x2 - 60.0 * x3,
-            1.0 - 9.0 * x + 18.0 * x2 - 10.0 * x3,
-            60.0 * x - 180.0 * x2 + 120.0 * x3,
-            -24.0 * x + 84.0 * x2 - 60.0 * x3,
-            3.0 * x - 12.0 * x2 + 10.0 * x3,
-        ];
-        let c = [
+        let ends = [
             self.length[j],
             h * self.rate[j],
             h * h * self.acceleration[j],
@@ -188,8 +161,7 @@ impl LengthLimit {
             h * self.rate[j + 1],
             h * h * self.acceleration[j + 1],
         ];
-        let dot = |b: &[f64; 6]| b.iter().zip(&c).map(|(a, v)| a * v).sum::<f64>();
-        (dot(&value), dot(&slope) / h, dot(&curvature) / (h * h))
+        crate::hermite::quintic_hermite(x, h, &ends)
     }
 }
 
