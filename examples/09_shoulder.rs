@@ -9,7 +9,8 @@
 //! docs/shoulder.md):
 //!
 //! 1. **The model.** `myoinverse::shoulder::shoulder()`: 11 DOF, 138 muscle elements (the paper's
-//!    excitation and active-state stages in front of DAS3's Schutte1993 fibre and tendon),
+//!    excitation and active-state stages in front of DAS3's Schutte1993 fibre and tendon, the
+//!    fibre's activation along the active state's path over each interval: `discrete: path`),
 //!    the trigonum spinae (TS) and angulus inferior (AI) pressed on the thorax ellipsoid (normal
 //!    forces >= 0, unknowns of the load sharing), the conoid as a tension-only unknown, and the
 //!    GH reaction on the scapula inside an elliptic cone about the glenoid's axis.
@@ -22,15 +23,23 @@
 //! 4. **Rotator cuff against deltoid.** Summed group forces (`shoulder::GROUPS`): the cuff
 //!    compresses the head into the glenoid so the deltoid can lift the arm without pushing the
 //!    reaction over the rim.
-//! 5. **Two criteria**, sum of squared activations (p = 2) and sum of cubed stresses (p = 3,
-//!    Crowninshield and Brand), on the same motion: group forces and cone usage side by side.
-//!    DAS3 gives no PCSA; its Fmax is PCSA times one specific tension, so the stress F / PCSA
-//!    is F / Fmax up to a constant and `normalise: fmax` is the stress criterion.
+//! 5. **Two criteria**, the bundled sum of squared stresses (p = 2) and the sum of cubed
+//!    stresses (p = 3, Crowninshield and Brand), on the same motion: group forces and cone
+//!    usage side by side. DAS3 gives no PCSA; its Fmax is PCSA times one specific tension, so
+//!    the stress F / PCSA is F / Fmax up to a constant and `normalise: fmax` is the stress
+//!    criterion. Not squared activations (`normalise: activation`, what `myoinverse import`
+//!    writes for an .osim, after OpenSim's static optimisation): with muscle dynamics an
+//!    activation is measured from the element's dynamic bounds, so the sharing follows the
+//!    elements' states and the inputs ring (138 spikes on the anteflexion against 13).
+//! 6. **The muscle round trip** (`muscles`): the inputs found driven through the muscles alone
+//!    along the motion (`compare::muscle_round_trip`), the torque error per DOF, its bias,
+//!    without the skeleton's open-loop amplification of the whole round trip.
 //!
 //! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study] [sensitivity]` (default
-//! out/tutorial9). With `study`, also both bundled motions in both modes (muscle dynamics and
+//! out/tutorial9); `-- OUT_DIR muscles [paper]` for the muscle round trips alone, `-- OUT_DIR
+//! round-trip [prescribed]` for the whole ones. With `study`, also both bundled motions in both modes (muscle dynamics and
 //! static), the round trip and the timings: the figures of docs/shoulder.md. The round trip
-//! (6.) simulates the inputs found forward, with TS and AI as unilateral contacts and the
+//! (7.) simulates the inputs found forward, with TS and AI as unilateral contacts and the
 //! conoid's tension as the inverse found it, and compares the motion, the contact forces and
 //! the GH cone usage (several minutes per motion).
 //! Command line: `myoinverse solve models/das3/das3_shoulder.ron models/das3/anteflexion.mot
@@ -39,7 +48,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use myoinverse::compare::{round_trip_set_up, round_trip_with, Ties};
+use myoinverse::compare::{muscle_round_trip, round_trip_set_up, round_trip_with, Ties};
 use myoinverse::criterion::CriterionSpec;
 use myoinverse::forward::simulate;
 use myoinverse::inverse::{solve, InverseOptions, Solution};
@@ -243,6 +252,9 @@ fn main() -> Result<()> {
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
     // `round-trip`: only the round trips of both motions (with `prescribed` as well: the
     // conoid's tension prescribed, for comparison)
+    if args.iter().any(|a| a == "muscles") {
+        return muscle_round_trips(args.iter().any(|a| a == "paper"));
+    }
     if args.iter().any(|a| a == "round-trip") {
         let prescribed = args.iter().any(|a| a == "prescribed");
         return round_trips(&out, sensitivity, prescribed);
@@ -260,12 +272,12 @@ fn main() -> Result<()> {
     let p2 = solve(&model, &motion, &InverseOptions::default())?;
     let seconds = start.elapsed().as_secs_f64();
     println!("{p2}");
-    summarise("anteflexion, p = 2 activation", &model, &p2, alphas, seconds)?;
+    summarise("anteflexion, p = 2 stress", &model, &p2, alphas, seconds)?;
     plot_shoulder(
         &p2,
         alphas,
         &out.join("shoulder_anteflexion.png"),
-        &PlotOptions::default().with_title("DAS3 anteflexion, muscle dynamics, p = 2 on activations"),
+        &PlotOptions::default().with_title("DAS3 anteflexion, muscle dynamics, p = 2 on stresses"),
     )?;
 
     // 4.-5. rotator cuff against deltoid, under two criteria (stress = F / Fmax times a
@@ -280,41 +292,13 @@ fn main() -> Result<()> {
         alphas,
         start.elapsed().as_secs_f64(),
     )?;
-    let mut series = Vec::new();
-    for (label, solution) in [("p = 2 act.", &p2), ("p = 3 stress", &p3)] {
-        for (group, prefixes) in GROUPS
-            .iter()
-            .filter(|(g, _)| g.starts_with("deltoid") || *g == "rotator cuff")
-        {
-            let members = group_members(&solution.muscle_names, prefixes);
-            series.push((
-                format!("{group}, {label}"),
-                group_sum(solution, &solution.force, &members),
-            ));
-        }
-    }
-    let usage = |s: &Solution| -> Result<Vec<f64>> { Ok(gh_readings(s, alphas)?.iter().map(|r| r.usage).collect()) };
-    let panels = [
-        SeriesPanel {
-            y_label: "group force (N)".into(),
-            series,
-        },
-        SeriesPanel {
-            y_label: "GH cone usage (1 = rim)".into(),
-            series: vec![
-                ("p = 2 activation".into(), usage(&p2)?),
-                ("p = 3 stress".into(), usage(&p3)?),
-            ],
-        },
-    ];
     let figure = out.join("cuff_deltoid_criteria.png");
-    plot_series(
-        &p2.time,
-        &panels,
+    plot_side_by_side(
+        &[("p = 2 stress", &p2), ("p = 3 stress", &p3)],
+        &["deltoid, clavicular", "deltoid, scapular", "rotator cuff"],
+        alphas,
         &figure,
-        &PlotOptions::default()
-            .with_size(1200, 900)
-            .with_title("Rotator cuff and deltoid, two criteria"),
+        "Rotator cuff and deltoid, two criteria",
     )?;
     println!(
         "wrote {} and {}",
@@ -328,6 +312,7 @@ fn main() -> Result<()> {
             ("abduction", shoulder::ABDUCTION_MOT),
         ] {
             let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA)?;
+            let mut modes = Vec::new();
             for static_mode in [false, true] {
                 let options = InverseOptions {
                     static_mode,
@@ -342,6 +327,7 @@ fn main() -> Result<()> {
                     if static_mode { "static" } else { "dynamic" }
                 ));
                 plot_shoulder(&solution, alphas, &file, &PlotOptions::default().with_title(label))?;
+                modes.push(solution.clone());
                 if !static_mode {
                     // the round trip, on the part the inverse solved without reserves (the
                     // simulation has no reserve torques): up to the first infeasible sample
@@ -370,9 +356,61 @@ fn main() -> Result<()> {
                     }
                 }
             }
+            // muscle dynamics against static mode, side by side
+            let file = out.join(format!("shoulder_{name}_modes.png"));
+            plot_side_by_side(
+                &[("dynamic", &modes[0]), ("static", &modes[1])],
+                &["deltoid, scapular", "rotator cuff", "trapezius", "serratus anterior"],
+                alphas,
+                &file,
+                &format!("DAS3 {name}: muscle dynamics against static mode"),
+            )?;
+            println!("wrote {}", file.display());
         }
     }
     Ok(())
+}
+
+/// Solutions of one motion side by side (`runs`: label and solution): the summed forces of the
+/// muscle `groups` (names of `GROUPS`) and the GH cone usage, in one figure.
+fn plot_side_by_side(
+    runs: &[(&str, &Solution)],
+    groups: &[&str],
+    alphas: (f64, f64),
+    file: &std::path::Path,
+    title: &str,
+) -> Result<()> {
+    let mut series = Vec::new();
+    let mut usage = Vec::new();
+    for &(label, solution) in runs {
+        for (group, prefixes) in GROUPS.iter().filter(|(g, _)| groups.contains(g)) {
+            let members = group_members(&solution.muscle_names, prefixes);
+            series.push((
+                format!("{group}, {label}"),
+                group_sum(solution, &solution.force, &members),
+            ));
+        }
+        usage.push((
+            label.to_string(),
+            gh_readings(solution, alphas)?.iter().map(|r| r.usage).collect(),
+        ));
+    }
+    let panels = [
+        SeriesPanel {
+            y_label: "group force (N)".into(),
+            series,
+        },
+        SeriesPanel {
+            y_label: "GH cone usage (1 = rim)".into(),
+            series: usage,
+        },
+    ];
+    plot_series(
+        &runs[0].1.time,
+        &panels,
+        file,
+        &PlotOptions::default().with_size(1200, 900).with_title(title),
+    )
 }
 
 /// The round trips of both bundled motions with muscle dynamics, the conoid as a tie at its
@@ -392,6 +430,46 @@ fn round_trips(out: &std::path::Path, sensitivity: bool, prescribed: bool) -> Re
         if prescribed {
             round_trip_study(name, &model, &motion, &solution, alphas, out, false, Ties::Force)?;
         }
+    }
+    Ok(())
+}
+
+/// The muscle round trips of both bundled motions: the inputs found simulated through the
+/// muscles alone along the motion, and the torque error that makes per DOF (with `paper`: the
+/// paper's discrete analogue instead of the bundled path one).
+fn muscle_round_trips(paper: bool) -> Result<()> {
+    let model = if paper {
+        Model::load_with_discrete_and(
+            "models/das3/das3_shoulder.ron",
+            myoinverse::muscle::DiscreteAnalogue::Paper,
+            &Default::default(),
+        )?
+    } else {
+        shoulder::shoulder()?
+    };
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&model, text, name, shoulder::MOTION_LAMBDA)?;
+        let solution = solve(&model, &motion, &InverseOptions::default())?;
+        let start = Instant::now();
+        let trip = muscle_round_trip(&model, &solution, &motion)?;
+        println!(
+            "{name}: muscles along the motion ({} samples compared, {:.0} s): torque error per DOF",
+            trip.samples,
+            start.elapsed().as_secs_f64()
+        );
+        for (k, dof) in model.dof_names().iter().enumerate() {
+            println!(
+                "  {dof:>6}: RMS {:.2e}, mean {:+.2e}, max {:.2e} N m (muscle torque RMS {:.2} N m)",
+                trip.torque_rms[k], trip.torque_mean[k], trip.torque_max[k], trip.muscle_torque_rms[k]
+            );
+        }
+        let mut worst: Vec<(f64, &String)> = trip.force_rms.iter().cloned().zip(&solution.muscle_names).collect();
+        worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let top: Vec<String> = worst.iter().take(5).map(|(f, m)| format!("{m} {f:.3} N")).collect();
+        println!("  largest force RMS: {}", top.join(", "));
     }
     Ok(())
 }
