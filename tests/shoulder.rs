@@ -734,3 +734,44 @@ fn squared_activations_make_the_shoulders_inputs_ring_where_squared_stresses_do_
     println!("input spikes over the anteflexion: squared stresses {s}, squared activations {a}");
     assert!(a > 5 * s.max(1) && s < 30, "stress {s}, activation {a}");
 }
+
+/// The round trip of the whole bundled anteflexion (1 s, the conoid as a tie): the inputs found
+/// reproduce the motion, the girdle and the humerus within 0.5 deg (0.28 measured), the largest
+/// error on the forearm within 5 deg (3.76 deg measured, the pronation at 1 s: the open loop's
+/// drift on a DOF no constraint holds, from a torque bias of 0.12 % of its muscle torque), the
+/// contact and conoid forces within 2 N RMS of the inverse's (0.70, 0.67, 1.09 N measured).
+/// With squared activations the forearm reached 10.8 deg, with the paper's analogue 31.6. The
+/// slowest test here (about 300 000 evaluations of the model, 1.5 min).
+#[test]
+fn the_round_trip_of_the_whole_anteflexion_reproduces_it() {
+    use myoinverse::compare::round_trip;
+    let model = shoulder::shoulder().unwrap();
+    let motion = anteflexion(&model);
+    let solution = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let trip = round_trip(&model, &solution, &motion).unwrap();
+    let dofs = model.dof_names();
+    let errors: Vec<String> = dofs
+        .iter()
+        .zip(&trip.dof_max_error)
+        .map(|(d, e)| format!("{d} {:.2}", e.to_degrees()))
+        .collect();
+    println!(
+        "largest error per DOF (deg): {}; forces RMS {:?} N",
+        errors.join(", "),
+        trip.constraint_rms
+    );
+    assert!(trip.simulation.stopped.is_none(), "{:?}", trip.simulation.stopped);
+    for (d, e) in dofs.iter().zip(&trip.dof_max_error) {
+        let bound = if d.starts_with("EL") || d.starts_with("PS") {
+            5.0
+        } else {
+            0.5
+        };
+        assert!(e.to_degrees() < bound, "{d}: {} deg", e.to_degrees());
+    }
+    assert!(
+        trip.constraint_rms.iter().all(|&r| r < 2.0),
+        "{:?}",
+        trip.constraint_rms
+    );
+}
