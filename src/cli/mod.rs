@@ -139,6 +139,11 @@ enum Command {
         /// write that simulation to this CSV; the position errors are printed.
         #[arg(long)]
         round_trip: Option<PathBuf>,
+        /// Drive the inputs found through the muscles alone along the motion (the skeleton held
+        /// on it) and write their forces to this CSV; the torque error per DOF, its RMS and its
+        /// bias, is printed: the inverse's own error, without the round trip's open loop.
+        #[arg(long)]
+        muscle_round_trip: Option<PathBuf>,
         /// How the round trip treats a tie whose tension the inverse found as an unknown (the
         /// shoulder's conoid): `length` (the default: a tension-only tie no longer than its
         /// length in the motion, its tension answering the pose) or `force` (the tension found,
@@ -322,6 +327,7 @@ fn execute(command: Command) -> Result<Outcome> {
             in_memory,
             smoothing,
             round_trip,
+            muscle_round_trip,
             ties,
         } => {
             let ties = myoinverse::compare::Ties::parse(&ties)
@@ -358,10 +364,11 @@ fn execute(command: Command) -> Result<Outcome> {
                 },
                 ..Default::default()
             };
-            if round_trip.is_some() && (motion.len() > 1 || static_mode) {
+            let tripped = round_trip.is_some() || muscle_round_trip.is_some();
+            if tripped && (motion.len() > 1 || static_mode) {
                 return Err(Error::invalid(
-                    "--round-trip takes one motion solved with muscle dynamics (not --static: a static solution's \
-                     inputs have no dynamics to simulate)",
+                    "--round-trip and --muscle-round-trip take one motion solved with muscle dynamics (not --static: \
+                     a static solution's inputs have no dynamics to simulate)",
                 ));
             }
             if motion.len() > 1 {
@@ -371,7 +378,7 @@ fn execute(command: Command) -> Result<Outcome> {
             // solved: memory flat in the samples; anything else is read whole first
             // (the round trip needs the whole solution: solved in memory)
             let plain = !in_memory
-                && round_trip.is_none()
+                && !tripped
                 && dt.is_none()
                 && smoothing.is_plain()
                 && !myoinverse::io::is_storage_path(&motion[0]);
@@ -385,12 +392,15 @@ fn execute(command: Command) -> Result<Outcome> {
                 // (also where the block-wise read failed: the whole file's error names its line)
                 None => {
                     let (motion, smoothing) = smooth::solve_motion(&motion[0], &model, &smoothing)?;
-                    if in_memory || round_trip.is_some() {
+                    if in_memory || tripped {
                         let mut solution = solve(&model, &motion, &options)?;
                         solution.diagnostics.smoothing = smoothing;
                         let written = solution_file::write_solution(&solution, &output, static_mode)?;
                         if let Some(path) = &round_trip {
                             simulate::write_round_trip(&model, &solution, &motion, path, ties)?;
+                        }
+                        if let Some(path) = &muscle_round_trip {
+                            simulate::write_muscle_round_trip(&model, &solution, &motion, path)?;
                         }
                         let extent = (
                             solution.samples(),

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use myoinverse::compare::{round_trip_with, Ties};
+use myoinverse::compare::{muscle_round_trip, round_trip_with, Ties};
 use myoinverse::forward::{unknowns_without_law, LengthLimit, PrescribedForce, SimulationOptions};
 use myoinverse::inverse::Solution;
 use myoinverse::io::Table;
@@ -98,6 +98,48 @@ pub fn write_round_trip(model: &Model, solution: &Solution, motion: &Motion, pat
             "  contacts and ties ({}): {} switch(es) between held and released",
             trip.simulation.contact_names.join(", "),
             trip.simulation.contact_switches
+        );
+    }
+    Ok(())
+}
+
+/// `solve --muscle-round-trip FILE`: the inputs found driven through the muscles alone along
+/// the motion, their forces written to `path` (`time`, `<muscle>.force`), the torque error per
+/// DOF printed.
+pub fn write_muscle_round_trip(model: &Model, solution: &Solution, motion: &Motion, path: &Path) -> Result<()> {
+    let trip = muscle_round_trip(model, solution, motion)?;
+    let sim = &trip.simulation;
+    let mut names = vec!["time".to_string()];
+    names.extend(model.muscle_names().iter().map(|m| format!("{m}.force")));
+    let mut table = myoinverse::io::Table::with_names(&names);
+    let n = model.muscles.len();
+    for (j, &t) in sim.time.iter().enumerate() {
+        let mut row = vec![t];
+        row.extend_from_slice(&sim.force[j * n..(j + 1) * n]);
+        table.push_row(&row);
+    }
+    table.write(path)?;
+    println!(
+        "muscle round trip: the muscles alone along the motion ({} samples compared), wrote {}",
+        trip.samples,
+        path.display()
+    );
+    for (k, dof) in model.dof_names().iter().enumerate() {
+        let scale = trip.muscle_torque_rms[k];
+        let share = |v: f64| {
+            if scale > 0.0 {
+                format!("{:.2} %", 100.0 * v / scale)
+            } else {
+                "-".into()
+            }
+        };
+        println!(
+            "  {dof}: torque error RMS {:.3e} ({}), bias {:+.3e} ({}), max {:.3e}; muscle torque RMS {scale:.3e}",
+            trip.torque_rms[k],
+            share(trip.torque_rms[k]),
+            trip.torque_mean[k],
+            share(trip.torque_mean[k].abs()),
+            trip.torque_max[k]
         );
     }
     Ok(())
