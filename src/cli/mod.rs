@@ -49,6 +49,8 @@ pub(crate) fn load_model(name_or_path: &str) -> Result<Model> {
     Model::load_with(name_or_path, &import_options())
 }
 
+// the command line is parsed once per process: the size of its largest variant costs nothing
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Forward-simulate a model from neural inputs (INPUTS.csv: time + one column per muscle).
