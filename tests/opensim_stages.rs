@@ -528,3 +528,119 @@ fn the_reference_bounds_meet_fine_steps() {
         worst[0], worst[1], worst[2], smooth[0], smooth[1], smooth[2]
     );
 }
+
+/// The OpenSim muscles' active-state search by Newton's method on the sensitivity carried
+/// through the Kutta-Merson steps, against the bracketed secant it replaced: over the four
+/// elements, every DT and start of the contract tests and 19 inputs each, both recover the
+/// active state of a discrete step (whose force they are given) and its fibre length; the
+/// Newton search to 1e-11 (measured: 1.6e-12, the secant 1.8e-12, the resolution of F(A))
+/// and with fewer simulations in all (measured: 3,129 against 5,434).
+#[test]
+fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_secant() {
+    use myoinverse::muscle::{opensim::OpenSimMuscleWork, ActivationSearch};
+    let model = model([0.02; 4]);
+    let (mut inside, mut worst_newton, mut worst_secant) = (0, 0.0f64, 0.0f64);
+    let (mut newton_simulations, mut secant_simulations) = (0, 0);
+    for k in 0..4 {
+        let d = dynamics(&model, k);
+        let mut newton = d.new_work();
+        let mut secant = d.new_work();
+        newton.parts::<OpenSimMuscleWork>().unwrap().0.search = ActivationSearch::Newton;
+        let l0 = length(k);
+        for dt in DTS {
+            for &(e, a, dl) in &INTERVALS {
+                let mut history = [0.0; 3];
+                d.stationary_state(a, l0, &mut history);
+                history[0] = e;
+                let interval = Interval {
+                    history: &history,
+                    lengths: [l0, l0 + dl * dt / 0.01],
+                    dt,
+                };
+                let label = format!("{} dt {dt} e {e} a {a} dl {dl}", ELEMENTS[k].name);
+                let mut next = [0.0; 3];
+                for j in 1..20 {
+                    let u = j as f64 / 20.0;
+                    let force = d.discrete_step(&interval, u, &mut newton, &mut next).unwrap();
+                    let mut misses = [0.0; 2];
+                    for (w, work) in [&mut newton, &mut secant].into_iter().enumerate() {
+                        let bounds = d.dynamic_bounds(&interval, work).unwrap();
+                        if bounds.side_of(force).is_some() {
+                            continue;
+                        }
+                        let before = work.counters.search_iterations;
+                        let mut back = [0.0; 3];
+                        d.invert(&interval, &bounds, force, work, &mut back).unwrap();
+                        let used = work.counters.search_iterations - before;
+                        if w == 0 {
+                            newton_simulations += used;
+                        } else {
+                            secant_simulations += used;
+                        }
+                        // the fibre length to the force's resolution: A's miss times dl_ce/dA
+                        misses[w] = (back[1] - next[1]).abs().max((back[2] - next[2]).abs());
+                        assert!(misses[w] < 1e-10, "{label} u {u} search {w}: {back:?} vs {next:?}");
+                    }
+                    assert!(misses[0] < 1e-11, "{label} u {u}: Newton missed by {:.1e}", misses[0]);
+                    worst_newton = worst_newton.max(misses[0]);
+                    worst_secant = worst_secant.max(misses[1]);
+                    inside += 1;
+                }
+            }
+        }
+    }
+    println!(
+        "{inside} inversions: Newton {newton_simulations} simulations, worst miss {worst_newton:.1e}; \
+         secant {secant_simulations}, worst {worst_secant:.1e}"
+    );
+    assert!(inside >= 1000, "{inside}");
+    assert!(
+        (newton_simulations as f64) < 0.75 * secant_simulations as f64,
+        "Newton {newton_simulations} against the secant's {secant_simulations}"
+    );
+}
+
+/// The Newton search on DAS3's bundled anteflexion (the first 0.2 s, 21 samples, 138 Schutte
+/// elements): the same statuses, about half the secant's CE/SE simulations per search, and
+/// forces that match the secant's to 1e-8 at nine in ten muscle-samples. Not everywhere to
+/// 1e-8: F(A) on an interval's Kutta-Merson grid is noisy at up to 1e-6 relative where the
+/// steps pass the method's stability limit on a stiff tendon (brachialis_7 here), each search
+/// ends at another point of that noise, and the next samples' bounds carry it on (the secant
+/// against itself at 1e-14 instead of 1e-13 differs as much: docs/performance.md, "DAS3: the
+/// active-state search"). The bound asserted is that measured (2.2e-5) with a margin.
+#[test]
+fn on_das3_the_newton_search_halves_the_simulations_and_keeps_the_forces_to_the_noise() {
+    use myoinverse::muscle::ActivationSearch;
+    use myoinverse::shoulder;
+    let model = shoulder::shoulder().unwrap();
+    let motion = shoulder::anteflexion(&model).unwrap();
+    let motion = motion.window(Some(0.0), Some(0.2)).unwrap();
+    let run = |activation_search| {
+        solve(
+            &model,
+            &motion,
+            &InverseOptions {
+                activation_search,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (secant, newton) = (run(ActivationSearch::Secant), run(ActivationSearch::Newton));
+    assert_eq!(secant.status, newton.status);
+    let per_search =
+        |s: &myoinverse::inverse::Solution| s.diagnostics.search_iterations as f64 / s.diagnostics.searches as f64;
+    let (a, b) = (per_search(&secant), per_search(&newton));
+    println!("simulations per search: secant {a:.2}, Newton {b:.2}");
+    assert!(b < 0.65 * a, "Newton {b:.2} against the secant's {a:.2} per search");
+    let mut misses: Vec<f64> = secant
+        .force
+        .iter()
+        .zip(&newton.force)
+        .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
+        .collect();
+    misses.sort_by(f64::total_cmp);
+    let (p90, worst) = (misses[misses.len() * 9 / 10], misses[misses.len() - 1]);
+    println!("forces against the secant's (relative, floor 1 N): 90 % within {p90:.1e}, worst {worst:.1e}");
+    assert!(p90 <= 1e-8 && worst <= 2e-4, "90 % {p90:.1e}, worst {worst:.1e}");
+}

@@ -20,7 +20,7 @@ use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::geometry::geometry_table;
 use myoinverse::inverse::{solve, solve_into, solve_source, BoundsPolicy, InverseOptions, Inversion, Summary};
 use myoinverse::io::Table;
-use myoinverse::muscle::{ContractionMethod, DiscreteAnalogue};
+use myoinverse::muscle::{ActivationSearch, ContractionMethod, DiscreteAnalogue};
 use myoinverse::plot::{plot_solution, PlotOptions};
 use myoinverse::{Error, Model, Motion, Result};
 
@@ -47,6 +47,15 @@ fn import_options() -> myoinverse::osim::ImportOptions {
 /// A bundled model by name or a model file (RON or .osim), with this run's import options.
 pub(crate) fn load_model(name_or_path: &str) -> Result<Model> {
     Model::load_with(name_or_path, &import_options())
+}
+
+/// `solve --search`: how OpenSim's muscles search their active state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SearchArg {
+    /// The bracketed secant (the default).
+    Secant,
+    /// Newton's method on the sensitivity.
+    Newton,
 }
 
 #[derive(Debug, Subcommand)]
@@ -128,6 +137,13 @@ enum Command {
         /// force_lb/force_ub columns). See docs/performance.md, "Bounds only where needed".
         #[arg(long, value_parser = ["every", "needed"], default_value = "every")]
         bounds: String,
+        /// The active-state search of OpenSim's muscles: `secant` (the default: the bracketed
+        /// secant on F(A)) or `newton` (Newton's method on the sensitivity dF/dA carried
+        /// through the Kutta-Merson steps: about half the CE/SE simulations; the same active
+        /// states on single intervals, but on DAS3's motions not the secant's answer to 1e-8:
+        /// see docs/performance.md, "DAS3: the active-state search").
+        #[arg(long, value_enum, default_value = "secant")]
+        search: SearchArg,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
@@ -317,6 +333,7 @@ fn execute(command: Command) -> Result<Outcome> {
             discrete,
             contraction,
             bounds,
+            search,
             timings,
             static_mode,
             in_memory,
@@ -355,6 +372,10 @@ fn execute(command: Command) -> Result<Outcome> {
                     BoundsPolicy::Needed
                 } else {
                     BoundsPolicy::Every
+                },
+                activation_search: match search {
+                    SearchArg::Secant => ActivationSearch::Secant,
+                    SearchArg::Newton => ActivationSearch::Newton,
                 },
                 ..Default::default()
             };

@@ -112,9 +112,15 @@ impl InverseData {
             works: model
                 .muscles
                 .iter()
-                .map(|mu| match options.contraction {
-                    Some(method) => mu.dynamics.new_work_with(method),
-                    None => mu.dynamics.new_work(),
+                .map(|mu| {
+                    let mut work = match options.contraction {
+                        Some(method) => mu.dynamics.new_work_with(method),
+                        None => mu.dynamics.new_work(),
+                    };
+                    if let Some((opensim, _)) = work.parts::<crate::muscle::opensim::OpenSimMuscleWork>() {
+                        opensim.search = options.activation_search;
+                    }
+                    work
                 })
                 .collect(),
             offsets,

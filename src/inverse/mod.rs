@@ -84,6 +84,9 @@ pub struct InverseOptions {
     pub contraction: Option<crate::muscle::ContractionMethod>,
     /// Which dynamic bounds are computed ([`BoundsPolicy::Every`] by default).
     pub bounds: BoundsPolicy,
+    /// How OpenSim's muscles search their active state
+    /// ([`crate::muscle::ActivationSearch`]: the bracketed secant by default).
+    pub activation_search: crate::muscle::ActivationSearch,
 }
 
 /// Solves the inverse problem for `motion` on `model`, into an in-memory [`Solution`].

@@ -33,6 +33,41 @@ pub trait ContractileElement {
         let _ = active_state;
         None
     }
+
+    /// dl_ce/dt (m/s) as [`ContractileElement::contractile_velocity`] (the same bits), with its
+    /// derivatives by `contractile_length` (1/s) and by `active_state` (m/s), where the element
+    /// gives them analytically: what [`ContractionStep::simulate_sensitive`] carries through
+    /// the steps. None (the default): no sensitivity, the search takes the secant.
+    fn contractile_velocity_sensitivities(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+    ) -> Option<[f64; 3]> {
+        let _ = (active_state, length, contractile_length);
+        None
+    }
+
+    /// [`ContractileElement::force_at`] (the same bits) and its derivative by
+    /// `contractile_length` (N/m), where the element gives it analytically (else None).
+    fn force_and_slope_at(&self, length: f64, contractile_length: f64) -> Option<(f64, f64)> {
+        let _ = (length, contractile_length);
+        None
+    }
+}
+
+/// A simulation on the interval's grid with its sensitivity to the held active state
+/// ([`ContractionStep::simulate_sensitive`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensitive {
+    /// l_ce at the end (m): the bits of [`ContractionStep::simulate`].
+    pub contractile_length: f64,
+    /// F at the end (N): the bits of [`ContractionStep::simulate`].
+    pub force: f64,
+    /// dl_ce/dA at the end (m).
+    pub length_slope: f64,
+    /// dF/dA at the end (N).
+    pub force_slope: f64,
 }
 
 /// dl_ce/dt = v(F_se(l_m - l_ce) / F_iso): a CE whose velocity depends on the SE stretch
@@ -167,6 +202,26 @@ pub enum ContractionMethod {
     /// cost, and the kink of their force-velocity relation at zero velocity defeats both
     /// methods' error estimates.
     Sdirk,
+}
+
+/// How OpenSim's muscles search the active state whose simulation ends at the chosen force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ActivationSearch {
+    /// The bracketed secant on F(A) between the bounds, to 1e-13 in A (4.5-4.6 CE/SE
+    /// simulations per search on DAS3's bundled motions). The default.
+    #[default]
+    Secant,
+    /// Newton's method on dF/dA from the sensitivity dl_ce/dA carried through the same
+    /// Kutta-Merson steps ([`ContractionStep::simulate_sensitive`]), kept in the bracket of
+    /// the bounds and started from the active state extrapolated from the last three
+    /// inversions (2.5 simulations per search on DAS3), where the fibre gives analytic
+    /// derivatives (Schutte's deprecated fibre); elsewhere as the secant. Not the default: it
+    /// finds the same active state on single intervals (to 1.6e-12, the secant 1.8e-12,
+    /// tests/opensim_stages.rs), but on DAS3's motions F(A) on the interval's grid is noisy at
+    /// up to 1e-6 relative (steps beyond Kutta-Merson's stability limit on the stiff tendons:
+    /// h df/dl_ce down to -9), the two searches end at different points of that noise, and the
+    /// solve carries the difference on (docs/performance.md, "DAS3: the active-state search").
+    Newton,
 }
 
 /// Local error estimate per step (m of l_ce) allowed to [`ContractionMethod::Sdirk`]: what the
@@ -638,6 +693,80 @@ impl ContractionStep {
                 .map(|r| r.end);
         }
         self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
+    }
+
+    /// [`ContractionStep::simulate`] on a Kutta-Merson grid with the end's sensitivity to the
+    /// active state: the variational equation d/dt (dl_ce/dA) = f_l dl_ce/dA + f_A carried
+    /// through the same steps, each stage's derivative at that stage's state, which is the
+    /// exact derivative of the discrete steps (F(A) on the grid is smooth where f is, and
+    /// l_ce and F are the bits of [`ContractionStep::simulate`]). None where it does not apply:
+    /// the interval is not integrated by Kutta-Merson on a grid, or the element gives no
+    /// analytic derivatives.
+    pub fn simulate_sensitive<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        active_state: f64,
+        work: &ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<Option<Sensitive>> {
+        if work.nodes > 0 || work.integrating != Integrator::KuttaMerson || work.grid.is_empty() {
+            return Ok(None);
+        }
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let a = active_state;
+        let f = |t: f64, y: f64| muscle.contractile_velocity_sensitivities(a, l0 + (l1 - l0) * (t / dt), y);
+        let (mut t, mut y, mut s) = (0.0, self.start_length, 0.0);
+        // KuttaMerson::step's stages, operation for operation on l_ce
+        for &p in &work.grid {
+            let h = p - t;
+            let Some([k1, j1, g1]) = f(t, y) else {
+                return Ok(None);
+            };
+            let q1 = j1 * s + g1;
+            let (y2, s2) = (y + h * k1 / 3.0, s + h * q1 / 3.0);
+            let Some([k2, j2, g2]) = f(t + h / 3.0, y2) else {
+                return Ok(None);
+            };
+            let q2 = j2 * s2 + g2;
+            let (y3, s3) = (y + h * (k1 + k2) / 6.0, s + h * (q1 + q2) / 6.0);
+            let Some([k3, j3, g3]) = f(t + h / 3.0, y3) else {
+                return Ok(None);
+            };
+            let q3 = j3 * s3 + g3;
+            let (y4, s4) = (y + h * (k1 + 3.0 * k3) / 8.0, s + h * (q1 + 3.0 * q3) / 8.0);
+            let Some([k4, j4, g4]) = f(t + h / 2.0, y4) else {
+                return Ok(None);
+            };
+            let q4 = j4 * s4 + g4;
+            let (y5, s5) = (
+                y + h * (k1 - 3.0 * k3 + 4.0 * k4) / 2.0,
+                s + h * (q1 - 3.0 * q3 + 4.0 * q4) / 2.0,
+            );
+            let Some([k5, j5, g5]) = f(t + h, y5) else {
+                return Ok(None);
+            };
+            let q5 = j5 * s5 + g5;
+            y += h * (k1 + 4.0 * k4 + k5) / 6.0;
+            s += h * (q1 + 4.0 * q4 + q5) / 6.0;
+            t = p;
+        }
+        counters.integration_steps += work.grid.len() as u64;
+        counters.simulations += 1;
+        if !y.is_finite() {
+            return Err(Error::invalid(format!(
+                "CE/SE simulation with A = {a:.6}: the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+            )));
+        }
+        let Some((force, by_length)) = muscle.force_and_slope_at(l1, y) else {
+            return Ok(None);
+        };
+        Ok(Some(Sensitive {
+            contractile_length: y,
+            force,
+            length_slope: s,
+            force_slope: by_length * s,
+        }))
     }
 
     /// A simulation on `work.grid`, with the largest error estimate over the tolerance.

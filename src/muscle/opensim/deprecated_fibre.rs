@@ -35,6 +35,27 @@ pub trait DeprecatedCurves: Send + Sync + fmt::Debug + Clone + 'static {
     /// True when the tendon carries no force shorter than its slack length (Schutte); the
     /// deprecated Thelen tendon pulls a little at any length.
     fn slack_tendon(&self) -> bool;
+
+    /// The curves with their slopes, where the class gives them analytically (the same bits
+    /// as the values above): what the active-state search's sensitivity needs. None (the
+    /// default): the search takes no slope (the secant, as before).
+    fn with_slopes(&self) -> Option<&dyn CurveSlopes> {
+        None
+    }
+}
+
+/// The deprecated curves with their analytic slopes; each value is the bits of the
+/// [`DeprecatedCurves`] method of the same name.
+pub trait CurveSlopes {
+    /// [`DeprecatedCurves::tendon`] and its derivative by the strain.
+    fn tendon_and_slope(&self, strain: f64) -> (f64, f64);
+    /// [`DeprecatedCurves::active`] and its derivative by the normalised length.
+    fn active_and_slope(&self, l: f64) -> (f64, f64);
+    /// [`DeprecatedCurves::passive`] and its derivative by the normalised length.
+    fn passive_and_slope(&self, l: f64) -> (f64, f64);
+    /// [`DeprecatedCurves::fiber_velocity`] with its derivatives by the force and by the
+    /// active force a f_AL: [v (m/s), dv/dF (m/s), dv/d(a f_AL) (m/s)].
+    fn fiber_velocity_and_slopes(&self, a: f64, fal: f64, force: f64, lopt: f64) -> [f64; 3];
 }
 
 /// `Thelen2003Muscle_Deprecated`'s curves.
@@ -129,6 +150,46 @@ impl DeprecatedCurves for SchutteCurves {
     fn slack_tendon(&self) -> bool {
         true
     }
+    fn with_slopes(&self) -> Option<&dyn CurveSlopes> {
+        Some(self)
+    }
+}
+
+impl CurveSlopes for SchutteCurves {
+    fn tendon_and_slope(&self, strain: f64) -> (f64, f64) {
+        if strain < 0.0 {
+            (0.0, 0.0)
+        } else {
+            let (v, d, _) = self.tendon.evaluate(strain);
+            (v, d)
+        }
+    }
+    fn active_and_slope(&self, l: f64) -> (f64, f64) {
+        let (v, d, _) = self.active.evaluate(l);
+        if v > 0.0 {
+            (v, d)
+        } else {
+            (v.max(0.0), 0.0)
+        }
+    }
+    fn passive_and_slope(&self, l: f64) -> (f64, f64) {
+        match &self.passive {
+            Some(f) => {
+                let (v, d, _) = f.evaluate(l);
+                (v, d)
+            }
+            None => {
+                let v = (8.0 * (l - 1.0)).exp() / 4f64.exp();
+                (v, 8.0 * v)
+            }
+        }
+    }
+    fn fiber_velocity_and_slopes(&self, a: f64, fal: f64, force: f64, lopt: f64) -> [f64; 3] {
+        let [v, by_force, by_active] = self.force_velocity.velocity_and_slopes(a, fal, force.max(0.0));
+        let by_force = if force > 0.0 { by_force } else { 0.0 };
+        let scale = lopt / self.time_scale;
+        [v * lopt / self.time_scale, by_force * scale, by_active * scale]
+    }
 }
 
 /// A deprecated OpenSim fibre and tendon with the curves `C`.
@@ -178,7 +239,78 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     }
 }
 
+impl<C: DeprecatedCurves> DeprecatedFibre<C> {
+    /// [`FibreTendon::fiber_velocity`] (the same bits) with its derivatives by the fibre
+    /// length (1/s) and by the activation (m/s), where the curves give their slopes: the
+    /// chain rule through the pennation (d cos(alpha)/dl_ce = s^2 / (l_ce cos(alpha)),
+    /// s = l_opt sin(alpha_opt) / l_ce), the tendon's strain, the passive and active curves
+    /// and the force-velocity relation.
+    fn velocity_sensitivities(&self, activation: f64, length: f64, fiber_length: f64) -> Option<[f64; 3]> {
+        let curves = self.curves.with_slopes()?;
+        let lopt = self.optimal_fiber_length;
+        let alpha = deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal);
+        let cos = alpha.cos();
+        if cos.abs() <= ROUNDOFF {
+            return Some([self.fiber_velocity(activation, length, fiber_length), 0.0, 0.0]);
+        }
+        let cos_slope = if alpha > 0.0 {
+            let s = alpha.sin();
+            s * s / (fiber_length * cos)
+        } else {
+            0.0
+        };
+        // tendon_state, with slopes by l_ce
+        let tendon = length / lopt - fiber_length / lopt * cos;
+        let tendon_slope = -(cos + fiber_length * cos_slope) / lopt;
+        let rest = self.tendon_slack_length / lopt;
+        let (fse, fse_strain) = curves.tendon_and_slope((tendon - rest) / rest);
+        let fse_slope = fse_strain * tendon_slope / rest;
+        let l = fiber_length / lopt;
+        let (passive, passive_slope) = curves.passive_and_slope(l);
+        let force = fse / cos - passive;
+        let force_slope = fse_slope / cos - fse * cos_slope / (cos * cos) - passive_slope / lopt;
+        let (fal, fal_slope) = curves.active_and_slope(l);
+        let [v, by_force, by_active] = curves.fiber_velocity_and_slopes(activation, fal, force, lopt);
+        Some([
+            v,
+            by_force * force_slope + by_active * activation * fal_slope / lopt,
+            by_active * fal,
+        ])
+    }
+
+    /// [`FibreTendon::tendon_force`] (the same bits) and its derivative by the fibre length
+    /// (N/m), where the curves give their slopes.
+    fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
+        let curves = self.curves.with_slopes()?;
+        let lopt = self.optimal_fiber_length;
+        let alpha = deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal);
+        let cos = alpha.cos();
+        let cos_slope = if alpha > 0.0 && cos.abs() > ROUNDOFF {
+            let s = alpha.sin();
+            s * s / (fiber_length * cos)
+        } else {
+            0.0
+        };
+        let tendon = length / lopt - fiber_length / lopt * cos;
+        let tendon_slope = -(cos + fiber_length * cos_slope) / lopt;
+        let rest = self.tendon_slack_length / lopt;
+        let (fse, fse_strain) = curves.tendon_and_slope((tendon - rest) / rest);
+        Some((
+            self.max_isometric_force * fse,
+            self.max_isometric_force * fse_strain * tendon_slope / rest,
+        ))
+    }
+}
+
 impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
+    fn fiber_velocity_sensitivities(&self, activation: f64, length: f64, fiber_length: f64) -> Option<[f64; 3]> {
+        self.velocity_sensitivities(activation, length, fiber_length)
+    }
+
+    fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
+        DeprecatedFibre::tendon_force_and_slope(self, length, fiber_length)
+    }
+
     fn max_isometric_force(&self) -> f64 {
         self.max_isometric_force
     }
@@ -253,5 +385,102 @@ impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
 
     fn control_range(&self) -> [f64; 2] {
         self.controls
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// DAS3's trap_scap_1 (no pennation) or, with `pennation`, the same at 0.3 rad.
+    pub(crate) fn das3_fibre(pennation: f64) -> DeprecatedFibre<SchutteCurves> {
+        let spline = |x: &[f64], y: &[f64]| Function::simm_spline(x, y).unwrap();
+        DeprecatedFibre {
+            max_isometric_force: 118.0,
+            optimal_fiber_length: 0.1446,
+            tendon_slack_length: 0.003,
+            pennation_angle_at_optimal: pennation,
+            max_contraction_velocity: 10.0,
+            curves: SchutteCurves {
+                tendon: spline(
+                    &[
+                        -10.0, -0.002, -0.001, 0.0, 0.00131, 0.00281, 0.00431, 0.00581, 0.00731, 0.00881, 0.0103,
+                        0.0118, 0.0123, 9.2, 9.201, 9.202, 20.0,
+                    ],
+                    &[
+                        0.0, 0.0, 0.0, 0.0, 0.0108, 0.0257, 0.0435, 0.0652, 0.0915, 0.123, 0.161, 0.208, 0.227, 345.0,
+                        345.0, 345.0, 345.0,
+                    ],
+                ),
+                active: spline(
+                    &[
+                        -5.307692, -4.307692, -1.923077, -0.884615, -0.269231, 0.230769, 0.461538, 0.52725, 0.62875,
+                        0.71875, 0.86125, 1.045, 1.2175, 1.43875, 1.5, 1.615385, 2.0, 2.961538, 3.692308, 5.461538,
+                        9.901902,
+                    ],
+                    &[
+                        0.012188, 0.021899, 0.036466, 0.052493, 0.075312, 0.114158, 0.157859, 0.226667, 0.636667,
+                        0.856667, 0.95, 0.993333, 0.77, 0.246667, 0.193821, 0.133252, 0.072683, 0.044417, 0.036341,
+                        0.021899, 0.007332,
+                    ],
+                ),
+                passive: Some(spline(
+                    &[-5.0, 0.998, 0.999, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.601, 1.602, 5.0],
+                    &[0.0, 0.0, 0.0, 0.0, 0.035, 0.12, 0.26, 0.55, 1.17, 2.0, 2.0, 2.0, 2.0],
+                )),
+                force_velocity: SchutteForceVelocity { damping: 0.1 },
+                time_scale: 0.1,
+            },
+            controls: [0.0, 1.0],
+        }
+    }
+
+    /// The velocity with its sensitivities is the velocity's bits, its slopes the central
+    /// differences' (away from the switches: the tendon's knots, the force-velocity relation's
+    /// zero), and the tendon force's slope likewise; with and without pennation.
+    #[test]
+    fn the_velocity_sensitivities_are_the_derivatives_of_the_velocity() {
+        let mut checked = 0;
+        for pennation in [0.0, 0.3] {
+            let m = das3_fibre(pennation);
+            for &strain in &[-0.001, 0.002, 0.006, 0.01, 0.02] {
+                for k in 0..200 {
+                    let lce = 0.09 + 0.0004 * k as f64 + 1e-7 * (k as f64).sin();
+                    let length = lce * m.cos(lce) + m.tendon_slack_length * (1.0 + strain);
+                    for a in [0.02, 0.4, 0.999] {
+                        let [v, by_lce, by_a] = m.velocity_sensitivities(a, length, lce).unwrap();
+                        assert_eq!(v.to_bits(), m.fiber_velocity(a, length, lce).to_bits());
+                        let (f, f_slope) = m.tendon_force_and_slope(length, lce).unwrap();
+                        assert_eq!(f.to_bits(), m.tendon_force(length, lce).to_bits());
+                        let h = 1e-9;
+                        let d_lce =
+                            (m.fiber_velocity(a, length, lce + h) - m.fiber_velocity(a, length, lce - h)) / (2.0 * h);
+                        let d_a =
+                            (m.fiber_velocity(a + h, length, lce) - m.fiber_velocity(a - h, length, lce)) / (2.0 * h);
+                        let d_f = (m.tendon_force(length, lce + h) - m.tendon_force(length, lce - h)) / (2.0 * h);
+                        // a kink within the differences' reach: the one-sided slopes differ
+                        let one_sided = (m.fiber_velocity(a, length, lce + h) - v) / h;
+                        let other = (v - m.fiber_velocity(a, length, lce - h)) / h;
+                        if (one_sided - other).abs() > 1e-4 * one_sided.abs().max(1.0) {
+                            continue;
+                        }
+                        assert!(
+                            (by_lce - d_lce).abs() <= 1e-5 * d_lce.abs().max(1.0),
+                            "{pennation} {strain} {lce} {a}: {by_lce} vs {d_lce}"
+                        );
+                        assert!(
+                            (by_a - d_a).abs() <= 1e-5 * d_a.abs().max(1.0),
+                            "{pennation} {strain} {lce} {a}: {by_a} vs {d_a}"
+                        );
+                        assert!(
+                            (f_slope - d_f).abs() <= 1e-5 * d_f.abs().max(1.0),
+                            "{pennation} {strain} {lce}: {f_slope} vs {d_f}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 3000, "{checked}");
     }
 }

@@ -72,6 +72,38 @@ impl SchutteForceVelocity {
     /// Normalised fibre velocity (-) at activation `activation`, active force-length factor
     /// `fal` and velocity-dependent normalised force `force` (all -).
     pub fn velocity(&self, activation: f64, fal: f64, force: f64) -> f64 {
+        self.velocity_and_slopes(activation, fal, force)[0]
+    }
+
+    /// [`SchutteForceVelocity::velocity`] (the same bits) with its partial derivatives by the
+    /// force and by the active force a f_AL: [v, dv/dF, dv/d(a f_AL)] (-). At the switch from
+    /// shortening to lengthening (F = a f_AL) the lengthening side's.
+    #[inline]
+    pub fn velocity_and_slopes(&self, activation: f64, fal: f64, force: f64) -> [f64; 3] {
+        let (kv, slope_k, fmax) = (0.15, 0.13, 1.4);
+        let d = self.damping;
+        let fa = activation * fal;
+        if force < -d {
+            [force / d, 1.0 / d, 0.0]
+        } else if force < fa {
+            let c = kv * (force - fa) / d;
+            let b = -kv * (force / kv + fa + d) / d;
+            let root = (b * b - 4.0 * c).sqrt();
+            // v = (-b - root) / 2, d root = (b db - 2 dc) / root
+            let slope = |db: f64, dc: f64| (-db - (b * db - 2.0 * dc) / root) / 2.0;
+            [(-b - root) / 2.0, slope(-1.0 / d, kv / d), slope(-kv / d, -kv / d)]
+        } else {
+            let k = slope_k * kv / (d * (kv + 1.0));
+            let c = -k * (force - fa);
+            let b = -(force / d - fmax * fa / d - slope_k * kv / (kv + 1.0));
+            let root = (b * b - 4.0 * c).sqrt();
+            let slope = |db: f64, dc: f64| (-db + (b * db - 2.0 * dc) / root) / 2.0;
+            [(-b + root) / 2.0, slope(-1.0 / d, -k), slope(fmax / d, k)]
+        }
+    }
+
+    #[cfg(test)]
+    fn velocity_as_before(&self, activation: f64, fal: f64, force: f64) -> f64 {
         let (kv, slope_k, fmax) = (0.15, 0.13, 1.4);
         let d = self.damping;
         let fa = activation * fal;
@@ -100,6 +132,45 @@ pub fn generic_force_velocity(shortening_velocity: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The value with slopes is the value as written before, bit for bit, and its slopes are
+    /// the central differences' on both sides of the switch and below -d.
+    #[test]
+    fn schutte_slopes_are_the_derivatives_and_the_value_unchanged() {
+        let s = SchutteForceVelocity { damping: 0.1 };
+        let mut checked = 0;
+        for a in [0.0, 0.01, 0.3, 0.77, 1.0] {
+            for fal in [0.2, 0.9, 1.0] {
+                for k in -40..=60 {
+                    let f = k as f64 * 0.0317;
+                    let [v, by_force, by_active] = s.velocity_and_slopes(a, fal, f);
+                    assert_eq!(
+                        v.to_bits(),
+                        s.velocity_as_before(a, fal, f).to_bits(),
+                        "a {a} fal {fal} f {f}"
+                    );
+                    let h = 1e-7;
+                    let fa = a * fal;
+                    if (f - fa).abs() < 2.0 * h || (f + 0.1).abs() < 2.0 * h {
+                        continue; // across a switch
+                    }
+                    let by_f = (s.velocity(a, fal, f + h) - s.velocity(a, fal, f - h)) / (2.0 * h);
+                    // d/d(fa) through fal at a = 1 scale: fa = a fal, vary fal with a = 1
+                    let by_fa = (s.velocity(1.0, fa + h, f) - s.velocity(1.0, fa - h, f)) / (2.0 * h);
+                    assert!(
+                        (by_force - by_f).abs() <= 1e-6 * by_f.abs().max(1.0),
+                        "a {a} f {f}: {by_force} vs {by_f}"
+                    );
+                    assert!(
+                        (by_active - by_fa).abs() <= 1e-6 * by_fa.abs().max(1.0),
+                        "a {a} f {f}: {by_active} vs {by_fa}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
 
     #[test]
     fn isometric_at_the_active_force_and_increasing_in_force() {

@@ -10,7 +10,9 @@ use super::{ActivationStages, MAX_ACTIVATION_STATES};
 use crate::muscle::{
     increasing_root, ForceBounds, Interval, InverseStep, MuscleCounters, MuscleModel, Musculotendon, StateLayout,
 };
-use crate::muscle::{AlongPath, ContractileElement, ContractionMethod, ContractionStep, ContractionWork};
+use crate::muscle::{
+    ActivationSearch, AlongPath, ContractileElement, ContractionMethod, ContractionStep, ContractionWork,
+};
 use crate::Result;
 
 /// Largest error on the activation accepted by the inverse's search (-).
@@ -21,6 +23,16 @@ const SEARCH_EVALUATIONS: usize = 60;
 const BISECTION_FORCE_TOLERANCE: f64 = 1e-9;
 /// The next history of one step: at most the activation states and the fibre length.
 type States = [f64; MAX_ACTIVATION_STATES + 1];
+/// The Newton search accepts its step when the step's own error, from the slope's (taken to be
+/// [`SLOPE_ERROR`] relative) and from the curvature of F(a), is below this (a tenth of
+/// [`ACTIVATION_TOLERANCE`]).
+const NEWTON_ACCEPTANCE: f64 = 0.1 * ACTIVATION_TOLERANCE;
+/// The relative error allowed for in a sensitivity's dF/da: it is the derivative of the
+/// discrete steps themselves, to rounding (measured against central differences of F(a) on
+/// the grid: within their own resolution, 1e-7).
+const SLOPE_ERROR: f64 = 1e-8;
+/// Simulations of the Newton search before the secant search takes over from the bracket.
+const NEWTON_EVALUATIONS: usize = 12;
 
 /// A fibre in series with a compliant tendon, with OpenSim's static-optimisation force.
 pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
@@ -41,6 +53,21 @@ pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
     /// The controls' range [min_control, max_control] (-): the activation's bounds in static
     /// optimisation.
     fn control_range(&self) -> [f64; 2];
+
+    /// [`FibreTendon::fiber_velocity`] (the same bits) with its derivatives by the fibre length
+    /// (1/s) and by the activation (m/s): [v, dv/dl_ce, dv/da], where the fibre gives them
+    /// analytically. None (the default): the activation search takes the secant.
+    fn fiber_velocity_sensitivities(&self, activation: f64, length: f64, fiber_length: f64) -> Option<[f64; 3]> {
+        let _ = (activation, length, fiber_length);
+        None
+    }
+
+    /// [`FibreTendon::tendon_force`] (the same bits) and its derivative by the fibre length
+    /// (N/m), where the fibre gives it analytically (else None, the default).
+    fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
+        let _ = (length, fiber_length);
+        None
+    }
 }
 
 /// An OpenSim muscle: activation stages `A` (OpenSim's one activation state, any
@@ -61,7 +88,59 @@ pub struct OpenSimMuscle<A, F> {
 pub struct OpenSimMuscleWork {
     /// The fibre-tendon integrator and grid.
     pub contraction: ContractionWork,
+    /// How the activation is searched (`InverseOptions::activation_search`): by default the
+    /// bracketed secant on F(a) alone; [`ActivationSearch::Newton`] on the sensitivity where
+    /// the fibre gives one.
+    pub search: ActivationSearch,
     bound_states: [(f64, States); 2],
+    recent: Recent,
+}
+
+/// What the last inversions of this muscle found: the start of the next search.
+#[derive(Debug, Clone, Copy, Default)]
+struct Recent {
+    /// The activations of the last inversions, latest first.
+    activations: [f64; 3],
+    /// How many of `activations` are of consecutive samples ending at `fibre`.
+    count: usize,
+    /// The fibre length the latest inversion reached (m): the next interval continues it when
+    /// its history starts there.
+    fibre: f64,
+    /// The curvature of F(a) over its slope (1/-) the latest Newton search saw.
+    curvature: Option<f64>,
+}
+
+impl Recent {
+    /// Records an inversion at `history` (the interval's) that reached `activation`, `fibre`.
+    fn record(&mut self, history_activation: f64, history_fibre: f64, activation: f64, fibre: f64) {
+        if self.count == 0 || !self.continues(history_activation, history_fibre) {
+            self.count = 0;
+        }
+        self.activations = [activation, self.activations[0], self.activations[1]];
+        self.count = (self.count + 1).min(3);
+        self.fibre = fibre;
+    }
+
+    /// Whether an interval starting at `activation`, `fibre` follows the latest inversion.
+    fn continues(&self, activation: f64, fibre: f64) -> bool {
+        self.count > 0
+            && self.activations[0].to_bits() == activation.to_bits()
+            && self.fibre.to_bits() == fibre.to_bits()
+    }
+
+    /// The activation extrapolated to the interval starting at `activation`, `fibre` (from
+    /// the last three, quadratically; two, linearly), or None.
+    fn extrapolated(&self, activation: f64, fibre: f64) -> Option<f64> {
+        if !self.continues(activation, fibre) {
+            return None;
+        }
+        let [a0, a1, a2] = self.activations;
+        match self.count {
+            3 => Some(3.0 * a0 - 3.0 * a1 + a2),
+            2 => Some(2.0 * a0 - a1),
+            _ => None,
+        }
+    }
 }
 
 /// The fibre-tendon system seen by [`ContractionStep`].
@@ -73,6 +152,18 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
     }
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
         self.0.tendon_force(length, contractile_length)
+    }
+    fn contractile_velocity_sensitivities(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+    ) -> Option<[f64; 3]> {
+        self.0
+            .fiber_velocity_sensitivities(active_state, length, contractile_length)
+    }
+    fn force_and_slope_at(&self, length: f64, contractile_length: f64) -> Option<(f64, f64)> {
+        self.0.tendon_force_and_slope(length, contractile_length)
     }
 }
 
@@ -100,6 +191,24 @@ impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
         match self {
             Self::Held(c) => c.contractile_velocity_linearised(active_state, length, contractile_length),
             Self::Path(p) => p.contractile_velocity_linearised(active_state, length, contractile_length),
+        }
+    }
+    // along A's path the velocity's dependence on the held A is not the fibre's: no slopes
+    fn contractile_velocity_sensitivities(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+    ) -> Option<[f64; 3]> {
+        match self {
+            Self::Held(c) => c.contractile_velocity_sensitivities(active_state, length, contractile_length),
+            Self::Path(_) => None,
+        }
+    }
+    fn force_and_slope_at(&self, length: f64, contractile_length: f64) -> Option<(f64, f64)> {
+        match self {
+            Self::Held(c) => c.force_and_slope_at(length, contractile_length),
+            Self::Path(_) => None,
         }
     }
 }
@@ -283,9 +392,12 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         next: &mut [f64],
     ) -> Result<InverseStep> {
         let n = self.fibre_index();
+        let (history_activation, history_fibre) = (interval.history[n - 1], interval.history[n]);
         if let Some(side) = bounds.side_of(force) {
             let (input, states) = work.bound_states[side];
             next[..=n].copy_from_slice(&states[..=n]);
+            work.recent
+                .record(history_activation, history_fibre, states[n - 1], states[n]);
             return Ok(InverseStep { input, iterations: 0 });
         }
         // stage 1: the fibre-tendon system, iteratively (to 1e-13 in the activation: each
@@ -299,14 +411,43 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         };
         let lower = (bounds.activation[0], bounds.lower);
         let upper = (bounds.activation[1], bounds.upper);
-        let (a, lce, iterations) = match increasing_root(
-            |a| search(work, counters, a),
-            force,
-            lower,
-            upper,
-            ACTIVATION_TOLERANCE,
-            SEARCH_EVALUATIONS,
-        ) {
+        let newton = if work.search == ActivationSearch::Secant {
+            NewtonOutcome::NotApplicable
+        } else {
+            let start = work.recent.extrapolated(history_activation, history_fibre);
+            newton_search(&step, &fibre, force, lower, upper, start, work, counters)?
+        };
+        let (newton_iterations, found) = match newton {
+            NewtonOutcome::Found(found) => (0, Ok(found)),
+            NewtonOutcome::NotApplicable => (
+                0,
+                increasing_root(
+                    |a| search(work, counters, a),
+                    force,
+                    lower,
+                    upper,
+                    ACTIVATION_TOLERANCE,
+                    SEARCH_EVALUATIONS,
+                ),
+            ),
+            // the secant search from the bracket Newton's method narrowed
+            NewtonOutcome::Failed {
+                lower,
+                upper,
+                iterations,
+            } => (
+                iterations,
+                increasing_root(
+                    |a| search(work, counters, a),
+                    force,
+                    lower,
+                    upper,
+                    ACTIVATION_TOLERANCE,
+                    SEARCH_EVALUATIONS,
+                ),
+            ),
+        };
+        let (a, lce, iterations) = match found.map(|(a, lce, k)| (a, lce, k + newton_iterations)) {
             Ok(found) => found,
             // a force that only just leaves a slack tendon's zero: the force rises from zero
             // so steeply past an activation threshold that the secant creeps; bisection
@@ -324,6 +465,7 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         counters.count_search(iterations);
         let input = self.activation.invert(interval.history, a, interval.dt, next)?;
         next[n] = lce;
+        work.recent.record(history_activation, history_fibre, a, lce);
         Ok(InverseStep { input, iterations })
     }
 
@@ -339,6 +481,117 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         self.bounds_grid(interval, work, counters)?;
         self.step_on_grid(interval, input, work, counters, next)
     }
+}
+
+/// How the Newton search ended.
+enum NewtonOutcome {
+    /// (activation, fibre length, simulations).
+    Found((f64, f64, usize)),
+    /// No sensitivity here (not Kutta-Merson on a grid, or a fibre without analytic slopes).
+    NotApplicable,
+    /// Not converged in [`NEWTON_EVALUATIONS`]: the bracket it narrowed to, and the
+    /// simulations it took.
+    Failed {
+        lower: (f64, f64),
+        upper: (f64, f64),
+        iterations: usize,
+    },
+}
+
+/// The activation whose simulation ends at `force` (N), by Newton's method on the sensitivity
+/// dF/da carried through the interval's grid ([`ContractionStep::simulate_sensitive`]), kept
+/// in the bracket `lower`, `upper` ((activation, force) at u = 0 and 1): from `start` (the
+/// activation extrapolated from the last inversions) where it lies inside the bracket, else
+/// from false position; each simulation gives F and dF/da, and the search ends at the first
+/// Newton step whose own error, |step| (SLOPE_ERROR + 2 K |step|) with K the curvature of F(a)
+/// over its slope (from this search's last two slopes, or the last search's before a second),
+/// is below [`NEWTON_ACCEPTANCE`]: it returns the stepped activation with the fibre length
+/// moved along its sensitivity (F is `force` to first order). A step that leaves the bracket
+/// is replaced by false position in it.
+#[allow(clippy::too_many_arguments)]
+fn newton_search<C: ContractileElement>(
+    step: &ContractionStep,
+    fibre: &C,
+    force: f64,
+    lower: (f64, f64),
+    upper: (f64, f64),
+    start: Option<f64>,
+    work: &mut OpenSimMuscleWork,
+    counters: &mut MuscleCounters,
+) -> Result<NewtonOutcome> {
+    let ((mut a_lo, mut f_lo), (mut a_hi, mut f_hi)) = (lower, upper);
+    let false_position = |(a_lo, f_lo): (f64, f64), (a_hi, f_hi): (f64, f64)| {
+        let a = a_lo + (force - f_lo) * (a_hi - a_lo) / (f_hi - f_lo);
+        if a > a_lo && a < a_hi {
+            a
+        } else {
+            0.5 * (a_lo + a_hi)
+        }
+    };
+    let mut a = match start {
+        Some(a) if a > a_lo && a < a_hi => a,
+        _ => false_position(lower, upper),
+    };
+    let mut curvature = work.recent.curvature;
+    let mut last: Option<(f64, f64)> = None;
+    let mut used = 0;
+    for evaluation in 1..=NEWTON_EVALUATIONS {
+        used = evaluation;
+        let Some(r) = step.simulate_sensitive(fibre, a, &work.contraction, counters)? else {
+            return Ok(if evaluation == 1 {
+                NewtonOutcome::NotApplicable
+            } else {
+                NewtonOutcome::Failed {
+                    lower: (a_lo, f_lo),
+                    upper: (a_hi, f_hi),
+                    iterations: evaluation - 1,
+                }
+            });
+        };
+        let residual = r.force - force;
+        if residual == 0.0 {
+            return Ok(NewtonOutcome::Found((a, r.contractile_length, evaluation)));
+        }
+        if residual < 0.0 {
+            (a_lo, f_lo) = (a, r.force);
+        } else {
+            (a_hi, f_hi) = (a, r.force);
+        }
+        let slope = r.force_slope;
+        if let Some((a_last, slope_last)) = last {
+            let k = (slope - slope_last).abs() / ((a - a_last).abs() * slope.min(slope_last));
+            if k.is_finite() && k >= 0.0 {
+                curvature = Some(k);
+                work.recent.curvature = Some(k);
+            }
+        }
+        let delta = -residual / slope;
+        let stepped = a + delta;
+        if slope > 0.0 && delta.is_finite() && stepped >= a_lo && stepped <= a_hi {
+            last = Some((a, slope));
+            let accepted =
+                curvature.is_some_and(|k| delta.abs() * (SLOPE_ERROR + 2.0 * k * delta.abs()) <= NEWTON_ACCEPTANCE);
+            if accepted {
+                return Ok(NewtonOutcome::Found((
+                    stepped,
+                    r.contractile_length + r.length_slope * delta,
+                    evaluation,
+                )));
+            }
+            a = stepped;
+        } else {
+            last = None;
+            a = false_position((a_lo, f_lo), (a_hi, f_hi));
+        }
+        if a_hi - a_lo <= ACTIVATION_TOLERANCE {
+            break;
+        }
+    }
+    Ok(NewtonOutcome::Failed {
+        lower: (a_lo, f_lo),
+        upper: (a_hi, f_hi),
+        iterations: used,
+    })
 }
 
 /// The activation (-) whose force `simulate(a) = (force, fibre length)` meets `target` (N), by
