@@ -113,6 +113,37 @@ pub struct CubicSpline {
     coefficients: Vec<[f64; 3]>,
     /// Slope at the last knot.
     end_slope: f64,
+    /// The segment the last evaluation found: the next one tries it first.
+    hint: SegmentHint,
+}
+
+/// The segment of a spline's last evaluation, tried first by the next (an evaluation follows
+/// the last one closely in an integration: the binary search over the knots was half of a
+/// spline's cost). Only a hint: the segment is checked against the knots and otherwise
+/// searched, so the value is the same whatever it holds. Atomic (relaxed) so that a model
+/// shared between threads stays `Sync`; it compares equal and clones as a fresh hint.
+#[derive(Debug, Default)]
+struct SegmentHint(std::sync::atomic::AtomicUsize);
+
+impl SegmentHint {
+    fn get(&self) -> usize {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+    fn set(&self, segment: usize) {
+        self.0.store(segment, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
+impl Clone for SegmentHint {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl PartialEq for SegmentHint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl CubicSpline {
@@ -155,6 +186,7 @@ impl CubicSpline {
             y: y.to_vec(),
             coefficients,
             end_slope,
+            hint: SegmentHint::default(),
         })
     }
 
@@ -182,8 +214,16 @@ impl CubicSpline {
                 0.0,
             );
         }
-        // the segment i with x[i] <= x (the last segment also takes x = x[n - 1])
-        let i = self.x.partition_point(|&k| k <= x).clamp(1, n - 1) - 1;
+        // the segment i with x[i] <= x (the last segment also takes x = x[n - 1]): the last
+        // evaluation's where it is that one, else by bisection of the knots
+        let hint = self.hint.get();
+        let i = if hint + 1 < n && self.x[hint] <= x && (x < self.x[hint + 1] || hint + 2 == n) {
+            hint
+        } else {
+            let i = self.x.partition_point(|&k| k <= x).clamp(1, n - 1) - 1;
+            self.hint.set(i);
+            i
+        };
         let t = x - self.x[i];
         let [b, c, d] = self.coefficients[i];
         (
@@ -263,6 +303,42 @@ fn second_derivatives(x: &[f64], y: &[f64], end: EndCondition) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The segment hint changes no bit: every evaluation, in any order (near the last, far from
+    /// it, on knots, at the ends, outside, NaN), equals that of a spline that searches afresh.
+    #[test]
+    fn the_segment_hint_changes_no_value() {
+        let x = [-10.0, -0.002, -0.001, 0.0, 0.00131, 0.00281, 0.0123, 9.2, 9.201, 20.0];
+        let y = [0.0, 0.0, 0.0, 0.0, 0.0108, 0.0257, 0.227, 345.0, 345.0, 345.0];
+        let Function::SimmSpline(s) = Function::simm_spline(&x, &y).unwrap() else {
+            unreachable!()
+        };
+        let mut points: Vec<f64> = x.to_vec();
+        points.extend([f64::NAN, -11.0, 21.0, 20.0, -10.0, 0.0005, 0.0005, 5.0, 9.2005]);
+        let mut state = 1u64;
+        for _ in 0..4000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let last = *points.last().unwrap();
+            points.push(if u < 0.5 {
+                last + (u - 0.25) * 1e-3
+            } else {
+                -10.5 + 31.0 * u
+            });
+        }
+        for &p in &points {
+            let fresh = s.clone().evaluate(p);
+            let hinted = s.evaluate(p);
+            for (a, b) in [(fresh.0, hinted.0), (fresh.1, hinted.1), (fresh.2, hinted.2)] {
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{p}: {fresh:?} {hinted:?}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn a_natural_spline_interpolates_and_is_c2_with_zero_end_curvature() {

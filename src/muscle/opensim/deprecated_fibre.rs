@@ -218,6 +218,11 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     }
 
     fn cos(&self, fiber_length: f64) -> f64 {
+        // without pennation at the optimum the angle is 0 at every length: cos(0) = 1 exactly
+        // (a third of the DAS3 elements' sin and cos calls per evaluation spared)
+        if self.pennation_angle_at_optimal == 0.0 {
+            return 1.0;
+        }
         deprecated_pennation_angle(fiber_length, self.optimal_fiber_length, self.pennation_angle_at_optimal).cos()
     }
 
@@ -248,8 +253,16 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     fn velocity_sensitivities(&self, activation: f64, length: f64, fiber_length: f64) -> Option<[f64; 3]> {
         let curves = self.curves.with_slopes()?;
         let lopt = self.optimal_fiber_length;
-        let alpha = deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal);
-        let cos = alpha.cos();
+        let alpha = if self.pennation_angle_at_optimal == 0.0 {
+            0.0
+        } else {
+            deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal)
+        };
+        let cos = if self.pennation_angle_at_optimal == 0.0 {
+            1.0
+        } else {
+            alpha.cos()
+        };
         if cos.abs() <= ROUNDOFF {
             return Some([self.fiber_velocity(activation, length, fiber_length), 0.0, 0.0]);
         }
@@ -283,8 +296,16 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
         let curves = self.curves.with_slopes()?;
         let lopt = self.optimal_fiber_length;
-        let alpha = deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal);
-        let cos = alpha.cos();
+        let alpha = if self.pennation_angle_at_optimal == 0.0 {
+            0.0
+        } else {
+            deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal)
+        };
+        let cos = if self.pennation_angle_at_optimal == 0.0 {
+            1.0
+        } else {
+            alpha.cos()
+        };
         let cos_slope = if alpha > 0.0 && cos.abs() > ROUNDOFF {
             let s = alpha.sin();
             s * s / (fiber_length * cos)
