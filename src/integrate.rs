@@ -132,6 +132,44 @@ impl KuttaMerson {
         }
     }
 
+    /// [`KuttaMerson::integrate_on_grid`] for one state, `f(t, y)` returning dy/dt: the same
+    /// operations on scalars (the same bits, end and error ratio), without the slices.
+    pub fn integrate_scalar_on_grid<F>(&self, mut f: F, t0: f64, points: &[f64], y: f64) -> Result<(f64, f64)>
+    where
+        F: FnMut(f64, f64) -> f64,
+    {
+        let (mut t, mut y) = (t0, y);
+        let mut worst: f64 = 0.0;
+        for &p in points {
+            let h = p - t;
+            let k1 = f(t, y);
+            let k2 = f(t + h / 3.0, y + h * k1 / 3.0);
+            let k3 = f(t + h / 3.0, y + h * (k1 + k2) / 6.0);
+            let k4 = f(t + h / 2.0, y + h * (k1 + 3.0 * k3) / 8.0);
+            let k5 = f(t + h, y + h * (k1 - 3.0 * k3 + 4.0 * k4) / 2.0);
+            let next = y + h * (k1 + 4.0 * k4 + k5) / 6.0;
+            let err = h * (2.0 * k1 - 9.0 * k3 + 8.0 * k4 - k5) / 30.0;
+            let scale = self.tol.abs_tol + self.tol.rel_tol * y.abs().max(next.abs());
+            // as `step`'s maximum over the components from 0
+            let ratio = 0.0_f64.max(err.abs() / scale);
+            let ratio = if next.is_finite() && err.is_finite() && ratio.is_finite() {
+                ratio
+            } else {
+                1e10
+            };
+            worst = worst.max(ratio);
+            y = next;
+            t = p;
+        }
+        if y.is_finite() {
+            Ok((y, worst))
+        } else {
+            Err(Error::invalid(format!(
+                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+            )))
+        }
+    }
+
     /// One Kutta-Merson step of size `h` from (t, y) with k1 = f(t, y) already in `self.k[0]`;
     /// the result is left in `self.next`. Returns the error estimate over the tolerance.
     fn step<F>(&mut self, f: &mut F, t: f64, h: f64, y: &[f64]) -> f64
@@ -245,6 +283,33 @@ impl KuttaMerson {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The scalar replay is the slices' bit for bit: end and error ratio, on a recorded grid and
+    /// a coarse one (ratios above 1), for a stiff nonlinear equation.
+    #[test]
+    fn the_scalar_replay_is_the_replay_bit_for_bit() {
+        let f = |t: f64, y: f64| -300.0 * (y - t.sin()) * (1.0 + y * y) + 0.1 * t;
+        let mut km = KuttaMerson::new(1, Tolerances::default());
+        let mut grid = Vec::new();
+        let mut y = [0.3];
+        km.integrate_recording(|t, y, d| d[0] = f(t, y[0]), 0.0, 0.05, &mut y, 0.0, &mut grid)
+            .unwrap();
+        let coarse: Vec<f64> = (1..=7).map(|i| 0.05 * i as f64 / 7.0).collect();
+        for points in [&grid[..], &coarse[..]] {
+            for y0 in [0.3, -0.2, 1.5] {
+                let mut y = [y0];
+                let worst = km.integrate_on_grid(|t, y, d| d[0] = f(t, y[0]), 0.0, points, &mut y);
+                let scalar = km.integrate_scalar_on_grid(f, 0.0, points, y0);
+                match (worst, scalar) {
+                    (Ok(w), Ok((end, ratio))) => {
+                        assert_eq!((end.to_bits(), ratio.to_bits()), (y[0].to_bits(), w.to_bits()), "{y0}");
+                    }
+                    (Err(_), Err(_)) => {}
+                    (a, b) => panic!("{y0}: {a:?} against {b:?}"),
+                }
+            }
+        }
+    }
 
     #[test]
     fn exponential_decay_is_integrated_to_tolerance() {

@@ -192,3 +192,37 @@ fn a_wrapping_model_with_constraints_allocates_nothing_per_sample() {
         model.name
     );
 }
+
+/// DAS3 with muscle dynamics, by either active-state search of its OpenSim muscles (the
+/// secant; Newton's method on the sensitivity carried through the Kutta-Merson steps): the
+/// first 11 and the first 51 samples of the anteflexion allocate about as often.
+#[test]
+fn das3_with_dynamics_allocates_nothing_per_sample_by_either_search() {
+    use myoinverse::muscle::ActivationSearch;
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let model = myoinverse::shoulder::shoulder().unwrap();
+    let motion = myoinverse::shoulder::anteflexion(&model).unwrap();
+    for activation_search in [ActivationSearch::Secant, ActivationSearch::Newton] {
+        let options = InverseOptions {
+            activation_search,
+            ..Default::default()
+        };
+        let (short, long) = (
+            motion.window(None, Some(0.1)).unwrap(),
+            motion.window(None, Some(0.5)).unwrap(),
+        );
+        let (a, b) = (
+            count_streamed(&model, &short, &options),
+            count_streamed(&model, &long, &options),
+        );
+        println!(
+            "DAS3 with dynamics, {activation_search:?}: {a} allocations for {} samples, {b} for {}",
+            short.samples(),
+            long.samples()
+        );
+        assert!(
+            b <= a + 20,
+            "{activation_search:?}: {a} -> {b} allocations for five times the samples"
+        );
+    }
+}

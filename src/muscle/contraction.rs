@@ -790,18 +790,14 @@ impl ContractionStep {
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"));
         let mut steps = grid.len() as u64;
         let (end, worst) = match integrating {
-            Integrator::KuttaMerson => {
-                let mut y = [self.start_length];
-                let worst = integrator
-                    .integrate_on_grid(
-                        |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
-                        0.0,
-                        grid,
-                        &mut y,
-                    )
-                    .map_err(failed)?;
-                (y[0], worst)
-            }
+            Integrator::KuttaMerson => integrator
+                .integrate_scalar_on_grid(
+                    |t, y| muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y),
+                    0.0,
+                    grid,
+                    self.start_length,
+                )
+                .map_err(failed)?,
             Integrator::Exponential => {
                 let (linearised, value) = self.equation(muscle, active_state);
                 fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)

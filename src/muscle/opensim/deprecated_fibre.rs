@@ -228,8 +228,14 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
 
     /// (cos(alpha), normalised tendon force) at `length` and `fiber_length` (m).
     fn tendon_state(&self, length: f64, fiber_length: f64) -> (f64, f64) {
+        self.tendon_state_at(length, fiber_length, self.cos(fiber_length))
+    }
+
+    /// [`DeprecatedFibre::tendon_state`] with cos(alpha) = `cos` given: inlined with a literal
+    /// 1 (no pennation), the products and quotients by it fold away, the same bits.
+    #[inline(always)]
+    fn tendon_state_at(&self, length: f64, fiber_length: f64, cos: f64) -> (f64, f64) {
         let lopt = self.optimal_fiber_length;
-        let cos = self.cos(fiber_length);
         let tendon = length / lopt - fiber_length / lopt * cos;
         let rest = self.tendon_slack_length / lopt;
         (cos, self.curves.tendon((tendon - rest) / rest))
@@ -245,6 +251,29 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
 }
 
 impl<C: DeprecatedCurves> DeprecatedFibre<C> {
+    /// [`FibreTendon::fiber_velocity`] with cos(alpha) = `cos` given (see
+    /// [`DeprecatedFibre::tendon_state_at`]).
+    #[inline(always)]
+    fn fiber_velocity_at(&self, activation: f64, length: f64, fiber_length: f64, cos: f64) -> f64 {
+        let lopt = self.optimal_fiber_length;
+        let (cos, fse) = self.tendon_state_at(length, fiber_length, cos);
+        let l = fiber_length / lopt;
+        if cos.abs() <= ROUNDOFF {
+            if fse.abs() <= ROUNDOFF {
+                return 0.0;
+            }
+            // OpenSim's estimate (its normalised length less the slack length in m, as written)
+            let h = length / lopt - self.tendon_slack_length;
+            let estimate = h.hypot(self.width()) / lopt;
+            let new_cos = deprecated_pennation_angle(estimate, 1.0, self.pennation_angle_at_optimal).cos();
+            // the lengthening speed is not known here: the fibre is taken still
+            return self.curves.upright_fiber_velocity(0.0, new_cos, activation, lopt);
+        }
+        let force = fse / cos - self.curves.passive(l);
+        self.curves
+            .fiber_velocity(activation, self.curves.active(l), force, lopt)
+    }
+
     /// [`FibreTendon::fiber_velocity`] (the same bits) with its derivatives by the fibre
     /// length (1/s) and by the activation (m/s), where the curves give their slopes: the
     /// chain rule through the pennation (d cos(alpha)/dl_ce = s^2 / (l_ce cos(alpha)),
@@ -337,23 +366,11 @@ impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
     }
 
     fn fiber_velocity(&self, activation: f64, length: f64, fiber_length: f64) -> f64 {
-        let lopt = self.optimal_fiber_length;
-        let (cos, fse) = self.tendon_state(length, fiber_length);
-        let l = fiber_length / lopt;
-        if cos.abs() <= ROUNDOFF {
-            if fse.abs() <= ROUNDOFF {
-                return 0.0;
-            }
-            // OpenSim's estimate (its normalised length less the slack length in m, as written)
-            let h = length / lopt - self.tendon_slack_length;
-            let estimate = h.hypot(self.width()) / lopt;
-            let new_cos = deprecated_pennation_angle(estimate, 1.0, self.pennation_angle_at_optimal).cos();
-            // the lengthening speed is not known here: the fibre is taken still
-            return self.curves.upright_fiber_velocity(0.0, new_cos, activation, lopt);
+        if self.pennation_angle_at_optimal == 0.0 {
+            self.fiber_velocity_at(activation, length, fiber_length, 1.0)
+        } else {
+            self.fiber_velocity_at(activation, length, fiber_length, self.cos(fiber_length))
         }
-        let force = fse / cos - self.curves.passive(l);
-        self.curves
-            .fiber_velocity(activation, self.curves.active(l), force, lopt)
     }
 
     fn tendon_force(&self, length: f64, fiber_length: f64) -> f64 {
