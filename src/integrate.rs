@@ -51,6 +51,9 @@ pub struct Steps {
     pub rejected: usize,
 }
 
+/// The end of a replay and its largest error ratio, or Err(()) where the end is not finite.
+pub type Replayed = std::result::Result<(f64, f64), ()>;
+
 /// Kutta-Merson integrator with its work memory (sized once for `n` states).
 #[derive(Debug, Clone)]
 pub struct KuttaMerson {
@@ -170,6 +173,111 @@ impl KuttaMerson {
         }
     }
 
+    /// For one state: [`KuttaMerson::integrate_recording`] of `f` from (`t0`, `y`) to `t1`
+    /// (starting with step `h0`) into `points`, and at once [`KuttaMerson::integrate_on_grid`]
+    /// of `g` from (`t0`, `z`) on the points it records, each replayed step's stages
+    /// interleaved with those of the next recorded step's attempt: the two right-hand sides'
+    /// evaluations are independent chains of divisions and square roots, which the processor
+    /// then overlaps. The same operations, so the same bits, as the two calls one after the
+    /// other. Returns f's end and steps, and g's end and largest error ratio (Err(()) where g's
+    /// end is not finite, as `integrate_on_grid`'s error); an error where f's integration
+    /// fails.
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_recording_with_replay<F, G>(
+        &mut self,
+        mut f: F,
+        mut g: G,
+        t0: f64,
+        t1: f64,
+        y: f64,
+        z: f64,
+        h0: f64,
+        points: &mut Vec<f64>,
+    ) -> Result<(f64, Steps, Replayed)>
+    where
+        F: FnMut(f64, f64) -> f64,
+        G: FnMut(f64, f64) -> f64,
+    {
+        let tol = self.tol;
+        // `step`'s error ratio for one state
+        let ratio_of = |y: f64, next: f64, err: f64| {
+            let scale = tol.abs_tol + tol.rel_tol * y.abs().max(next.abs());
+            let ratio = 0.0_f64.max(err.abs() / scale);
+            if next.is_finite() && err.is_finite() && ratio.is_finite() {
+                ratio
+            } else {
+                1e10
+            }
+        };
+        let replayed = |z: f64, worst: f64| if z.is_finite() { Ok((z, worst)) } else { Err(()) };
+        let span = t1 - t0;
+        let mut steps = Steps::default();
+        let (mut tz, mut z, mut worst) = (t0, z, 0.0_f64);
+        if span <= 0.0 {
+            return Ok((y, steps, replayed(z, worst)));
+        }
+        let (mut t, mut y) = (t0, y);
+        let mut h = if h0 > 0.0 { h0.min(span) } else { span / 8.0 };
+        let mut k1 = f(t, y);
+        // the recorded point g's replay has still to reach
+        let mut pending: Option<f64> = None;
+        loop {
+            let remaining = t1 - t;
+            let last = h >= remaining * (1.0 - 1e-12);
+            let t_next = if last { t1 } else { t + h };
+            h = t_next - t;
+            let (next, err) = if let Some(p) = pending.take() {
+                let hz = p - tz;
+                let (c, (next, err)) = two_steps(&mut g, &mut f, (tz, hz, z), (t, h, y, k1));
+                worst = worst.max(ratio_of(z, c.0, c.1));
+                (tz, z) = (p, c.0);
+                (next, err)
+            } else {
+                one_step(&mut f, t, h, y, k1)
+            };
+            let ratio = ratio_of(y, next, err);
+            if ratio <= 1.0 {
+                t = t_next;
+                y = next;
+                steps.accepted += 1;
+                points.push(t);
+                pending = Some(t);
+                let grow = if ratio == 0.0 {
+                    4.0
+                } else {
+                    (0.9 * ratio.powf(-0.2)).min(4.0)
+                };
+                let proposed = h * grow.max(1.0);
+                if last {
+                    self.last_step = proposed;
+                    let hz = t - tz;
+                    let l1 = g(tz, z);
+                    let (next, err) = one_step(&mut g, tz, hz, z, l1);
+                    worst = worst.max(ratio_of(z, next, err));
+                    return Ok((y, steps, replayed(next, worst)));
+                }
+                h = proposed;
+                k1 = f(t, y);
+            } else {
+                steps.rejected += 1;
+                h *= (0.9 * ratio.powf(-0.25)).max(0.1);
+                if h < self.tol.min_step {
+                    return Err(Error::invalid(format!(
+                        "the integration failed at t = {t:.6} s: the step fell below {:.1e} s \
+                         (a state is not finite or the equations are too stiff)",
+                        self.tol.min_step
+                    )));
+                }
+            }
+            if steps.accepted + steps.rejected > self.tol.max_steps {
+                return Err(Error::invalid(format!(
+                    "the integration failed at t = {t:.6} s: more than {} steps",
+                    self.tol.max_steps
+                )));
+            }
+        }
+    }
+
     /// One Kutta-Merson step of size `h` from (t, y) with k1 = f(t, y) already in `self.k[0]`;
     /// the result is left in `self.next`. Returns the error estimate over the tolerance.
     fn step<F>(&mut self, f: &mut F, t: f64, h: f64, y: &[f64]) -> f64
@@ -280,9 +388,105 @@ impl KuttaMerson {
     }
 }
 
+/// One Kutta-Merson step of one state from (t, y) by h with k1 = f(t, y) given: (next, error
+/// estimate), `KuttaMerson::step`'s operations.
+#[inline(always)]
+fn one_step(f: &mut impl FnMut(f64, f64) -> f64, t: f64, h: f64, y: f64, k1: f64) -> (f64, f64) {
+    let k2 = f(t + h / 3.0, y + h * k1 / 3.0);
+    let k3 = f(t + h / 3.0, y + h * (k1 + k2) / 6.0);
+    let k4 = f(t + h / 2.0, y + h * (k1 + 3.0 * k3) / 8.0);
+    let k5 = f(t + h, y + h * (k1 - 3.0 * k3 + 4.0 * k4) / 2.0);
+    (
+        y + h * (k1 + 4.0 * k4 + k5) / 6.0,
+        h * (2.0 * k1 - 9.0 * k3 + 8.0 * k4 - k5) / 30.0,
+    )
+}
+
+/// [`one_step`] of `g` from (t, h, y) (its k1 evaluated here) and of `f` from (s, k, x, k1),
+/// stage by stage interleaved: ((g's next, error), (f's next, error)).
+#[inline(always)]
+fn two_steps(
+    g: &mut impl FnMut(f64, f64) -> f64,
+    f: &mut impl FnMut(f64, f64) -> f64,
+    (t, h, y): (f64, f64, f64),
+    (s, k, x, l1): (f64, f64, f64, f64),
+) -> ((f64, f64), (f64, f64)) {
+    let k1 = g(t, y);
+    let k2 = g(t + h / 3.0, y + h * k1 / 3.0);
+    let l2 = f(s + k / 3.0, x + k * l1 / 3.0);
+    let k3 = g(t + h / 3.0, y + h * (k1 + k2) / 6.0);
+    let l3 = f(s + k / 3.0, x + k * (l1 + l2) / 6.0);
+    let k4 = g(t + h / 2.0, y + h * (k1 + 3.0 * k3) / 8.0);
+    let l4 = f(s + k / 2.0, x + k * (l1 + 3.0 * l3) / 8.0);
+    let k5 = g(t + h, y + h * (k1 - 3.0 * k3 + 4.0 * k4) / 2.0);
+    let l5 = f(s + k, x + k * (l1 - 3.0 * l3 + 4.0 * l4) / 2.0);
+    (
+        (
+            y + h * (k1 + 4.0 * k4 + k5) / 6.0,
+            h * (2.0 * k1 - 9.0 * k3 + 8.0 * k4 - k5) / 30.0,
+        ),
+        (
+            x + k * (l1 + 4.0 * l4 + l5) / 6.0,
+            k * (2.0 * l1 - 9.0 * l3 + 8.0 * l4 - l5) / 30.0,
+        ),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The recording with an interleaved replay is the two calls one after the other, bit for
+    /// bit: f's end, steps and grid, g's end and error ratio; on a stiff nonlinear equation
+    /// whose replay at another parameter needs finer steps (ratios above 1) and one whose
+    /// replay leaves the finite numbers.
+    #[test]
+    fn the_interleaved_replay_is_the_recording_and_the_replay() {
+        let f = |c: f64| move |t: f64, y: f64| -c * (y - t.sin()) * (1.0 + y * y) + 0.1 * t;
+        let g_blows = |t: f64, y: f64| 1e3 * y * y + t;
+        for (cf, cg, y0, z0) in [
+            (300.0, 40.0, 0.3, -0.2),
+            (40.0, 3000.0, 1.5, 0.2),
+            (300.0, 300.0, 0.3, 0.3),
+        ] {
+            let mut km = KuttaMerson::new(1, Tolerances::default());
+            let mut grid = Vec::new();
+            let mut y = [y0];
+            let steps = km
+                .integrate_recording(
+                    |t, y, d| d[0] = f(cf)(t, y[0]),
+                    0.0,
+                    0.05,
+                    &mut y,
+                    0.05 / 8.0,
+                    &mut grid,
+                )
+                .unwrap();
+            let mut z = [z0];
+            let replay = km.integrate_on_grid(|t, y, d| d[0] = f(cg)(t, y[0]), 0.0, &grid, &mut z);
+            let mut fused_grid = Vec::new();
+            let (end, fused_steps, fused) = km
+                .integrate_recording_with_replay(f(cf), f(cg), 0.0, 0.05, y0, z0, 0.05 / 8.0, &mut fused_grid)
+                .unwrap();
+            assert_eq!((end.to_bits(), fused_steps), (y[0].to_bits(), steps));
+            assert_eq!(fused_grid, grid);
+            let (z_end, worst) = fused.unwrap();
+            assert_eq!(
+                (z_end.to_bits(), worst.to_bits()),
+                (z[0].to_bits(), replay.unwrap().to_bits())
+            );
+            // a replay that blows up is an error in both
+            let mut w = [z0 + 1.0];
+            assert!(km
+                .integrate_on_grid(|t, y, d| d[0] = g_blows(t, y[0]), 0.0, &grid, &mut w)
+                .is_err());
+            let mut other = Vec::new();
+            let (_, _, blown) = km
+                .integrate_recording_with_replay(f(cf), g_blows, 0.0, 0.05, y0, z0 + 1.0, 0.05 / 8.0, &mut other)
+                .unwrap();
+            assert!(blown.is_err());
+        }
+    }
 
     /// The scalar replay is the slices' bit for bit: end and error ratio, on a recorded grid and
     /// a coarse one (ratios above 1), for a stiff nonlinear equation.

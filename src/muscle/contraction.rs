@@ -418,8 +418,13 @@ impl ContractionStep {
             10.0
         };
         work.grid.clear();
-        let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
-        if let Ok((lower, worst)) = self.replay(muscle, a_lo, work, counters) {
+        let (upper, replayed) = if work.integrating == Integrator::KuttaMerson {
+            self.adaptive_with_replay(muscle, a_hi, a_lo, work, counters)?
+        } else {
+            let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
+            (upper, self.replay(muscle, a_lo, work, counters))
+        };
+        if let Ok((lower, worst)) = replayed {
             if worst <= replay_allowance {
                 return Ok((lower, upper));
             }
@@ -657,6 +662,50 @@ impl ContractionStep {
         };
         counters.simulations += 1;
         Ok((end, muscle.force_at(l1, end)))
+    }
+
+    /// Kutta-Merson's [`ContractionStep::adaptive`] simulation at `a` (recording `work.grid`)
+    /// and [`ContractionStep::replay`] at `b` on that grid, in one pass with their steps
+    /// interleaved ([`KuttaMerson::integrate_recording_with_replay`]: the same bits and counts
+    /// as the two calls one after the other).
+    #[allow(clippy::type_complexity)]
+    fn adaptive_with_replay<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a: f64,
+        b: f64,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<((f64, f64), Result<((f64, f64), f64)>)> {
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let velocity = |a: f64| move |t: f64, y: f64| muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y);
+        let (end, steps, replayed) = work
+            .integrator
+            .integrate_recording_with_replay(
+                velocity(a),
+                velocity(b),
+                0.0,
+                dt,
+                self.start_length,
+                self.start_length,
+                dt / 8.0,
+                &mut work.grid,
+            )
+            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
+        counters.integration_steps += (steps.accepted + steps.rejected) as u64;
+        counters.simulations += 1;
+        let replayed = match replayed {
+            Ok((end, worst)) => {
+                counters.integration_steps += work.grid.len() as u64;
+                counters.simulations += 1;
+                Ok(((end, muscle.force_at(l1, end)), worst))
+            }
+            Err(()) => Err(Error::invalid(format!(
+                "CE/SE simulation with A = {b:.6}: the integration on a fixed grid gave a non-finite state"
+            ))),
+        };
+        Ok(((end, muscle.force_at(l1, end)), replayed))
     }
 
     /// dl_ce/dt at (t, l_ce) with A held at `a`: linearised, and alone.
