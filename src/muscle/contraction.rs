@@ -220,7 +220,9 @@ pub enum ActivationSearch {
     /// tests/opensim_stages.rs), but on DAS3's motions F(A) on the interval's grid is noisy at
     /// up to 1e-6 relative (steps beyond Kutta-Merson's stability limit on the stiff tendons:
     /// h df/dl_ce down to -9), the two searches end at different points of that noise, and the
-    /// solve carries the difference on (docs/performance.md, "DAS3: the active-state search").
+    /// solve amplifies the difference (forces: 99th percentile 1e-4 over the anteflexion; the
+    /// secant against itself at another tolerance 4e-6; docs/performance.md, "DAS3: the
+    /// active-state search and the cost of an evaluation").
     Newton,
 }
 
