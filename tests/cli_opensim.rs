@@ -117,3 +117,42 @@ fn unsupported_parts_stop_the_import_unless_skipped() {
     assert!(text(&out).contains("warning: skipped"), "{}", text(&out));
     assert!(ron.exists());
 }
+
+/// `solve --search newton|secant` reaches the OpenSim muscles' active-state search: on the first
+/// 0.1 s of DAS3's anteflexion the Newton search reports fewer CE/SE simulations per search
+/// than the default secant, and an unknown search is refused.
+#[test]
+fn the_search_option_reaches_the_opensim_muscles() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = root.join("models/das3/das3_shoulder.ron");
+    let motion = root.join("models/das3/anteflexion.mot");
+    let per_search = |search: &str| {
+        let out = temp(&format!("das3_{search}.csv"));
+        let o = run(&[
+            "solve",
+            model.to_str().unwrap(),
+            motion.to_str().unwrap(),
+            "--smooth",
+            "spline",
+            "--lambda",
+            "1e-12",
+            "--end",
+            "0.1",
+            "--search",
+            search,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let t = text(&o);
+        let line = t
+            .lines()
+            .find(|l| l.starts_with("active-state search"))
+            .unwrap_or_else(|| panic!("{t}"));
+        line.split_whitespace().nth(2).unwrap().parse::<f64>().unwrap()
+    };
+    let (secant, newton) = (per_search("secant"), per_search("newton"));
+    assert!(newton < 0.7 * secant, "newton {newton} against secant {secant}");
+    let refused = run(&["solve", "x.ron", "y.csv", "--search", "bisection", "-o", "z.csv"]);
+    assert!(!refused.status.success());
+}
