@@ -415,7 +415,13 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
             NewtonOutcome::NotApplicable
         } else {
             let start = work.recent.extrapolated(history_activation, history_fibre);
-            newton_search(&step, &fibre, force, lower, upper, start, work, counters)?
+            // a simulation that fails inside the search leaves it to the secant (and its
+            // bisection), as before
+            newton_search(&step, &fibre, force, lower, upper, start, work, counters).unwrap_or(NewtonOutcome::Failed {
+                lower,
+                upper,
+                iterations: 0,
+            })
         };
         let (newton_iterations, found) = match newton {
             NewtonOutcome::Found(found) => (0, Ok(found)),
