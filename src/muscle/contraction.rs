@@ -33,6 +33,41 @@ pub trait ContractileElement {
         let _ = active_state;
         None
     }
+
+    /// dl_ce/dt (m/s) as [`ContractileElement::contractile_velocity`] (the same bits), with its
+    /// derivatives by `contractile_length` (1/s) and by `active_state` (m/s), where the element
+    /// gives them analytically: what [`ContractionStep::simulate_sensitive`] carries through
+    /// the steps. None (the default): no sensitivity, the search takes the secant.
+    fn contractile_velocity_sensitivities(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+    ) -> Option<[f64; 3]> {
+        let _ = (active_state, length, contractile_length);
+        None
+    }
+
+    /// [`ContractileElement::force_at`] (the same bits) and its derivative by
+    /// `contractile_length` (N/m), where the element gives it analytically (else None).
+    fn force_and_slope_at(&self, length: f64, contractile_length: f64) -> Option<(f64, f64)> {
+        let _ = (length, contractile_length);
+        None
+    }
+}
+
+/// A simulation on the interval's grid with its sensitivity to the held active state
+/// ([`ContractionStep::simulate_sensitive`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensitive {
+    /// l_ce at the end (m): the bits of [`ContractionStep::simulate`].
+    pub contractile_length: f64,
+    /// F at the end (N): the bits of [`ContractionStep::simulate`].
+    pub force: f64,
+    /// dl_ce/dA at the end (m).
+    pub length_slope: f64,
+    /// dF/dA at the end (N).
+    pub force_slope: f64,
 }
 
 /// dl_ce/dt = v(F_se(l_m - l_ce) / F_iso): a CE whose velocity depends on the SE stretch
@@ -167,6 +202,28 @@ pub enum ContractionMethod {
     /// cost, and the kink of their force-velocity relation at zero velocity defeats both
     /// methods' error estimates.
     Sdirk,
+}
+
+/// How OpenSim's muscles search the active state whose simulation ends at the chosen force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ActivationSearch {
+    /// The bracketed secant on F(A) between the bounds, to 1e-13 in A (4.5-4.6 CE/SE
+    /// simulations per search on DAS3's bundled motions). The default.
+    #[default]
+    Secant,
+    /// Newton's method on dF/dA from the sensitivity dl_ce/dA carried through the same
+    /// Kutta-Merson steps ([`ContractionStep::simulate_sensitive`]), kept in the bracket of
+    /// the bounds and started from the active state extrapolated from the last three
+    /// inversions (2.5 simulations per search on DAS3), where the fibre gives analytic
+    /// derivatives (Schutte's deprecated fibre); elsewhere as the secant. Not the default: it
+    /// finds the same active state on single intervals (to 1.6e-12, the secant 1.8e-12,
+    /// tests/opensim_stages.rs), but on DAS3's motions F(A) on the interval's grid is noisy at
+    /// up to 1e-6 relative (steps beyond Kutta-Merson's stability limit on the stiff tendons:
+    /// h df/dl_ce down to -9), the two searches end at different points of that noise, and the
+    /// solve amplifies the difference (forces: 99th percentile 1e-4 over the anteflexion; the
+    /// secant against itself at another tolerance 4e-6; docs/performance.md, "DAS3: the
+    /// active-state search and the cost of an evaluation").
+    Newton,
 }
 
 /// Local error estimate per step (m of l_ce) allowed to [`ContractionMethod::Sdirk`]: what the
@@ -363,8 +420,13 @@ impl ContractionStep {
             10.0
         };
         work.grid.clear();
-        let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
-        if let Ok((lower, worst)) = self.replay(muscle, a_lo, work, counters) {
+        let (upper, replayed) = if work.integrating == Integrator::KuttaMerson {
+            self.adaptive_with_replay(muscle, a_hi, a_lo, work, counters)?
+        } else {
+            let upper = self.adaptive(muscle, a_hi, work, counters, false)?;
+            (upper, self.replay(muscle, a_lo, work, counters))
+        };
+        if let Ok((lower, worst)) = replayed {
             if worst <= replay_allowance {
                 return Ok((lower, upper));
             }
@@ -604,6 +666,50 @@ impl ContractionStep {
         Ok((end, muscle.force_at(l1, end)))
     }
 
+    /// Kutta-Merson's [`ContractionStep::adaptive`] simulation at `a` (recording `work.grid`)
+    /// and [`ContractionStep::replay`] at `b` on that grid, in one pass with their steps
+    /// interleaved ([`KuttaMerson::integrate_recording_with_replay`]: the same bits and counts
+    /// as the two calls one after the other).
+    #[allow(clippy::type_complexity)]
+    fn adaptive_with_replay<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a: f64,
+        b: f64,
+        work: &mut ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<((f64, f64), Result<((f64, f64), f64)>)> {
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let velocity = |a: f64| move |t: f64, y: f64| muscle.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y);
+        let (end, steps, replayed) = work
+            .integrator
+            .integrate_recording_with_replay(
+                velocity(a),
+                velocity(b),
+                0.0,
+                dt,
+                self.start_length,
+                self.start_length,
+                dt / 8.0,
+                &mut work.grid,
+            )
+            .map_err(|e| Error::invalid(format!("CE/SE simulation with A = {a:.6}: {e}")))?;
+        counters.integration_steps += (steps.accepted + steps.rejected) as u64;
+        counters.simulations += 1;
+        let replayed = match replayed {
+            Ok((end, worst)) => {
+                counters.integration_steps += work.grid.len() as u64;
+                counters.simulations += 1;
+                Ok(((end, muscle.force_at(l1, end)), worst))
+            }
+            Err(()) => Err(Error::invalid(format!(
+                "CE/SE simulation with A = {b:.6}: the integration on a fixed grid gave a non-finite state"
+            ))),
+        };
+        Ok(((end, muscle.force_at(l1, end)), replayed))
+    }
+
     /// dl_ce/dt at (t, l_ce) with A held at `a`: linearised, and alone.
     fn equation<'a, C: ContractileElement + ?Sized>(
         &self,
@@ -640,6 +746,80 @@ impl ContractionStep {
         self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
     }
 
+    /// [`ContractionStep::simulate`] on a Kutta-Merson grid with the end's sensitivity to the
+    /// active state: the variational equation d/dt (dl_ce/dA) = f_l dl_ce/dA + f_A carried
+    /// through the same steps, each stage's derivative at that stage's state, which is the
+    /// exact derivative of the discrete steps (F(A) on the grid is smooth where f is, and
+    /// l_ce and F are the bits of [`ContractionStep::simulate`]). None where it does not apply:
+    /// the interval is not integrated by Kutta-Merson on a grid, or the element gives no
+    /// analytic derivatives.
+    pub fn simulate_sensitive<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        active_state: f64,
+        work: &ContractionWork,
+        counters: &mut MuscleCounters,
+    ) -> Result<Option<Sensitive>> {
+        if work.nodes > 0 || work.integrating != Integrator::KuttaMerson || work.grid.is_empty() {
+            return Ok(None);
+        }
+        let [l0, l1] = self.lengths;
+        let dt = self.dt;
+        let a = active_state;
+        let f = |t: f64, y: f64| muscle.contractile_velocity_sensitivities(a, l0 + (l1 - l0) * (t / dt), y);
+        let (mut t, mut y, mut s) = (0.0, self.start_length, 0.0);
+        // KuttaMerson::step's stages, operation for operation on l_ce
+        for &p in &work.grid {
+            let h = p - t;
+            let Some([k1, j1, g1]) = f(t, y) else {
+                return Ok(None);
+            };
+            let q1 = j1 * s + g1;
+            let (y2, s2) = (y + h * k1 / 3.0, s + h * q1 / 3.0);
+            let Some([k2, j2, g2]) = f(t + h / 3.0, y2) else {
+                return Ok(None);
+            };
+            let q2 = j2 * s2 + g2;
+            let (y3, s3) = (y + h * (k1 + k2) / 6.0, s + h * (q1 + q2) / 6.0);
+            let Some([k3, j3, g3]) = f(t + h / 3.0, y3) else {
+                return Ok(None);
+            };
+            let q3 = j3 * s3 + g3;
+            let (y4, s4) = (y + h * (k1 + 3.0 * k3) / 8.0, s + h * (q1 + 3.0 * q3) / 8.0);
+            let Some([k4, j4, g4]) = f(t + h / 2.0, y4) else {
+                return Ok(None);
+            };
+            let q4 = j4 * s4 + g4;
+            let (y5, s5) = (
+                y + h * (k1 - 3.0 * k3 + 4.0 * k4) / 2.0,
+                s + h * (q1 - 3.0 * q3 + 4.0 * q4) / 2.0,
+            );
+            let Some([k5, j5, g5]) = f(t + h, y5) else {
+                return Ok(None);
+            };
+            let q5 = j5 * s5 + g5;
+            y += h * (k1 + 4.0 * k4 + k5) / 6.0;
+            s += h * (q1 + 4.0 * q4 + q5) / 6.0;
+            t = p;
+        }
+        counters.integration_steps += work.grid.len() as u64;
+        counters.simulations += 1;
+        if !y.is_finite() {
+            return Err(Error::invalid(format!(
+                "CE/SE simulation with A = {a:.6}: the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+            )));
+        }
+        let Some((force, by_length)) = muscle.force_and_slope_at(l1, y) else {
+            return Ok(None);
+        };
+        Ok(Some(Sensitive {
+            contractile_length: y,
+            force,
+            length_slope: s,
+            force_slope: by_length * s,
+        }))
+    }
+
     /// A simulation on `work.grid`, with the largest error estimate over the tolerance.
     fn replay<C: ContractileElement + ?Sized>(
         &self,
@@ -661,18 +841,14 @@ impl ContractionStep {
         let failed = |e: Error| Error::invalid(format!("CE/SE simulation with A = {active_state:.6}: {e}"));
         let mut steps = grid.len() as u64;
         let (end, worst) = match integrating {
-            Integrator::KuttaMerson => {
-                let mut y = [self.start_length];
-                let worst = integrator
-                    .integrate_on_grid(
-                        |t, y, d| d[0] = muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y[0]),
-                        0.0,
-                        grid,
-                        &mut y,
-                    )
-                    .map_err(failed)?;
-                (y[0], worst)
-            }
+            Integrator::KuttaMerson => integrator
+                .integrate_scalar_on_grid(
+                    |t, y| muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y),
+                    0.0,
+                    grid,
+                    self.start_length,
+                )
+                .map_err(failed)?,
             Integrator::Exponential => {
                 let (linearised, value) = self.equation(muscle, active_state);
                 fast.integrate_on_grid(linearised, value, 0.0, grid, self.start_length)
