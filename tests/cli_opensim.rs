@@ -119,15 +119,16 @@ fn unsupported_parts_stop_the_import_unless_skipped() {
 }
 
 /// `solve --search newton|secant` reaches the OpenSim muscles' active-state search: on the first
-/// 0.1 s of DAS3's anteflexion the Newton search reports fewer CE/SE simulations per search
-/// than the default secant, and an unknown search is refused.
+/// 0.1 s of DAS3's anteflexion with the paper's discrete analogue the Newton search reports
+/// fewer CE/SE simulations per search than the default secant; with the bundled path analogue
+/// (no sensitivity along the path) both search by the secant; an unknown search is refused.
 #[test]
 fn the_search_option_reaches_the_opensim_muscles() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model = root.join("models/das3/das3_shoulder.ron");
     let motion = root.join("models/das3/anteflexion.mot");
-    let per_search = |search: &str| {
-        let out = temp(&format!("das3_{search}.csv"));
+    let per_search = |search: &str, discrete: &str| {
+        let out = temp(&format!("das3_{search}_{discrete}.csv"));
         let o = run(&[
             "solve",
             model.to_str().unwrap(),
@@ -140,6 +141,8 @@ fn the_search_option_reaches_the_opensim_muscles() {
             "0.1",
             "--search",
             search,
+            "--discrete",
+            discrete,
             "-o",
             out.to_str().unwrap(),
         ]);
@@ -151,8 +154,10 @@ fn the_search_option_reaches_the_opensim_muscles() {
             .unwrap_or_else(|| panic!("{t}"));
         line.split_whitespace().nth(2).unwrap().parse::<f64>().unwrap()
     };
-    let (secant, newton) = (per_search("secant"), per_search("newton"));
+    let (secant, newton) = (per_search("secant", "paper"), per_search("newton", "paper"));
     assert!(newton < 0.7 * secant, "newton {newton} against secant {secant}");
+    let (secant, newton) = (per_search("secant", "path"), per_search("newton", "path"));
+    assert_eq!(newton, secant, "along the path both take the secant");
     let refused = run(&["solve", "x.ron", "y.csv", "--search", "bisection", "-o", "z.csv"]);
     assert!(!refused.status.success());
 }

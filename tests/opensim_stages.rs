@@ -601,8 +601,9 @@ fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_sec
 }
 
 /// The Newton search on DAS3's bundled anteflexion (the first 0.2 s, 21 samples, 138 Schutte
-/// elements): the same statuses, about half the secant's CE/SE simulations per search, and
-/// forces that match the secant's to 1e-8 at nine in ten muscle-samples. Not everywhere to
+/// elements, the paper's discrete analogue): the same statuses, about half the secant's CE/SE
+/// simulations per search, and forces that match the secant's to 1e-8 at nine in ten
+/// muscle-samples. Not everywhere to
 /// 1e-8: F(A) on an interval's Kutta-Merson grid is noisy at up to 1e-6 relative where the
 /// steps pass the method's stability limit on a stiff tendon (brachialis_7 here), each search
 /// ends at another point of that noise, and the next samples' bounds carry it on (the secant
@@ -612,7 +613,13 @@ fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_sec
 fn on_das3_the_newton_search_halves_the_simulations_and_keeps_the_forces_to_the_noise() {
     use myoinverse::muscle::ActivationSearch;
     use myoinverse::shoulder;
-    let model = shoulder::shoulder().unwrap();
+    // the paper's discrete analogue: along the bundled path analogue there is no sensitivity
+    // (both searches take the secant there)
+    let model = Model::load_with_discrete(
+        "models/das3/das3_shoulder.ron",
+        myoinverse::muscle::DiscreteAnalogue::Paper,
+    )
+    .unwrap();
     let motion = shoulder::anteflexion(&model).unwrap();
     let motion = motion.window(Some(0.0), Some(0.2)).unwrap();
     let run = |activation_search| {
