@@ -193,7 +193,9 @@ pub struct AlongPath<'a, C: ContractileElement + ?Sized> {
     /// l_m at the interval's start and end (m).
     lengths: [f64; 2],
     dt: f64,
-    last: Cell<Option<ActiveStatePath>>,
+    /// The last two paths built and which one to replace next: the bounds' two simulations
+    /// run interleaved, stage by stage, with two middles (one entry would rebuild every time).
+    last: Cell<([Option<ActiveStatePath>; 2], usize)>,
 }
 
 impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
@@ -213,7 +215,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
                 history: [excitation, active_state],
                 lengths: step.lengths,
                 dt: step.dt,
-                last: Cell::new(None),
+                last: Cell::new(([None, None], 0)),
             },
             ContractionStep {
                 lengths: [0.0, step.dt],
@@ -223,14 +225,14 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
     }
 
     fn path(&self, middle: f64) -> ActiveStatePath {
-        match self.last.get() {
-            Some(p) if p.middle.to_bits() == middle.to_bits() => p,
-            _ => {
-                let p = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
-                self.last.set(Some(p));
-                p
-            }
+        let (mut paths, next) = self.last.get();
+        if let Some(p) = paths.iter().flatten().find(|p| p.middle.to_bits() == middle.to_bits()) {
+            return *p;
         }
+        let p = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
+        paths[next] = Some(p);
+        self.last.set((paths, 1 - next));
+        p
     }
 
     fn length(&self, t: f64) -> f64 {
