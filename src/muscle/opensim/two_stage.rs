@@ -169,6 +169,9 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
 
 /// The fibre-tendon system as an interval's simulation sees it: the activation held, or along
 /// its path over the interval ([`ActivationStages::along_path`]).
+// one per muscle and interval, on the stack: boxing the path (its two cached A paths) would
+// allocate in the per-sample loop, which tests/allocations.rs forbids
+#[allow(clippy::large_enum_variant)]
 enum Fibre<'a, F: FibreTendon> {
     Held(&'a Contraction<'a, F>),
     Path(AlongPath<'a, Contraction<'a, F>>),
