@@ -63,7 +63,7 @@ impl dyn Criterion + '_ {
         form
     }
 
-    /// Overwrites `form`'s numbers with this sample's (a form from [`Self::conic_form`]).
+    /// Overwrites `form`'s numbers with this sample's (a form declared by [`Criterion::declare`]).
     pub fn fill_sample(&self, muscles: &[MuscleTerms], form: &mut ConicForm) {
         form.begin_sample();
         self.fill(muscles, 1.0, form);

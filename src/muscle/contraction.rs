@@ -194,7 +194,7 @@ pub enum ContractionMethod {
     #[default]
     StretchQuadrature,
     /// Hairer and Wanner's SDIRK4 ([`Sdirk`]: L-stable, stiffly accurate, order four, each
-    /// stage one scalar equation solved by secant steps) to [`IMPLICIT_LENGTH_TOLERANCE`]
+    /// stage one scalar equation solved by secant steps) to `IMPLICIT_LENGTH_TOLERANCE`
     /// per step, adaptive at the bounds and replayed on their grid by the search, for every
     /// element. Not a default: on OpenSim's fibres it takes more evaluations than Kutta-Merson
     /// and misses fine steps by as much (docs/performance.md, "An implicit integrator for

@@ -157,7 +157,7 @@ impl SeriesElastic for ExponentialSeriesElastic {
         Some([0.0, f64::INFINITY])
     }
 
-    /// On the exponential, all at once through a polynomial expm1 ([`expm1_lanes`]) that the
+    /// On the exponential, all at once through a polynomial expm1 (`expm1_lanes`) that the
     /// compiler vectorises (libm's is a call per point); elsewhere one by one.
     fn force_differences(&self, stretch: f64, force: f64, changes: &[f64], out: &mut [f64]) {
         let k = self.rate;

@@ -128,7 +128,7 @@ impl ForceVelocity for TangentForceVelocity {
         }
     }
 
-    /// All on the tangent: the addition formula through a polynomial tangent ([`tan_lanes`])
+    /// All on the tangent: the addition formula through a polynomial tangent (`tan_lanes`)
     /// that the compiler vectorises; else one by one.
     fn velocity_differences(&self, fr: f64, velocity: f64, changes: &[f64], out: &mut [f64]) {
         let inside = |f: f64| (0.0..=self.force_high()).contains(&f);
