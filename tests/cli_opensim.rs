@@ -119,9 +119,9 @@ fn unsupported_parts_stop_the_import_unless_skipped() {
 }
 
 /// `solve --search newton|secant` reaches the OpenSim muscles' active-state search: on the first
-/// 0.1 s of DAS3's anteflexion with the paper's discrete analogue the Newton search reports
-/// fewer CE/SE simulations per search than the default secant; with the bundled path analogue
-/// (no sensitivity along the path) both search by the secant; an unknown search is refused.
+/// 0.1 s of DAS3's anteflexion, with the paper's discrete analogue and with the bundled path
+/// one (dA(t)/dA along the path), the Newton search reports fewer CE/SE simulations per search
+/// than the default secant; an unknown search is refused.
 #[test]
 fn the_search_option_reaches_the_opensim_muscles() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -157,7 +157,10 @@ fn the_search_option_reaches_the_opensim_muscles() {
     let (secant, newton) = (per_search("secant", "paper"), per_search("newton", "paper"));
     assert!(newton < 0.7 * secant, "newton {newton} against secant {secant}");
     let (secant, newton) = (per_search("secant", "path"), per_search("newton", "path"));
-    assert_eq!(newton, secant, "along the path both take the secant");
+    assert!(
+        newton < 0.7 * secant,
+        "along the path: newton {newton} against secant {secant}"
+    );
     let refused = run(&["solve", "x.ron", "y.csv", "--search", "bisection", "-o", "z.csv"]);
     assert!(!refused.status.success());
 }

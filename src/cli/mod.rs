@@ -144,8 +144,7 @@ enum Command {
         /// through the Kutta-Merson steps: about half the CE/SE simulations; the same active
         /// states on single intervals, but on DAS3's motions not the secant's answer to 1e-8:
         /// see docs/performance.md, "DAS3: the active-state search and the cost of an
-        /// evaluation"). Elements on the path discrete analogue (the bundled shoulder's) have
-        /// no sensitivity yet and search by the secant either way.
+        /// evaluation"; along the path discrete analogue, the bundled shoulder's, to 1.4e-6).
         #[arg(long, value_enum, default_value = "secant")]
         search: SearchArg,
         /// Print the time spent in each stage of the inverse.

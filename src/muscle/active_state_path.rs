@@ -120,6 +120,13 @@ pub struct ActiveStatePath {
     /// The crossing (s from the middle, inside the interval), whether the branch beyond it
     /// holds after it (else before it), and that branch.
     beyond: Option<(f64, bool, Branch)>,
+    /// dA(s)/d middle on the middle's branch and beyond the crossing: the same closed forms
+    /// with the derivatives of u and of E - u at the middle (both linear in the middle), and
+    /// at the crossing the near branch's derivative as the far one's value (A and dA/dt are
+    /// continuous there and dA/dt = 0 on both sides, so the crossing's own shift adds nothing).
+    derivative: (Branch, Option<Branch>),
+    /// du/d middle (-).
+    input_derivative: f64,
     half: f64,
 }
 
@@ -140,6 +147,12 @@ impl ActiveStatePath {
             (dynamics.deactivation_time, dynamics.activation_time)
         };
         let branch = Branch::through(excitation, tn, ta, 0.0, middle, input);
+        // E_{i-2} and u are linear in the middle (the inverse stages; A's time constant by the
+        // sign of the middle against A_{i-2}, as `excitation_for` takes it)
+        let next_derivative = 1.0 / dynamics.active_state_coefficient(dt, middle >= active_state);
+        let input_derivative = next_derivative / dynamics.excitation_coefficient(dt);
+        let excitation_derivative = (next_derivative - input_derivative) * (-half / tn).exp();
+        let near = Branch::through(excitation_derivative, tn, ta, 0.0, 1.0, input_derivative);
         let beyond = branch.crossing(excitation, tn).filter(|s| s.abs() <= half).map(|s| {
             // the side of the crossing where E - A has the sign the middle's time constant
             // does not stand for (the crossing may sit at the middle itself, to rounding)
@@ -149,14 +162,31 @@ impl ActiveStatePath {
             let value = input + excitation * (-s / tn).exp();
             (s, after, Branch::through(excitation, tn, other, s, value, input))
         });
+        let far = beyond.map(|(c, _, far)| {
+            let value = near.at(c, input_derivative, tn);
+            Branch::through(excitation_derivative, tn, far.active_time, c, value, input_derivative)
+        });
         Self {
             middle,
             input,
             excitation_time: tn,
             branch,
             beyond,
+            derivative: (near, far),
+            input_derivative,
             half,
         }
+    }
+
+    /// dA/d middle (-) at `t` (s) from the interval's start: how A(t) moves with the searched
+    /// middle value (1 at the middle).
+    pub fn sensitivity(&self, t: f64) -> f64 {
+        let s = t - self.half;
+        let branch = match (&self.beyond, &self.derivative.1) {
+            (Some((c, after, _)), Some(far)) if (*after && s > *c) || (!*after && s < *c) => far,
+            _ => &self.derivative.0,
+        };
+        branch.at(s, self.input_derivative, self.excitation_time)
     }
 
     /// The branch at `s` (s from the middle).
@@ -266,6 +296,25 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
         let rate = (self.lengths[1] - self.lengths[0]) / self.dt;
         [v, by_contractile, by_length * rate + by_active * path.rate(time)]
     }
+
+    /// The element's velocity and its slopes at A(t), the slope in A carried to the searched
+    /// middle value by dA(t)/d middle ([`ActiveStatePath::sensitivity`]).
+    fn contractile_velocity_sensitivities(
+        &self,
+        active_state: f64,
+        time: f64,
+        contractile_length: f64,
+    ) -> Option<[f64; 3]> {
+        let path = self.path(active_state);
+        let [v, by_contractile, by_active] =
+            self.element
+                .contractile_velocity_sensitivities(path.at(time), self.length(time), contractile_length)?;
+        Some([v, by_contractile, by_active * path.sensitivity(time)])
+    }
+
+    fn force_and_slope_at(&self, time: f64, contractile_length: f64) -> Option<(f64, f64)> {
+        self.element.force_and_slope_at(self.length(time), contractile_length)
+    }
 }
 
 #[cfg(test)]
@@ -355,6 +404,58 @@ mod tests {
             }
         }
         assert!(crossings >= 20, "{crossings} paths crossed E = A inside their interval");
+    }
+
+    /// dA(t)/d middle against central differences of the path in the middle, over the cases
+    /// of the path's test (crossings on either side of the middle among them), away from the
+    /// kinks: the middle at A_{i-2} (the active-state stage's time constant switches) and a
+    /// crossing that enters or leaves the interval within the difference's step.
+    #[test]
+    fn the_paths_sensitivity_is_its_derivative_in_the_middle_value() {
+        let (mut checked, mut crossing) = (0, 0);
+        for dynamics in [
+            paper(),
+            ActivationDynamics {
+                activation_time: 0.040,
+                ..paper()
+            },
+        ] {
+            let dt = 2e-3;
+            let mut cases = vec![(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.9, 0.2, 0.3), (0.2, 0.5, 0.4)];
+            for (e, a) in [(0.5, 0.4), (0.3, 0.5), (1.0, 0.9)] {
+                let switch = switching_middle(&dynamics, e, a, dt);
+                for k in [-20, -7, -3, 3, 7, 20] {
+                    cases.push((e, a, switch + k as f64 * 1e-5));
+                }
+            }
+            for &(e, a, middle) in &cases {
+                let h = 1e-7;
+                let (lo, mid, hi) = (
+                    ActiveStatePath::new(&dynamics, e, a, middle - h, dt),
+                    ActiveStatePath::new(&dynamics, e, a, middle, dt),
+                    ActiveStatePath::new(&dynamics, e, a, middle + h, dt),
+                );
+                if (middle - h < a) != (middle + h < a) || lo.beyond.is_some() != hi.beyond.is_some() {
+                    continue;
+                }
+                crossing += usize::from(mid.beyond.is_some());
+                for k in 0..=16 {
+                    let t = k as f64 * dt / 16.0;
+                    let numeric = (hi.at(t) - lo.at(t)) / (2.0 * h);
+                    assert!(
+                        (numeric - mid.sensitivity(t)).abs() < 1e-6,
+                        "{e} {a} {middle} at {t}: {numeric} vs {}",
+                        mid.sensitivity(t)
+                    );
+                    checked += 1;
+                }
+                assert_eq!(mid.sensitivity(0.5 * dt), 1.0);
+            }
+        }
+        assert!(
+            checked > 300 && crossing >= 6,
+            "{checked} points, {crossing} paths with a crossing"
+        );
     }
 
     /// Through the crossing the path is continuous in the searched middle value: where E at

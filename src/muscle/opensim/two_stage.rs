@@ -196,7 +196,6 @@ impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
             Self::Path(p) => p.contractile_velocity_linearised(active_state, length, contractile_length),
         }
     }
-    // along A's path the velocity's dependence on the held A is not the fibre's: no slopes
     fn contractile_velocity_sensitivities(
         &self,
         active_state: f64,
@@ -205,13 +204,13 @@ impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
     ) -> Option<[f64; 3]> {
         match self {
             Self::Held(c) => c.contractile_velocity_sensitivities(active_state, length, contractile_length),
-            Self::Path(_) => None,
+            Self::Path(p) => p.contractile_velocity_sensitivities(active_state, length, contractile_length),
         }
     }
     fn force_and_slope_at(&self, length: f64, contractile_length: f64) -> Option<(f64, f64)> {
         match self {
             Self::Held(c) => c.force_and_slope_at(length, contractile_length),
-            Self::Path(_) => None,
+            Self::Path(p) => p.force_and_slope_at(length, contractile_length),
         }
     }
 }
