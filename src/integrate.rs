@@ -42,6 +42,33 @@ impl Default for Tolerances {
     }
 }
 
+impl Tolerances {
+    /// The step after a rejected step of `h` (s) at `t` (s) whose error was `ratio` times the
+    /// tolerance (the usual law, at most ten times shorter); an error below `min_step`.
+    fn shrunk(&self, h: f64, ratio: f64, t: f64) -> Result<f64> {
+        let h = h * (0.9 * ratio.powf(-0.25)).max(0.1);
+        if h < self.min_step {
+            return Err(Error::invalid(format!(
+                "the integration failed at t = {t:.6} s: the step fell below {:.1e} s \
+                 (a state is not finite or the equations are too stiff)",
+                self.min_step
+            )));
+        }
+        Ok(h)
+    }
+
+    /// An error once `steps` passed `max_steps` at `t` (s).
+    fn within_budget(&self, steps: &Steps, t: f64) -> Result<()> {
+        if steps.accepted + steps.rejected > self.max_steps {
+            return Err(Error::invalid(format!(
+                "the integration failed at t = {t:.6} s: more than {} steps",
+                self.max_steps
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// Statistics of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Steps {
@@ -260,21 +287,9 @@ impl KuttaMerson {
                 k1 = f(t, y);
             } else {
                 steps.rejected += 1;
-                h *= (0.9 * ratio.powf(-0.25)).max(0.1);
-                if h < self.tol.min_step {
-                    return Err(Error::invalid(format!(
-                        "the integration failed at t = {t:.6} s: the step fell below {:.1e} s \
-                         (a state is not finite or the equations are too stiff)",
-                        self.tol.min_step
-                    )));
-                }
+                h = self.tol.shrunk(h, ratio, t)?;
             }
-            if steps.accepted + steps.rejected > self.tol.max_steps {
-                return Err(Error::invalid(format!(
-                    "the integration failed at t = {t:.6} s: more than {} steps",
-                    self.tol.max_steps
-                )));
-            }
+            self.tol.within_budget(&steps, t)?;
         }
     }
 
@@ -369,21 +384,9 @@ impl KuttaMerson {
                 f(t, y, &mut self.k[0]);
             } else {
                 steps.rejected += 1;
-                h *= (0.9 * ratio.powf(-0.25)).max(0.1);
-                if h < self.tol.min_step {
-                    return Err(Error::invalid(format!(
-                        "the integration failed at t = {t:.6} s: the step fell below {:.1e} s \
-                         (a state is not finite or the equations are too stiff)",
-                        self.tol.min_step
-                    )));
-                }
+                h = self.tol.shrunk(h, ratio, t)?;
             }
-            if steps.accepted + steps.rejected > self.tol.max_steps {
-                return Err(Error::invalid(format!(
-                    "the integration failed at t = {t:.6} s: more than {} steps",
-                    self.tol.max_steps
-                )));
-            }
+            self.tol.within_budget(&steps, t)?;
         }
     }
 }
@@ -785,20 +788,9 @@ impl ExponentialRosenbrock {
                 d = linearised(t, y);
             } else {
                 steps.rejected += 1;
-                h *= (0.9 * ratio.powf(-0.25)).max(0.1);
-                if h < self.tol.min_step {
-                    return Err(Error::invalid(format!(
-                        "the integration failed at t = {t:.6} s: the step fell below {:.1e} s",
-                        self.tol.min_step
-                    )));
-                }
+                h = self.tol.shrunk(h, ratio, t)?;
             }
-            if steps.accepted + steps.rejected > self.tol.max_steps {
-                return Err(Error::invalid(format!(
-                    "the integration failed at t = {t:.6} s: more than {} steps",
-                    self.tol.max_steps
-                )));
-            }
+            self.tol.within_budget(&steps, t)?;
         }
     }
 
