@@ -427,33 +427,26 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
         };
         let (newton_iterations, found) = match newton {
             NewtonOutcome::Found(found) => (0, Ok(found)),
-            NewtonOutcome::NotApplicable => (
-                0,
-                increasing_root(
+            // the secant search, from the bracket Newton's method narrowed where it ran
+            outcome => {
+                let (iterations, lower, upper) = match outcome {
+                    NewtonOutcome::Failed {
+                        lower,
+                        upper,
+                        iterations,
+                    } => (iterations, lower, upper),
+                    _ => (0, lower, upper),
+                };
+                let found = increasing_root(
                     |a| search(work, counters, a),
                     force,
                     lower,
                     upper,
                     ACTIVATION_TOLERANCE,
                     SEARCH_EVALUATIONS,
-                ),
-            ),
-            // the secant search from the bracket Newton's method narrowed
-            NewtonOutcome::Failed {
-                lower,
-                upper,
-                iterations,
-            } => (
-                iterations,
-                increasing_root(
-                    |a| search(work, counters, a),
-                    force,
-                    lower,
-                    upper,
-                    ACTIVATION_TOLERANCE,
-                    SEARCH_EVALUATIONS,
-                ),
-            ),
+                );
+                (iterations, found)
+            }
         };
         let (a, lce, iterations) = match found.map(|(a, lce, k)| (a, lce, k + newton_iterations)) {
             Ok(found) => found,
