@@ -274,6 +274,17 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
             .fiber_velocity(activation, self.curves.active(l), force, lopt)
     }
 
+    /// The pennation angle alpha (rad) at `fiber_length` (m) and its cosine: 0 and 1 without
+    /// pennation, no trigonometry (108 of DAS3's 138 elements).
+    fn pennation(&self, fiber_length: f64) -> (f64, f64) {
+        if self.pennation_angle_at_optimal == 0.0 {
+            return (0.0, 1.0);
+        }
+        let alpha =
+            deprecated_pennation_angle(fiber_length, self.optimal_fiber_length, self.pennation_angle_at_optimal);
+        (alpha, alpha.cos())
+    }
+
     /// [`FibreTendon::fiber_velocity`] (the same bits) with its derivatives by the fibre
     /// length (1/s) and by the activation (m/s), where the curves give their slopes: the
     /// chain rule through the pennation (d cos(alpha)/dl_ce = s^2 / (l_ce cos(alpha)),
@@ -282,16 +293,7 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     fn velocity_sensitivities(&self, activation: f64, length: f64, fiber_length: f64) -> Option<[f64; 3]> {
         let curves = self.curves.with_slopes()?;
         let lopt = self.optimal_fiber_length;
-        let alpha = if self.pennation_angle_at_optimal == 0.0 {
-            0.0
-        } else {
-            deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal)
-        };
-        let cos = if self.pennation_angle_at_optimal == 0.0 {
-            1.0
-        } else {
-            alpha.cos()
-        };
+        let (alpha, cos) = self.pennation(fiber_length);
         if cos.abs() <= ROUNDOFF {
             return Some([self.fiber_velocity(activation, length, fiber_length), 0.0, 0.0]);
         }
@@ -325,16 +327,7 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
         let curves = self.curves.with_slopes()?;
         let lopt = self.optimal_fiber_length;
-        let alpha = if self.pennation_angle_at_optimal == 0.0 {
-            0.0
-        } else {
-            deprecated_pennation_angle(fiber_length, lopt, self.pennation_angle_at_optimal)
-        };
-        let cos = if self.pennation_angle_at_optimal == 0.0 {
-            1.0
-        } else {
-            alpha.cos()
-        };
+        let (alpha, cos) = self.pennation(fiber_length);
         let cos_slope = if alpha > 0.0 && cos.abs() > ROUNDOFF {
             let s = alpha.sin();
             s * s / (fiber_length * cos)
