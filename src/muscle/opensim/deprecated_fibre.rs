@@ -218,12 +218,7 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     }
 
     fn cos(&self, fiber_length: f64) -> f64 {
-        // without pennation at the optimum the angle is 0 at every length: cos(0) = 1 exactly
-        // (a third of the DAS3 elements' sin and cos calls per evaluation spared)
-        if self.pennation_angle_at_optimal == 0.0 {
-            return 1.0;
-        }
-        deprecated_pennation_angle(fiber_length, self.optimal_fiber_length, self.pennation_angle_at_optimal).cos()
+        self.pennation(fiber_length).1
     }
 
     /// (cos(alpha), normalised tendon force) at `length` and `fiber_length` (m).
@@ -274,8 +269,9 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
             .fiber_velocity(activation, self.curves.active(l), force, lopt)
     }
 
-    /// The pennation angle alpha (rad) at `fiber_length` (m) and its cosine: 0 and 1 without
-    /// pennation, no trigonometry (108 of DAS3's 138 elements).
+    /// The pennation angle alpha (rad) at `fiber_length` (m) and its cosine: without pennation
+    /// at the optimum the angle is 0 at every length, cos(0) = 1 exactly, no trigonometry (108
+    /// of DAS3's 138 elements).
     fn pennation(&self, fiber_length: f64) -> (f64, f64) {
         if self.pennation_angle_at_optimal == 0.0 {
             return (0.0, 1.0);
