@@ -37,7 +37,8 @@
 //!
 //! Run: `cargo run --release --example 09_shoulder -- [OUT_DIR] [study] [sensitivity]` (default
 //! out/tutorial9); `-- OUT_DIR muscles [paper]` for the muscle round trips alone, `-- OUT_DIR
-//! round-trip [prescribed]` for the whole ones. With `study`, also both bundled motions in both modes (muscle dynamics and
+//! round-trip [prescribed]` for the whole ones, `-- OUT_DIR criteria` for both motions under
+//! both criteria. With `study`, also both bundled motions in both modes (muscle dynamics and
 //! static), the round trip and the timings: the figures of docs/shoulder.md. The round trip
 //! (7.) simulates the inputs found forward, with TS and AI as unilateral contacts and the
 //! conoid's tension as the inverse found it, and compares the motion, the contact forces and
@@ -252,6 +253,9 @@ fn main() -> Result<()> {
     std::fs::create_dir_all(&out).map_err(|e| myoinverse::Error::io(&out, e))?;
     // `round-trip`: only the round trips of both motions (with `prescribed` as well: the
     // conoid's tension prescribed, for comparison)
+    if args.iter().any(|a| a == "criteria") {
+        return criteria_figures(&out);
+    }
     if args.iter().any(|a| a == "muscles") {
         return muscle_round_trips(args.iter().any(|a| a == "paper"));
     }
@@ -307,6 +311,7 @@ fn main() -> Result<()> {
     );
 
     if study {
+        criteria_figures(&out)?;
         for (name, text) in [
             ("anteflexion", shoulder::ANTEFLEXION_MOT),
             ("abduction", shoulder::ABDUCTION_MOT),
@@ -367,6 +372,43 @@ fn main() -> Result<()> {
             )?;
             println!("wrote {}", file.display());
         }
+    }
+    Ok(())
+}
+
+/// Both bundled motions with muscle dynamics under the two criteria, p = 2 (bundled) and p = 3
+/// on stress, side by side: `shoulder_<motion>_criteria.png`.
+fn criteria_figures(out: &std::path::Path) -> Result<()> {
+    let p2 = shoulder::shoulder()?;
+    let p3 = shoulder::shoulder()?.with_criterion(CriterionSpec::parse("power(p: 3.0, normalise: fmax)")?)?;
+    let alphas = shoulder::half_angles(&shoulder::shoulder_spec()?, "GH")?;
+    for (name, text) in [
+        ("anteflexion", shoulder::ANTEFLEXION_MOT),
+        ("abduction", shoulder::ABDUCTION_MOT),
+    ] {
+        let motion = shoulder::motion_from_storage(&p2, text, name, shoulder::MOTION_LAMBDA)?;
+        let mut solutions = Vec::new();
+        for (label, model) in [("p = 2 stress", &p2), ("p = 3 stress", &p3)] {
+            let start = Instant::now();
+            let solution = solve(model, &motion, &InverseOptions::default())?;
+            summarise(
+                &format!("{name}, {label}"),
+                model,
+                &solution,
+                alphas,
+                start.elapsed().as_secs_f64(),
+            )?;
+            solutions.push(solution);
+        }
+        let file = out.join(format!("shoulder_{name}_criteria.png"));
+        plot_side_by_side(
+            &[("p = 2 stress", &solutions[0]), ("p = 3 stress", &solutions[1])],
+            &["deltoid, scapular", "rotator cuff", "trapezius", "serratus anterior"],
+            alphas,
+            &file,
+            &format!("DAS3 {name}: p = 2 against p = 3 on stress"),
+        )?;
+        println!("wrote {}", file.display());
     }
     Ok(())
 }
