@@ -15,7 +15,10 @@
 //! 3. **Comparison.** Net torque delivered (residual), forces against the true forces (the
 //!    inverse forces come out slightly lower: it optimises its own criterion), inputs against
 //!    the true inputs (each estimate u_k belongs at t_k + 1.5 DT), and the round trip: the inputs
-//!    found, simulated forward, must reproduce the movement.
+//!    found, simulated forward, must reproduce the movement; and the muscle round trip
+//!    (`compare::muscle_round_trip`): the same inputs through the muscles alone along the
+//!    motion, whose torque error shows the inverse's own error without the skeleton's open
+//!    loop (a zero-mean error within a sample integrates to little; a bias would drift).
 //! 4. **The figure**: joint angle, torque, forces with their [F_lb, F_ub] bands, inputs.
 //!
 //! Run: `cargo run --release --example 01_reproduce_figure4 -- [INPUTS.csv] [OUT_DIR]`
@@ -25,7 +28,7 @@
 
 use std::path::PathBuf;
 
-use myoinverse::compare::{force_ratios, input_rms, round_trip};
+use myoinverse::compare::{force_ratios, input_rms, muscle_round_trip, round_trip};
 use myoinverse::forward::{simulate, Inputs, SimulationOptions};
 use myoinverse::inverse::{solve, InverseOptions};
 use myoinverse::io::Table;
@@ -70,6 +73,14 @@ fn main() -> myoinverse::Result<()> {
     println!(
         "round trip: the inputs found reproduce the angle to {:.4} rad",
         trip.max_position_error
+    );
+    // the same inputs through the muscles alone, the arm held on the motion: the torque error
+    // is timing within a sample (its RMS) with almost no bias (its mean), and the skeleton
+    // integrates the bias: why the round trip above stays small
+    let muscles = muscle_round_trip(&model, &solution, &reference.motion)?;
+    println!(
+        "muscles alone along the motion: torque error RMS {:.2} N m, bias {:+.4} N m (of a muscle torque RMS {:.1} N m)",
+        muscles.torque_rms[0], muscles.torque_mean[0], muscles.muscle_torque_rms[0]
     );
 
     // 4. files and the figure
