@@ -113,6 +113,24 @@ impl Ties {
     }
 }
 
+/// The solution's inputs as the forward model takes them (off [0, 1] by rounding, a force on a
+/// bound, they are that bound) and the muscle states the inverse found at the first sample
+/// (None where not all are determined), where both round trips start.
+fn inputs_and_first_states(model: &Model, solution: &Solution) -> Result<(Inputs, Option<Vec<f64>>)> {
+    let mut table = solution.inputs_table();
+    for column in table.columns.iter_mut().skip(1) {
+        column.iter_mut().for_each(|u| *u = u.clamp(0.0, 1.0));
+    }
+    let inputs = Inputs::from_table(&table, &model.muscle_names())?;
+    if inputs.time.is_empty() {
+        return Err(Error::invalid("the solution has no determined input to simulate"));
+    }
+    let first: Vec<f64> = (0..model.muscles.len())
+        .flat_map(|i| solution.states.of_muscle(i).map(move |(_, v)| v[i]))
+        .collect();
+    Ok((inputs, first.iter().all(|v| v.is_finite()).then_some(first)))
+}
+
 /// What [`round_trip`] simulates: the solution's inputs (clamped to [0, 1]) and the options
 /// (the motion's grid and start, the inverse's first muscle states, the unknowns without a
 /// forward law held at their length in the motion or prescribed from the solution, by
@@ -124,16 +142,7 @@ pub fn round_trip_set_up(
     motion: &Motion,
     ties: Ties,
 ) -> Result<(Inputs, SimulationOptions)> {
-    // inputs off [0, 1] by rounding (a force on a bound) are that bound; the simulation takes
-    // inputs in [0, 1] only
-    let mut table = solution.inputs_table();
-    for column in table.columns.iter_mut().skip(1) {
-        column.iter_mut().for_each(|u| *u = u.clamp(0.0, 1.0));
-    }
-    let inputs = Inputs::from_table(&table, &model.muscle_names())?;
-    if inputs.time.is_empty() {
-        return Err(Error::invalid("the solution has no determined input to simulate"));
-    }
+    let (inputs, first) = inputs_and_first_states(model, solution)?;
     let s = motion.samples();
     if s < 2 {
         return Err(Error::invalid("the round trip needs a motion of at least 2 samples"));
@@ -150,13 +159,7 @@ pub fn round_trip_set_up(
     options.start = t0;
     options.initial_position = motion.q(0).to_vec();
     options.initial_velocity = motion.qd(0).to_vec();
-    // start from the states the inverse found at the first sample, where all are determined
-    let first: Vec<f64> = (0..model.muscles.len())
-        .flat_map(|i| solution.states.of_muscle(i).map(move |(_, v)| v[i]))
-        .collect();
-    if first.iter().all(|v| v.is_finite()) {
-        options.initial_muscle_states = Some(first);
-    }
+    options.initial_muscle_states = first;
     let u = solution.constraint_names.len();
     for name in unknowns_without_law(model) {
         if ties == Ties::Length {
@@ -276,14 +279,8 @@ pub fn muscle_round_trip(model: &Model, solution: &Solution, motion: &Motion) ->
             motion.samples()
         )));
     }
-    let (inputs, options) = round_trip_set_up(model, solution, motion, Ties::Force)?;
-    let simulation = simulate_muscles_along(
-        model,
-        &inputs,
-        motion,
-        options.initial_muscle_states.as_deref(),
-        options.tolerances,
-    )?;
+    let (inputs, first) = inputs_and_first_states(model, solution)?;
+    let simulation = simulate_muscles_along(model, &inputs, motion, first.as_deref(), SimulationOptions::TOLERANCES)?;
     let mut data = model.skeleton.new_data();
     let (mut arms, mut error, mut torque) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
     let (mut force_sq, mut count) = (vec![0.0; n], 0usize);

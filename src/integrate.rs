@@ -69,6 +69,27 @@ impl Tolerances {
     }
 }
 
+/// A fixed-grid integration's end: an error when the state left the finite numbers by `t` (s).
+fn finite_at_end(finite: bool, t: f64) -> Result<()> {
+    if finite {
+        return Ok(());
+    }
+    Err(Error::invalid(format!(
+        "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
+    )))
+}
+
+/// The next step after an accepted Kutta-Merson step of `h` (s) whose error was `ratio` times
+/// the tolerance: at most four times longer, never shorter.
+fn grown(h: f64, ratio: f64) -> f64 {
+    let grow = if ratio == 0.0 {
+        4.0
+    } else {
+        (0.9 * ratio.powf(-0.2)).min(4.0)
+    };
+    h * grow.max(1.0)
+}
+
 /// Statistics of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Steps {
@@ -153,13 +174,8 @@ impl KuttaMerson {
             y.copy_from_slice(&self.next);
             t = p;
         }
-        if y.iter().all(|v| v.is_finite()) {
-            Ok(worst)
-        } else {
-            Err(Error::invalid(format!(
-                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
-            )))
-        }
+        finite_at_end(y.iter().all(|v| v.is_finite()), t)?;
+        Ok(worst)
     }
 
     /// [`KuttaMerson::integrate_on_grid`] for one state, `f(t, y)` returning dy/dt: the same
@@ -191,13 +207,8 @@ impl KuttaMerson {
             y = next;
             t = p;
         }
-        if y.is_finite() {
-            Ok((y, worst))
-        } else {
-            Err(Error::invalid(format!(
-                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
-            )))
-        }
+        finite_at_end(y.is_finite(), t)?;
+        Ok((y, worst))
     }
 
     /// For one state: [`KuttaMerson::integrate_recording`] of `f` from (`t0`, `y`) to `t1`
@@ -269,12 +280,7 @@ impl KuttaMerson {
                 steps.accepted += 1;
                 points.push(t);
                 pending = Some(t);
-                let grow = if ratio == 0.0 {
-                    4.0
-                } else {
-                    (0.9 * ratio.powf(-0.2)).min(4.0)
-                };
-                let proposed = h * grow.max(1.0);
+                let proposed = grown(h, ratio);
                 if last {
                     self.last_step = proposed;
                     let hz = t - tz;
@@ -370,12 +376,7 @@ impl KuttaMerson {
                 if let Some(p) = points.as_deref_mut() {
                     p.push(t);
                 }
-                let grow = if ratio == 0.0 {
-                    4.0
-                } else {
-                    (0.9 * ratio.powf(-0.2)).min(4.0)
-                };
-                let proposed = h * grow.max(1.0);
+                let proposed = grown(h, ratio);
                 if last {
                     self.last_step = proposed;
                     return Ok(steps);
@@ -433,6 +434,22 @@ fn two_steps(
             k * (2.0 * l1 - 9.0 * l3 + 8.0 * l4 - l5) / 30.0,
         ),
     )
+}
+
+/// The classic fourth-order Runge-Kutta method with `n` fixed steps of `h` (s) from y(0) = `y0`
+/// for one state: the tests' reference where a fine fixed grid is exact enough.
+#[cfg(test)]
+pub(crate) fn rk4_fixed(f: impl Fn(f64, f64) -> f64, y0: f64, h: f64, n: usize) -> f64 {
+    let mut y = y0;
+    for i in 0..n {
+        let t = i as f64 * h;
+        let k1 = f(t, y);
+        let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
+        let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
+        let k4 = f(t + h, y + h * k3);
+        y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    y
 }
 
 #[cfg(test)]
@@ -820,13 +837,8 @@ impl ExponentialRosenbrock {
             y = y1;
             t = p;
         }
-        if y.is_finite() {
-            Ok((y, worst))
-        } else {
-            Err(Error::invalid(format!(
-                "the integration on a fixed grid gave a non-finite state by t = {t:.6} s"
-            )))
-        }
+        finite_at_end(y.is_finite(), t)?;
+        Ok((y, worst))
     }
 }
 

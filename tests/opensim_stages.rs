@@ -140,6 +140,15 @@ fn dynamics(model: &Model, k: usize) -> &dyn MuscleDynamics {
     &*model.muscles[k].dynamics
 }
 
+/// A staged element's history (E, A, l_ce): stationary at active state `a` and musculotendon
+/// length `l0` (m), then the excitation set to `e`.
+fn staged_history(d: &dyn MuscleDynamics, e: f64, a: f64, l0: f64) -> [f64; 3] {
+    let mut history = [0.0; 3];
+    d.stationary_state(a, l0, &mut history);
+    history[0] = e;
+    history
+}
+
 #[test]
 fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags() {
     let model = model([0.02; 4]);
@@ -196,9 +205,7 @@ fn inverse_meets_discrete_step(discrete: &str) {
         let l0 = length(k);
         for dt in DTS {
             for &(e, a, dl) in &INTERVALS {
-                let mut history = [0.0; 3];
-                d.stationary_state(a, l0, &mut history);
-                history[0] = e;
+                let history = staged_history(d, e, a, l0);
                 let interval = Interval {
                     history: &history,
                     lengths: [l0, l0 + dl * dt / 0.01],
@@ -470,9 +477,7 @@ fn the_reference_bounds_meet_fine_steps() {
         for dt in DTS {
             // and a stretch from rest
             for &(e, a, dl) in INTERVALS.iter().chain(&[(0.0, 0.0, 0.003)]) {
-                let mut history = [0.0; 3];
-                d.stationary_state(a, l0, &mut history);
-                history[0] = e;
+                let history = staged_history(d, e, a, l0);
                 let interval = Interval {
                     history: &history,
                     lengths: [l0, l0 + dl * dt / 0.01],
@@ -549,9 +554,7 @@ fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_sec
         let l0 = length(k);
         for dt in DTS {
             for &(e, a, dl) in &INTERVALS {
-                let mut history = [0.0; 3];
-                d.stationary_state(a, l0, &mut history);
-                history[0] = e;
+                let history = staged_history(d, e, a, l0);
                 let interval = Interval {
                     history: &history,
                     lengths: [l0, l0 + dl * dt / 0.01],

@@ -55,6 +55,15 @@ pub struct SimulationOptions {
 }
 
 impl SimulationOptions {
+    /// The forward model's integrator tolerances (Kutta-Merson at 1e-10), also those of the
+    /// muscles driven along a motion ([`crate::compare::muscle_round_trip`]).
+    pub const TOLERANCES: Tolerances = Tolerances {
+        abs_tol: 1e-10,
+        rel_tol: 1e-10,
+        min_step: 1e-12,
+        max_steps: 10_000_000,
+    };
+
     /// Output every `dt` s over `duration` s from t = 0, at rest at q = 0 for `dofs` DOFs.
     pub fn new(dofs: usize, dt: f64, duration: f64) -> Self {
         Self {
@@ -64,12 +73,7 @@ impl SimulationOptions {
             initial_position: vec![0.0; dofs],
             initial_velocity: vec![0.0; dofs],
             initial_muscle_states: None,
-            tolerances: Tolerances {
-                abs_tol: 1e-10,
-                rel_tol: 1e-10,
-                min_step: 1e-12,
-                max_steps: 10_000_000,
-            },
+            tolerances: Self::TOLERANCES,
             prescribed: Vec::new(),
             length_limits: Vec::new(),
             contact_stabilisation: 100.0,

@@ -390,18 +390,8 @@ mod tests {
         let k = 50.0;
         let exact = |p: f64| {
             let f = |t: f64, y: f64| -k * (y * y * y - p) * (1.0 + 0.5 * t.sin());
-            let mut y = 0.3;
             let n = 20_000;
-            let h = 0.2 / n as f64;
-            for i in 0..n {
-                let t = i as f64 * h;
-                let k1 = f(t, y);
-                let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
-                let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
-                let k4 = f(t + h, y + h * k3);
-                y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            }
-            y
+            crate::integrate::rk4_fixed(f, 0.3, 0.2 / n as f64, n)
         };
         let sdirk = integrator(1e-10);
         let run = |p: f64, n: usize| {

@@ -325,6 +325,34 @@ mod tests {
         ActivationDynamics::happee1994()
     }
 
+    /// The paper's stages, and the same with T_act = T_ne (the degenerate closed form).
+    fn both_dynamics() -> [ActivationDynamics; 2] {
+        [
+            paper(),
+            ActivationDynamics {
+                activation_time: 0.040,
+                ..paper()
+            },
+        ]
+    }
+
+    /// Cases (E_{i-3}, A_{i-2}, middle): `plain`, and middles `steps` x 1e-5 about the one whose
+    /// E at the middle meets it for three histories, so that the crossing lies inside the
+    /// interval on either side of the middle.
+    fn cases(
+        dynamics: &ActivationDynamics,
+        dt: f64,
+        plain: &[(f64, f64, f64)],
+        steps: impl IntoIterator<Item = i32> + Clone,
+    ) -> Vec<(f64, f64, f64)> {
+        let mut cases = plain.to_vec();
+        for (e, a) in [(0.5, 0.4), (0.3, 0.5), (1.0, 0.9)] {
+            let switch = switching_middle(dynamics, e, a, dt);
+            cases.extend(steps.clone().into_iter().map(|k| (e, a, switch + k as f64 * 1e-5)));
+        }
+        cases
+    }
+
     /// The middle value (-) whose E at the middle equals it, for the history E = `e`, A = `a`,
     /// by bisection between them.
     fn switching_middle(dynamics: &ActivationDynamics, e: f64, a: f64, dt: f64) -> f64 {
@@ -353,24 +381,10 @@ mod tests {
     #[test]
     fn the_path_is_the_continuous_active_state_of_a_held_input() {
         let mut crossings = 0;
-        for dynamics in [
-            paper(),
-            ActivationDynamics {
-                activation_time: 0.040,
-                ..paper()
-            },
-        ] {
+        for dynamics in both_dynamics() {
             let dt = 2e-3;
-            let mut cases = vec![(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.0, 0.0, 0.0), (0.9, 0.2, 0.3)];
-            // middles about the one whose E at the middle meets it: the crossing inside the
-            // interval, on either side of the middle
-            for (e, a) in [(0.5, 0.4), (0.3, 0.5), (1.0, 0.9)] {
-                let switch = switching_middle(&dynamics, e, a, dt);
-                for k in -20..=20 {
-                    cases.push((e, a, switch + k as f64 * 1e-5));
-                }
-            }
-            for &(e, a, middle) in &cases {
+            let plain = [(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.0, 0.0, 0.0), (0.9, 0.2, 0.3)];
+            for (e, a, middle) in cases(&dynamics, dt, &plain, -20..=20) {
                 let path = ActiveStatePath::new(&dynamics, e, a, middle, dt);
                 crossings += usize::from(path.beyond.is_some());
                 assert!((path.at(0.5 * dt) - middle).abs() < 1e-15);
@@ -413,22 +427,10 @@ mod tests {
     #[test]
     fn the_paths_sensitivity_is_its_derivative_in_the_middle_value() {
         let (mut checked, mut crossing) = (0, 0);
-        for dynamics in [
-            paper(),
-            ActivationDynamics {
-                activation_time: 0.040,
-                ..paper()
-            },
-        ] {
+        for dynamics in both_dynamics() {
             let dt = 2e-3;
-            let mut cases = vec![(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.9, 0.2, 0.3), (0.2, 0.5, 0.4)];
-            for (e, a) in [(0.5, 0.4), (0.3, 0.5), (1.0, 0.9)] {
-                let switch = switching_middle(&dynamics, e, a, dt);
-                for k in [-20, -7, -3, 3, 7, 20] {
-                    cases.push((e, a, switch + k as f64 * 1e-5));
-                }
-            }
-            for &(e, a, middle) in &cases {
+            let plain = [(0.3, 0.1, 0.13), (0.6, 0.7, 0.69), (0.9, 0.2, 0.3), (0.2, 0.5, 0.4)];
+            for (e, a, middle) in cases(&dynamics, dt, &plain, [-20, -7, -3, 3, 7, 20]) {
                 let h = 1e-7;
                 let (lo, mid, hi) = (
                     ActiveStatePath::new(&dynamics, e, a, middle - h, dt),

@@ -1093,16 +1093,7 @@ mod tests {
         let [l0, l1] = interval.lengths;
         let dt = interval.dt;
         let f = |t: f64, y: f64| m.contractile_velocity(a, l0 + (l1 - l0) * (t / dt), y);
-        let h = dt / steps as f64;
-        let mut y = interval.history[2];
-        for i in 0..steps {
-            let t = i as f64 * h;
-            let k1 = f(t, y);
-            let k2 = f(t + 0.5 * h, y + 0.5 * h * k1);
-            let k3 = f(t + 0.5 * h, y + 0.5 * h * k2);
-            let k4 = f(t + h, y + h * k3);
-            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        }
+        let y = crate::integrate::rk4_fixed(f, interval.history[2], dt / steps as f64, steps);
         m.force_at(l1, y)
     }
 

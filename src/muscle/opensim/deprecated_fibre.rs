@@ -281,6 +281,32 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
         (alpha, alpha.cos())
     }
 
+    /// The tendon's normalised force at `length` and `fiber_length` (m) with the pennation
+    /// `alpha` (rad), cos(alpha) = `cos`; its slope by the strain (-), the normalised tendon
+    /// length's slope by l_ce (1/m) and d cos(alpha)/dl_ce (1/m; s^2 / (l_ce cos(alpha)),
+    /// s = sin(alpha); 0 without pennation or at cos = 0).
+    fn tendon_and_slopes(
+        &self,
+        curves: &dyn CurveSlopes,
+        length: f64,
+        fiber_length: f64,
+        alpha: f64,
+        cos: f64,
+    ) -> (f64, f64, f64, f64) {
+        let lopt = self.optimal_fiber_length;
+        let cos_slope = if alpha > 0.0 && cos.abs() > ROUNDOFF {
+            let s = alpha.sin();
+            s * s / (fiber_length * cos)
+        } else {
+            0.0
+        };
+        let tendon = length / lopt - fiber_length / lopt * cos;
+        let tendon_slope = -(cos + fiber_length * cos_slope) / lopt;
+        let rest = self.tendon_slack_length / lopt;
+        let (fse, fse_strain) = curves.tendon_and_slope((tendon - rest) / rest);
+        (fse, fse_strain, tendon_slope, cos_slope)
+    }
+
     /// [`FibreTendon::fiber_velocity`] (the same bits) with its derivatives by the fibre
     /// length (1/s) and by the activation (m/s), where the curves give their slopes: the
     /// chain rule through the pennation (d cos(alpha)/dl_ce = s^2 / (l_ce cos(alpha)),
@@ -293,18 +319,9 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
         if cos.abs() <= ROUNDOFF {
             return Some([self.fiber_velocity(activation, length, fiber_length), 0.0, 0.0]);
         }
-        let cos_slope = if alpha > 0.0 {
-            let s = alpha.sin();
-            s * s / (fiber_length * cos)
-        } else {
-            0.0
-        };
-        // tendon_state, with slopes by l_ce
-        let tendon = length / lopt - fiber_length / lopt * cos;
-        let tendon_slope = -(cos + fiber_length * cos_slope) / lopt;
-        let rest = self.tendon_slack_length / lopt;
-        let (fse, fse_strain) = curves.tendon_and_slope((tendon - rest) / rest);
-        let fse_slope = fse_strain * tendon_slope / rest;
+        let (fse, fse_strain, tendon_slope, cos_slope) =
+            self.tendon_and_slopes(curves, length, fiber_length, alpha, cos);
+        let fse_slope = fse_strain * tendon_slope / (self.tendon_slack_length / lopt);
         let l = fiber_length / lopt;
         let (passive, passive_slope) = curves.passive_and_slope(l);
         let force = fse / cos - passive;
@@ -322,18 +339,9 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     /// (N/m), where the curves give their slopes.
     fn tendon_force_and_slope(&self, length: f64, fiber_length: f64) -> Option<(f64, f64)> {
         let curves = self.curves.with_slopes()?;
-        let lopt = self.optimal_fiber_length;
         let (alpha, cos) = self.pennation(fiber_length);
-        let cos_slope = if alpha > 0.0 && cos.abs() > ROUNDOFF {
-            let s = alpha.sin();
-            s * s / (fiber_length * cos)
-        } else {
-            0.0
-        };
-        let tendon = length / lopt - fiber_length / lopt * cos;
-        let tendon_slope = -(cos + fiber_length * cos_slope) / lopt;
-        let rest = self.tendon_slack_length / lopt;
-        let (fse, fse_strain) = curves.tendon_and_slope((tendon - rest) / rest);
+        let (fse, fse_strain, tendon_slope, _) = self.tendon_and_slopes(curves, length, fiber_length, alpha, cos);
+        let rest = self.tendon_slack_length / self.optimal_fiber_length;
         Some((
             self.max_isometric_force * fse,
             self.max_isometric_force * fse_strain * tendon_slope / rest,
