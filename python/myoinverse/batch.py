@@ -75,13 +75,16 @@ def solve_distributed(client, models, motions, **options):
     """:func:`solve_arrays` of each (model, motion) pair on a Dask cluster, results in order.
 
     Each model and motion is shipped once (``client.scatter``; a single motion is broadcast to
-    every worker), the tasks take them by reference, the arrays are gathered."""
+    every worker), the tasks take them by reference, the arrays are gathered. The scattered
+    data get keys of their own (``hash=False``): with content-hashed keys a second call with the
+    same models reuses the first call's keys, and the first call's futures, released, take the
+    data from under the second call ("lost dependencies", seen once in CI)."""
     single = isinstance(motions, mi.Motion)
-    model_futures = client.scatter(list(models))
+    model_futures = client.scatter(list(models), hash=False)
     if single:
-        motion_future = client.scatter(motions, broadcast=True)
+        motion_future = client.scatter(motions, broadcast=True, hash=False)
         motion_futures = [motion_future] * len(models)
     else:
-        motion_futures = client.scatter(list(motions))
+        motion_futures = client.scatter(list(motions), hash=False)
     futures = client.map(solve_arrays, model_futures, motion_futures, pure=False, **options)
     return client.gather(futures)
