@@ -5,6 +5,7 @@
 //!
 //! `cargo bench --bench scaling`; per muscle and sample = reported time / (91 x muscles).
 //! `cargo bench --bench scaling -- das3`: DAS3's anteflexion, dynamic against static.
+//! `cargo bench --bench scaling -- muscles_in_parallel`: one trial's muscles on two threads.
 //! Figures in docs/performance.md.
 
 #[allow(dead_code)]
@@ -196,5 +197,51 @@ fn das3_anteflexion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, integrators, slow_flexion, das3_anteflexion);
+/// Each sample's muscle stages over the muscles on a pool of two threads
+/// (`InverseOptions::parallel_muscles`) against the same solve on one (the pool's own thread,
+/// so both pay the same dispatch): the planar arm with 6, 24 and 138 muscles on the fast reach
+/// (with dynamics, and at 138 in static mode), and DAS3's anteflexion. The ratio is the speed-up
+/// of one trial on two cores; docs/performance.md, "Muscles in parallel within a sample".
+fn muscles_in_parallel(c: &mut Criterion) {
+    let mut group = c.benchmark_group("muscles_in_parallel");
+    group.sample_size(10).measurement_time(Duration::from_secs(4));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let mut cases = Vec::new();
+    for copies in [1, 4, 23] {
+        let model = synergists::planar_arm_copies(copies, 0.003, 11);
+        let motion = synergists::fast_reach(&model);
+        cases.push((format!("planar_{}_dynamics", model.muscles.len()), model, motion, false));
+    }
+    let model = synergists::planar_arm_copies(23, 0.003, 11);
+    let motion = synergists::fast_reach(&model);
+    cases.push(("planar_138_static".to_string(), model, motion, true));
+    let model = myoinverse::shoulder::shoulder().unwrap();
+    let motion = myoinverse::shoulder::anteflexion(&model).unwrap();
+    cases.push(("das3_anteflexion_dynamics".to_string(), model, motion, false));
+    for (name, model, motion, static_mode) in &cases {
+        for parallel_muscles in [false, true] {
+            let options = InverseOptions {
+                static_mode: *static_mode,
+                parallel_muscles,
+                ..Default::default()
+            };
+            let id = format!("{name}/{}", if parallel_muscles { "two_threads" } else { "one_thread" });
+            group.bench_function(id, |b| {
+                b.iter(|| {
+                    pool.install(|| solve_into(black_box(model), black_box(motion), &options, &mut Discard).unwrap())
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench,
+    integrators,
+    slow_flexion,
+    das3_anteflexion,
+    muscles_in_parallel
+);
 criterion_main!(benches);

@@ -23,9 +23,13 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+/// Allocations made by every thread (for a solve whose muscles run on a pool's threads).
+static ALL_THREADS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 fn counted() {
     // `try_with`: a thread being torn down may still allocate
     let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+    ALL_THREADS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }
 
 unsafe impl GlobalAlloc for Counting {
@@ -224,5 +228,43 @@ fn das3_with_dynamics_allocates_nothing_per_sample_by_either_search() {
             b <= a + 20,
             "{activation_search:?}: {a} -> {b} allocations for five times the samples"
         );
+    }
+}
+
+/// With the muscles in parallel (`InverseOptions::parallel_muscles`, every thread counted) a
+/// longer motion costs no more allocations either, solved on a pool's thread or from outside
+/// rayon's global pool (as the CLI does): the stages split the muscles by halves on the stack.
+#[test]
+fn muscles_in_parallel_allocate_nothing_per_sample() {
+    use std::sync::atomic::Ordering;
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let model = synergists::planar_arm_copies(23, 0.004, 7);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let options = InverseOptions {
+        parallel_muscles: true,
+        ..Default::default()
+    };
+    for in_pool in [true, false] {
+        let count_all = |end: f64| {
+            let motion =
+                Motion::minimum_jerk(model.dof_names(), &[0.2, 0.5], &[0.9, 1.4], 0.2, 0.5, 0.01, end).unwrap();
+            let run = || {
+                if in_pool {
+                    pool.install(|| solve(&model, &motion, &options).unwrap())
+                } else {
+                    solve(&model, &motion, &options).unwrap()
+                }
+            };
+            // a warm pool: its threads' first allocations are not the solve's
+            run();
+            let before = ALL_THREADS.load(Ordering::SeqCst);
+            let s = run();
+            let after = ALL_THREADS.load(Ordering::SeqCst);
+            assert!(s.diagnostics.infeasible.is_empty());
+            (after - before, motion.samples())
+        };
+        let ((a, short), (b, long)) = (count_all(1.0), count_all(3.0));
+        println!("138 muscles in parallel (in a pool: {in_pool}): {a} allocations for {short} samples, {b} for {long}");
+        assert!(b <= a + 20, "{a} -> {b} allocations for three times the samples");
     }
 }

@@ -191,3 +191,51 @@ fn the_same_muscle_without_its_faults_gives_the_clean_solution_elsewhere() {
     let n = model.muscles.len();
     assert_eq!(a.force[..first * n], b.force[..first * n]);
 }
+
+/// Faults are collected in muscle order whichever thread found them: two failing muscles among
+/// 24 synergists (far apart, so a parallel solve has them in different tasks), solved on two
+/// threads with the muscles in parallel, give the sequential solve's faults, statuses and forces.
+#[test]
+fn faults_of_muscles_solved_in_parallel_come_in_the_sequential_order() {
+    let mut model = common::synergists::planar_arm_copies(4, 0.0, 3);
+    let first = model.muscle_index("biceps_0").unwrap();
+    let last = model.muscles.len() - 1;
+    for (i, (bounds_call, invert_call)) in [(first, (20, 30)), (last, (20, 25))] {
+        let mut inner = biceps();
+        inner.fmax = 150.0;
+        model.muscles[i].dynamics = Box::new(Failing {
+            inner,
+            bounds_call,
+            invert_call,
+        });
+    }
+    let motion = common::synergists::fast_reach(&model);
+    let sequential = solve(&model, &motion, &InverseOptions::default()).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let parallel = pool
+        .install(|| {
+            solve(
+                &model,
+                &motion,
+                &InverseOptions {
+                    parallel_muscles: true,
+                    ..Default::default()
+                },
+            )
+        })
+        .unwrap();
+    let faults = &sequential.diagnostics.faults;
+    assert!(faults.len() >= 3, "{faults:?}");
+    // the bounds of both failing muscles at sample 20, in muscle order
+    let at_20: Vec<_> = faults
+        .iter()
+        .filter(|f| f.sample == 20)
+        .map(|f| f.muscle.as_str())
+        .collect();
+    assert_eq!(at_20.first(), Some(&model.muscles[first].name.as_str()), "{faults:?}");
+    assert_eq!(at_20.last(), Some(&model.muscles[last].name.as_str()), "{faults:?}");
+    assert_eq!(&parallel.diagnostics.faults, faults);
+    assert_eq!(parallel.status, sequential.status);
+    let bits = |s: &myoinverse::inverse::Solution| s.force.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&parallel), bits(&sequential));
+}

@@ -255,14 +255,17 @@ class Geometry(_Table):
         return self.columns(f"moment_arm.{dof}")
 
 
-def solve(model, motion, criterion=None, dt=None, static=False, one_stage=False):
+def solve(model, motion, criterion=None, dt=None, static=False, one_stage=False, parallel_muscles=False):
     """Solves the inverse problem for ``motion`` on ``model`` (the CLI's ``solve``).
 
     ``criterion``: another load-sharing criterion, e.g. ``"power(p: 3.0)"``; ``dt``: resample
     the motion at this interval (s) first; ``static``: classic static optimisation (no muscle
-    dynamics); ``one_stage``: the one-stage inversion. The GIL is released during the solve.
+    dynamics); ``one_stage``: the one-stage inversion; ``parallel_muscles``: each sample's
+    muscles over the machine's cores (for one trial of many muscles; the same numbers, bit for
+    bit; leave it off when trials already run in parallel, as in ``myoinverse.batch``). The GIL
+    is released during the solve.
     """
-    return Solution(_native._solve(model, motion._m, criterion, dt, static, one_stage))
+    return Solution(_native._solve(model, motion._m, criterion, dt, static, one_stage, parallel_muscles))
 
 
 def simulate(model, inputs_time, inputs, dt=0.01, duration=None):

@@ -669,7 +669,8 @@ impl Result {
 
 /// Solves the inverse problem (the GIL is released during the solve).
 #[pyfunction]
-#[pyo3(signature = (model, motion, criterion = None, dt = None, static_mode = false, one_stage = false))]
+#[pyo3(signature = (model, motion, criterion = None, dt = None, static_mode = false, one_stage = false, parallel_muscles = false))]
+#[allow(clippy::too_many_arguments)]
 fn _solve(
     py: Python<'_>,
     model: &Bound<'_, Model>,
@@ -678,6 +679,7 @@ fn _solve(
     dt: Option<f64>,
     static_mode: bool,
     one_stage: bool,
+    parallel_muscles: bool,
 ) -> PyResult<Result> {
     let motion = motion.get();
     if motion.coordinates_only {
@@ -702,6 +704,7 @@ fn _solve(
             Inversion::ThreeStage
         },
         static_mode,
+        parallel_muscles,
         ..Default::default()
     };
     let inner = &motion.inner;

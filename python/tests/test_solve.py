@@ -260,3 +260,24 @@ def test_osim_model_equals_cli(tmp_path):
     run_cli("solve", osim, mot, "--static", "--lowpass", "6", "--start", "0.25", "--end", "0.5", "-o", out)
     motion = mi.Motion.from_file(mot, model, lowpass=6.0, start=0.25, end=0.5)
     assert_columns_match(mi.solve(model, motion, static=True), out)
+
+
+def test_parallel_muscles_give_the_serial_bits(planar):
+    """One trial's muscles over the cores (``parallel_muscles=True``) give the serial solve's
+    numbers bit for bit: the planar arm's six muscles copied four times (24 muscles, enough
+    for the stages to split them)."""
+    import re
+
+    text = PLANAR.read_text()
+    head, rest = text.split("    muscles: [\n", 1)
+    block, tail = rest.split("\n    ],\n", 1)
+    copies = [re.sub(r'name: "(\w+)"', rf'name: "\1_{c}"', block) for c in range(4)]
+    model = mi.Model.from_text(head + "    muscles: [\n" + ",\n".join(c.rstrip(",") for c in copies)
+                               + "\n    ],\n" + tail, str(PLANAR))
+    assert len(model.muscles) == 24
+    motion = mi.Motion.minimum_jerk(model, [0.0, 0.3], [1.0, 1.8], 0.1, 0.5, 0.01, 0.6)
+    serial = mi.solve(model, motion)
+    parallel = mi.solve(model, motion, parallel_muscles=True)
+    assert serial.to_csv() == parallel.to_csv()
+    np.testing.assert_array_equal(serial.force, parallel.force)
+    assert np.isfinite(serial.force).all()

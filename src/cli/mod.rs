@@ -150,6 +150,12 @@ enum Command {
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]
         timings: bool,
+        /// Threads to use (default: one per core). Several motions are solved as trials in
+        /// parallel; one motion of a model with at least 24 muscles has each sample's muscle
+        /// stages run over the muscles in parallel (a trial is sequential in time). The
+        /// solution is the same bytes whatever the number.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
         /// Static mode: no muscle dynamics, every sample shared over the stationary bounds
         /// (classic static optimisation, the baseline of the method).
         #[arg(long = "static")]
@@ -343,6 +349,7 @@ fn execute(command: Command) -> Result<Outcome> {
             bounds,
             search,
             timings,
+            threads,
             static_mode,
             in_memory,
             smoothing,
@@ -386,8 +393,18 @@ fn execute(command: Command) -> Result<Outcome> {
                     SearchArg::Secant => ActivationSearch::Secant,
                     SearchArg::Newton => ActivationSearch::Newton,
                 },
+                // one trial of many muscles: its muscles over the cores (several trials take
+                // a core each instead)
+                parallel_muscles: motion.len() == 1 && model.muscles.len() >= PARALLEL_MUSCLES_FROM,
                 ..Default::default()
             };
+            if let Some(n) = threads {
+                // the global pool, once per process: the only pool this command builds
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(usize::from(n))
+                    .build_global()
+                    .map_err(|e| Error::invalid(format!("--threads {n}: {e}")))?;
+            }
             let tripped = round_trip.is_some() || muscle_round_trip.is_some();
             if tripped && (motion.len() > 1 || static_mode) {
                 return Err(Error::invalid(
@@ -574,6 +591,11 @@ pub(crate) fn create_dir(path: &Path) -> Result<()> {
 }
 
 /// The per-stage times of a solve, with their share and the cost per sample.
+/// Fewest muscles for which one trial's muscle stages run in parallel: below it a sample's
+/// muscle work is too short to pay for the fork (docs/performance.md, "Muscles in parallel
+/// within a sample").
+const PARALLEL_MUSCLES_FROM: usize = 24;
+
 fn print_timings(times: &myoinverse::inverse::StageTimes, samples: usize) {
     let total = times.total().as_secs_f64();
     println!("stage              time (ms)   share   per sample (us)");

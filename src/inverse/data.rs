@@ -79,6 +79,11 @@ pub struct InverseData {
     /// Wall-clock time per stage.
     pub times: StageTimes,
     pub(crate) faults: Vec<PendingFault>,
+    /// Each muscle's fault at the current stage, moved to `faults` in muscle order after it.
+    pub(crate) muscle_faults: Vec<Option<PendingFault>>,
+    /// The muscle stages run over the muscles on rayon's threads
+    /// ([`InverseOptions::parallel_muscles`]).
+    pub(crate) parallel: bool,
     pub(crate) needed: super::needed::NeededData,
 }
 
@@ -144,8 +149,19 @@ impl InverseData {
             held: vec![false; n],
             times: StageTimes::default(),
             faults: Vec::new(),
+            muscle_faults: vec![None; n],
+            parallel: options.parallel_muscles,
             needed: super::needed::NeededData::new(n),
         })
+    }
+
+    /// The faults of the stage just run, into the sample's list in muscle order (the same
+    /// order whether the stage ran in parallel or not).
+    pub(crate) fn collect_faults(&mut self) {
+        let Self {
+            muscle_faults, faults, ..
+        } = self;
+        faults.extend(muscle_faults.iter_mut().filter_map(Option::take));
     }
 
     /// The range of muscle i's states in `history` and `next`.

@@ -4,6 +4,7 @@
 mod constraints;
 mod data;
 mod geometry_pass;
+mod muscle_slices;
 mod needed;
 mod recorder;
 mod sink;
@@ -87,6 +88,15 @@ pub struct InverseOptions {
     /// How OpenSim's muscles search their active state
     /// ([`crate::muscle::ActivationSearch`]: the bracketed secant by default).
     pub activation_search: crate::muscle::ActivationSearch,
+    /// Run each sample's muscle stages (the dynamic bounds and the inverse muscle model) over
+    /// the muscles on the current rayon pool's threads. The answer is the same bits whatever
+    /// the number of threads: within a sample each muscle reads only its own history and
+    /// writes only its own states (a sample still needs the last one's, so a trial stays
+    /// sequential in time). Pays from a few dozen muscles with muscle dynamics
+    /// (docs/performance.md, "Muscles in parallel within a sample"); off by default, so that a
+    /// caller who runs trials in parallel (batches, Dask) keeps one thread per trial. The
+    /// [`BoundsPolicy::Needed`] rounds run in order either way.
+    pub parallel_muscles: bool,
 }
 
 /// Solves the inverse problem for `motion` on `model`, into an in-memory [`Solution`].

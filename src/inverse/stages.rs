@@ -13,6 +13,7 @@ use std::time::Instant;
 
 use super::constraints::ConstraintStage;
 use super::data::PendingFault;
+use super::muscle_slices::{MuscleSlices, MuscleSlot};
 use super::recorder::Recorder;
 use super::{FaultStage, GeometryPass, InverseData, Inversion, SampleStatus, SolutionSink};
 use crate::load_sharing::{Sharing, SharingStatus};
@@ -21,7 +22,10 @@ use crate::{Model, Result};
 
 /// Stage 1: each muscle's dynamic bounds at sample j (at the first sample, those of a stationary
 /// isometric muscle at u = 0 and u = 1; in static mode, its static force over its activation
-/// range, [`crate::muscle::MuscleModel::static_force`]).
+/// range, [`crate::muscle::MuscleModel::static_force`]). Over the muscles on rayon's threads
+/// when the solve runs them in parallel ([`InverseOptions::parallel_muscles`]).
+///
+/// [`InverseOptions::parallel_muscles`]: super::InverseOptions::parallel_muscles
 pub(crate) fn bounds(
     model: &Model,
     geometry: &GeometryPass,
@@ -33,34 +37,32 @@ pub(crate) fn bounds(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    for (i, muscle) in model.muscles.iter().enumerate() {
-        let range = data.states_of(i);
+    let parallel = data.parallel;
+    MuscleSlices::of(data).for_each(parallel, &|slot: MuscleSlot| {
+        let muscle = &model.muscles[slot.i];
         if static_mode {
             // the muscle's static force over its activation range, at the sample's length and
             // velocity (OpenSim's a F_opt(l_m, dl_m/dt) for OpenSim's muscles)
-            let mt = geometry.musculotendon(j, i);
+            let mt = geometry.musculotendon(j, slot.i);
             let activation = muscle.dynamics.static_activation_range();
-            let scratch = &mut data.next[range];
-            let lower = muscle.dynamics.static_force(activation[0], mt, scratch);
-            let upper = muscle.dynamics.static_force(activation[1], mt, scratch);
-            data.bounds[i] = ForceBounds {
+            let lower = muscle.dynamics.static_force(activation[0], mt, slot.next);
+            let upper = muscle.dynamics.static_force(activation[1], mt, slot.next);
+            *slot.bounds = ForceBounds {
                 lower,
                 upper,
                 activation,
                 ..Default::default()
             };
-            (data.lower[i], data.upper[i]) = (lower, upper);
-            continue;
+            (*slot.lower, *slot.upper) = (lower, upper);
+        } else if stationary {
+            let l = geometry.length(j, slot.i);
+            *slot.lower = muscle.dynamics.stationary_force(0.0, l, slot.next);
+            *slot.upper = muscle.dynamics.stationary_force(1.0, l, slot.next);
+        } else {
+            slot_bounds(model, geometry, j, dt, slot);
         }
-        if stationary {
-            let l = geometry.length(j, i);
-            let scratch = &mut data.next[range];
-            data.lower[i] = muscle.dynamics.stationary_force(0.0, l, scratch);
-            data.upper[i] = muscle.dynamics.stationary_force(1.0, l, scratch);
-            continue;
-        }
-        dynamic_bounds_of(model, geometry, j, dt, i, data);
-    }
+    });
+    data.collect_faults();
     data.times.bounds += start.elapsed();
 }
 
@@ -74,44 +76,47 @@ pub(crate) fn dynamic_bounds_of(
     i: usize,
     data: &mut InverseData,
 ) {
-    let muscle = &model.muscles[i];
-    let interval = geometry.interval(&data.history[data.states_of(i)], j, i, dt);
-    let found = muscle
-        .dynamics
-        .dynamic_bounds(&interval, &mut data.works[i])
-        .and_then(|b| {
-            if b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper {
-                Ok(b)
-            } else {
-                Err(crate::Error::invalid(format!(
-                    "the bounds are not an interval of finite forces: [{}, {}] N",
-                    b.lower, b.upper
-                )))
-            }
-        });
+    slot_bounds(model, geometry, j, dt, MuscleSlices::one(data, i));
+    data.collect_faults();
+}
+
+/// [`dynamic_bounds_of`] on one muscle's part of the workspace.
+fn slot_bounds(model: &Model, geometry: &GeometryPass, j: usize, dt: f64, slot: MuscleSlot) {
+    let muscle = &model.muscles[slot.i];
+    let interval = geometry.interval(slot.history, j, slot.i, dt);
+    let found = muscle.dynamics.dynamic_bounds(&interval, slot.work).and_then(|b| {
+        if b.lower.is_finite() && b.upper.is_finite() && b.lower <= b.upper {
+            Ok(b)
+        } else {
+            Err(crate::Error::invalid(format!(
+                "the bounds are not an interval of finite forces: [{}, {}] N",
+                b.lower, b.upper
+            )))
+        }
+    });
     match found {
         Ok(b) => {
-            data.bounds[i] = b;
-            data.held[i] = false;
+            *slot.bounds = b;
+            *slot.held = false;
         }
         Err(e) => {
             // held at the previous force: its bounds are that force
-            let previous = data.forces[i];
-            data.bounds[i] = ForceBounds {
+            let previous = *slot.force;
+            *slot.bounds = ForceBounds {
                 lower: previous,
                 upper: previous,
                 ..Default::default()
             };
-            data.held[i] = true;
-            data.faults.push(PendingFault {
-                muscle: i,
+            *slot.held = true;
+            *slot.fault = Some(PendingFault {
+                muscle: slot.i,
                 stage: FaultStage::Bounds,
                 message: e.to_string(),
             });
         }
     }
-    data.lower[i] = data.bounds[i].lower;
-    data.upper[i] = data.bounds[i].upper;
+    *slot.lower = slot.bounds.lower;
+    *slot.upper = slot.bounds.upper;
 }
 
 /// Stage 2: the per-sample programme: what the criterion may know of each muscle, then the load
@@ -171,7 +176,8 @@ pub(crate) fn programme(
 }
 
 /// Stage 3: the inverse muscle model: from each chosen force the next states and the input.
-/// At the first sample, the stationary state that holds the chosen force.
+/// At the first sample, the stationary state that holds the chosen force. Over the muscles on
+/// rayon's threads when the solve runs them in parallel, as stage 1.
 pub(crate) fn inverse_muscle(
     model: &Model,
     geometry: &GeometryPass,
@@ -184,29 +190,29 @@ pub(crate) fn inverse_muscle(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    for (i, muscle) in model.muscles.iter().enumerate() {
-        let range = data.states_of(i);
-        data.inputs[i] = f64::NAN;
-        data.iterations[i] = 0;
+    let parallel = data.parallel;
+    MuscleSlices::of(data).for_each(parallel, &|slot: MuscleSlot| {
+        let muscle = &model.muscles[slot.i];
+        *slot.input = f64::NAN;
+        *slot.iterations = 0;
         if static_mode {
             // the activation of the chosen force and the state the static mode assumes; the
             // activation is the sample's input
-            let mt = geometry.musculotendon(j, i);
+            let mt = geometry.musculotendon(j, slot.i);
             let [lo, hi] = muscle.dynamics.static_activation_range();
-            let a = muscle.dynamics.static_activation(data.forces[i], mt).clamp(lo, hi);
-            muscle.dynamics.static_force(a, mt, &mut data.next[range]);
-            data.inputs[i] = a;
-            continue;
-        }
-        if stationary {
+            let a = muscle.dynamics.static_activation(*slot.force, mt).clamp(lo, hi);
+            muscle.dynamics.static_force(a, mt, slot.next);
+            *slot.input = a;
+        } else if stationary {
             // the first sample: the stationary state that holds the chosen force
-            let l = geometry.length(j, i);
-            let a = muscle.dynamics.stationary_activation(data.forces[i], l).clamp(0.0, 1.0);
-            muscle.dynamics.stationary_state(a, l, &mut data.next[range]);
-            continue;
+            let l = geometry.length(j, slot.i);
+            let a = muscle.dynamics.stationary_activation(*slot.force, l).clamp(0.0, 1.0);
+            muscle.dynamics.stationary_state(a, l, slot.next);
+        } else {
+            slot_invert(model, geometry, j, dt, inversion, slot);
         }
-        invert_of(model, geometry, j, dt, inversion, data, i);
-    }
+    });
+    data.collect_faults();
     std::mem::swap(&mut data.history, &mut data.next);
     data.times.inverse_muscle += start.elapsed();
 }
@@ -223,36 +229,36 @@ pub(crate) fn invert_of(
     data: &mut InverseData,
     i: usize,
 ) {
-    let muscle = &model.muscles[i];
-    let range = data.states_of(i);
-    if data.held[i] {
-        let (history, next) = (&data.history, &mut data.next);
-        next[range.clone()].copy_from_slice(&history[range]);
+    slot_invert(model, geometry, j, dt, inversion, MuscleSlices::one(data, i));
+    data.collect_faults();
+}
+
+/// [`invert_of`] on one muscle's part of the workspace.
+fn slot_invert(model: &Model, geometry: &GeometryPass, j: usize, dt: f64, inversion: Inversion, slot: MuscleSlot) {
+    let muscle = &model.muscles[slot.i];
+    if *slot.held {
+        slot.next.copy_from_slice(slot.history);
         return;
     }
-    let InverseData {
+    let MuscleSlot {
+        i,
+        work,
         history,
         next,
         bounds,
-        forces,
         lower,
         upper,
-        works,
-        faults,
-        inputs,
+        force,
+        input,
         iterations,
+        fault,
         ..
-    } = &mut *data;
-    let interval = geometry.interval(&history[range.clone()], j, i, dt);
-    let next = &mut next[range];
+    } = slot;
+    let interval = geometry.interval(history, j, i, dt);
     let mut invert = |force: f64| {
         let step = match inversion {
-            Inversion::ThreeStage => muscle
-                .dynamics
-                .invert(&interval, &bounds[i], force, &mut works[i], next),
-            Inversion::OneStage => muscle
-                .dynamics
-                .invert_one_stage(&interval, &bounds[i], force, &mut works[i], next),
+            Inversion::ThreeStage => muscle.dynamics.invert(&interval, bounds, force, work, next),
+            Inversion::OneStage => muscle.dynamics.invert_one_stage(&interval, bounds, force, work, next),
         }?;
         if step.input.is_finite() && next.iter().all(|v| v.is_finite()) {
             Ok(step)
@@ -262,26 +268,26 @@ pub(crate) fn invert_of(
             )))
         }
     };
-    match invert(forces[i]) {
+    match invert(*force) {
         Ok(step) => {
-            inputs[i] = step.input;
-            iterations[i] = step.iterations;
+            *input = step.input;
+            *iterations = step.iterations;
         }
         Err(e) => {
             // the nearest bound: its states are known without a search
-            let nearest = if forces[i] - lower[i] <= upper[i] - forces[i] {
-                lower[i]
+            let nearest = if *force - *lower <= *upper - *force {
+                *lower
             } else {
-                upper[i]
+                *upper
             };
             let message = format!("{e}; force moved to its nearest bound, {nearest:.6} N");
-            forces[i] = nearest;
+            *force = nearest;
             match invert(nearest) {
-                Ok(step) => inputs[i] = step.input,
+                Ok(step) => *input = step.input,
                 // held at its states: the inversion on a bound failed as well
                 Err(_) => next.copy_from_slice(interval.history),
             }
-            faults.push(PendingFault {
+            *fault = Some(PendingFault {
                 muscle: i,
                 stage: FaultStage::Inversion,
                 message,
