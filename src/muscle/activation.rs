@@ -87,8 +87,104 @@ impl ActivationDynamics {
     }
 }
 
+/// The discrete stages' coefficients for one DT, computed once (each is an `expm1`): what
+/// [`ActivationDynamics::next_excitation`], [`ActivationDynamics::next_active_state`] and their
+/// inverses compute on every call, the same expressions and the same bits (tested).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscreteCoefficients {
+    /// The dynamics they were computed for.
+    pub dynamics: ActivationDynamics,
+    /// DT (s).
+    pub dt: f64,
+    /// c_ne (-).
+    pub excitation: f64,
+    /// c_a while rising and while falling (-).
+    pub active_state: [f64; 2],
+}
+
+impl ActivationDynamics {
+    /// The coefficients of an interval of `dt` (s).
+    pub fn coefficients(&self, dt: f64) -> DiscreteCoefficients {
+        DiscreteCoefficients {
+            dynamics: *self,
+            dt,
+            excitation: self.excitation_coefficient(dt),
+            active_state: [
+                self.active_state_coefficient(dt, true),
+                self.active_state_coefficient(dt, false),
+            ],
+        }
+    }
+
+    /// The coefficients of `dt` from `kept` where they are these dynamics' for that DT (else
+    /// computed and kept).
+    pub fn coefficients_kept(&self, dt: f64, kept: &mut Option<DiscreteCoefficients>) -> DiscreteCoefficients {
+        match *kept {
+            Some(c) if c.dt.to_bits() == dt.to_bits() && c.dynamics == *self => c,
+            _ => {
+                let c = self.coefficients(dt);
+                *kept = Some(c);
+                c
+            }
+        }
+    }
+}
+
+impl DiscreteCoefficients {
+    fn active(&self, rising: bool) -> f64 {
+        self.active_state[usize::from(!rising)]
+    }
+
+    /// [`ActivationDynamics::next_excitation`].
+    pub fn next_excitation(&self, excitation: f64, input: f64) -> f64 {
+        excitation + (input - excitation) * self.excitation
+    }
+
+    /// [`ActivationDynamics::next_active_state`].
+    pub fn next_active_state(&self, active_state: f64, excitation: f64) -> f64 {
+        active_state + (excitation - active_state) * self.active(excitation >= active_state)
+    }
+
+    /// [`ActivationDynamics::excitation_for`].
+    pub fn excitation_for(&self, active_state: f64, next_active_state: f64) -> f64 {
+        let rising = next_active_state >= active_state;
+        active_state + (next_active_state - active_state) / self.active(rising)
+    }
+
+    /// [`ActivationDynamics::input_for`].
+    pub fn input_for(&self, excitation: f64, next_excitation: f64) -> f64 {
+        excitation + (next_excitation - excitation) / self.excitation
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    /// The kept coefficients give the bits of the stages that compute them on every call.
+    #[test]
+    fn kept_coefficients_give_the_same_bits() {
+        let act = super::ActivationDynamics::happee1994();
+        let mut kept = None;
+        for dt in [0.001, 0.01, 0.0137] {
+            let c = act.coefficients_kept(dt, &mut kept);
+            assert_eq!(kept, Some(c));
+            for i in 0..=40 {
+                for j in 0..=40 {
+                    let (x, y) = (i as f64 / 40.0, j as f64 / 37.0);
+                    assert_eq!(
+                        c.next_excitation(x, y).to_bits(),
+                        act.next_excitation(x, y, dt).to_bits()
+                    );
+                    assert_eq!(
+                        c.next_active_state(x, y).to_bits(),
+                        act.next_active_state(x, y, dt).to_bits()
+                    );
+                    assert_eq!(c.excitation_for(x, y).to_bits(), act.excitation_for(x, y, dt).to_bits());
+                    assert_eq!(c.input_for(x, y).to_bits(), act.input_for(x, y, dt).to_bits());
+                }
+            }
+        }
+    }
+
     use super::*;
 
     #[test]

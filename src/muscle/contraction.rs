@@ -111,10 +111,23 @@ impl StretchEquation<'_> {
     /// The equilibrium where dl_ce/dt = `velocity` (m/s): the CE moves with the musculotendon.
     pub fn equilibrium(&self, velocity: f64) -> StretchEquilibrium {
         let relative = self.force_velocity.relative_force(velocity);
+        let (velocity, velocity_slope) = self.force_velocity.velocity_and_slope(relative);
+        self.equilibrium_of(relative, velocity, velocity_slope)
+    }
+
+    /// [`StretchEquation::equilibrium`] at the interval's rate, from its [`IntervalShared`]:
+    /// the same bits.
+    pub fn at(&self, shared: &IntervalShared) -> StretchEquilibrium {
+        self.equilibrium_of(shared.relative, shared.velocity.0, shared.velocity.1)
+    }
+
+    /// [`StretchEquation::equilibrium`] from the force-velocity relation's part of it, which
+    /// does not depend on the active state: the relative force f_v^-1(r) and (v, dv/dF_r)
+    /// there. The same bits.
+    fn equilibrium_of(&self, relative: f64, velocity: f64, velocity_slope: f64) -> StretchEquilibrium {
         let stretch = self.series_elastic.stretch(relative * self.isometric_force);
         // each curve once for its value and slope
         let (force, stiffness) = self.series_elastic.force_and_stiffness(stretch);
-        let (velocity, velocity_slope) = self.force_velocity.velocity_and_slope(relative);
         StretchEquilibrium {
             stretch,
             force,
@@ -145,6 +158,54 @@ impl StretchEquation<'_> {
             self.series_elastic.force(b) / self.isometric_force,
         );
         stretches.iter().all(|&at| apart(a, b, at)) && forces.iter().all(|&at| apart(fa, fb, at))
+    }
+}
+
+/// What every quadrature of one interval shares whatever its active state, kept in
+/// [`ContractionWork`] for the interval last asked (by the bits of its [`ContractionStep`] and
+/// the curves'): the force-velocity relation's part of the equilibrium, f_v^-1(r) and (v, dv/dF_r)
+/// there (the equilibrium's relative force does not depend on A), and the SE force and
+/// stiffness at the start stretch. Each was a scalar `atan`, `tan` or `expm1` in every
+/// quadrature; kept, they are the same bits (tested).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntervalShared {
+    /// start_length, both lengths, DT and the two curves' addresses.
+    key: [u64; 6],
+    /// f_v^-1(r) (-).
+    pub relative: f64,
+    /// v and dv/dF_r there (m/s).
+    pub velocity: (f64, f64),
+    /// F_se and k_se at the start stretch l_m - l_ce (N, N/m).
+    pub start: (f64, f64),
+}
+
+impl ContractionStep {
+    /// The interval's [`IntervalShared`] for `equation`, from `kept` where it is this
+    /// interval's (else computed and kept).
+    pub fn shared(&self, equation: &StretchEquation<'_>, kept: &mut Option<IntervalShared>) -> IntervalShared {
+        let key = [
+            self.start_length.to_bits(),
+            self.lengths[0].to_bits(),
+            self.lengths[1].to_bits(),
+            self.dt.to_bits(),
+            equation.force_velocity as *const dyn ForceVelocity as *const () as usize as u64,
+            equation.series_elastic as *const dyn SeriesElastic as *const () as usize as u64,
+        ];
+        // element by element (an array's == is a call to memcmp)
+        if let Some(shared) = kept.filter(|k| k.key.iter().zip(&key).all(|(a, b)| a == b)) {
+            return shared;
+        }
+        let relative = equation.force_velocity.relative_force(self.rate());
+        let shared = IntervalShared {
+            key,
+            relative,
+            velocity: equation.force_velocity.velocity_and_slope(relative),
+            start: equation
+                .series_elastic
+                .force_and_stiffness(self.lengths[0] - self.start_length),
+        };
+        *kept = Some(shared);
+        shared
     }
 }
 
@@ -296,6 +357,8 @@ pub struct ContractionWork {
     /// [`ContractionMethod::StretchQuadrature`]: dF/dA (N) at the lower and the upper bound's
     /// active states of the current interval, for the search's first guess.
     slopes: [f64; 2],
+    /// [`ContractionMethod::StretchQuadrature`]: what the interval's quadratures share.
+    pub shared: Option<IntervalShared>,
 }
 
 impl ContractionWork {
@@ -329,6 +392,7 @@ impl ContractionWork {
             grid_other: Vec::with_capacity(64),
             nodes: 0,
             slopes: [f64::NAN; 2],
+            shared: None,
         }
     }
 }
@@ -465,11 +529,9 @@ impl ContractionStep {
     ) -> Option<((f64, f64), (f64, f64))> {
         let start = self.lengths[0] - self.start_length;
         let (lower_equation, upper_equation) = (muscle.stretch_equation(a_lo)?, muscle.stretch_equation(a_hi)?);
-        let (lower_at, upper_at) = (
-            lower_equation.equilibrium(self.rate()),
-            upper_equation.equilibrium(self.rate()),
-        );
-        let start_force = lower_equation.series_elastic.force(start);
+        let shared = self.shared(&lower_equation, &mut work.shared);
+        let (lower_at, upper_at) = (lower_equation.at(&shared), upper_equation.at(&shared));
+        let start_force = shared.start.0;
         let mut span: f64 = 0.0;
         for (equation, at) in [(&lower_equation, &lower_at), (&upper_equation, &upper_at)] {
             if !equation.analytic_between(start, at.stretch) {
@@ -486,13 +548,13 @@ impl ContractionStep {
             // the upper bound first: it has the larger offset from its equilibrium (the faster
             // change of force) more often, and a failure there spares the lower's evaluations
             let upper = self
-                .relaxation_at(muscle, &upper_equation, &upper_at, nodes, true, counters)
+                .relaxation_at(muscle, &upper_equation, &upper_at, shared.start, nodes, true, counters)
                 .ok()?;
             if upper.error > QUADRATURE_STRETCH_TOLERANCE {
                 continue;
             }
             let lower = self
-                .relaxation_at(muscle, &lower_equation, &lower_at, nodes, true, counters)
+                .relaxation_at(muscle, &lower_equation, &lower_at, shared.start, nodes, true, counters)
                 .ok()?;
             if lower.error <= QUADRATURE_STRETCH_TOLERANCE {
                 work.nodes = nodes;
@@ -513,29 +575,34 @@ impl ContractionStep {
     /// ds_T/dphi = (rho(s_T) - G(s_T) rho(s_0) / G(s_0) + G(s_T) integral from s_T to s_0 of
     /// rho' / G ds) / phi, and the integral is the quadrature's weighted one on the same
     /// points ([`relax_weighted`]); dF/dA = k_se(s_T) ds_T/dphi dphi/dA.
+    #[allow(clippy::too_many_arguments)]
     fn relaxation<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
         nodes: usize,
         sensitive: bool,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
         let equation = muscle
             .stretch_equation(a)
             .ok_or_else(|| Error::invalid("the contractile element has no stretch equation"))?;
-        let at = equation.equilibrium(self.rate());
-        self.relaxation_at(muscle, &equation, &at, nodes, sensitive, counters)
+        let shared = self.shared(&equation, shared);
+        let at = equation.at(&shared);
+        self.relaxation_at(muscle, &equation, &at, shared.start, nodes, sensitive, counters)
             .map_err(|e| Error::invalid(format!("CE/SE relaxation with A = {a:.6}: {e}")))
     }
 
     /// [`ContractionStep::relaxation`] of the stretch equation `equation` with its equilibrium
-    /// `at`.
+    /// `at`, and the SE force and stiffness at the start (`start_state`, [`IntervalShared`]).
+    #[allow(clippy::too_many_arguments)]
     fn relaxation_at<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         equation: &StretchEquation<'_>,
         at: &StretchEquilibrium,
+        start_state: (f64, f64),
         nodes: usize,
         sensitive: bool,
         counters: &mut MuscleCounters,
@@ -584,7 +651,7 @@ impl ContractionStep {
         let (slope, stiffness) = match weighted {
             Some(weighted) => {
                 let (end_force, stiffness) = se.force_and_stiffness(relaxed.end);
-                let (start_force, start_stiffness) = se.force_and_stiffness(start);
+                let (start_force, start_stiffness) = start_state;
                 let ratio = weighted.start_factor / weighted.end_factor;
                 let end_offset = relaxed.end - at.stretch;
                 let by_phi = (end_force / stiffness - weighted.end_fraction * ratio * start_force / start_stiffness
@@ -740,7 +807,7 @@ impl ContractionStep {
     ) -> Result<(f64, f64)> {
         if work.nodes > 0 {
             return self
-                .relaxation(muscle, active_state, work.nodes, false, counters)
+                .relaxation(muscle, active_state, work.nodes, false, &mut work.shared, counters)
                 .map(|r| r.end);
         }
         self.replay(muscle, active_state, work, counters).map(|(end, _)| end)
@@ -942,7 +1009,7 @@ impl ContractionStep {
         let curvature = (s_hi - s_lo).abs() / (width * s_lo.min(s_hi));
         let mut a = hermite_root(lower, upper, work.slopes, force);
         for evaluation in 1..=MAX_SEARCH_ITERATIONS {
-            let r = self.relaxation(muscle, a, work.nodes, true, counters)?;
+            let r = self.relaxation(muscle, a, work.nodes, true, &mut work.shared, counters)?;
             let (lce, f) = r.end;
             let residual = f - force;
             if residual < 0.0 {
@@ -1101,6 +1168,59 @@ mod tests {
     /// F is smooth in A): rest, rises and falls, stretch and shortening, short and long
     /// intervals, and the linear regime at rest.
     #[test]
+    fn the_intervals_kept_values_are_the_recomputed_ones_bit_for_bit() {
+        let m = paper_muscle();
+        let mut c = MuscleCounters::default();
+        let bits = |r: &Relaxation| [r.end.0, r.end.1, r.error, r.slope, r.stiffness].map(f64::to_bits);
+        let mut checked = 0;
+        for &dt in &[0.002, 0.01] {
+            for &a_start in &[0.0, 0.3, 1.0] {
+                for &dl in &[-0.004, 0.0, 0.003] {
+                    let mut h = [0.0; 3];
+                    m.stationary_state(a_start, 0.3, &mut h);
+                    let step = ContractionStep {
+                        start_length: h[2],
+                        lengths: [0.3, 0.3 + dl * dt / 0.01],
+                        dt,
+                    };
+                    // one kept value for the interval's quadratures, as the bounds and the search use it
+                    let mut kept = None;
+                    for &a in &[0.0, 0.45, 0.9, 0.2] {
+                        let equation = m.stretch_equation(a).unwrap();
+                        let shared = step.shared(&equation, &mut kept);
+                        assert_eq!(equation.at(&shared), equation.equilibrium(step.rate()));
+                        let start = step.lengths[0] - step.start_length;
+                        let fresh = m.series_elastic.force_and_stiffness(start);
+                        assert_eq!(shared.start.0.to_bits(), fresh.0.to_bits());
+                        assert_eq!(shared.start.1.to_bits(), fresh.1.to_bits());
+                        assert_eq!(shared.start.0.to_bits(), m.series_elastic.force(start).to_bits());
+                        if !equation.analytic_between(start, equation.equilibrium(step.rate()).stretch) {
+                            continue;
+                        }
+                        for sensitive in [false, true] {
+                            let once = step.relaxation(&m, a, 16, sensitive, &mut kept, &mut c).unwrap();
+                            let fresh = step.relaxation(&m, a, 16, sensitive, &mut None, &mut c).unwrap();
+                            assert_eq!(bits(&once), bits(&fresh), "dt {dt} from {a_start} at {a} dl {dl}");
+                            checked += 1;
+                        }
+                    }
+                    // another interval does not take this one's values
+                    let other = ContractionStep {
+                        lengths: [0.3, 0.301],
+                        ..step
+                    };
+                    let equation = m.stretch_equation(0.5).unwrap();
+                    assert_eq!(
+                        other.shared(&equation, &mut kept).relative,
+                        m.force_velocity.relative_force(other.rate())
+                    );
+                }
+            }
+        }
+        assert!(checked >= 40, "{checked}");
+    }
+
+    #[test]
     fn the_quadrature_slope_is_the_derivative_of_its_force() {
         let m = paper_muscle();
         let mut c = MuscleCounters::default();
@@ -1121,9 +1241,9 @@ mod tests {
                         continue; // the quadrature is not used across a change of formula
                     }
                     for nodes in [16, 24] {
-                        let r = step.relaxation(&m, a, nodes, true, &mut c).unwrap();
+                        let r = step.relaxation(&m, a, nodes, true, &mut None, &mut c).unwrap();
                         let d = 1e-5;
-                        let mut f = |x: f64| step.relaxation(&m, x, nodes, false, &mut c).unwrap().end.1;
+                        let mut f = |x: f64| step.relaxation(&m, x, nodes, false, &mut None, &mut c).unwrap().end.1;
                         let numeric = (f(a + d) - f(a - d)) / (2.0 * d);
                         assert!(
                             (r.slope - numeric).abs() <= 1e-6 * numeric.abs() + 1e-6,

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::activation::DiscreteCoefficients;
 use super::ActivationDynamics;
 
 /// The discrete analogue of the excitation, active-state and CE/SE stages.
@@ -74,6 +75,44 @@ impl DiscreteAnalogue {
             Self::Switching => dynamics.next_active_state_through_switch(active_state, excitation, next, dt),
         };
         (next, active)
+    }
+
+    /// [`DiscreteAnalogue::step`] with the interval's coefficients computed once (`kept`,
+    /// [`ActivationDynamics::coefficients_kept`]): the same bits.
+    pub fn step_kept(
+        self,
+        dynamics: &ActivationDynamics,
+        excitation: f64,
+        active_state: f64,
+        input: f64,
+        dt: f64,
+        kept: &mut Option<DiscreteCoefficients>,
+    ) -> (f64, f64) {
+        if self == Self::Switching {
+            return self.step(dynamics, excitation, active_state, input, dt);
+        }
+        let c = dynamics.coefficients_kept(dt, kept);
+        let next = c.next_excitation(excitation, input);
+        (next, c.next_active_state(active_state, next))
+    }
+
+    /// [`DiscreteAnalogue::invert`] with the interval's coefficients computed once: the same
+    /// bits.
+    pub fn invert_kept(
+        self,
+        dynamics: &ActivationDynamics,
+        excitation: f64,
+        active_state: f64,
+        next_active_state: f64,
+        dt: f64,
+        kept: &mut Option<DiscreteCoefficients>,
+    ) -> (f64, f64) {
+        if self == Self::Switching {
+            return self.invert(dynamics, excitation, active_state, next_active_state, dt);
+        }
+        let c = dynamics.coefficients_kept(dt, kept);
+        let next = c.excitation_for(active_state, next_active_state);
+        (next, c.input_for(excitation, next))
     }
 
     /// The two stages inverted: (E_{k+1}, u_k) (-) from the history E_k = `excitation`,

@@ -58,6 +58,10 @@ pub struct TangentForceVelocity {
     pub p3: f64,
     /// Derived P4 = MV_max / (P3 + tan P1) (m/s).
     pub p4: f64,
+    /// The tangent's ends, derived once (each was two `tan` calls in every `relative_force`):
+    /// the velocities at F_r = 0 and F_hi (m/s) and the slopes there (m/s), the bits of
+    /// `v_inner` and `slope_inner` at those forces.
+    ends: [f64; 4],
 }
 
 /// Largest argument of the tangent before the linear continuation (rad).
@@ -73,7 +77,21 @@ impl TangentForceVelocity {
     pub fn new(p1: f64, p2: f64, mv_max: f64) -> Self {
         let p3 = (1.0 / p2 - p1).tan();
         let p4 = mv_max / (p3 + p1.tan());
-        Self { p1, p2, p3, p4 }
+        let mut curve = Self {
+            p1,
+            p2,
+            p3,
+            p4,
+            ends: [0.0; 4],
+        };
+        let high = curve.force_high();
+        curve.ends = [
+            curve.v_inner(0.0),
+            curve.v_inner(high),
+            curve.slope_inner(0.0),
+            curve.slope_inner(high),
+        ];
+        curve
     }
 
     fn force_high(&self) -> f64 {
@@ -152,11 +170,11 @@ impl ForceVelocity for TangentForceVelocity {
     }
 
     fn relative_force(&self, v: f64) -> f64 {
-        let (v0, vhi) = (self.v_inner(0.0), self.v_inner(self.force_high()));
+        let [v0, vhi, slope0, slope_hi] = self.ends;
         if v < v0 {
-            (v - v0) / self.slope_inner(0.0)
+            (v - v0) / slope0
         } else if v > vhi {
-            self.force_high() + (v - vhi) / self.slope_inner(self.force_high())
+            self.force_high() + (v - vhi) / slope_hi
         } else {
             self.p2 * ((v / self.p4 + self.p3).atan() + self.p1)
         }
@@ -216,6 +234,40 @@ mod tests {
         for (&c, &d) in changes.iter().zip(&out) {
             let one = fv.velocity_difference(0.8, v, c);
             assert!((d - one).abs() <= 1e-14 * one.abs(), "{c}: {d} vs {one}");
+        }
+    }
+
+    /// The ends kept by `new` are the tangent's at F_r = 0 and F_hi, so `relative_force` is the
+    /// function it was when it computed them on every call, bit for bit.
+    #[test]
+    fn the_kept_ends_are_the_tangents_bit_for_bit() {
+        for fv in [
+            TangentForceVelocity::happee1994(1.0),
+            TangentForceVelocity::new(0.3, 1.6, 0.42),
+        ] {
+            let high = fv.force_high();
+            assert_eq!(
+                fv.ends.map(f64::to_bits),
+                [
+                    fv.v_inner(0.0),
+                    fv.v_inner(high),
+                    fv.slope_inner(0.0),
+                    fv.slope_inner(high)
+                ]
+                .map(f64::to_bits)
+            );
+            for i in -300..900 {
+                let v = i as f64 * 0.0123 - 2.0;
+                let (v0, vhi) = (fv.v_inner(0.0), fv.v_inner(high));
+                let recomputed = if v < v0 {
+                    (v - v0) / fv.slope_inner(0.0)
+                } else if v > vhi {
+                    high + (v - vhi) / fv.slope_inner(high)
+                } else {
+                    fv.p2 * ((v / fv.p4 + fv.p3).atan() + fv.p1)
+                };
+                assert_eq!(fv.relative_force(v).to_bits(), recomputed.to_bits(), "v {v}");
+            }
         }
     }
 

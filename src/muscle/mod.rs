@@ -33,12 +33,12 @@ mod root;
 mod series;
 mod winters_stark;
 
-pub use activation::ActivationDynamics;
+pub use activation::{ActivationDynamics, DiscreteCoefficients};
 pub use active_state_path::{ActiveStatePath, AlongPath};
 pub use contraction::{
     linearised_by_differences, ActivationSearch, ContractileElement, ContractionMethod, ContractionStep,
-    ContractionWork, Sensitive, StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE, FAST_LENGTH_TOLERANCE,
-    QUADRATURE_STRETCH_TOLERANCE,
+    ContractionWork, IntervalShared, Sensitive, StretchEquation, StretchEquilibrium, ACTIVE_STATE_TOLERANCE,
+    FAST_LENGTH_TOLERANCE, QUADRATURE_STRETCH_TOLERANCE,
 };
 pub use discrete_analogue::{DiscreteAnalogue, ANALOGUES};
 pub use dynamics::MuscleDynamics;

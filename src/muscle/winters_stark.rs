@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use super::activation::DiscreteCoefficients;
 use super::contraction::needed::{bound_slopes, RangeEnd, UnboundedSearch};
 use super::contraction::{ContractileElement, ContractionMethod, ContractionStep, ContractionWork, StretchEquation};
 use super::root::increasing_root;
@@ -77,6 +78,8 @@ pub struct WintersStarkWork {
     bound_states: [[f64; 4]; 2],
     /// The current interval without its bounds (`BoundsPolicy::Needed`).
     needed: Needed,
+    /// The discrete stages' coefficients of the latest DT.
+    coefficients: Option<DiscreteCoefficients>,
 }
 
 /// What [`MuscleModel::estimate_bounds`] and the calls after it keep of one interval, and the
@@ -286,6 +289,19 @@ impl WintersStarkMuscle {
         self.discrete.step(&self.activation, history[E], history[A], input, dt)
     }
 
+    /// [`WintersStarkMuscle::activation_step`] with the coefficients kept in `work` (the same
+    /// bits, without their two `expm1` on every call).
+    fn activation_step_kept(&self, history: &[f64], input: f64, dt: f64, work: &mut WintersStarkWork) -> (f64, f64) {
+        self.discrete.step_kept(
+            &self.activation,
+            history[E],
+            history[A],
+            input,
+            dt,
+            &mut work.coefficients,
+        )
+    }
+
     /// The discrete step on the grid already in `work` (built for the same interval).
     fn step_on_grid(
         &self,
@@ -295,7 +311,7 @@ impl WintersStarkMuscle {
         counters: &mut MuscleCounters,
         next: &mut [f64],
     ) -> Result<f64> {
-        let (excitation, active_state) = self.activation_step(interval.history, input, interval.dt);
+        let (excitation, active_state) = self.activation_step_kept(interval.history, input, interval.dt, work);
         let (contractile_length, force) = self.contraction_simulate(interval, active_state, work, counters)?;
         next[E] = excitation;
         next[A] = active_state;
@@ -380,8 +396,8 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
     ) -> Result<ForceBounds> {
         let ((e_lo, a_lo), (e_hi, a_hi)) = (
-            self.activation_step(interval.history, 0.0, interval.dt),
-            self.activation_step(interval.history, 1.0, interval.dt),
+            self.activation_step_kept(interval.history, 0.0, interval.dt, work),
+            self.activation_step_kept(interval.history, 1.0, interval.dt, work),
         );
         let ((lce_lo, lower), (lce_hi, upper)) = self.contraction_bounds(interval, a_lo, a_hi, work, counters)?;
         work.bound_states = [[0.0, e_lo, a_lo, lce_lo], [1.0, e_hi, a_hi, lce_hi]];
@@ -419,9 +435,14 @@ impl MuscleModel for WintersStarkMuscle {
         )?;
         // stages 2 and 3: active state and excitation, analytically
         let history = interval.history;
-        let (excitation, input) =
-            self.discrete
-                .invert(&self.activation, history[E], history[A], active_state, interval.dt);
+        let (excitation, input) = self.discrete.invert_kept(
+            &self.activation,
+            history[E],
+            history[A],
+            active_state,
+            interval.dt,
+            &mut work.coefficients,
+        );
         next[E] = excitation;
         next[A] = active_state;
         next[LCE] = contractile_length;
@@ -465,13 +486,14 @@ impl MuscleModel for WintersStarkMuscle {
             return None;
         }
         let ((e_lo, a_lo), (e_hi, a_hi)) = (
-            self.activation_step(interval.history, 0.0, interval.dt),
-            self.activation_step(interval.history, 1.0, interval.dt),
+            self.activation_step_kept(interval.history, 0.0, interval.dt, work),
+            self.activation_step_kept(interval.history, 1.0, interval.dt, work),
         );
         // the active states seen, whether or not this interval can do without its bounds
         let needed = &mut work.needed;
         needed.seen = [interval.history[A], needed.seen[0], needed.seen[1]];
-        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi)?;
+        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi, &mut work.contraction.shared)?;
+        let needed = &mut work.needed;
         needed.count = count;
         needed.range = [a_lo, a_hi];
         needed.excitation = [e_lo, e_hi];
@@ -501,7 +523,13 @@ impl MuscleModel for WintersStarkMuscle {
         counters: &mut MuscleCounters,
     ) -> Result<()> {
         let needed = &mut work.needed;
-        let end = Self::contraction(interval).range_end(self, needed.range[side], &mut needed.count, counters)?;
+        let end = Self::contraction(interval).range_end(
+            self,
+            needed.range[side],
+            &mut needed.count,
+            &mut work.contraction.shared,
+            counters,
+        )?;
         work.keep_end(side, end, bounds);
         Ok(())
     }
@@ -543,14 +571,20 @@ impl MuscleModel for WintersStarkMuscle {
             needed.extrapolated(),
             &mut needed.curvature,
             &mut needed.count,
+            &mut work.contraction.shared,
             counters,
         )?;
         match found {
             UnboundedSearch::Found(active_state, contractile_length, iterations) => {
                 let history = interval.history;
-                let (excitation, input) =
-                    self.discrete
-                        .invert(&self.activation, history[E], history[A], active_state, interval.dt);
+                let (excitation, input) = self.discrete.invert_kept(
+                    &self.activation,
+                    history[E],
+                    history[A],
+                    active_state,
+                    interval.dt,
+                    &mut work.coefficients,
+                );
                 next[E] = excitation;
                 next[A] = active_state;
                 next[LCE] = contractile_length;

@@ -16,8 +16,9 @@
 //! other end would have asked for more points.
 
 use super::{
-    hermite_root, ContractileElement, ContractionStep, ContractionWork, Relaxation, ACTIVE_STATE_TOLERANCE,
-    FEWEST_POINTS, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS, QUADRATURE_STRETCH_TOLERANCE, SLOPE_ERROR,
+    hermite_root, ContractileElement, ContractionStep, ContractionWork, IntervalShared, Relaxation,
+    ACTIVE_STATE_TOLERANCE, FEWEST_POINTS, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS,
+    QUADRATURE_STRETCH_TOLERANCE, SLOPE_ERROR,
 };
 use crate::muscle::MuscleCounters;
 use crate::{Error, Result};
@@ -60,26 +61,37 @@ impl ContractionStep {
     /// try over the active-state range [`a_lo`, `a_hi`], or `None` where its quadrature does not
     /// apply (no stretch equation, or a change of a curve's formula between the start and an
     /// end's equilibrium). No quadrature is run, and less than the bounds' two equilibria: the
-    /// equilibrium's relative force f_v^-1(r) does not depend on A, so one force-velocity call
-    /// and one SE stretch per end (the equilibrium's force taken as F_iso f_v^-1(r), which the
-    /// bounds recompute from the stretch: the same to rounding, which could tell only for a
-    /// relative force on a threshold of the first count or a stretch on a change of formula).
-    pub fn quadrature_start<C: ContractileElement + ?Sized>(&self, muscle: &C, a_lo: f64, a_hi: f64) -> Option<usize> {
-        let start = self.lengths[0] - self.start_length;
+    /// equilibrium's relative force f_v^-1(r) does not depend on A (the interval's
+    /// [`IntervalShared`], kept in `shared` for its quadratures), and the SE is tested on forces,
+    /// not stretches: F_se rises, so the start and an equilibrium lie on one side of a change of
+    /// formula at stretch s_c where their forces lie on one side of F_se(s_c) (the equilibrium's
+    /// force taken as F_iso f_v^-1(r), which the bounds recompute from the stretch: the same to
+    /// rounding, which could tell only for a relative force on a threshold of the first count
+    /// or an equilibrium on a change of formula).
+    pub fn quadrature_start<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a_lo: f64,
+        a_hi: f64,
+        shared: &mut Option<IntervalShared>,
+    ) -> Option<usize> {
         let (lower_equation, upper_equation) = (muscle.stretch_equation(a_lo)?, muscle.stretch_equation(a_hi)?);
         let (se, fv) = (lower_equation.series_elastic, lower_equation.force_velocity);
         let (Some(stretches), Some(forces)) = (se.pieces(), fv.pieces()) else {
             return None;
         };
-        let relative = fv.relative_force(self.rate());
-        let start_force = se.force(start);
+        let IntervalShared {
+            relative,
+            start: (start_force, _),
+            ..
+        } = self.shared(&lower_equation, shared);
         let apart = |x: f64, y: f64, at: f64| (x - at) * (y - at) > 0.0 || at.is_infinite();
+        let changes = stretches.map(|at| if at.is_finite() { se.force(at) } else { at });
         let mut span: f64 = 0.0;
         for equation in [&lower_equation, &upper_equation] {
             let force = relative * equation.isometric_force;
-            let stretch = se.stretch(force);
             let start_relative = start_force / equation.isometric_force;
-            if !(stretches.iter().all(|&at| apart(start, stretch, at))
+            if !(changes.iter().all(|&at| apart(start_force, force, at))
                 && forces.iter().all(|&at| apart(start_relative, relative, at)))
             {
                 return None;
@@ -103,10 +115,11 @@ impl ContractionStep {
         a: f64,
         sensitive: bool,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
         loop {
-            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], sensitive, counters)?;
+            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], sensitive, shared, counters)?;
             if r.error <= QUADRATURE_STRETCH_TOLERANCE {
                 return Ok(r);
             }
@@ -122,15 +135,17 @@ impl ContractionStep {
 
     /// The exact bound at the end `a` of the active-state range: one quadrature (more where
     /// the count must rise), without its slope (NaN: the search starts from its extrapolated
-    /// active state, not from the Hermite interpolant the bounds' slopes give).
+    /// active state, not from the Hermite interpolant the bounds' slopes give). `shared`: the
+    /// interval's [`IntervalShared`] as kept.
     pub fn range_end<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<RangeEnd> {
-        let r = self.checked(muscle, a, false, count, counters)?;
+        let r = self.checked(muscle, a, false, count, shared, counters)?;
         Ok(RangeEnd {
             active_state: a,
             contractile_length: r.end.0,
@@ -163,6 +178,7 @@ impl ContractionStep {
         start: f64,
         known_curvature: &mut f64,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<UnboundedSearch> {
         // the bracket: (A, F) where F is known
@@ -199,7 +215,7 @@ impl ContractionStep {
         let mut last: Option<(f64, f64)> = None;
         let mut searched = 0;
         for evaluation in 1..=MAX_SEARCH_ITERATIONS {
-            let r = self.checked(muscle, a, true, count, counters)?;
+            let r = self.checked(muscle, a, true, count, shared, counters)?;
             let (lce, f) = r.end;
             for (side, end) in [(0, range[0]), (1, range[1])] {
                 if a == end && ends[side].is_none() {
