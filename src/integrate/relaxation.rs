@@ -175,6 +175,23 @@ fn transform(table: &Table, values: &[f64], a: &mut [f64]) {
     a[0] *= 0.5;
 }
 
+/// [`transform`] of `values` into `a` and of `weighted` into `c` in one pass over the table
+/// (each coefficient summed in the same order: the same bits as two calls).
+fn transform_pair(table: &Table, values: &[f64], weighted: &[f64], a: &mut [f64], c: &mut [f64]) {
+    let n = values.len();
+    for ((row, &value), &weight) in table.cosines.chunks_exact(n).zip(values).zip(weighted) {
+        for ((ak, ck), &cosine) in a[..n].iter_mut().zip(&mut c[..n]).zip(row) {
+            *ak += cosine * value;
+            *ck += cosine * weight;
+        }
+    }
+    for coefficient in a[..n].iter_mut().chain(&mut c[..n]) {
+        *coefficient *= 2.0 / n as f64;
+    }
+    a[0] *= 0.5;
+    c[0] *= 0.5;
+}
+
 /// The antiderivative's coefficients b_0..b_n (b[..=n]) of the series a (a[n], a[n + 1] zero).
 fn antiderivative(a: &[f64], b: &mut [f64], n: usize) {
     // B = sum_k b_k T_k: b_k = (a_{k-1} - a_{k+1}) / (2k), with a_0 counted twice in b_1 (the
@@ -301,9 +318,15 @@ where
             equilibrium + delta
         )));
     }
-    // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t)
+    // Chebyshev coefficients on t = 2x - 1: p = sum_k a_k T_k(t), and the weighted
+    // integrand's c (one pass over the table for both)
     let mut a = [0.0; M2];
-    transform(table, &values[..n], &mut a);
+    let mut c = [0.0; M2];
+    if weight.is_some() {
+        transform_pair(table, &values[..n], &weighted[..n], &mut a, &mut c);
+    } else {
+        transform(table, &values[..n], &mut a);
+    }
     let mut b = [0.0; M1];
     antiderivative(&a, &mut b, n);
     let b_at_one: f64 = b[..=n].iter().sum();
@@ -375,8 +398,6 @@ where
     };
     let weighted = weight.map(|w0| {
         // w* tau ln(delta_0 / delta_T) + the integral of the smooth rest
-        let mut c = [0.0; M2];
-        transform(table, &weighted[..n], &mut c);
         let mut e = [0.0; M1];
         antiderivative(&c, &mut e, n);
         let at_one: f64 = e[..=n].iter().sum();
@@ -417,6 +438,22 @@ fn clenshaw(c: &[f64], t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One pass for both series gives the bits of two transforms.
+    #[test]
+    fn the_paired_transform_is_two_transforms_bit_for_bit() {
+        for (level, &n) in NODE_COUNTS.iter().enumerate() {
+            let table = &tables()[level];
+            let values: Vec<f64> = (0..n).map(|j| (0.37 * j as f64).sin() + 1e-3 * j as f64).collect();
+            let weighted: Vec<f64> = (0..n).map(|j| 1.0 / (1.5 + j as f64)).collect();
+            let (mut a, mut c, mut a2, mut c2) = ([0.0; 50], [0.0; 50], [0.0; 50], [0.0; 50]);
+            transform_pair(table, &values, &weighted, &mut a, &mut c);
+            transform(table, &values, &mut a2);
+            transform(table, &weighted, &mut c2);
+            assert_eq!(a.map(f64::to_bits), a2.map(f64::to_bits), "{n}");
+            assert_eq!(c.map(f64::to_bits), c2.map(f64::to_bits), "{n}");
+        }
+    }
 
     /// dy/dt = -l y (1 - y / K): the logistic relaxation to 0, exact solution
     /// y = K y0 e^{-l t} / (K - y0 + y0 e^{-l t}); 1/g has its pole at y = K.
