@@ -329,6 +329,15 @@ pub const QUADRATURE_STRETCH_TOLERANCE: f64 = 1e-13;
 /// its evaluations; the estimate is checked whatever the first count.
 const FEWEST_POINTS: [(f64, usize); 2] = [(0.3, 0), (0.8, 1)];
 
+/// The first point count (an index into [`NODE_COUNTS`]) of [`FEWEST_POINTS`] for a relaxation
+/// that crosses the relative force `span` (16 points for NaN).
+fn fewest_points(span: f64) -> usize {
+    FEWEST_POINTS
+        .iter()
+        .position(|&(below, _)| span < below)
+        .map_or(NODE_COUNTS.len() - 3, |k| FEWEST_POINTS[k].1)
+}
+
 /// Offsets from the equilibrium stretch (m) below which the quadrature relaxes along the
 /// linearisation (an error of the order of the offset squared times k_se / F, 1e-22 m).
 const LINEAR_STRETCH_OFFSET: f64 = 1e-12;
@@ -540,10 +549,7 @@ impl ContractionStep {
             span = span.max((start_force - at.force).abs() / equation.isometric_force);
         }
         // the first count tried, from the relative force the relaxation crosses
-        let first = FEWEST_POINTS
-            .iter()
-            .position(|&(below, _)| span < below)
-            .map_or(NODE_COUNTS.len() - 3, |k| FEWEST_POINTS[k].1);
+        let first = fewest_points(span);
         for &nodes in &NODE_COUNTS[first..] {
             // the upper bound first: it has the larger offset from its equilibrium (the faster
             // change of force) more often, and a failure there spares the lower's evaluations

@@ -86,7 +86,8 @@ pub struct WintersStarkWork {
 /// latest computed bounds as the next interval's estimates.
 #[derive(Debug, Clone)]
 struct Needed {
-    /// The quadrature's point count (an index into the counts), raised where one fails.
+    /// The floor of the quadratures' point counts (an index into the counts; each takes its own
+    /// first count above it), raised where one fails.
     count: usize,
     /// A at u = 0 and u = 1.
     range: [f64; 2],
@@ -492,9 +493,11 @@ impl MuscleModel for WintersStarkMuscle {
         // the active states seen, whether or not this interval can do without its bounds
         let needed = &mut work.needed;
         needed.seen = [interval.history[A], needed.seen[0], needed.seen[1]];
-        let count = Self::contraction(interval).quadrature_start(self, a_lo, a_hi, &mut work.contraction.shared)?;
+        // whether the quadrature applies; each quadrature then takes its own first count
+        // (`checked`), the interval's only raised where one fails
+        Self::contraction(interval).quadrature_start(self, a_lo, a_hi, &mut work.contraction.shared)?;
         let needed = &mut work.needed;
-        needed.count = count;
+        needed.count = 0;
         needed.range = [a_lo, a_hi];
         needed.excitation = [e_lo, e_hi];
         needed.ends = [None; 2];

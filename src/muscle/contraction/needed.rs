@@ -16,9 +16,9 @@
 //! other end would have asked for more points.
 
 use super::{
-    hermite_root, ContractileElement, ContractionStep, ContractionWork, IntervalShared, Relaxation,
-    ACTIVE_STATE_TOLERANCE, FEWEST_POINTS, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS,
-    QUADRATURE_STRETCH_TOLERANCE, SLOPE_ERROR,
+    fewest_points, hermite_root, ContractileElement, ContractionStep, ContractionWork, IntervalShared, Relaxation,
+    ACTIVE_STATE_TOLERANCE, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS, QUADRATURE_STRETCH_TOLERANCE,
+    SLOPE_ERROR,
 };
 use crate::muscle::MuscleCounters;
 use crate::{Error, Result};
@@ -98,17 +98,15 @@ impl ContractionStep {
             }
             span = span.max((start_force - force).abs() / equation.isometric_force);
         }
-        Some(
-            FEWEST_POINTS
-                .iter()
-                .position(|&(below, _)| span < below)
-                .map_or(NODE_COUNTS.len() - 3, |k| FEWEST_POINTS[k].1),
-        )
+        Some(fewest_points(span))
     }
 
-    /// The quadrature at `a`, with dF/dA if `sensitive` (else NaN), on the first count from
-    /// `count` (an index into [`NODE_COUNTS`], raised for the interval) whose error estimate
-    /// meets the tolerance.
+    /// The quadrature at `a`, with dF/dA if `sensitive` (else NaN), on the first count whose
+    /// error estimate meets the tolerance, from the count `FEWEST_POINTS` gives the relative
+    /// force this relaxation crosses, |F_se(s_0) / (A_r Fmax) - f_v^-1(r)| (one count per
+    /// quadrature: the bounds' pair takes the larger of its two ends', and the lower end's,
+    /// at the smaller A_r, is most often the larger), and not below `count` (an index into
+    /// [`NODE_COUNTS`], raised for the interval where a count fails).
     fn checked<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
@@ -118,18 +116,28 @@ impl ContractionStep {
         shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
+        let mut k = *count;
+        if let Some(equation) = muscle.stretch_equation(a) {
+            let IntervalShared {
+                relative,
+                start: (start_force, _),
+                ..
+            } = self.shared(&equation, shared);
+            k = k.max(fewest_points((start_force / equation.isometric_force - relative).abs()));
+        }
         loop {
-            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], sensitive, shared, counters)?;
+            let r = self.relaxation(muscle, a, NODE_COUNTS[k], sensitive, shared, counters)?;
             if r.error <= QUADRATURE_STRETCH_TOLERANCE {
                 return Ok(r);
             }
-            if *count + 1 >= NODE_COUNTS.len() {
+            if k + 1 >= NODE_COUNTS.len() {
                 return Err(Error::invalid(format!(
                     "CE/SE quadrature with A = {a:.6}: no convergence at {} points",
-                    NODE_COUNTS[*count]
+                    NODE_COUNTS[k]
                 )));
             }
-            *count += 1;
+            k += 1;
+            *count = (*count).max(k);
         }
     }
 
