@@ -47,7 +47,8 @@ fn bench(c: &mut Criterion) {
 
 /// The CE/SE integrators against each other in one process (ratios robust to the machine's
 /// load), at 138 muscles: the default Kutta-Merson (1e-9), the exponential Rosenbrock method
-/// (1e-10 m), the stretch quadrature, the reference Kutta-Merson (1e-12), and static mode.
+/// (1e-10 m), the stretch quadrature (with every bound, and with the bounds only where needed),
+/// the reference Kutta-Merson (1e-12), and static mode.
 fn integrators(c: &mut Criterion) {
     let mut group = c.benchmark_group("integrators_138_muscles_fast_reach_91_samples");
     group.sample_size(10).measurement_time(Duration::from_secs(5));
@@ -72,6 +73,14 @@ fn integrators(c: &mut Criterion) {
             "stretch_quadrature",
             InverseOptions {
                 contraction: Some(ContractionMethod::StretchQuadrature),
+                ..Default::default()
+            },
+        ),
+        (
+            "stretch_quadrature_bounds_needed",
+            InverseOptions {
+                contraction: Some(ContractionMethod::StretchQuadrature),
+                bounds: BoundsPolicy::Needed,
                 ..Default::default()
             },
         ),
