@@ -11,13 +11,15 @@
 //!
 //! The point count: [`ContractionStep::bounds`] takes the fewest count from its first guess on at
 //! which both ends' error estimates meet [`QUADRATURE_STRETCH_TOLERANCE`] and runs the search
-//! on it; here every quadrature checks its own estimate and moves the interval's count up where
-//! it fails. The two agree to that tolerance (1e-13 m of stretch), not bit for bit where the
-//! other end would have asked for more points.
+//! on it; here every quadrature starts from the count its own relative force suggests (not below
+//! the interval's floor, raised where one fails) and checks its own estimate. The two agree to
+//! that tolerance (1e-13 m of stretch), not bit for bit: on the 138-muscle slow flexion 99.8 % of
+//! these quadratures pass at 8 points where Every's pairs take 12 or 16.
 
 use super::{
-    hermite_root, ContractileElement, ContractionStep, ContractionWork, Relaxation, ACTIVE_STATE_TOLERANCE,
-    FEWEST_POINTS, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS, QUADRATURE_STRETCH_TOLERANCE, SLOPE_ERROR,
+    fewest_points, hermite_root, ContractileElement, ContractionStep, ContractionWork, IntervalShared, Relaxation,
+    ACTIVE_STATE_TOLERANCE, MAX_SEARCH_ITERATIONS, NEWTON_ACCEPTANCE, NODE_COUNTS, QUADRATURE_STRETCH_TOLERANCE,
+    SLOPE_ERROR,
 };
 use crate::muscle::MuscleCounters;
 use crate::{Error, Result};
@@ -60,77 +62,99 @@ impl ContractionStep {
     /// try over the active-state range [`a_lo`, `a_hi`], or `None` where its quadrature does not
     /// apply (no stretch equation, or a change of a curve's formula between the start and an
     /// end's equilibrium). No quadrature is run, and less than the bounds' two equilibria: the
-    /// equilibrium's relative force f_v^-1(r) does not depend on A, so one force-velocity call
-    /// and one SE stretch per end (the equilibrium's force taken as F_iso f_v^-1(r), which the
-    /// bounds recompute from the stretch: the same to rounding, which could tell only for a
-    /// relative force on a threshold of the first count or a stretch on a change of formula).
-    pub fn quadrature_start<C: ContractileElement + ?Sized>(&self, muscle: &C, a_lo: f64, a_hi: f64) -> Option<usize> {
-        let start = self.lengths[0] - self.start_length;
+    /// equilibrium's relative force f_v^-1(r) does not depend on A (the interval's
+    /// [`IntervalShared`], kept in `shared` for its quadratures), and the SE is tested on forces,
+    /// not stretches: F_se rises, so the start and an equilibrium lie on one side of a change of
+    /// formula at stretch s_c where their forces lie on one side of F_se(s_c) (the equilibrium's
+    /// force taken as F_iso f_v^-1(r), which the bounds recompute from the stretch: the same to
+    /// rounding, which could tell only for a relative force on a threshold of the first count
+    /// or an equilibrium on a change of formula).
+    pub fn quadrature_start<C: ContractileElement + ?Sized>(
+        &self,
+        muscle: &C,
+        a_lo: f64,
+        a_hi: f64,
+        shared: &mut Option<IntervalShared>,
+    ) -> Option<usize> {
         let (lower_equation, upper_equation) = (muscle.stretch_equation(a_lo)?, muscle.stretch_equation(a_hi)?);
         let (se, fv) = (lower_equation.series_elastic, lower_equation.force_velocity);
         let (Some(stretches), Some(forces)) = (se.pieces(), fv.pieces()) else {
             return None;
         };
-        let relative = fv.relative_force(self.rate());
-        let start_force = se.force(start);
+        let IntervalShared {
+            relative,
+            start: (start_force, _),
+            ..
+        } = self.shared(&lower_equation, shared);
         let apart = |x: f64, y: f64, at: f64| (x - at) * (y - at) > 0.0 || at.is_infinite();
+        let changes = stretches.map(|at| if at.is_finite() { se.force(at) } else { at });
         let mut span: f64 = 0.0;
         for equation in [&lower_equation, &upper_equation] {
             let force = relative * equation.isometric_force;
-            let stretch = se.stretch(force);
             let start_relative = start_force / equation.isometric_force;
-            if !(stretches.iter().all(|&at| apart(start, stretch, at))
+            if !(changes.iter().all(|&at| apart(start_force, force, at))
                 && forces.iter().all(|&at| apart(start_relative, relative, at)))
             {
                 return None;
             }
             span = span.max((start_force - force).abs() / equation.isometric_force);
         }
-        Some(
-            FEWEST_POINTS
-                .iter()
-                .position(|&(below, _)| span < below)
-                .map_or(NODE_COUNTS.len() - 3, |k| FEWEST_POINTS[k].1),
-        )
+        Some(fewest_points(span))
     }
 
-    /// The quadrature at `a`, with dF/dA if `sensitive` (else NaN), on the first count from
-    /// `count` (an index into [`NODE_COUNTS`], raised for the interval) whose error estimate
-    /// meets the tolerance.
+    /// The quadrature at `a`, with dF/dA if `sensitive` (else NaN), on the first count whose
+    /// error estimate meets the tolerance, from the count `FEWEST_POINTS` gives the relative
+    /// force this relaxation crosses, |F_se(s_0) / (A_r Fmax) - f_v^-1(r)| (one count per
+    /// quadrature: the bounds' pair takes the larger of its two ends', and the lower end's,
+    /// at the smaller A_r, is most often the larger), and not below `count` (an index into
+    /// [`NODE_COUNTS`], raised for the interval where a count fails).
     fn checked<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
         sensitive: bool,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<Relaxation> {
+        let mut k = *count;
+        if let Some(equation) = muscle.stretch_equation(a) {
+            let IntervalShared {
+                relative,
+                start: (start_force, _),
+                ..
+            } = self.shared(&equation, shared);
+            k = k.max(fewest_points((start_force / equation.isometric_force - relative).abs()));
+        }
         loop {
-            let r = self.relaxation(muscle, a, NODE_COUNTS[*count], sensitive, counters)?;
+            let r = self.relaxation(muscle, a, NODE_COUNTS[k], sensitive, shared, counters)?;
             if r.error <= QUADRATURE_STRETCH_TOLERANCE {
                 return Ok(r);
             }
-            if *count + 1 >= NODE_COUNTS.len() {
+            if k + 1 >= NODE_COUNTS.len() {
                 return Err(Error::invalid(format!(
                     "CE/SE quadrature with A = {a:.6}: no convergence at {} points",
-                    NODE_COUNTS[*count]
+                    NODE_COUNTS[k]
                 )));
             }
-            *count += 1;
+            k += 1;
+            *count = (*count).max(k);
         }
     }
 
     /// The exact bound at the end `a` of the active-state range: one quadrature (more where
     /// the count must rise), without its slope (NaN: the search starts from its extrapolated
-    /// active state, not from the Hermite interpolant the bounds' slopes give).
+    /// active state, not from the Hermite interpolant the bounds' slopes give). `shared`: the
+    /// interval's [`IntervalShared`] as kept.
     pub fn range_end<C: ContractileElement + ?Sized>(
         &self,
         muscle: &C,
         a: f64,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<RangeEnd> {
-        let r = self.checked(muscle, a, false, count, counters)?;
+        let r = self.checked(muscle, a, false, count, shared, counters)?;
         Ok(RangeEnd {
             active_state: a,
             contractile_length: r.end.0,
@@ -163,6 +187,7 @@ impl ContractionStep {
         start: f64,
         known_curvature: &mut f64,
         count: &mut usize,
+        shared: &mut Option<IntervalShared>,
         counters: &mut MuscleCounters,
     ) -> Result<UnboundedSearch> {
         // the bracket: (A, F) where F is known
@@ -199,7 +224,7 @@ impl ContractionStep {
         let mut last: Option<(f64, f64)> = None;
         let mut searched = 0;
         for evaluation in 1..=MAX_SEARCH_ITERATIONS {
-            let r = self.checked(muscle, a, true, count, counters)?;
+            let r = self.checked(muscle, a, true, count, shared, counters)?;
             let (lce, f) = r.end;
             for (side, end) in [(0, range[0]), (1, range[1])] {
                 if a == end && ends[side].is_none() {
