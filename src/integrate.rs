@@ -11,10 +11,12 @@
 
 mod relaxation;
 mod sdirk;
+mod verner;
 
 pub(crate) use relaxation::relax_core;
 pub use relaxation::{relax, relax_weighted, Relaxed, Weighted, NODE_COUNTS};
 pub use sdirk::{Sdirk, SdirkEnd};
+pub use verner::{Verner, VernerEnd};
 
 use crate::{Error, Result};
 

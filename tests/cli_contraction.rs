@@ -36,6 +36,10 @@ fn the_contraction_method_is_chosen_on_the_command_line() {
             .fold(0.0f64, f64::max)
     };
     let (quadrature, default) = (worst(&solve("stretch-quadrature")), worst(&solve("kutta-merson")));
+    // Verner's pair reaches the command line (on the paper's muscle: no sides to its
+    // force-velocity relation, so no crossing located; 1e-11 m per step)
+    let verner = worst(&solve("verner"));
+    assert!(verner < 1e-7, "verner off the reference by {verner}");
     // the CSV keeps 12 digits; the default is off by 1e-5-1e-4 relative on this movement
     assert!(
         quadrature < 1e-7,

@@ -145,6 +145,9 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
 /// relative, the exponential method 1.8e-6, SDIRK4 at 1e-11 m 4.8e-7 with 4,400 evaluations
 /// per muscle and sample against Kutta-Merson's 330: docs/performance.md, "An implicit
 /// integrator for OpenSim's fibres, tried"). The implicit method keeps the solve's statuses.
+/// Verner's 6(5) pair with the zero fibre velocity located (`ContractionMethod::Verner`) keeps
+/// them and meets the reference's forces within the allowance of `agreement` (measured:
+/// relative 1.2e-10 at worst, against Kutta-Merson's 5.6e-6).
 #[test]
 fn the_quadrature_leaves_das3_to_the_default_integrator() {
     use myoinverse::shoulder;
@@ -174,4 +177,22 @@ fn the_quadrature_leaves_das3_to_the_default_integrator() {
     report("DAS3, SDIRK4", &model, &implicit, &reference);
     assert_eq!(implicit.status, reference.status, "DAS3, SDIRK4");
     assert!(implicit.force.iter().all(|f| f.is_finite()), "DAS3, SDIRK4");
+    // Verner's 6(5) pair with the zero fibre velocity located meets the reference's forces
+    // (its bounds are reported, not asserted: docs/performance.md, "Verner's 6(5) pair with
+    // the kink located")
+    let verner = run(ContractionMethod::Verner);
+    report("DAS3, Verner", &model, &verner, &reference);
+    assert_eq!(verner.status, reference.status, "DAS3, Verner");
+    let n = model.muscles.len();
+    let worst = verner
+        .force
+        .iter()
+        .zip(&reference.force)
+        .enumerate()
+        .map(|(k, (x, y))| {
+            (x - y).abs() / (1e-8 * y.abs() + 1e-9 * model.muscles[k % n].dynamics.max_isometric_force())
+        })
+        .fold(0.0f64, f64::max);
+    eprintln!("DAS3, Verner: forces within {worst:.2e} of the allowance 1e-8 |F| + 1e-9 Fmax");
+    assert!(worst <= 1.0, "DAS3, Verner: {worst} of the allowance");
 }

@@ -186,7 +186,8 @@ fn the_states_are_excitation_active_state_and_fibre_length_with_the_papers_lags(
 /// falls, rest, stretch and shortening and DT from 1 to 20 ms (E and the input to 1e-10 times
 /// 1 + 0.1 s / DT: their closed-form inverses divide the active state's error by c_a and c_ne),
 /// with the paper's discrete analogue, the switching one and the path one, each with the default
-/// integrator and with the implicit SDIRK4.
+/// integrator, with the implicit SDIRK4 and with Verner's 6(5) pair with the zero velocity
+/// located (whose search replays locate their own crossings on the bounds' grid).
 #[test]
 fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
     for discrete in ["paper", "switching", "path"] {
@@ -197,8 +198,12 @@ fn the_inverse_meets_the_discrete_step_and_the_bounds_are_u_0_and_1() {
 fn inverse_meets_discrete_step(discrete: &str) {
     let model = model_with([0.02; 4], discrete);
     let (mut inside, mut worst) = (0, 0.0f64);
-    // the default (Kutta-Merson for these fibres) and the implicit SDIRK4
-    let methods = [ContractionMethod::StretchQuadrature, ContractionMethod::Sdirk];
+    // the default (Kutta-Merson for these fibres), the implicit SDIRK4 and Verner's pair
+    let methods = [
+        ContractionMethod::StretchQuadrature,
+        ContractionMethod::Sdirk,
+        ContractionMethod::Verner,
+    ];
     for (k, method) in (0..4).flat_map(|k| methods.map(|m| (k, m))) {
         let d = dynamics(&model, k);
         let mut work = d.new_work_with(method);
@@ -245,7 +250,7 @@ fn inverse_meets_discrete_step(discrete: &str) {
         }
     }
     println!("{discrete}: {inside} inversions, largest miss {worst:.1e} (E and u scaled by DT / (DT + 0.1 s))");
-    assert!(inside >= 600, "only {inside} forces strictly inside their bounds");
+    assert!(inside >= 900, "only {inside} forces strictly inside their bounds");
 }
 
 /// The continuous model (E, A, l_ce; `myoinverse simulate`'s right-hand side) after a step of
@@ -457,7 +462,9 @@ fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps:
 /// largest misses are printed (measured: Kutta-Merson 965 of the allowance, 524 where the
 /// velocity keeps its sign; SDIRK4 394 where it changes sign within the interval, at the kink
 /// of Schutte's force-velocity relation, which its error estimate does not see:
-/// docs/performance.md).
+/// docs/performance.md); and Verner's 6(5) pair with the zero velocity located and each step on
+/// one side's formula within the allowance on all 192 (measured 0.72; at a fixed 1e-11 m a step
+/// 1.43, at DT = 1 ms).
 #[test]
 fn the_reference_bounds_meet_fine_steps() {
     let model = model([0.02; 4]);
@@ -465,9 +472,10 @@ fn the_reference_bounds_meet_fine_steps() {
         ContractionMethod::Reference,
         ContractionMethod::KuttaMerson,
         ContractionMethod::Sdirk,
+        ContractionMethod::Verner,
     ];
     // over all intervals, and over those whose fibre velocity keeps its sign
-    let (mut worst, mut smooth) = ([0.0f64; 3], [0.0f64; 3]);
+    let (mut worst, mut smooth) = ([0.0f64; 4], [0.0f64; 4]);
     let (mut checked, mut crossings) = (0, 0);
     for k in 0..4 {
         let d = dynamics(&model, k);
@@ -522,15 +530,20 @@ fn the_reference_bounds_meet_fine_steps() {
         crossings < 80,
         "{crossings} bounds cross zero velocity: too few smooth cases"
     );
+    println!(
+        "{checked} bounds; largest miss over 1e-8 |F| + 1e-9 Fmax: reference {:.2e}, Kutta-Merson {:.2e}, SDIRK4 {:.2e}, \
+         Verner {:.2e}; without the {crossings} whose fibre velocity changes sign: {:.2e}, {:.2e}, {:.2e}, {:.2e}",
+        worst[0], worst[1], worst[2], worst[3], smooth[0], smooth[1], smooth[2], smooth[3]
+    );
     assert!(
         smooth[2] <= 1.0,
         "SDIRK4 where the velocity keeps its sign: {} of the allowance",
         smooth[2]
     );
-    println!(
-        "{checked} bounds; largest miss over 1e-8 |F| + 1e-9 Fmax: reference {:.2e}, Kutta-Merson {:.2e}, SDIRK4 {:.2e}; \
-         without the {crossings} whose fibre velocity changes sign: {:.2e}, {:.2e}, {:.2e}",
-        worst[0], worst[1], worst[2], smooth[0], smooth[1], smooth[2]
+    assert!(
+        worst[3] <= 1.0,
+        "Verner's pair with the zero velocity located: {} of the allowance",
+        worst[3]
     );
 }
 

@@ -130,8 +130,9 @@ enum Command {
         /// element by quadrature, forces within 1e-8 of the reference; other muscles by
         /// Kutta-Merson), `kutta-merson` (the paper's, tolerance 1e-9, 6-10 times slower),
         /// `sdirk` (the implicit SDIRK4 for every muscle; slower than Kutta-Merson on DAS3),
-        /// `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
-        #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "sdirk", "exponential", "reference"])]
+        /// `verner` (Verner's explicit 6(5) pair with the zero fibre velocity located, for every
+        /// muscle), `exponential` (exponential Rosenbrock) or `reference` (Kutta-Merson at 1e-12).
+        #[arg(long, value_parser = ["kutta-merson", "stretch-quadrature", "sdirk", "verner", "exponential", "reference"])]
         contraction: Option<String>,
         /// Which dynamic force bounds are computed: `every` (the default: both bounds of every
         /// muscle at every sample) or `needed` (only those the answer needs, the same answer
@@ -373,6 +374,7 @@ fn execute(command: Command) -> Result<Outcome> {
                     Some("kutta-merson") => Some(ContractionMethod::KuttaMerson),
                     Some("stretch-quadrature") => Some(ContractionMethod::StretchQuadrature),
                     Some("sdirk") => Some(ContractionMethod::Sdirk),
+                    Some("verner") => Some(ContractionMethod::Verner),
                     Some("exponential") => Some(ContractionMethod::ExponentialRosenbrock),
                     Some("reference") => Some(ContractionMethod::Reference),
                     Some(other) => return Err(Error::invalid(format!("--contraction {other}: unknown method"))),

@@ -282,6 +282,26 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
         self.element.force_at(self.length(time), contractile_length)
     }
 
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        time: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        let a = self.path(active_state).at(time);
+        self.element
+            .contractile_velocity_on_side(a, self.length(time), contractile_length, lengthening)
+    }
+
+    fn velocity_has_sides(&self) -> bool {
+        self.element.velocity_has_sides()
+    }
+
+    fn force_scale(&self) -> Option<f64> {
+        self.element.force_scale()
+    }
+
     fn contractile_velocity_linearised(&self, active_state: f64, time: f64, contractile_length: f64) -> [f64; 3] {
         let path = self.path(active_state);
         let (a, length) = (path.at(time), self.length(time));

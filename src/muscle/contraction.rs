@@ -4,7 +4,9 @@
 
 use super::root::increasing_root;
 use super::{ForceVelocity, MuscleCounters, SeriesElastic};
-use crate::integrate::{relax_core, ExponentialRosenbrock, KuttaMerson, Linearised, Sdirk, Tolerances, NODE_COUNTS};
+use crate::integrate::{
+    relax_core, ExponentialRosenbrock, KuttaMerson, Linearised, Sdirk, Tolerances, Verner, NODE_COUNTS,
+};
 use crate::{Error, Result};
 
 /// A contractile element in series with an elastic element: what the CE/SE simulation needs.
@@ -15,6 +17,37 @@ pub trait ContractileElement {
     /// Musculotendon force (N) at musculotendon length `length` and contractile length
     /// `contractile_length` (m): the series elastic element's force.
     fn force_at(&self, length: f64, contractile_length: f64) -> f64;
+
+    /// [`ContractileElement::contractile_velocity`] (m/s) on one side of zero velocity: the
+    /// force-velocity relation of a lengthening CE (`lengthening` true) or of a shortening one,
+    /// continued across zero velocity, where the relation switches formula there (Schutte's,
+    /// OpenSim's fibres of DAS3): what [`ContractionMethod::Verner`] keeps over a step, whose
+    /// ends it puts where the velocity changes sign. By default the velocity itself.
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        let _ = lengthening;
+        self.contractile_velocity(active_state, length, contractile_length)
+    }
+
+    /// Whether [`ContractileElement::contractile_velocity_on_side`] continues two formulas
+    /// across zero velocity (false, the default: one function, whose zero
+    /// [`ContractionMethod::Verner`] then does not locate: a cut without the sides leaves the
+    /// last stages of the step to it on the other formula, which is worse than none).
+    fn velocity_has_sides(&self) -> bool {
+        false
+    }
+
+    /// The force (N) the forces' floor of [`ContractionMethod::Verner`]'s tolerance is a
+    /// fraction of (F_max), where the element gives it; None (the default): that method's
+    /// fixed [`VERNER_LENGTH_TOLERANCE`].
+    fn force_scale(&self) -> Option<f64> {
+        None
+    }
 
     /// dl_ce/dt (m/s) as [`ContractileElement::contractile_velocity`], with its partial
     /// derivatives by `contractile_length` and by `length` (both 1/s): what the exponential
@@ -202,6 +235,14 @@ pub enum ContractionMethod {
     /// cost, and the kink of their force-velocity relation at zero velocity defeats both
     /// methods' error estimates.
     Sdirk,
+    /// Verner's explicit 6(5) pair ([`Verner`]) to [`VERNER_LENGTH_TOLERANCE`] per step, with
+    /// the zero of the CE velocity located and made a step's end (each step on one side's
+    /// force-velocity formula, [`ContractileElement::contractile_velocity_on_side`]), adaptive
+    /// at the bounds and replayed on their grid by the search (which locates its own zero), for
+    /// every element; the search takes the secant. Opt-in: for OpenSim's fibres, which have a
+    /// kink at zero velocity (docs/performance.md, "Verner's 6(5) pair with the kink
+    /// located").
+    Verner,
 }
 
 /// How OpenSim's muscles search the active state whose simulation ends at the chosen force.
@@ -233,6 +274,26 @@ pub enum ActivationSearch {
 /// does not deliver that where the velocity changes sign.)
 pub const IMPLICIT_LENGTH_TOLERANCE: f64 = 1e-11;
 
+/// The largest local error estimate per step (m of l_ce) allowed to
+/// [`ContractionMethod::Verner`], and its tolerance where the element gives no tendon slope:
+/// as [`IMPLICIT_LENGTH_TOLERANCE`], 1e-8 of the force at a tendon stiffness over force of 1e3
+/// 1/m (the estimate is the fifth-order solution's; the step keeps the sixth's).
+pub const VERNER_LENGTH_TOLERANCE: f64 = 1e-11;
+
+/// The fraction of the forces' allowance, 1e-8 |F| + 1e-9 F_max at the interval's start, over
+/// the tendon's stiffness dF/dl_ce there, that [`ContractionMethod::Verner`] allows a step (m
+/// of l_ce), within [1e-14 m, [`VERNER_LENGTH_TOLERANCE`]]. Measured on single DAS3 intervals
+/// (tests/opensim_stages.rs): a fixed 1e-11 m missed the allowance by 1.4 times at DT = 1 ms
+/// (seven steps of a stiff tendon), 1e-12 m met it; and on the anteflexion a tolerance above
+/// 1e-11 m at a slack start (no stiffness yet) put an upper bound 2.6e-5 off the reference.
+pub const VERNER_ALLOWANCE_FRACTION: f64 = 0.3;
+
+/// The CE velocity (m/s) within which of zero [`ContractionMethod::Verner`] takes a step's
+/// end as at the force-velocity relation's switch: the crossing is located to it. A step then
+/// overshoots the switch by about this over dv/dt (1-100 m/s^2), 1e-11 s, which costs
+/// l_ce the jump of dv/dt times that squared, below 1e-18 m.
+pub const KINK_VELOCITY: f64 = 1e-9;
+
 /// Which integrator the simulations of the current interval use (chosen at its bounds).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Integrator {
@@ -242,6 +303,8 @@ enum Integrator {
     Exponential,
     /// SDIRK4.
     Sdirk,
+    /// Verner's 6(5) pair with the zero velocity located.
+    Verner,
 }
 
 /// Local error estimate per step (m of l_ce) allowed to the exponential method: what the
@@ -285,6 +348,8 @@ pub struct ContractionWork {
     pub fast: ExponentialRosenbrock,
     /// The implicit CE/SE integrator ([`ContractionMethod::Sdirk`]).
     pub implicit: Sdirk,
+    /// The explicit high-order CE/SE integrator ([`ContractionMethod::Verner`]).
+    pub explicit: Verner,
     /// The integrator of the current interval's simulations.
     integrating: Integrator,
     /// The integration grid of the current interval (s from its start; the last is DT).
@@ -324,6 +389,15 @@ impl ContractionWork {
                 min_step: 1e-12,
                 max_steps: 10_000,
             }),
+            explicit: Verner::new(
+                Tolerances {
+                    abs_tol: VERNER_LENGTH_TOLERANCE,
+                    rel_tol: 0.0,
+                    min_step: 1e-12,
+                    max_steps: 10_000,
+                },
+                KINK_VELOCITY,
+            ),
             integrating: Integrator::KuttaMerson,
             grid: Vec::with_capacity(64),
             grid_other: Vec::with_capacity(64),
@@ -411,6 +485,7 @@ impl ContractionStep {
             ContractionMethod::KuttaMerson | ContractionMethod::Reference => Integrator::KuttaMerson,
             ContractionMethod::ExponentialRosenbrock => Integrator::Exponential,
             ContractionMethod::Sdirk => Integrator::Sdirk,
+            ContractionMethod::Verner => Integrator::Verner,
             ContractionMethod::StretchQuadrature => Integrator::KuttaMerson,
         };
         // an implicit replay has no stability limit: its estimate is held to the tolerance
@@ -419,6 +494,16 @@ impl ContractionStep {
         } else {
             10.0
         };
+        if work.integrating == Integrator::Verner {
+            let tol = self.verner_tolerance(muscle);
+            work.explicit = Verner::new(
+                Tolerances {
+                    abs_tol: tol,
+                    ..work.explicit.tolerances()
+                },
+                KINK_VELOCITY,
+            );
+        }
         work.grid.clear();
         let (upper, replayed) = if work.integrating == Integrator::KuttaMerson {
             self.adaptive_with_replay(muscle, a_hi, a_lo, work, counters)?
@@ -441,6 +526,24 @@ impl ContractionStep {
             self.simulate(muscle, a_lo, work, counters)?,
             self.simulate(muscle, a_hi, work, counters)?,
         ))
+    }
+
+    /// [`ContractionMethod::Verner`]'s tolerance (m of l_ce per step) for this interval:
+    /// [`VERNER_ALLOWANCE_FRACTION`] of the allowance over the tendon's stiffness at the start
+    /// (the same for every active state: the start does not depend on it).
+    fn verner_tolerance<C: ContractileElement + ?Sized>(&self, muscle: &C) -> f64 {
+        let (Some((force, slope)), Some(scale)) = (
+            muscle.force_and_slope_at(self.lengths[0], self.start_length),
+            muscle.force_scale(),
+        ) else {
+            return VERNER_LENGTH_TOLERANCE;
+        };
+        let tol = VERNER_ALLOWANCE_FRACTION * (1e-8 * force.abs() + 1e-9 * scale) / slope.abs();
+        if tol.is_finite() {
+            tol.clamp(1e-14, VERNER_LENGTH_TOLERANCE)
+        } else {
+            VERNER_LENGTH_TOLERANCE
+        }
     }
 
     /// The musculotendon's rate of lengthening over the interval (m/s).
@@ -618,6 +721,7 @@ impl ContractionStep {
             integrator,
             fast,
             implicit,
+            explicit,
             grid,
             grid_other,
             ..
@@ -655,6 +759,27 @@ impl ContractionStep {
                         0.0,
                         dt,
                         self.start_length,
+                        points,
+                    )
+                    .map_err(failed)?;
+                counters.integration_steps += end.evaluations as u64;
+                end.y
+            }
+            Integrator::Verner => {
+                let sides;
+                let explicit = if muscle.velocity_has_sides() {
+                    &*explicit
+                } else {
+                    sides = Verner::new(explicit.tolerances(), f64::INFINITY);
+                    &sides
+                };
+                let end = explicit
+                    .integrate_recording(
+                        |t, y, rising| muscle.contractile_velocity_on_side(a, l0 + (l1 - l0) * (t / dt), y, rising),
+                        0.0,
+                        dt,
+                        self.start_length,
+                        0.0,
                         points,
                     )
                     .map_err(failed)?;
@@ -835,6 +960,7 @@ impl ContractionStep {
             integrator,
             fast,
             implicit,
+            explicit,
             grid,
             ..
         } = work;
@@ -858,6 +984,27 @@ impl ContractionStep {
                 let end = implicit
                     .integrate_on_grid(
                         |t, y| muscle.contractile_velocity(active_state, l0 + (l1 - l0) * (t / dt), y),
+                        0.0,
+                        grid,
+                        self.start_length,
+                    )
+                    .map_err(failed)?;
+                steps = end.evaluations as u64;
+                (end.y, end.worst)
+            }
+            Integrator::Verner => {
+                let sides;
+                let explicit = if muscle.velocity_has_sides() {
+                    &*explicit
+                } else {
+                    sides = Verner::new(explicit.tolerances(), f64::INFINITY);
+                    &sides
+                };
+                let end = explicit
+                    .integrate_on_grid(
+                        |t, y, rising| {
+                            muscle.contractile_velocity_on_side(active_state, l0 + (l1 - l0) * (t / dt), y, rising)
+                        },
                         0.0,
                         grid,
                         self.start_length,

@@ -28,6 +28,18 @@ pub trait DeprecatedCurves: Send + Sync + fmt::Debug + Clone + 'static {
     /// Fibre velocity dl_ce/dt (m/s) of activation `a`, active factor `fal` and
     /// velocity-dependent force `force` (-), for optimal fibre length `lopt` (m).
     fn fiber_velocity(&self, a: f64, fal: f64, force: f64, lopt: f64) -> f64;
+    /// [`DeprecatedCurves::fiber_velocity`] on one side of zero velocity, the lengthening
+    /// (`lengthening` true) or the shortening relation continued across it (m/s), where the
+    /// relation switches formula there; by default the velocity itself.
+    fn fiber_velocity_on_side(&self, a: f64, fal: f64, force: f64, lopt: f64, lengthening: bool) -> f64 {
+        let _ = lengthening;
+        self.fiber_velocity(a, fal, force, lopt)
+    }
+    /// Whether [`DeprecatedCurves::fiber_velocity_on_side`] continues two formulas across
+    /// zero velocity (false, the default).
+    fn velocity_has_sides(&self) -> bool {
+        false
+    }
     /// The fibre velocity (m/s) of a fibre at 90 degrees whose tendon pulls: OpenSim's
     /// stiff-tendon estimate from the lengthening speed `speed` (m/s), the cosine `cos` of the
     /// pennation at the estimated fibre length, activation `a` and `lopt` (m).
@@ -144,6 +156,15 @@ impl DeprecatedCurves for SchutteCurves {
     fn fiber_velocity(&self, a: f64, fal: f64, force: f64, lopt: f64) -> f64 {
         self.force_velocity.velocity(a, fal, force.max(0.0)) * lopt / self.time_scale
     }
+    fn velocity_has_sides(&self) -> bool {
+        true
+    }
+    fn fiber_velocity_on_side(&self, a: f64, fal: f64, force: f64, lopt: f64, lengthening: bool) -> f64 {
+        self.force_velocity
+            .velocity_on_side(a, fal, force.max(0.0), lengthening)
+            * lopt
+            / self.time_scale
+    }
     fn upright_fiber_velocity(&self, speed: f64, cos: f64, _a: f64, _lopt: f64) -> f64 {
         speed * cos
     }
@@ -247,9 +268,10 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
 
 impl<C: DeprecatedCurves> DeprecatedFibre<C> {
     /// [`FibreTendon::fiber_velocity`] with cos(alpha) = `cos` given (see
-    /// [`DeprecatedFibre::tendon_state_at`]).
+    /// [`DeprecatedFibre::tendon_state_at`]); on the side `side` of zero velocity where given
+    /// ([`DeprecatedCurves::fiber_velocity_on_side`]).
     #[inline(always)]
-    fn fiber_velocity_at(&self, activation: f64, length: f64, fiber_length: f64, cos: f64) -> f64 {
+    fn fiber_velocity_at(&self, activation: f64, length: f64, fiber_length: f64, cos: f64, side: Option<bool>) -> f64 {
         let lopt = self.optimal_fiber_length;
         let (cos, fse) = self.tendon_state_at(length, fiber_length, cos);
         let l = fiber_length / lopt;
@@ -265,8 +287,15 @@ impl<C: DeprecatedCurves> DeprecatedFibre<C> {
             return self.curves.upright_fiber_velocity(0.0, new_cos, activation, lopt);
         }
         let force = fse / cos - self.curves.passive(l);
-        self.curves
-            .fiber_velocity(activation, self.curves.active(l), force, lopt)
+        match side {
+            None => self
+                .curves
+                .fiber_velocity(activation, self.curves.active(l), force, lopt),
+            Some(lengthening) => {
+                self.curves
+                    .fiber_velocity_on_side(activation, self.curves.active(l), force, lopt, lengthening)
+            }
+        }
     }
 
     /// The pennation angle alpha (rad) at `fiber_length` (m) and its cosine: without pennation
@@ -364,9 +393,22 @@ impl<C: DeprecatedCurves> FibreTendon for DeprecatedFibre<C> {
 
     fn fiber_velocity(&self, activation: f64, length: f64, fiber_length: f64) -> f64 {
         if self.pennation_angle_at_optimal == 0.0 {
-            self.fiber_velocity_at(activation, length, fiber_length, 1.0)
+            self.fiber_velocity_at(activation, length, fiber_length, 1.0, None)
         } else {
-            self.fiber_velocity_at(activation, length, fiber_length, self.cos(fiber_length))
+            self.fiber_velocity_at(activation, length, fiber_length, self.cos(fiber_length), None)
+        }
+    }
+
+    fn velocity_has_sides(&self) -> bool {
+        self.curves.velocity_has_sides()
+    }
+
+    fn fiber_velocity_on_side(&self, activation: f64, length: f64, fiber_length: f64, lengthening: bool) -> f64 {
+        let side = Some(lengthening);
+        if self.pennation_angle_at_optimal == 0.0 {
+            self.fiber_velocity_at(activation, length, fiber_length, 1.0, side)
+        } else {
+            self.fiber_velocity_at(activation, length, fiber_length, self.cos(fiber_length), side)
         }
     }
 

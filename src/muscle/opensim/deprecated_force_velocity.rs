@@ -80,26 +80,66 @@ impl SchutteForceVelocity {
     /// shortening to lengthening (F = a f_AL) the lengthening side's.
     #[inline]
     pub fn velocity_and_slopes(&self, activation: f64, fal: f64, force: f64) -> [f64; 3] {
-        let (kv, slope_k, fmax) = (0.15, 0.13, 1.4);
         let d = self.damping;
         let fa = activation * fal;
         if force < -d {
             [force / d, 1.0 / d, 0.0]
         } else if force < fa {
-            let c = kv * (force - fa) / d;
-            let b = -kv * (force / kv + fa + d) / d;
-            let root = (b * b - 4.0 * c).sqrt();
-            // v = (-b - root) / 2, d root = (b db - 2 dc) / root
-            let slope = |db: f64, dc: f64| (-db - (b * db - 2.0 * dc) / root) / 2.0;
-            [(-b - root) / 2.0, slope(-1.0 / d, kv / d), slope(-kv / d, -kv / d)]
+            self.shortening(fa, force)
         } else {
-            let k = slope_k * kv / (d * (kv + 1.0));
-            let c = -k * (force - fa);
-            let b = -(force / d - fmax * fa / d - slope_k * kv / (kv + 1.0));
-            let root = (b * b - 4.0 * c).sqrt();
-            let slope = |db: f64, dc: f64| (-db + (b * db - 2.0 * dc) / root) / 2.0;
-            [(-b + root) / 2.0, slope(-1.0 / d, -k), slope(fmax / d, k)]
+            self.lengthening(fa, force)
         }
+    }
+
+    /// [`SchutteForceVelocity::velocity`] on one side of zero velocity: the shortening
+    /// quadratic's root (`lengthening` false) or the lengthening one's, each continued across
+    /// F = a f_AL (where both are 0 with different slopes), so that an integrator can keep one
+    /// smooth formula over a step that ends where the fibre velocity changes sign. Linear below
+    /// F = -d as the value (-). Where the continued quadratic has no real root (far from the
+    /// switch), the value's own side.
+    #[inline]
+    pub fn velocity_on_side(&self, activation: f64, fal: f64, force: f64, lengthening: bool) -> f64 {
+        let d = self.damping;
+        let fa = activation * fal;
+        if force < -d {
+            return force / d;
+        }
+        let v = if lengthening {
+            self.lengthening(fa, force)[0]
+        } else {
+            self.shortening(fa, force)[0]
+        };
+        if v.is_finite() {
+            v
+        } else {
+            self.velocity(activation, fal, force)
+        }
+    }
+
+    /// The shortening quadratic's root and slopes (k_v = 0.15) at active force `fa`, force `force`.
+    #[inline(always)]
+    fn shortening(&self, fa: f64, force: f64) -> [f64; 3] {
+        let kv = 0.15;
+        let d = self.damping;
+        let c = kv * (force - fa) / d;
+        let b = -kv * (force / kv + fa + d) / d;
+        let root = (b * b - 4.0 * c).sqrt();
+        // v = (-b - root) / 2, d root = (b db - 2 dc) / root
+        let slope = |db: f64, dc: f64| (-db - (b * db - 2.0 * dc) / root) / 2.0;
+        [(-b - root) / 2.0, slope(-1.0 / d, kv / d), slope(-kv / d, -kv / d)]
+    }
+
+    /// The lengthening quadratic's root and slopes (slope 0.13, F_max 1.4).
+    #[inline(always)]
+    fn lengthening(&self, fa: f64, force: f64) -> [f64; 3] {
+        let (kv, slope_k, fmax) = (0.15, 0.13, 1.4);
+        let d = self.damping;
+        let k = slope_k * kv / (d * (kv + 1.0));
+        let c = -k * (force - fa);
+        let b = -(force / d - fmax * fa / d - slope_k * kv / (kv + 1.0));
+        let root = (b * b - 4.0 * c).sqrt();
+        let slope = |db: f64, dc: f64| (-db + (b * db - 2.0 * dc) / root) / 2.0;
+        [(-b + root) / 2.0, slope(-1.0 / d, -k), slope(fmax / d, k)]
     }
 
     #[cfg(test)]
@@ -170,6 +210,45 @@ mod tests {
             }
         }
         assert!(checked > 1000, "{checked}");
+    }
+
+    /// Each side's relation is the velocity, bit for bit, on its own side of F = a f_AL (and
+    /// below -d), both are zero at the switch, and each is continued smoothly across it (its
+    /// one-sided slopes there the same to 1e-3), with different slopes: the kink the
+    /// integrators' crossing location removes.
+    #[test]
+    fn each_side_of_zero_velocity_is_one_smooth_formula_continued_across_the_kink() {
+        let s = SchutteForceVelocity { damping: 0.1 };
+        for a in [0.01, 0.3, 0.77, 1.0] {
+            for fal in [0.2, 0.9, 1.0] {
+                let fa = a * fal;
+                for k in -40..=60 {
+                    let f = k as f64 * 0.0317;
+                    let own = f >= fa;
+                    assert_eq!(
+                        s.velocity_on_side(a, fal, f, own).to_bits(),
+                        s.velocity(a, fal, f).to_bits(),
+                        "a {a} fal {fal} f {f}"
+                    );
+                }
+                let h = 1e-4 * fa;
+                let mut slopes = [0.0; 2];
+                for (i, side) in [false, true].into_iter().enumerate() {
+                    let v = |f: f64| s.velocity_on_side(a, fal, f, side);
+                    assert_eq!(v(fa), 0.0, "a {a} fal {fal} side {side}");
+                    let (left, right) = ((v(fa) - v(fa - h)) / h, (v(fa + h) - v(fa)) / h);
+                    assert!(
+                        (left - right).abs() < 1e-3 * left.abs(),
+                        "a {a} side {side}: {left} vs {right}"
+                    );
+                    slopes[i] = 0.5 * (left + right);
+                }
+                assert!(
+                    (slopes[0] - slopes[1]).abs() > 0.1 * slopes[0].abs(),
+                    "no kink at a {a} fal {fal}: {slopes:?}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -41,6 +41,18 @@ pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
     /// Fibre velocity dl_ce/dt (m/s) at activation `activation` (-), musculotendon length
     /// `length` (m) and fibre length `fiber_length` (m).
     fn fiber_velocity(&self, activation: f64, length: f64, fiber_length: f64) -> f64;
+    /// [`FibreTendon::fiber_velocity`] (m/s) on one side of zero velocity: the lengthening
+    /// (`lengthening` true) or the shortening force-velocity relation continued across zero,
+    /// where the relation switches formula there (Schutte's); by default the velocity itself.
+    fn fiber_velocity_on_side(&self, activation: f64, length: f64, fiber_length: f64, lengthening: bool) -> f64 {
+        let _ = lengthening;
+        self.fiber_velocity(activation, length, fiber_length)
+    }
+    /// Whether [`FibreTendon::fiber_velocity_on_side`] continues two formulas across zero
+    /// velocity (false, the default).
+    fn velocity_has_sides(&self) -> bool {
+        false
+    }
     /// Tendon force (N), the musculotendon's force, at `length` and `fiber_length` (m).
     fn tendon_force(&self, length: f64, fiber_length: f64) -> f64;
     /// The fibre length (m) of the isometric equilibrium at activation `activation` and
@@ -150,6 +162,22 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
     fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
         self.0.fiber_velocity(active_state, length, contractile_length)
     }
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        self.0
+            .fiber_velocity_on_side(active_state, length, contractile_length, lengthening)
+    }
+    fn velocity_has_sides(&self) -> bool {
+        self.0.velocity_has_sides()
+    }
+    fn force_scale(&self) -> Option<f64> {
+        Some(self.0.max_isometric_force())
+    }
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
         self.0.tendon_force(length, contractile_length)
     }
@@ -182,6 +210,30 @@ impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
         match self {
             Self::Held(c) => c.contractile_velocity(active_state, length, contractile_length),
             Self::Path(p) => p.contractile_velocity(active_state, length, contractile_length),
+        }
+    }
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        match self {
+            Self::Held(c) => c.contractile_velocity_on_side(active_state, length, contractile_length, lengthening),
+            Self::Path(p) => p.contractile_velocity_on_side(active_state, length, contractile_length, lengthening),
+        }
+    }
+    fn velocity_has_sides(&self) -> bool {
+        match self {
+            Self::Held(c) => c.velocity_has_sides(),
+            Self::Path(p) => p.velocity_has_sides(),
+        }
+    }
+    fn force_scale(&self) -> Option<f64> {
+        match self {
+            Self::Held(c) => c.force_scale(),
+            Self::Path(p) => p.force_scale(),
         }
     }
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
