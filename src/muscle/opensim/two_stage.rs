@@ -17,6 +17,15 @@ use crate::Result;
 
 /// Largest error on the activation accepted by the inverse's search (-).
 const ACTIVATION_TOLERANCE: f64 = 1e-13;
+/// [`ACTIVATION_TOLERANCE`] with [`ContractionMethod::Verner`] (-): F(a) on its grid is noisy at
+/// about 5e-9 N where the steps are stiff (rounding amplified through the pair's coefficients
+/// of up to 207), 3e-11 of the activation at dF/da ~ 150 N, and below that the secant's last
+/// steps only chase the noise. Measured on DAS3's first 0.05 s: 7.35 simulations per search
+/// at 1e-13, 5.14 at 1e-11, the forces against the reference unchanged (8.2e-11 relative at
+/// worst). For DT = 10 ms and above; shorter intervals take it times DT / 10 ms (the
+/// activation stages' inverses multiply its error by about (T / DT)^2: at DT = 1 ms and 1e-11
+/// the input missed the contract tests' 1e-8).
+const VERNER_ACTIVATION_TOLERANCE: f64 = 1e-11;
 /// Simulations of the secant search before bisection takes over.
 const SEARCH_EVALUATIONS: usize = 60;
 /// Largest force error (per N of F_max) of a root found by bisection.
@@ -489,12 +498,18 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
                     } => (iterations, lower, upper),
                     _ => (0, lower, upper),
                 };
+                let tolerance = if work.contraction.method == ContractionMethod::Verner {
+                    // the activation stages' inverses multiply its error by about (T / DT)^2
+                    (VERNER_ACTIVATION_TOLERANCE * (interval.dt / 0.01).min(1.0)).max(ACTIVATION_TOLERANCE)
+                } else {
+                    ACTIVATION_TOLERANCE
+                };
                 let found = increasing_root(
                     |a| search(work, counters, a),
                     force,
                     lower,
                     upper,
-                    ACTIVATION_TOLERANCE,
+                    tolerance,
                     SEARCH_EVALUATIONS,
                 );
                 (iterations, found)
