@@ -147,7 +147,7 @@ fn fast_and_reference_forces_agree_on_the_planar_arm_and_its_138_synergists() {
 /// integrator for OpenSim's fibres, tried"). The implicit method keeps the solve's statuses.
 /// Verner's 6(5) pair with the zero fibre velocity located (`ContractionMethod::Verner`) keeps
 /// them and meets the reference's forces within the allowance of `agreement` (measured:
-/// relative 1.2e-10 at worst, against Kutta-Merson's 5.6e-6).
+/// relative 1.4e-10 at worst, against Kutta-Merson's 5.6e-6).
 #[test]
 fn the_quadrature_leaves_das3_to_the_default_integrator() {
     use myoinverse::shoulder;

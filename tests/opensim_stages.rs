@@ -463,7 +463,7 @@ fn fine_fibre_length(d: &dyn MuscleDynamics, interval: &Interval, a: f64, steps:
 /// velocity keeps its sign; SDIRK4 394 where it changes sign within the interval, at the kink
 /// of Schutte's force-velocity relation, which its error estimate does not see:
 /// docs/performance.md); and Verner's 6(5) pair with the zero velocity located and each step on
-/// one side's formula within the allowance on all 192 (measured 0.72; at a fixed 1e-11 m a step
+/// one side's formula within the allowance on all 192 (measured 0.23; at a fixed 1e-11 m a step
 /// 1.43, at DT = 1 ms).
 #[test]
 fn the_reference_bounds_meet_fine_steps() {

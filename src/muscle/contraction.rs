@@ -765,6 +765,8 @@ impl ContractionStep {
                 counters.integration_steps += end.evaluations as u64;
                 end.y
             }
+            // the first try a sixteenth of the interval (a quarter was refused 10 times in 48
+            // steps on the anteflexion; 1,171 evaluations per muscle and sample, now 1,145)
             Integrator::Verner => {
                 let sides;
                 let explicit = if muscle.velocity_has_sides() {
@@ -779,7 +781,7 @@ impl ContractionStep {
                         0.0,
                         dt,
                         self.start_length,
-                        0.0,
+                        dt / 16.0,
                         points,
                     )
                     .map_err(failed)?;
