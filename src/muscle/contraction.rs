@@ -240,8 +240,12 @@ pub enum ContractionMethod {
     /// force-velocity formula, [`ContractileElement::contractile_velocity_on_side`]), adaptive
     /// at the bounds and replayed on their grid by the search (which locates its own zero), for
     /// every element; the search takes the secant. Opt-in: for OpenSim's fibres, which have a
-    /// kink at zero velocity (docs/performance.md, "Verner's 6(5) pair with the kink
-    /// located").
+    /// kink at zero velocity. On DAS3's first 0.05 s forces within 1.4e-10 relative of
+    /// [`ContractionMethod::Reference`] (Kutta-Merson: 5.6e-6) and all 192 single-interval
+    /// bounds of tests/opensim_stages.rs within 1e-8 |F| + 1e-9 Fmax of fine steps, with 910-1,145
+    /// evaluations per muscle and sample against Kutta-Merson's 350-470 (the whole command 2.1-2.4
+    /// times the default's, 0.7 times the reference's: docs/performance.md, "Verner's 6(5)
+    /// pair with the kink located").
     Verner,
 }
 
