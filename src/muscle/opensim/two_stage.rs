@@ -17,6 +17,15 @@ use crate::Result;
 
 /// Largest error on the activation accepted by the inverse's search (-).
 const ACTIVATION_TOLERANCE: f64 = 1e-13;
+/// [`ACTIVATION_TOLERANCE`] with [`ContractionMethod::Verner`] (-): F(a) on its grid is noisy at
+/// about 5e-9 N where the steps are stiff (rounding amplified through the pair's coefficients
+/// of up to 207), 3e-11 of the activation at dF/da ~ 150 N, and below that the secant's last
+/// steps only chase the noise. Measured on DAS3's first 0.05 s: 7.35 simulations per search
+/// at 1e-13, 5.14 at 1e-11, the forces against the reference unchanged (8.2e-11 relative at
+/// worst). For DT = 10 ms and above; shorter intervals take it times DT / 10 ms (the
+/// activation stages' inverses multiply its error by about (T / DT)^2: at DT = 1 ms and 1e-11
+/// the input missed the contract tests' 1e-8).
+const VERNER_ACTIVATION_TOLERANCE: f64 = 1e-11;
 /// Simulations of the secant search before bisection takes over.
 const SEARCH_EVALUATIONS: usize = 60;
 /// Largest force error (per N of F_max) of a root found by bisection.
@@ -41,6 +50,18 @@ pub trait FibreTendon: Send + Sync + fmt::Debug + 'static {
     /// Fibre velocity dl_ce/dt (m/s) at activation `activation` (-), musculotendon length
     /// `length` (m) and fibre length `fiber_length` (m).
     fn fiber_velocity(&self, activation: f64, length: f64, fiber_length: f64) -> f64;
+    /// [`FibreTendon::fiber_velocity`] (m/s) on one side of zero velocity: the lengthening
+    /// (`lengthening` true) or the shortening force-velocity relation continued across zero,
+    /// where the relation switches formula there (Schutte's); by default the velocity itself.
+    fn fiber_velocity_on_side(&self, activation: f64, length: f64, fiber_length: f64, lengthening: bool) -> f64 {
+        let _ = lengthening;
+        self.fiber_velocity(activation, length, fiber_length)
+    }
+    /// Whether [`FibreTendon::fiber_velocity_on_side`] continues two formulas across zero
+    /// velocity (false, the default).
+    fn velocity_has_sides(&self) -> bool {
+        false
+    }
     /// Tendon force (N), the musculotendon's force, at `length` and `fiber_length` (m).
     fn tendon_force(&self, length: f64, fiber_length: f64) -> f64;
     /// The fibre length (m) of the isometric equilibrium at activation `activation` and
@@ -150,6 +171,22 @@ impl<F: FibreTendon> ContractileElement for Contraction<'_, F> {
     fn contractile_velocity(&self, active_state: f64, length: f64, contractile_length: f64) -> f64 {
         self.0.fiber_velocity(active_state, length, contractile_length)
     }
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        self.0
+            .fiber_velocity_on_side(active_state, length, contractile_length, lengthening)
+    }
+    fn velocity_has_sides(&self) -> bool {
+        self.0.velocity_has_sides()
+    }
+    fn force_scale(&self) -> Option<f64> {
+        Some(self.0.max_isometric_force())
+    }
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
         self.0.tendon_force(length, contractile_length)
     }
@@ -182,6 +219,30 @@ impl<F: FibreTendon> ContractileElement for Fibre<'_, F> {
         match self {
             Self::Held(c) => c.contractile_velocity(active_state, length, contractile_length),
             Self::Path(p) => p.contractile_velocity(active_state, length, contractile_length),
+        }
+    }
+    fn contractile_velocity_on_side(
+        &self,
+        active_state: f64,
+        length: f64,
+        contractile_length: f64,
+        lengthening: bool,
+    ) -> f64 {
+        match self {
+            Self::Held(c) => c.contractile_velocity_on_side(active_state, length, contractile_length, lengthening),
+            Self::Path(p) => p.contractile_velocity_on_side(active_state, length, contractile_length, lengthening),
+        }
+    }
+    fn velocity_has_sides(&self) -> bool {
+        match self {
+            Self::Held(c) => c.velocity_has_sides(),
+            Self::Path(p) => p.velocity_has_sides(),
+        }
+    }
+    fn force_scale(&self) -> Option<f64> {
+        match self {
+            Self::Held(c) => c.force_scale(),
+            Self::Path(p) => p.force_scale(),
         }
     }
     fn force_at(&self, length: f64, contractile_length: f64) -> f64 {
@@ -437,12 +498,18 @@ impl<A: ActivationStages, F: FibreTendon + Clone> MuscleModel for OpenSimMuscle<
                     } => (iterations, lower, upper),
                     _ => (0, lower, upper),
                 };
+                let tolerance = if work.contraction.method == ContractionMethod::Verner {
+                    // the activation stages' inverses multiply its error by about (T / DT)^2
+                    (VERNER_ACTIVATION_TOLERANCE * (interval.dt / 0.01).min(1.0)).max(ACTIVATION_TOLERANCE)
+                } else {
+                    ACTIVATION_TOLERANCE
+                };
                 let found = increasing_root(
                     |a| search(work, counters, a),
                     force,
                     lower,
                     upper,
-                    ACTIVATION_TOLERANCE,
+                    tolerance,
                     SEARCH_EVALUATIONS,
                 );
                 (iterations, found)
