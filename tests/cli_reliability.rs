@@ -306,3 +306,42 @@ fn unknown_motion_columns_are_named_in_a_warning_and_the_solve_goes_on() {
         );
     }
 }
+
+/// One trial of DAS3 (138 elements: its muscles run in parallel by default) gives the same
+/// bytes on `--threads 1`, `--threads 2` and the default pool; `--threads 0` is a usage error.
+#[test]
+fn one_many_muscle_trial_gives_byte_identical_files_on_any_number_of_threads() {
+    let dir = folder("threads");
+    let files: Vec<Vec<u8>> = [Some("1"), Some("2"), None]
+        .iter()
+        .map(|threads| {
+            let out = dir.join(format!("solution_{}.csv", threads.unwrap_or("default")));
+            let mut command = binary();
+            command.args([
+                "solve",
+                "models/das3/das3_shoulder.ron",
+                "models/das3/anteflexion.mot",
+                "--smooth",
+                "spline",
+                "--lambda",
+                "1e-12",
+                "--end",
+                "0.15",
+                "-o",
+            ]);
+            command.arg(&out);
+            if let Some(n) = threads {
+                command.args(["--threads", n]);
+            }
+            let o = run(&mut command);
+            assert!(o.status.success(), "{}", text(&o.stderr));
+            std::fs::read(&out).unwrap()
+        })
+        .collect();
+    assert!(files[0].len() > 1000);
+    assert!(files[0] == files[1], "--threads 1 and 2 differ");
+    assert!(files[0] == files[2], "--threads 1 and the default pool differ");
+    let o = run(binary().args(["solve", "happee1994_arm", "x.csv", "-o", "y.csv", "--threads", "0"]));
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("--threads"), "{}", text(&o.stderr));
+}

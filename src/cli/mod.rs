@@ -152,9 +152,10 @@ enum Command {
         #[arg(long)]
         timings: bool,
         /// Threads to use (default: one per core). Several motions are solved as trials in
-        /// parallel; one motion of a model with at least 24 muscles has each sample's muscle
-        /// stages run over the muscles in parallel (a trial is sequential in time). The
-        /// solution is the same bytes whatever the number.
+        /// parallel; one motion of a model with at least 24 muscles, solved with muscle
+        /// dynamics and every bound, has each sample's muscle stages run over the muscles in
+        /// parallel (a trial is sequential in time). The solution is the same bytes whatever
+        /// the number.
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
         threads: Option<u16>,
         /// Static mode: no muscle dynamics, every sample shared over the stationary bounds
@@ -395,9 +396,6 @@ fn execute(command: Command) -> Result<Outcome> {
                     SearchArg::Secant => ActivationSearch::Secant,
                     SearchArg::Newton => ActivationSearch::Newton,
                 },
-                // one trial of many muscles: its muscles over the cores (several trials take
-                // a core each instead)
-                parallel_muscles: motion.len() == 1 && model.muscles.len() >= PARALLEL_MUSCLES_FROM,
                 ..Default::default()
             };
             if let Some(n) = threads {
@@ -407,6 +405,14 @@ fn execute(command: Command) -> Result<Outcome> {
                     .build_global()
                     .map_err(|e| Error::invalid(format!("--threads {n}: {e}")))?;
             }
+            // one trial of many muscles: its muscles over the cores (several trials take a core
+            // each instead; on one thread the stages run in order, without the pool's dispatch)
+            let options = InverseOptions {
+                parallel_muscles: motion.len() == 1
+                    && model.muscles.len() >= PARALLEL_MUSCLES_FROM
+                    && rayon::current_num_threads() > 1,
+                ..options
+            };
             let tripped = round_trip.is_some() || muscle_round_trip.is_some();
             if tripped && (motion.len() > 1 || static_mode) {
                 return Err(Error::invalid(

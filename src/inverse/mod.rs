@@ -93,7 +93,8 @@ pub struct InverseOptions {
     /// the number of threads: within a sample each muscle reads only its own history and
     /// writes only its own states (a sample still needs the last one's, so a trial stays
     /// sequential in time). Pays from a few dozen muscles with muscle dynamics
-    /// (docs/performance.md, "Muscles in parallel within a sample"); off by default, so that a
+    /// (docs/performance.md, "Muscles in parallel within a sample"); static mode runs in order
+    /// whatever this says (its muscle work per sample is too short). Off by default, so that a
     /// caller who runs trials in parallel (batches, Dask) keeps one thread per trial. The
     /// [`BoundsPolicy::Needed`] rounds run in order either way.
     pub parallel_muscles: bool,

@@ -37,7 +37,8 @@ pub(crate) fn bounds(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let parallel = data.parallel;
+    // static mode's muscle work per sample is too short to pay for the fork
+    let parallel = data.parallel && !static_mode;
     MuscleSlices::of(data).for_each(parallel, &|slot: MuscleSlot| {
         let muscle = &model.muscles[slot.i];
         if static_mode {
@@ -190,7 +191,8 @@ pub(crate) fn inverse_muscle(
     let start = Instant::now();
     // the first sample, and every sample in static mode, are stationary
     let stationary = j == 0 || static_mode;
-    let parallel = data.parallel;
+    // static mode's muscle work per sample is too short to pay for the fork
+    let parallel = data.parallel && !static_mode;
     MuscleSlices::of(data).for_each(parallel, &|slot: MuscleSlot| {
         let muscle = &model.muscles[slot.i];
         *slot.input = f64::NAN;
