@@ -17,7 +17,8 @@
 //! 2. **The motion.** The bundled anteflexion (`models/das3/anteflexion.mot`): elevation 30 -> 90
 //!    deg with a shoulder rhythm, minimum jerk over 0.6 s, held 0.2 s before and after, 100 Hz.
 //!    The file is exact, so the quintic spline only interpolates and differentiates it.
-//! 3. **The inverse** with full muscle dynamics at DT = 10 ms; the status of every sample, the
+//! 3. **The inverse** with full muscle dynamics at DT = 10 ms (each sample's 138 elements over
+//!    the cores: `InverseOptions::parallel_muscles`, the same bits); the status of every sample, the
 //!    contact and ligament forces, and where the GH reaction lies in its cone
 //!    (`shoulder::gh_readings`: its angle from the axis, and its "usage", 1 on the rim).
 //! 4. **Rotator cuff against deltoid.** Summed group forces (`shoulder::GROUPS`): the cuff
@@ -271,9 +272,15 @@ fn main() -> Result<()> {
     let elements: Vec<&str> = model.constraints.iter().map(|c| c.name()).collect();
     println!("constraint elements: {}", elements.join(", "));
 
-    // 3. the inverse with muscle dynamics
+    // 3. the inverse with muscle dynamics; one trial of 138 elements has each sample's muscles
+    // over the cores (`parallel_muscles`: the same bits as in order, about 1.6 times as fast on
+    // two cores; a trial is sequential in time, its muscles within a sample are not)
     let start = Instant::now();
-    let p2 = solve(&model, &motion, &InverseOptions::default())?;
+    let parallel = InverseOptions {
+        parallel_muscles: true,
+        ..InverseOptions::default()
+    };
+    let p2 = solve(&model, &motion, &parallel)?;
     let seconds = start.elapsed().as_secs_f64();
     println!("{p2}");
     summarise("anteflexion, p = 2 stress", &model, &p2, alphas, seconds)?;
