@@ -242,6 +242,20 @@ impl ContractionStep {
     }
 }
 
+/// The Verner pair `muscle` integrates with: `explicit`, which locates the zero velocity, where
+/// its velocity has two sides; else the same pair without the location, kept in `plain`.
+fn verner_for<'a, C: ContractileElement + ?Sized>(
+    muscle: &C,
+    explicit: &'a Verner,
+    plain: &'a mut Option<Verner>,
+) -> &'a Verner {
+    if muscle.velocity_has_sides() {
+        explicit
+    } else {
+        plain.insert(Verner::new(explicit.tolerances(), f64::INFINITY))
+    }
+}
+
 /// [`ContractileElement::contractile_velocity_linearised`] by central differences (steps of
 /// 1e-7 m): the default, for elements without analytic derivatives.
 pub fn linearised_by_differences<C: ContractileElement + ?Sized>(
@@ -845,13 +859,8 @@ impl ContractionStep {
             // the first try a sixteenth of the interval (a quarter was refused 10 times in 48
             // steps on the anteflexion; 1,171 evaluations per muscle and sample, now 1,145)
             Integrator::Verner => {
-                let sides;
-                let explicit = if muscle.velocity_has_sides() {
-                    &*explicit
-                } else {
-                    sides = Verner::new(explicit.tolerances(), f64::INFINITY);
-                    &sides
-                };
+                let mut plain = None;
+                let explicit = verner_for(muscle, explicit, &mut plain);
                 let end = explicit
                     .integrate_recording(
                         |t, y, rising| muscle.contractile_velocity_on_side(a, l0 + (l1 - l0) * (t / dt), y, rising),
@@ -1072,13 +1081,8 @@ impl ContractionStep {
                 (end.y, end.worst)
             }
             Integrator::Verner => {
-                let sides;
-                let explicit = if muscle.velocity_has_sides() {
-                    &*explicit
-                } else {
-                    sides = Verner::new(explicit.tolerances(), f64::INFINITY);
-                    &sides
-                };
+                let mut plain = None;
+                let explicit = verner_for(muscle, explicit, &mut plain);
                 let end = explicit
                     .integrate_on_grid(
                         |t, y, rising| {

@@ -172,6 +172,31 @@ impl WintersStarkMuscle {
             .map_or(1.0, |fl| fl.factor(contractile_length))
     }
 
+    /// Stages 2 and 3 inverted after the CE/SE stage found A_{k+1} = `active_state` and l_ce =
+    /// `contractile_length`: the next states into `next`, and the input u (-).
+    fn activation_stages_inverted(
+        &self,
+        interval: &Interval,
+        active_state: f64,
+        contractile_length: f64,
+        work: &mut WintersStarkWork,
+        next: &mut [f64],
+    ) -> f64 {
+        let history = interval.history;
+        let (excitation, input) = self.discrete.invert_kept(
+            &self.activation,
+            history[E],
+            history[A],
+            active_state,
+            interval.dt,
+            &mut work.coefficients,
+        );
+        next[E] = excitation;
+        next[A] = active_state;
+        next[LCE] = contractile_length;
+        input
+    }
+
     fn passive(&self, contractile_length: f64) -> f64 {
         self.parallel_elastic
             .as_ref()
@@ -435,18 +460,7 @@ impl MuscleModel for WintersStarkMuscle {
             counters,
         )?;
         // stages 2 and 3: active state and excitation, analytically
-        let history = interval.history;
-        let (excitation, input) = self.discrete.invert_kept(
-            &self.activation,
-            history[E],
-            history[A],
-            active_state,
-            interval.dt,
-            &mut work.coefficients,
-        );
-        next[E] = excitation;
-        next[A] = active_state;
-        next[LCE] = contractile_length;
+        let input = self.activation_stages_inverted(interval, active_state, contractile_length, work, next);
         Ok(InverseStep { input, iterations })
     }
 
@@ -579,18 +593,7 @@ impl MuscleModel for WintersStarkMuscle {
         )?;
         match found {
             UnboundedSearch::Found(active_state, contractile_length, iterations) => {
-                let history = interval.history;
-                let (excitation, input) = self.discrete.invert_kept(
-                    &self.activation,
-                    history[E],
-                    history[A],
-                    active_state,
-                    interval.dt,
-                    &mut work.coefficients,
-                );
-                next[E] = excitation;
-                next[A] = active_state;
-                next[LCE] = contractile_length;
+                let input = self.activation_stages_inverted(interval, active_state, contractile_length, work, next);
                 Ok(Some(InverseStep { input, iterations }))
             }
             UnboundedSearch::End(side, end) => {
