@@ -164,6 +164,14 @@ impl InverseData {
         faults.extend(muscle_faults.iter_mut().filter_map(Option::take));
     }
 
+    /// Muscle i's fault of the stage just run on it alone, into the sample's list (the
+    /// `Needed` rounds' per-muscle calls: no scan of the other muscles' slots).
+    pub(crate) fn collect_fault_of(&mut self, i: usize) {
+        if let Some(fault) = self.muscle_faults[i].take() {
+            self.faults.push(fault);
+        }
+    }
+
     /// The range of muscle i's states in `history` and `next`.
     pub fn states_of(&self, i: usize) -> std::ops::Range<usize> {
         self.offsets[i]..self.offsets[i + 1]

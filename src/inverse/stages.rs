@@ -78,7 +78,7 @@ pub(crate) fn dynamic_bounds_of(
     data: &mut InverseData,
 ) {
     slot_bounds(model, geometry, j, dt, MuscleSlices::one(data, i));
-    data.collect_faults();
+    data.collect_fault_of(i);
 }
 
 /// [`dynamic_bounds_of`] on one muscle's part of the workspace.
@@ -232,7 +232,7 @@ pub(crate) fn invert_of(
     i: usize,
 ) {
     slot_invert(model, geometry, j, dt, inversion, MuscleSlices::one(data, i));
-    data.collect_faults();
+    data.collect_fault_of(i);
 }
 
 /// [`invert_of`] on one muscle's part of the workspace.

@@ -67,24 +67,42 @@ impl ActivationDynamics {
 
     /// Discrete excitation: E_i = E_{i-1} + (u_{i-1} - E_{i-1}) c_ne.
     pub fn next_excitation(&self, excitation: f64, input: f64, dt: f64) -> f64 {
-        excitation + (input - excitation) * self.excitation_coefficient(dt)
+        relaxed(excitation, input, self.excitation_coefficient(dt))
     }
 
     /// Discrete active state: A_i = A_{i-1} + (E_{i-1} - A_{i-1}) c_a(E_{i-1}, A_{i-1}).
     pub fn next_active_state(&self, active_state: f64, excitation: f64, dt: f64) -> f64 {
-        active_state + (excitation - active_state) * self.active_state_coefficient(dt, excitation >= active_state)
+        relaxed(
+            active_state,
+            excitation,
+            self.active_state_coefficient(dt, excitation >= active_state),
+        )
     }
 
     /// Inverse of the active-state stage: E_{i-2} from A_{i-2} and A_{i-1}.
     pub fn excitation_for(&self, active_state: f64, next_active_state: f64, dt: f64) -> f64 {
         let rising = next_active_state >= active_state;
-        active_state + (next_active_state - active_state) / self.active_state_coefficient(dt, rising)
+        unrelaxed(
+            active_state,
+            next_active_state,
+            self.active_state_coefficient(dt, rising),
+        )
     }
 
     /// Inverse of the excitation stage: u_{i-3} from E_{i-3} and E_{i-2}.
     pub fn input_for(&self, excitation: f64, next_excitation: f64, dt: f64) -> f64 {
-        excitation + (next_excitation - excitation) / self.excitation_coefficient(dt)
+        unrelaxed(excitation, next_excitation, self.excitation_coefficient(dt))
     }
+}
+
+/// One discrete first-order stage: x_{k+1} = x_k + (target - x_k) c, c = 1 - exp(-DT / T).
+fn relaxed(value: f64, target: f64, coefficient: f64) -> f64 {
+    value + (target - value) * coefficient
+}
+
+/// The stage inverted: the target that takes `value` to `next` with coefficient c.
+fn unrelaxed(value: f64, next: f64, coefficient: f64) -> f64 {
+    value + (next - value) / coefficient
 }
 
 /// The discrete stages' coefficients for one DT, computed once (each is an `expm1`): what
@@ -137,23 +155,26 @@ impl DiscreteCoefficients {
 
     /// [`ActivationDynamics::next_excitation`].
     pub fn next_excitation(&self, excitation: f64, input: f64) -> f64 {
-        excitation + (input - excitation) * self.excitation
+        relaxed(excitation, input, self.excitation)
     }
 
     /// [`ActivationDynamics::next_active_state`].
     pub fn next_active_state(&self, active_state: f64, excitation: f64) -> f64 {
-        active_state + (excitation - active_state) * self.active(excitation >= active_state)
+        relaxed(active_state, excitation, self.active(excitation >= active_state))
     }
 
     /// [`ActivationDynamics::excitation_for`].
     pub fn excitation_for(&self, active_state: f64, next_active_state: f64) -> f64 {
-        let rising = next_active_state >= active_state;
-        active_state + (next_active_state - active_state) / self.active(rising)
+        unrelaxed(
+            active_state,
+            next_active_state,
+            self.active(next_active_state >= active_state),
+        )
     }
 
     /// [`ActivationDynamics::input_for`].
     pub fn input_for(&self, excitation: f64, next_excitation: f64) -> f64 {
-        excitation + (next_excitation - excitation) / self.excitation
+        unrelaxed(excitation, next_excitation, self.excitation)
     }
 }
 
