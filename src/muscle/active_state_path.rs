@@ -30,7 +30,7 @@
 //! length linear in time; [`AlongPath`] reuses it unchanged by passing the time as the "length"
 //! (lengths [0, DT]) and mapping it back to the real length and to A(t).
 
-use std::cell::Cell;
+use std::cell::RefCell;
 
 use super::contraction::{ContractileElement, ContractionStep};
 use super::ActivationDynamics;
@@ -225,7 +225,24 @@ pub struct AlongPath<'a, C: ContractileElement + ?Sized> {
     dt: f64,
     /// The last two paths built and which one to replace next: the bounds' two simulations
     /// run interleaved, stage by stage, with two middles (one entry would rebuild every time).
-    last: Cell<([Option<ActiveStatePath>; 2], usize)>,
+    last: RefCell<PathCache>,
+}
+
+/// [`AlongPath`]'s two latest paths, each with the last A(t) it gave (held in place: a lookup
+/// copies nothing).
+#[derive(Debug, Default)]
+struct PathCache {
+    paths: [Option<MemoPath>; 2],
+    next: usize,
+}
+
+/// A path and its last value: (t, A(t)). Kutta-Merson's second and third stages share a time,
+/// and a step's first stage is the last accepted step's end, so one remembered value spares
+/// two of a step's five evaluations of A(t) (two exponentials each), the same bits.
+#[derive(Debug)]
+struct MemoPath {
+    path: ActiveStatePath,
+    last: Option<(f64, f64)>,
 }
 
 impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
@@ -245,7 +262,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
                 history: [excitation, active_state],
                 lengths: step.lengths,
                 dt: step.dt,
-                last: Cell::new(([None, None], 0)),
+                last: RefCell::new(PathCache::default()),
             },
             ContractionStep {
                 lengths: [0.0, step.dt],
@@ -254,15 +271,38 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
         )
     }
 
+    /// Runs `read` on the path through `middle` and its remembered value, built if it is not one
+    /// of the last two.
+    fn with_path<R>(&self, middle: f64, read: impl FnOnce(&mut MemoPath) -> R) -> R {
+        let mut cache = self.last.borrow_mut();
+        let found = cache
+            .paths
+            .iter()
+            .position(|p| p.as_ref().is_some_and(|p| p.path.middle.to_bits() == middle.to_bits()));
+        let index = found.unwrap_or_else(|| {
+            let next = cache.next;
+            let path = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
+            cache.paths[next] = Some(MemoPath { path, last: None });
+            cache.next = 1 - next;
+            next
+        });
+        read(cache.paths[index].as_mut().expect("the entry was just found or filled"))
+    }
+
     fn path(&self, middle: f64) -> ActiveStatePath {
-        let (mut paths, next) = self.last.get();
-        if let Some(p) = paths.iter().flatten().find(|p| p.middle.to_bits() == middle.to_bits()) {
-            return *p;
-        }
-        let p = ActiveStatePath::new(self.dynamics, self.history[0], self.history[1], middle, self.dt);
-        paths[next] = Some(p);
-        self.last.set((paths, 1 - next));
-        p
+        self.with_path(middle, |p| p.path)
+    }
+
+    /// A(`time`) on the path through `middle`: [`ActiveStatePath::at`], remembered once.
+    fn active_at(&self, middle: f64, time: f64) -> f64 {
+        self.with_path(middle, |p| match p.last {
+            Some((t, a)) if t.to_bits() == time.to_bits() => a,
+            _ => {
+                let a = p.path.at(time);
+                p.last = Some((time, a));
+                a
+            }
+        })
     }
 
     fn length(&self, t: f64) -> f64 {
@@ -273,7 +313,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
 
 impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
     fn contractile_velocity(&self, active_state: f64, time: f64, contractile_length: f64) -> f64 {
-        let a = self.path(active_state).at(time);
+        let a = self.active_at(active_state, time);
         self.element
             .contractile_velocity(a, self.length(time), contractile_length)
     }
@@ -289,7 +329,7 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
         contractile_length: f64,
         lengthening: bool,
     ) -> f64 {
-        let a = self.path(active_state).at(time);
+        let a = self.active_at(active_state, time);
         self.element
             .contractile_velocity_on_side(a, self.length(time), contractile_length, lengthening)
     }
@@ -325,11 +365,11 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
         time: f64,
         contractile_length: f64,
     ) -> Option<[f64; 3]> {
-        let path = self.path(active_state);
+        let (a, sensitivity) = self.with_path(active_state, |p| (p.path.at(time), p.path.sensitivity(time)));
         let [v, by_contractile, by_active] =
             self.element
-                .contractile_velocity_sensitivities(path.at(time), self.length(time), contractile_length)?;
-        Some([v, by_contractile, by_active * path.sensitivity(time)])
+                .contractile_velocity_sensitivities(a, self.length(time), contractile_length)?;
+        Some([v, by_contractile, by_active * sensitivity])
     }
 
     fn force_and_slope_at(&self, time: f64, contractile_length: f64) -> Option<(f64, f64)> {
@@ -496,6 +536,43 @@ mod tests {
                 jump < 100.0 * step,
                 "the path's end jumps by {jump} across the switch (step {step})"
             );
+        }
+    }
+
+    /// A contractile element whose velocity is its active state, to read A(t) through
+    /// [`AlongPath`].
+    struct Echo;
+
+    impl ContractileElement for Echo {
+        fn contractile_velocity(&self, active_state: f64, _length: f64, _contractile_length: f64) -> f64 {
+            active_state
+        }
+
+        fn force_at(&self, _length: f64, _contractile_length: f64) -> f64 {
+            0.0
+        }
+    }
+
+    #[test]
+    fn the_remembered_values_are_the_paths_own() {
+        // Kutta-Merson's pattern (stage times repeated, a step's start the last one's end) over
+        // three middles taking turns in two entries: every value is the path's, bit for bit
+        let dynamics = paper();
+        let dt = 1e-2;
+        let step = ContractionStep {
+            start_length: 0.1,
+            lengths: [0.3, 0.31],
+            dt,
+        };
+        let (along, _) = AlongPath::new(&Echo, &dynamics, 0.4, 0.3, step);
+        let middles = [0.2, 0.5, 0.35];
+        let times = [0.0, 1e-3, 1e-3, 2.5e-3, 4e-3, 4e-3, 0.0, 7e-3, dt, dt];
+        for (k, &t) in times.iter().cycle().take(60).enumerate() {
+            for &m in &middles[..1 + k % 3] {
+                let expected = ActiveStatePath::new(&dynamics, 0.4, 0.3, m, dt).at(t);
+                let got = along.contractile_velocity(m, t, 0.1);
+                assert_eq!(got.to_bits(), expected.to_bits(), "middle {m} at t = {t}");
+            }
         }
     }
 }
