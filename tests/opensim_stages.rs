@@ -564,6 +564,7 @@ fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_sec
         let mut newton = d.new_work();
         let mut secant = d.new_work();
         newton.parts::<OpenSimMuscleWork>().unwrap().0.search = ActivationSearch::Newton;
+        secant.parts::<OpenSimMuscleWork>().unwrap().0.search = ActivationSearch::Secant;
         let l0 = length(k);
         for dt in DTS {
             for &(e, a, dl) in &INTERVALS {
@@ -666,4 +667,62 @@ fn on_das3_the_newton_search_halves_the_simulations_and_keeps_the_forces_to_the_
     let (p90, worst) = (misses[misses.len() * 9 / 10], misses[misses.len() - 1]);
     println!("forces against the secant's (relative, floor 1 N): 90 % within {p90:.1e}, worst {worst:.1e}");
     assert!(p90 <= 1e-8 && worst <= 2e-4, "90 % {p90:.1e}, worst {worst:.1e}");
+}
+
+/// Why the Newton search is the default: on DAS3's bundled anteflexion (the path analogue, the
+/// whole second), with the reference integrator (Kutta-Merson at 1e-12) the two searches give
+/// the same forces to 1e-9 (measured 8.9e-11), so they find the same active states; with the
+/// default integrator they differ by up to ~1e-6 (integration noise the solve carries on), and
+/// each is as far from the reference as the other (99th percentile 2.30e-5 both).
+#[test]
+fn on_das3_both_searches_find_the_reference_answer_and_newton_is_as_close_to_it() {
+    use myoinverse::muscle::ActivationSearch;
+    use myoinverse::shoulder;
+    let model = Model::load("models/das3/das3_shoulder.ron").unwrap();
+    let motion = shoulder::anteflexion(&model).unwrap();
+    let run = |activation_search, contraction| {
+        solve(
+            &model,
+            &motion,
+            &InverseOptions {
+                activation_search,
+                contraction,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    // relative differences of every muscle-sample's force (floor 1 N), sorted
+    let misses = |x: &myoinverse::inverse::Solution, y: &myoinverse::inverse::Solution| {
+        let mut m: Vec<f64> = x
+            .force
+            .iter()
+            .zip(&y.force)
+            .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
+            .collect();
+        m.sort_by(f64::total_cmp);
+        m
+    };
+    let reference = Some(ContractionMethod::Reference);
+    let (ref_secant, ref_newton) = (
+        run(ActivationSearch::Secant, reference),
+        run(ActivationSearch::Newton, reference),
+    );
+    assert_eq!(ref_secant.status, ref_newton.status);
+    let worst = *misses(&ref_newton, &ref_secant).last().unwrap();
+    println!("with the reference integrator, Newton against the secant: worst {worst:.1e}");
+    assert!(
+        worst <= 1e-9,
+        "the searches differ by {worst:.1e} at the reference's accuracy"
+    );
+    let p99 = |m: Vec<f64>| m[m.len() * 99 / 100];
+    let (secant, newton) = (
+        p99(misses(&run(ActivationSearch::Secant, None), &ref_secant)),
+        p99(misses(&run(ActivationSearch::Newton, None), &ref_secant)),
+    );
+    println!("against the reference (99th percentile): secant {secant:.2e}, Newton {newton:.2e}");
+    assert!(
+        newton <= 1.1 * secant && secant > 0.0,
+        "Newton {newton:.2e} against the secant's {secant:.2e}"
+    );
 }

@@ -52,9 +52,9 @@ pub(crate) fn load_model(name_or_path: &str) -> Result<Model> {
 /// `solve --search`: how OpenSim's muscles search their active state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum SearchArg {
-    /// The bracketed secant (the default).
+    /// The bracketed secant.
     Secant,
-    /// Newton's method on the sensitivity.
+    /// Newton's method on the sensitivity (the default).
     Newton,
 }
 
@@ -140,13 +140,14 @@ enum Command {
         /// force_lb/force_ub columns). See docs/performance.md, "Bounds only where needed".
         #[arg(long, value_parser = ["every", "needed"], default_value = "every")]
         bounds: String,
-        /// The active-state search of OpenSim's muscles: `secant` (the default: the bracketed
-        /// secant on F(A)) or `newton` (Newton's method on the sensitivity dF/dA carried
-        /// through the Kutta-Merson steps: about half the CE/SE simulations; the same active
-        /// states on single intervals, but on DAS3's motions not the secant's answer to 1e-8:
-        /// see docs/performance.md, "DAS3: the active-state search and the cost of an
-        /// evaluation"; along the path discrete analogue, the bundled shoulder's, to 1.4e-6).
-        #[arg(long, value_enum, default_value = "secant")]
+        /// The active-state search of OpenSim's muscles: `newton` (the default: Newton's
+        /// method on the sensitivity dF/dA carried through the Kutta-Merson steps, about half
+        /// the secant's CE/SE simulations) or `secant` (the bracketed secant on F(A)). Both
+        /// find the same active states (over DAS3's anteflexion with `--contraction reference`
+        /// the forces agree to 1e-10); with the default integrator they differ by its noise, up
+        /// to ~1e-6 relative, each as far from the reference as the other: see
+        /// docs/performance.md, "DAS3: the active-state search and the cost of an evaluation".
+        #[arg(long, value_enum, default_value = "newton")]
         search: SearchArg,
         /// Print the time spent in each stage of the inverse.
         #[arg(long)]

@@ -86,7 +86,7 @@ pub struct InverseOptions {
     /// Which dynamic bounds are computed ([`BoundsPolicy::Every`] by default).
     pub bounds: BoundsPolicy,
     /// How OpenSim's muscles search their active state
-    /// ([`crate::muscle::ActivationSearch`]: the bracketed secant by default).
+    /// ([`crate::muscle::ActivationSearch`]: Newton's method on the sensitivity by default).
     pub activation_search: crate::muscle::ActivationSearch,
     /// Run each sample's muscle stages (the dynamic bounds and the inverse muscle model) over
     /// the muscles on the current rayon pool's threads. The answer is the same bits whatever

@@ -327,22 +327,24 @@ pub enum ContractionMethod {
 /// How OpenSim's muscles search the active state whose simulation ends at the chosen force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ActivationSearch {
-    /// The bracketed secant on F(A) between the bounds, to 1e-13 in A (4.5-4.6 CE/SE
-    /// simulations per search on DAS3's bundled motions). The default.
-    #[default]
+    /// The bracketed secant on F(A) between the bounds, to 1e-13 in A (4.8-4.9 CE/SE
+    /// simulations per search on DAS3's bundled motions). The default until the Newton search
+    /// was shown to find the same active states.
     Secant,
     /// Newton's method on dF/dA from the sensitivity dl_ce/dA carried through the same
     /// Kutta-Merson steps ([`ContractionStep::simulate_sensitive`]), kept in the bracket of
     /// the bounds and started from the active state extrapolated from the last three
-    /// inversions (2.5 simulations per search on DAS3), where the fibre gives analytic
-    /// derivatives (Schutte's deprecated fibre); elsewhere as the secant. Not the default: it
-    /// finds the same active state on single intervals (to 1.6e-12, the secant 1.8e-12,
-    /// tests/opensim_stages.rs), but on DAS3's motions F(A) on the interval's grid is noisy at
-    /// up to 1e-6 relative (steps beyond Kutta-Merson's stability limit on the stiff tendons:
-    /// h df/dl_ce down to -9), the two searches end at different points of that noise, and the
-    /// solve amplifies the difference (forces: 99th percentile 1e-4 over the anteflexion; the
-    /// secant against itself at another tolerance 4e-6; docs/performance.md, "DAS3: the
-    /// active-state search and the cost of an evaluation").
+    /// inversions (2.6 simulations per search on DAS3), where the fibre gives analytic
+    /// derivatives (Schutte's deprecated fibre); elsewhere as the secant. The default: it finds
+    /// the secant's active states (on single intervals to 1.6e-12, the secant 1.8e-12; over
+    /// DAS3's anteflexion with the reference integrator the forces agree to 8.5e-11,
+    /// tests/opensim_stages.rs). With the default integrator the two differ by up to ~1e-6
+    /// relative: F(A) on the interval's grid is noisy there (steps beyond Kutta-Merson's
+    /// stability limit on the stiff tendons: h df/dl_ce down to -9), each search ends at
+    /// another point of that noise, and the solve carries the difference on; each is then as
+    /// far from the reference as the other (99th percentile 2.3e-5; docs/performance.md, "DAS3:
+    /// the active-state search and the cost of an evaluation").
+    #[default]
     Newton,
 }
 
