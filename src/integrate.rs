@@ -48,7 +48,13 @@ impl Tolerances {
     /// The step after a rejected step of `h` (s) at `t` (s) whose error was `ratio` times the
     /// tolerance (the usual law, at most ten times shorter); an error below `min_step`.
     fn shrunk(&self, h: f64, ratio: f64, t: f64) -> Result<f64> {
-        let h = h * (0.9 * ratio.powf(-0.25)).max(0.1);
+        // 0.9 r^(-1/4) is below 0.1 for r > 9^4 = 6561 (0.0985 at 7000): no power there
+        let factor = if ratio > 7e3 {
+            0.1
+        } else {
+            (0.9 * ratio.powf(-0.25)).max(0.1)
+        };
+        let h = h * factor;
         if h < self.min_step {
             return Err(Error::invalid(format!(
                 "the integration failed at t = {t:.6} s: the step fell below {:.1e} s \
@@ -84,12 +90,22 @@ fn finite_at_end(finite: bool, t: f64) -> Result<()> {
 /// The next step after an accepted Kutta-Merson step of `h` (s) whose error was `ratio` times
 /// the tolerance: at most four times longer, never shorter.
 fn grown(h: f64, ratio: f64) -> f64 {
-    let grow = if ratio == 0.0 {
+    h * growth(ratio)
+}
+
+/// [`grown`]'s factor, 0.9 ratio^(-1/5) held to [1, 4]. Where the clamp decides, the power is
+/// not taken: 0.9 r^(-1/5) is below 1 for r > 0.9^5 = 0.59 (0.997 at 0.6) and above 4 for
+/// r < (0.9 / 4)^5 = 5.8e-4 (4.12 at 5e-4), far beyond the power's rounding, so the factor is
+/// the same bits (the power was one call in every accepted step of a CE/SE simulation).
+fn growth(ratio: f64) -> f64 {
+    if ratio < 5e-4 {
         4.0
+    } else if ratio > 0.6 {
+        1.0
     } else {
-        (0.9 * ratio.powf(-0.2)).min(4.0)
-    };
-    h * grow.max(1.0)
+        // (an accepted step's ratio is at most 1, never NaN)
+        (0.9 * ratio.powf(-0.2)).clamp(1.0, 4.0)
+    }
 }
 
 /// Statistics of one integration.
@@ -457,6 +473,26 @@ pub(crate) fn rk4_fixed(f: impl Fn(f64, f64) -> f64, y0: f64, h: f64, n: usize) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_step_laws_are_their_powers_clamped() {
+        // every ratio around the clamps' thresholds, and far from them: the same bits as the
+        // power clamped (the shortcuts skip it only where the clamp decides)
+        let tol = Tolerances::default();
+        let mut ratios: Vec<f64> = (0..4000).map(|k| 10f64.powf(-12.0 + k as f64 * 0.005)).collect();
+        ratios.extend([0.0, 5e-4, 5.8e-4, 0.59, 0.59049, 0.6, 6561.0, 7e3, 1e10]);
+        for r in ratios {
+            // the law as it was written before the shortcuts
+            let grow = if r == 0.0 { 4.0 } else { (0.9 * r.powf(-0.2)).min(4.0) };
+            let grow = grow.max(1.0);
+            assert_eq!(growth(r).to_bits(), grow.to_bits(), "ratio {r}");
+            let shrink = (0.9 * r.powf(-0.25)).max(0.1);
+            let h = tol.shrunk(1e-3, r, 0.0).unwrap_or(f64::NAN);
+            if r >= 1.0 {
+                assert_eq!(h.to_bits(), (1e-3 * shrink).to_bits(), "ratio {r}");
+            }
+        }
+    }
 
     /// The recording with an interleaved replay is the two calls one after the other, bit for
     /// bit: f's end, steps and grid, g's end and error ratio; on a stiff nonlinear equation
