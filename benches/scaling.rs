@@ -174,7 +174,8 @@ fn slow_flexion(c: &mut Criterion) {
 
 /// DAS3 (138 staged Schutte1993 elements, 11 DOF) on its bundled anteflexion (101 samples at
 /// DT = 10 ms), with muscle dynamics (the default: Kutta-Merson for OpenSim's fibres, the
-/// secant active-state search; and the opt-in Newton search) and in static mode, in one process, streamed into a sink that keeps nothing: samples/s =
+/// Newton active-state search; and the secant search, the default before) and in static mode,
+/// in one process, streamed into a sink that keeps nothing: samples/s =
 /// 101 / reported time, and the dynamic / static ratio of the row "DAS3 with dynamics".
 fn das3_anteflexion(c: &mut Criterion) {
     use myoinverse::shoulder;
@@ -185,9 +186,9 @@ fn das3_anteflexion(c: &mut Criterion) {
     for (name, options) in [
         ("dynamics", InverseOptions::default()),
         (
-            "dynamics_newton_search",
+            "dynamics_secant_search",
             InverseOptions {
-                activation_search: myoinverse::muscle::ActivationSearch::Newton,
+                activation_search: myoinverse::muscle::ActivationSearch::Secant,
                 ..Default::default()
             },
         ),
