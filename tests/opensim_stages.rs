@@ -617,6 +617,13 @@ fn the_newton_search_meets_the_discrete_step_with_fewer_simulations_than_the_sec
     );
 }
 
+/// The relative differences |a - b| / max(|b|, 1 N) of two solutions' forces, sorted.
+fn sorted_misses(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut m: Vec<f64> = a.iter().zip(b).map(|(x, y)| (x - y).abs() / y.abs().max(1.0)).collect();
+    m.sort_by(f64::total_cmp);
+    m
+}
+
 /// The Newton search on DAS3's bundled anteflexion (the first 0.2 s, 21 samples, 138 Schutte
 /// elements, the paper's discrete analogue): the same statuses, about half the secant's CE/SE
 /// simulations per search, and forces that match the secant's to 1e-8 at nine in ten
@@ -657,13 +664,7 @@ fn on_das3_the_newton_search_halves_the_simulations_and_keeps_the_forces_to_the_
     let (a, b) = (per_search(&secant), per_search(&newton));
     println!("simulations per search: secant {a:.2}, Newton {b:.2}");
     assert!(b < 0.65 * a, "Newton {b:.2} against the secant's {a:.2} per search");
-    let mut misses: Vec<f64> = secant
-        .force
-        .iter()
-        .zip(&newton.force)
-        .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
-        .collect();
-    misses.sort_by(f64::total_cmp);
+    let misses = sorted_misses(&newton.force, &secant.force);
     let (p90, worst) = (misses[misses.len() * 9 / 10], misses[misses.len() - 1]);
     println!("forces against the secant's (relative, floor 1 N): 90 % within {p90:.1e}, worst {worst:.1e}");
     assert!(p90 <= 1e-8 && worst <= 2e-4, "90 % {p90:.1e}, worst {worst:.1e}");
@@ -692,17 +693,8 @@ fn on_das3_both_searches_find_the_reference_answer_and_newton_is_as_close_to_it(
         )
         .unwrap()
     };
-    // relative differences of every muscle-sample's force (floor 1 N), sorted
-    let misses = |x: &myoinverse::inverse::Solution, y: &myoinverse::inverse::Solution| {
-        let mut m: Vec<f64> = x
-            .force
-            .iter()
-            .zip(&y.force)
-            .map(|(a, b)| (a - b).abs() / b.abs().max(1.0))
-            .collect();
-        m.sort_by(f64::total_cmp);
-        m
-    };
+    let misses =
+        |x: &myoinverse::inverse::Solution, y: &myoinverse::inverse::Solution| sorted_misses(&x.force, &y.force);
     let reference = Some(ContractionMethod::Reference);
     let (ref_secant, ref_newton) = (
         run(ActivationSearch::Secant, reference),
