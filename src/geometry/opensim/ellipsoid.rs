@@ -118,33 +118,109 @@ fn nearest_on_ellipsoid(a: &V3, x: &V3, plane: Option<usize>) -> V3 {
         None => {
             let a2 = a.component_mul(a);
             let au = a2.component_mul(&x.component_mul(x));
-            let mut t = if x.component_div(a).norm_squared() < 1.0 {
-                0.0
-            } else {
-                a.max() * x.norm()
-            };
-            let point = |t: f64| {
-                V3::new(
-                    a2.x * x.x / (t + a2.x),
-                    a2.y * x.y / (t + a2.y),
-                    a2.z * x.z / (t + a2.z),
-                )
-            };
-            for _ in 0..64 {
-                let (p, q, r) = (t + a2.x, t + a2.y, t + a2.z);
-                let (p2, q2, r2) = (p * p, q * q, r * r);
-                let f = p2 * q2 * r2 - au.x * q2 * r2 - au.y * p2 * r2 - au.z * p2 * q2;
-                if f.abs() < 1e-9 {
-                    return point(t);
-                }
-                let (pq, pr, qr) = (p * q, p * r, q * r);
-                let fp = 2.0
-                    * (p * q * r * (qr + pr + pq) - au.x * qr * (q + r) - au.y * pr * (p + r) - au.z * pq * (p + q));
-                t -= f / fp;
+            let mut t = multiplier_start(a, x);
+            for _ in 0..MULTIPLIER_ITERATIONS {
+                let Some(next) = multiplier_step(t, &a2, &au) else {
+                    return point_of_multiplier(t, &a2, x);
+                };
+                t = next;
             }
-            point(t)
+            point_of_multiplier(t, &a2, x)
         }
     }
+}
+
+/// Most Newton steps on the 3-D problem's multiplier.
+const MULTIPLIER_ITERATIONS: usize = 64;
+
+/// The 3-D problem's first multiplier t: 0 inside the ellipsoid, else max(a) |x|.
+#[inline(always)]
+fn multiplier_start(a: &V3, x: &V3) -> f64 {
+    if x.component_div(a).norm_squared() < 1.0 {
+        0.0
+    } else {
+        a.max() * x.norm()
+    }
+}
+
+/// One Newton step on the multiplier t of the nearest point, f(t) = p^2 q^2 r^2 - a_x^2 x^2
+/// q^2 r^2 - ... (p = t + a_x^2, ...; `a2` the squared semi-axes, `au` a^2 x^2 by component):
+/// None where |f| < 1e-9 (t is the answer), else the next t.
+#[inline(always)]
+fn multiplier_step(t: f64, a2: &V3, au: &V3) -> Option<f64> {
+    let (p, q, r) = (t + a2.x, t + a2.y, t + a2.z);
+    let (p2, q2, r2) = (p * p, q * q, r * r);
+    let f = p2 * q2 * r2 - au.x * q2 * r2 - au.y * p2 * r2 - au.z * p2 * q2;
+    if f.abs() < 1e-9 {
+        return None;
+    }
+    let (pq, pr, qr) = (p * q, p * r, q * r);
+    let fp = 2.0 * (p * q * r * (qr + pr + pq) - au.x * qr * (q + r) - au.y * pr * (p + r) - au.z * pq * (p + q));
+    Some(t - f / fp)
+}
+
+/// The surface point of multiplier t nearest to `x`: a^2 x / (t + a^2) by component.
+#[inline(always)]
+fn point_of_multiplier(t: f64, a2: &V3, x: &V3) -> V3 {
+    V3::new(
+        a2.x * x.x / (t + a2.x),
+        a2.y * x.y / (t + a2.y),
+        a2.z * x.z / (t + a2.z),
+    )
+}
+
+/// Points of the fan: the chord's points e1 + chord i / 300 for i = 1 ..= 298.
+const FAN_POINTS: usize = FAN_SAMPLES - 2;
+
+/// The fan's blades summed in order: for each chord point sv, the unit vector from sv to
+/// [`nearest_on_ellipsoid`]`(a, sv, None)`. The points off every coordinate plane (the 3-D
+/// problem) take their Newton steps side by side, a step of each in turn, each with its own
+/// operations and its own stop, so every nearest point is the same bits as one call at a time;
+/// the points' chains of divisions are independent and the processor overlaps them, where one
+/// call at a time waits on each step's quotient.
+fn fan_blades(a: &V3, e1: &V3, chord: &V3) -> V3 {
+    let a2 = a.component_mul(a);
+    let mut chord_points = [V3::zeros(); FAN_POINTS];
+    let mut nearest = [V3::zeros(); FAN_POINTS];
+    // the 3-D problems still stepping: their index, multiplier and a^2 x^2
+    let mut open = [(0usize, 0.0f64, V3::zeros()); FAN_POINTS];
+    let mut n_open = 0;
+    for (k, sv) in chord_points.iter_mut().enumerate() {
+        *sv = e1 + chord * ((k + 1) as f64 / FAN_SAMPLES as f64);
+        if (0..3).any(|i| near_zero(sv[i])) {
+            nearest[k] = nearest_on_ellipsoid(a, sv, None);
+        } else {
+            open[n_open] = (k, multiplier_start(a, sv), a2.component_mul(&sv.component_mul(sv)));
+            n_open += 1;
+        }
+    }
+    for _ in 0..MULTIPLIER_ITERATIONS {
+        if n_open == 0 {
+            break;
+        }
+        // step every open problem once; those that stop leave the list (the order of the
+        // others does not matter: each is its own computation)
+        let mut kept = 0;
+        for j in 0..n_open {
+            let (k, t, au) = open[j];
+            match multiplier_step(t, &a2, &au) {
+                None => nearest[k] = point_of_multiplier(t, &a2, &chord_points[k]),
+                Some(next) => {
+                    open[kept] = (k, next, au);
+                    kept += 1;
+                }
+            }
+        }
+        n_open = kept;
+    }
+    for &(k, t, _) in &open[..n_open] {
+        nearest[k] = point_of_multiplier(t, &a2, &chord_points[k]);
+    }
+    let mut blades = V3::zeros();
+    for (n, sv) in nearest.iter().zip(&chord_points) {
+        blades += unit(&(n - sv));
+    }
+    blades
 }
 
 /// The residuals of the tangent point r in the plane (vs, vs4) seen from p: in the plane, on
@@ -345,11 +421,7 @@ pub(super) fn wrap_line(radii: &V3, q: Option<(usize, i32)>, method: EllipsoidMe
             if mu[best] < MU_BLEND_MAX {
                 // the fan: mean direction from chord points to their nearest surface points
                 let middle = e1 + chord * 0.5;
-                let mut blades = V3::zeros();
-                for i in 1..FAN_SAMPLES - 1 {
-                    let sv = e1 + chord * (i as f64 / FAN_SAMPLES as f64);
-                    blades += unit(&(nearest_on_ellipsoid(&a, &sv, None) - sv));
-                }
+                let blades = fan_blades(&a, &e1, &chord);
                 let towards = middle + unit(&blades);
                 if mu[best] <= MU_BLEND_MIN {
                     c1 = nearest_on_ellipsoid(&a, &towards, None);
@@ -397,5 +469,51 @@ pub(super) fn wrap_line(radii: &V3, q: Option<(usize, i32)>, method: EllipsoidMe
         r1: Point3::from(r1 / factor),
         r2: Point3::from(r2 / factor),
         surface_length: length / factor,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fan summed one nearest point at a time, as written before the batch.
+    fn fan_one_at_a_time(a: &V3, e1: &V3, chord: &V3) -> V3 {
+        let mut blades = V3::zeros();
+        for i in 1..FAN_SAMPLES - 1 {
+            let sv = e1 + chord * (i as f64 / FAN_SAMPLES as f64);
+            blades += unit(&(nearest_on_ellipsoid(a, &sv, None) - sv));
+        }
+        blades
+    }
+
+    #[test]
+    fn the_batched_fan_is_the_fan_one_point_at_a_time() {
+        // chords through an ellipsoid (scaled radii about 1, as wrap_line takes them) in many
+        // directions, some crossing a coordinate plane at a chord point exactly (a point solved
+        // in its plane) and some starting inside (multiplier 0): the same bits
+        let a = V3::new(1.05, 1.48, 0.47);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for case in 0..200 {
+            let e1 = V3::new(next() * 1.5, next() * 2.0, next());
+            let mut chord = V3::new(next(), next(), next()) * 2.0 - e1 * 0.5;
+            if case % 10 == 0 {
+                // the chord's 150th point on the plane x = 0
+                chord.x = -e1.x * 2.0;
+            }
+            let (batched, single) = (fan_blades(&a, &e1, &chord), fan_one_at_a_time(&a, &e1, &chord));
+            for i in 0..3 {
+                assert_eq!(
+                    batched[i].to_bits(),
+                    single[i].to_bits(),
+                    "case {case}: {batched} vs {single}"
+                );
+            }
+        }
     }
 }
