@@ -90,23 +90,55 @@ fn finite_at_end(finite: bool, t: f64) -> Result<()> {
 /// The next step after an accepted Kutta-Merson step of `h` (s) whose error was `ratio` times
 /// the tolerance: at most four times longer, never shorter.
 fn grown(h: f64, ratio: f64) -> f64 {
-    h * growth(ratio)
+    h * FIFTH_ROOT_GROWTH.factor(ratio)
 }
 
-/// [`grown`]'s factor, 0.9 ratio^(-1/5) held to [1, 4]. Where the clamp decides, the power is
-/// not taken: 0.9 r^(-1/5) is below 1 for r > 0.9^5 = 0.59 (0.997 at 0.6) and above 4 for
-/// r < (0.9 / 4)^5 = 5.8e-4 (4.12 at 5e-4), far beyond the power's rounding, so the factor is
-/// the same bits (the power was one call in every accepted step of a CE/SE simulation).
-fn growth(ratio: f64) -> f64 {
-    if ratio < 5e-4 {
-        4.0
-    } else if ratio > 0.6 {
-        1.0
-    } else {
-        // (an accepted step's ratio is at most 1, never NaN)
-        (0.9 * ratio.powf(-0.2)).clamp(1.0, 4.0)
+/// How much longer the step after an accepted one is: 0.9 ratio^(-exponent) held to [1, 4]
+/// (at most four times longer, never shorter), `ratio` the accepted step's error over the
+/// tolerance (at most 1, never NaN) and the exponent one over the order of the method's error
+/// estimate plus one. Where the clamp decides, the power is not taken: the factor is 1 above
+/// `no_growth_above` and 4 below `full_growth_below`, each set a margin beyond 0.9^(1/e) and
+/// (0.9 / 4)^(1/e), far beyond the power's rounding, so it is the same bits as the power
+/// clamped (the power was one call in every accepted step of a CE/SE simulation).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GrowthLaw {
+    exponent: f64,
+    no_growth_above: f64,
+    full_growth_below: f64,
+}
+
+impl GrowthLaw {
+    /// The factor of the next step (-).
+    pub(crate) fn factor(self, ratio: f64) -> f64 {
+        if ratio < self.full_growth_below {
+            4.0
+        } else if ratio > self.no_growth_above {
+            1.0
+        } else {
+            (0.9 * ratio.powf(-self.exponent)).clamp(1.0, 4.0)
+        }
     }
 }
+
+/// Kutta-Merson's law (Merson's estimate, exponent 1/5): 0.997 at 0.6, 4.12 at 5e-4.
+pub(crate) const FIFTH_ROOT_GROWTH: GrowthLaw = GrowthLaw {
+    exponent: 0.2,
+    no_growth_above: 0.6,
+    full_growth_below: 5e-4,
+};
+/// The third-order estimates' law (SDIRK4's, the exponential Rosenbrock method's; exponent
+/// 1/4): 0.995 at 0.67, 4.07 at 2.4e-3.
+pub(crate) const FOURTH_ROOT_GROWTH: GrowthLaw = GrowthLaw {
+    exponent: 0.25,
+    no_growth_above: 0.67,
+    full_growth_below: 2.4e-3,
+};
+/// Verner's law (the fifth-order estimate, exponent 1/6): 0.997 at 0.54, 4.05 at 1.2e-4.
+pub(crate) const SIXTH_ROOT_GROWTH: GrowthLaw = GrowthLaw {
+    exponent: 1.0 / 6.0,
+    no_growth_above: 0.54,
+    full_growth_below: 1.2e-4,
+};
 
 /// Statistics of one integration.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -480,12 +512,29 @@ mod tests {
         // power clamped (the shortcuts skip it only where the clamp decides)
         let tol = Tolerances::default();
         let mut ratios: Vec<f64> = (0..4000).map(|k| 10f64.powf(-12.0 + k as f64 * 0.005)).collect();
-        ratios.extend([0.0, 5e-4, 5.8e-4, 0.59, 0.59049, 0.6, 6561.0, 7e3, 1e10]);
+        ratios.extend([
+            0.0, 1.2e-4, 1.3e-4, 5e-4, 5.8e-4, 2.4e-3, 2.6e-3, 0.53, 0.54, 0.59, 0.59049, 0.6,
+        ]);
+        ratios.extend([0.656, 0.67, 6561.0, 7e3, 1e10]);
         for r in ratios {
-            // the law as it was written before the shortcuts
-            let grow = if r == 0.0 { 4.0 } else { (0.9 * r.powf(-0.2)).min(4.0) };
-            let grow = grow.max(1.0);
-            assert_eq!(growth(r).to_bits(), grow.to_bits(), "ratio {r}");
+            // the laws as they were written before the shortcuts
+            for (law, exponent) in [
+                (FIFTH_ROOT_GROWTH, 0.2),
+                (FOURTH_ROOT_GROWTH, 0.25),
+                (SIXTH_ROOT_GROWTH, 1.0 / 6.0),
+            ] {
+                let grow = if r == 0.0 {
+                    4.0
+                } else {
+                    (0.9 * r.powf(-exponent)).min(4.0)
+                };
+                let grow = grow.max(1.0);
+                assert_eq!(
+                    law.factor(r).to_bits(),
+                    grow.to_bits(),
+                    "ratio {r}, exponent {exponent}"
+                );
+            }
             let shrink = (0.9 * r.powf(-0.25)).max(0.1);
             let h = tol.shrunk(1e-3, r, 0.0).unwrap_or(f64::NAN);
             if r >= 1.0 {
@@ -834,12 +883,7 @@ impl ExponentialRosenbrock {
                 if last {
                     return Ok((y, steps));
                 }
-                let grow = if ratio == 0.0 {
-                    4.0
-                } else {
-                    (0.9 * ratio.powf(-0.25)).min(4.0)
-                };
-                h *= grow.max(1.0);
+                h *= FOURTH_ROOT_GROWTH.factor(ratio);
                 d = linearised(t, y);
             } else {
                 steps.rejected += 1;

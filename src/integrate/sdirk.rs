@@ -18,7 +18,7 @@
 //! the same bits: a step depends only on its start, its end time and the stage predictor and
 //! slope that the previous accepted step left.
 
-use super::Tolerances;
+use super::{Tolerances, FOURTH_ROOT_GROWTH};
 use crate::{Error, Result};
 
 /// The diagonal gamma (-).
@@ -238,12 +238,7 @@ impl Sdirk {
                 if last {
                     return Ok(end);
                 }
-                let grow = if ratio == 0.0 {
-                    4.0
-                } else {
-                    (0.9 * ratio.powf(-0.25)).min(4.0)
-                };
-                h *= grow.max(1.0);
+                h *= FOURTH_ROOT_GROWTH.factor(ratio);
             } else {
                 end.rejected += 1;
                 h *= (0.9 * ratio.powf(-0.25)).clamp(0.1, 0.5);

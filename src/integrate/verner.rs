@@ -33,7 +33,7 @@
 //! within `kink_rate` of zero velocity is not cut) leaves jumps of the order of the kink's
 //! jump of y'' times (kink_rate / y'')^2, far below rounding for the fibres.
 
-use super::Tolerances;
+use super::{Tolerances, SIXTH_ROOT_GROWTH};
 use crate::{Error, Result};
 
 /// The stages' times within a step (of h).
@@ -390,12 +390,7 @@ impl Verner {
                 );
                 // after a cut, the step that was tried is tried again from the crossing
                 if reached == t_next {
-                    let grow = if ratio == 0.0 {
-                        4.0
-                    } else {
-                        (0.9 * ratio.powf(-1.0 / 6.0)).min(4.0)
-                    };
-                    h *= grow.max(1.0);
+                    h *= SIXTH_ROOT_GROWTH.factor(ratio);
                 }
             } else {
                 // refused: the whole step, or the piece to its crossing
