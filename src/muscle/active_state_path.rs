@@ -245,6 +245,20 @@ struct MemoPath {
     last: Option<(f64, f64)>,
 }
 
+impl MemoPath {
+    /// [`ActiveStatePath::at`], remembered once.
+    fn at(&mut self, time: f64) -> f64 {
+        match self.last {
+            Some((t, a)) if t.to_bits() == time.to_bits() => a,
+            _ => {
+                let a = self.path.at(time);
+                self.last = Some((time, a));
+                a
+            }
+        }
+    }
+}
+
 impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
     /// The element over `step` (its real lengths) with the history E_{i-3} = `excitation` and
     /// A_{i-2} = `active_state`; returns it with the step to simulate (lengths [0, DT]).
@@ -295,14 +309,7 @@ impl<'a, C: ContractileElement + ?Sized> AlongPath<'a, C> {
 
     /// A(`time`) on the path through `middle`: [`ActiveStatePath::at`], remembered once.
     fn active_at(&self, middle: f64, time: f64) -> f64 {
-        self.with_path(middle, |p| match p.last {
-            Some((t, a)) if t.to_bits() == time.to_bits() => a,
-            _ => {
-                let a = p.path.at(time);
-                p.last = Some((time, a));
-                a
-            }
-        })
+        self.with_path(middle, |p| p.at(time))
     }
 
     fn length(&self, t: f64) -> f64 {
@@ -365,7 +372,7 @@ impl<C: ContractileElement + ?Sized> ContractileElement for AlongPath<'_, C> {
         time: f64,
         contractile_length: f64,
     ) -> Option<[f64; 3]> {
-        let (a, sensitivity) = self.with_path(active_state, |p| (p.path.at(time), p.path.sensitivity(time)));
+        let (a, sensitivity) = self.with_path(active_state, |p| (p.at(time), p.path.sensitivity(time)));
         let [v, by_contractile, by_active] =
             self.element
                 .contractile_velocity_sensitivities(a, self.length(time), contractile_length)?;
