@@ -4,26 +4,17 @@
 //! (what the process had of its core: robust to sharing it with other builds, where criterion's
 //! wall times vary by tens of per cent) and the wall clock, with the least stage times and the
 //! per-round ratios to static mode. Figures in docs/performance.md, "Bounds only where needed".
+#[path = "common/discard.rs"]
+mod discard;
 #[allow(dead_code)]
 #[path = "../tests/common/synergists.rs"]
 mod synergists;
 
-use std::hint::black_box;
 use std::time::Instant;
 
-use myoinverse::inverse::{solve_into, BoundsPolicy, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
+use discard::Discard;
+use myoinverse::inverse::{solve_into, BoundsPolicy, InverseOptions};
 use myoinverse::Motion;
-
-struct Discard;
-impl SolutionSink for Discard {
-    fn begin(&mut self, _: &SolutionLayout) -> myoinverse::Result<()> {
-        Ok(())
-    }
-    fn row(&mut self, row: &SolutionRow<'_>) -> myoinverse::Result<()> {
-        black_box(row.force);
-        Ok(())
-    }
-}
 
 /// The thread's CPU time (s), CLOCK_THREAD_CPUTIME_ID of Linux's clock_gettime.
 #[repr(C)]

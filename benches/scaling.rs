@@ -8,6 +8,8 @@
 //! `cargo bench --bench scaling -- muscles_in_parallel`: one trial's muscles on two threads.
 //! Figures in docs/performance.md.
 
+#[path = "common/discard.rs"]
+mod discard;
 #[allow(dead_code)]
 #[path = "../tests/common/synergists.rs"]
 mod synergists;
@@ -16,9 +18,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use myoinverse::inverse::{
-    solve, solve_into, BoundsPolicy, GeometryPass, InverseOptions, SolutionLayout, SolutionRow, SolutionSink,
-};
+use discard::Discard;
+use myoinverse::inverse::{solve, solve_into, BoundsPolicy, GeometryPass, InverseOptions};
 use myoinverse::muscle::ContractionMethod;
 use myoinverse::Motion;
 
@@ -105,20 +106,6 @@ fn integrators(c: &mut Criterion) {
         });
     }
     group.finish();
-}
-
-/// A sink that keeps nothing: the solve without the cost of holding or writing its rows.
-struct Discard;
-
-impl SolutionSink for Discard {
-    fn begin(&mut self, _: &SolutionLayout) -> myoinverse::Result<()> {
-        Ok(())
-    }
-
-    fn row(&mut self, row: &SolutionRow<'_>) -> myoinverse::Result<()> {
-        black_box(row.force);
-        Ok(())
-    }
 }
 
 /// The 138-muscle planar arm on 1,000 samples of 0.5 Hz flexion-extension (the motion of

@@ -12,6 +12,8 @@
 //! `cargo bench --bench scaling_linear`; then `cargo run --release --example 12_scaling_figure`
 //! draws the table and the log-log figures of docs/performance.md from criterion's estimates.
 
+#[path = "common/discard.rs"]
+mod discard;
 #[allow(dead_code)]
 #[path = "../tests/common/synergists.rs"]
 mod synergists;
@@ -20,22 +22,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use myoinverse::inverse::{solve_into, InverseOptions, SolutionLayout, SolutionRow, SolutionSink};
+use discard::Discard;
+use myoinverse::inverse::{solve_into, InverseOptions};
 use myoinverse::{Model, Motion};
-
-/// A sink that keeps nothing.
-struct Discard;
-
-impl SolutionSink for Discard {
-    fn begin(&mut self, _layout: &SolutionLayout) -> myoinverse::Result<()> {
-        Ok(())
-    }
-
-    fn row(&mut self, row: &SolutionRow<'_>) -> myoinverse::Result<()> {
-        black_box(row.force);
-        Ok(())
-    }
-}
 
 /// `samples` samples of 0.5 Hz flexion-extension at 100 Hz for `model` (one or two DOFs).
 fn motion(model: &Model, samples: usize) -> Motion {
